@@ -1,0 +1,232 @@
+//! Preview control of the ZMP (Kajita et al. 2003, "Biped walking pattern generation by using
+//! preview control of zero-moment point"; Katayama et al. 1985).
+//!
+//! The cart-table model `x_{k+1} = A x_k + B u_k`, `p_k = C x_k` is augmented with the
+//! integrated tracking error: state `[e_k; Δx_k]`,
+//!
+//! ```text
+//! Ã = [[1, CA], [0, A]],  B̃ = [CB; B],  Q̃ = diag(Qe, 0, 0, 0),  R
+//! P = DARE(Ã, B̃, Q̃, R),   [Gi, Gx] = (R + B̃ᵀPB̃)⁻¹ B̃ᵀPÃ
+//! Ãc = Ã − B̃[Gi, Gx],   X₁ = −ÃcᵀP·[1,0,0,0]ᵀ,   X_j = ÃcᵀX_{j−1}
+//! Gp(1) = −Gi,   Gp(j) = (R + B̃ᵀPB̃)⁻¹ B̃ᵀX_{j−1}   (j = 2…N_L)
+//! u_k = −Gi Σ_{i≤k} (p_i − p_ref,i) − Gx x_k − Σ_{j=1}^{N_L} Gp(j) p_ref,k+j
+//! ```
+//!
+//! The preview sum is computed in O(N) for the whole walk by a backward recursion (see
+//! [`PreviewControl::preview_sums`]) instead of N × N_L multiply-adds; past the end of the walk
+//! the reference holds its last value.
+
+use super::riccati;
+use super::{CartTable, ComAxis, Gains};
+use crate::error::PlanError;
+use nalgebra::{Matrix4, RowVector3, Vector3, Vector4};
+
+/// Preview-control gains for one model, applicable to both axes.
+#[derive(Debug, Clone, PartialEq)]
+pub struct PreviewControl {
+    model: CartTable,
+    /// Integral gain Gi.
+    pub gi: f64,
+    /// State gain Gx.
+    pub gx: RowVector3<f64>,
+    /// Preview gains Gp(1..=N_L).
+    pub gp: Vec<f64>,
+    /// Relative residual of the DARE.
+    pub riccati_residual: f64,
+    /// Closed-loop matrix Ãc (for the stability check).
+    pub closed_loop: Matrix4<f64>,
+    /// Recursion data: `h = (R + B̃ᵀPB̃)⁻¹ B̃`, `F = Ãcᵀ`, `v = X₁`.
+    h: Vector4<f64>,
+    f: Matrix4<f64>,
+    v: Vector4<f64>,
+    /// `F^{N_L−1} v`, the term leaving the window, and `Σ_{i=0}^{N_L−2} F^i v`.
+    f_tail_v: Vector4<f64>,
+    f_sum_v: Vector4<f64>,
+}
+
+impl PreviewControl {
+    /// Designs the controller with `steps` = N_L preview samples (≥ 1).
+    pub fn new(model: CartTable, qe: f64, r: f64, steps: usize) -> Result<Self, PlanError> {
+        let (a, b, c) = (model.a(), model.b(), model.c());
+        let ca = c * a;
+        let cb = (c * b)[0];
+        let mut at = Matrix4::zeros();
+        at[(0, 0)] = 1.0;
+        for j in 0..3 {
+            at[(0, j + 1)] = ca[j];
+            for i in 0..3 {
+                at[(i + 1, j + 1)] = a[(i, j)];
+            }
+        }
+        let bt = Vector4::new(cb, b[0], b[1], b[2]);
+        let mut qt = Matrix4::zeros();
+        qt[(0, 0)] = qe;
+        let sol = riccati::dare(&at, &bt, &qt, r).ok_or(PlanError::RiccatiFailed {
+            controller: "preview",
+            qe,
+            r,
+            dt_s: model.dt_s,
+        })?;
+        let p = sol.p;
+        let m = 1.0 / (r + bt.dot(&(p * bt)));
+        let k = (p * at).transpose() * bt * m; // Kᵀ = m·ÃᵀPB̃
+        let gi = k[0];
+        let gx = RowVector3::new(k[1], k[2], k[3]);
+        let closed_loop = at - bt * k.transpose();
+        let f = closed_loop.transpose();
+        let v = -f * p * Vector4::new(1.0, 0.0, 0.0, 0.0);
+        let h = bt * m;
+        let mut gp = Vec::with_capacity(steps);
+        gp.push(-gi);
+        let mut x = v;
+        let mut f_sum_v = Vector4::zeros();
+        for _ in 1..steps {
+            gp.push(h.dot(&x));
+            f_sum_v += x;
+            x = f * x;
+        }
+        // After the loop x = F^{N_L−1} v.
+        Ok(PreviewControl {
+            model,
+            gi,
+            gx,
+            gp,
+            riccati_residual: sol.residual,
+            closed_loop,
+            h,
+            f,
+            v,
+            f_tail_v: x,
+            f_sum_v,
+        })
+    }
+
+    /// The gains for `result.json`.
+    pub fn gains(&self) -> Gains {
+        Gains::Preview {
+            gi: self.gi,
+            gx: [self.gx[0], self.gx[1], self.gx[2]],
+            gp: self.gp.clone(),
+            riccati_residual: self.riccati_residual,
+        }
+    }
+
+    /// `Σ_{j=1}^{N_L} Gp(j)·p_ref(k+j)` for every k, by the backward recursion
+    /// `z_k = v·p(k+2) + F·z_{k+1} − F^{N_L−1}v·p(k+1+N_L)` on
+    /// `z_k = Σ_{i=0}^{N_L−2} F^i v·p(k+2+i)`, so that the sum is `Gp(1)·p(k+1) + h·z_k`.
+    pub fn preview_sums(&self, reference: &[f64], out: &mut [f64]) {
+        let n = reference.len();
+        let last = reference[n - 1];
+        let p = |i: usize| if i < n { reference[i] } else { last };
+        let steps = self.gp.len();
+        // Past the end every reference value is `last`: z = (Σ F^i v)·last.
+        let mut z = self.f_sum_v * last;
+        for k in (0..n).rev() {
+            if k + 1 < n {
+                z = self.v * p(k + 2) + self.f * z - self.f_tail_v * p(k + 1 + steps);
+            }
+            out[k] = self.gp[0] * p(k + 1) + self.h.dot(&z);
+        }
+    }
+
+    /// The same sums by direct multiply-adds (N × N_L): the reference for tests and benchmarks.
+    pub fn preview_sums_direct(&self, reference: &[f64], out: &mut [f64]) {
+        let n = reference.len();
+        for (k, o) in out.iter_mut().enumerate() {
+            *o = self
+                .gp
+                .iter()
+                .enumerate()
+                .map(|(j, g)| g * reference[(k + 1 + j).min(n - 1)])
+                .sum();
+        }
+    }
+
+    /// Runs the controller over a reference (one axis), starting at rest on its first value.
+    pub fn run(&self, reference: &[f64]) -> ComAxis {
+        let n = reference.len();
+        let mut out = ComAxis::with_len(n);
+        // `comdd` holds the preview sums until sample k overwrites entry k with the acceleration.
+        self.preview_sums(reference, &mut out.comdd);
+        let (a, b) = (self.model.a(), self.model.b());
+        let mut x = Vector3::new(reference[0], 0.0, 0.0);
+        let mut sum_e = 0.0;
+        for (k, &p_ref) in reference.iter().enumerate() {
+            let zmp = self.model.zmp(x[0], x[2]);
+            sum_e += zmp - p_ref;
+            let u = -self.gi * sum_e - (self.gx * x)[0] - out.comdd[k];
+            out.com[k] = x[0];
+            out.comd[k] = x[1];
+            out.comdd[k] = x[2];
+            out.zmp[k] = zmp;
+            x = a * x + b * u;
+        }
+        out
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn published_gains_kajita_jrl_walkgen() {
+        // dt 5 ms, zc 0.814 m, Qe 1, R 1e-6 (jrl-walkgen PreviewControlParameters.ini).
+        let model = CartTable {
+            dt_s: 0.005,
+            zc_m: 0.814,
+        };
+        let pc = PreviewControl::new(model, 1.0, 1e-6, 320).unwrap();
+        assert!((pc.gi - 618.7).abs() < 0.5, "Gi = {}", pc.gi);
+        for (g, want) in pc.gx.iter().zip([72719.0, 21550.0, 177.0]) {
+            assert!((g - want).abs() / want < 1e-3, "Gx = {}", pc.gx);
+        }
+        assert!(
+            pc.riccati_residual < 1e-10,
+            "residual {}",
+            pc.riccati_residual
+        );
+        assert_eq!(pc.gp[0], -pc.gi);
+        let spectral = pc
+            .closed_loop
+            .complex_eigenvalues()
+            .iter()
+            .map(|l| l.norm())
+            .fold(0.0, f64::max);
+        assert!(spectral < 1.0, "closed loop spectral radius {spectral}");
+    }
+
+    #[test]
+    fn recursive_preview_sum_equals_direct_sum() {
+        let model = CartTable {
+            dt_s: 0.005,
+            zc_m: 0.2,
+        };
+        let pc = PreviewControl::new(model, 1.0, 1e-6, 320).unwrap();
+        let reference: Vec<f64> = (0..2000)
+            .map(|k| 0.04 * libm::sin(k as f64 * 0.01) + if k > 700 { 0.05 } else { 0.0 })
+            .collect();
+        let mut fast = vec![0.0; reference.len()];
+        let mut direct = vec![0.0; reference.len()];
+        pc.preview_sums(&reference, &mut fast);
+        pc.preview_sums_direct(&reference, &mut direct);
+        let scale = direct.iter().fold(0.0f64, |m, v| m.max(v.abs()));
+        for (k, (f, d)) in fast.iter().zip(&direct).enumerate() {
+            assert!((f - d).abs() <= 1e-12 * scale, "k {k}: {f} vs {d}");
+        }
+    }
+
+    #[test]
+    fn one_step_horizon_is_valid() {
+        let model = CartTable {
+            dt_s: 0.01,
+            zc_m: 0.2,
+        };
+        let pc = PreviewControl::new(model, 1.0, 1e-6, 1).unwrap();
+        let reference = vec![0.01; 50];
+        let (mut fast, mut direct) = (vec![0.0; 50], vec![0.0; 50]);
+        pc.preview_sums(&reference, &mut fast);
+        pc.preview_sums_direct(&reference, &mut direct);
+        assert_eq!(fast, direct);
+    }
+}

@@ -1,0 +1,364 @@
+//! Footprints and the walk's timeline of support phases.
+//!
+//! A plan lists footprints (foot centres on the ground, sides strictly alternating). The first two
+//! are the initial stance and the last two the final stance; every footprint from index 2 on is
+//! where a swing foot lands. Step `k` (for `k ≥ 2`) is a double-support phase, in which the ZMP
+//! moves onto the support foot `k − 1`, followed by a single-support phase, in which the foot on
+//! `k − 2` swings to `k` (Huy et al. 2013, Figs. 3–5).
+//!
+//! ```text
+//! stand(0,1) | DS(0,1) SS(1: 0→2) | DS(1,2) SS(2: 1→3) | … | DS(n−2,n−1) | stand(n−2,n−1)
+//! ```
+
+use serde::{Deserialize, Serialize};
+
+/// Which foot a footprint belongs to. Left is +y (REP-103: x forward, y left, z up).
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(rename_all = "lowercase")]
+pub enum Side {
+    Left,
+    Right,
+}
+
+impl Side {
+    /// The other foot.
+    pub fn other(self) -> Side {
+        match self {
+            Side::Left => Side::Right,
+            Side::Right => Side::Left,
+        }
+    }
+
+    /// Lower-case name as in the plan JSON.
+    pub fn name(self) -> &'static str {
+        match self {
+            Side::Left => "left",
+            Side::Right => "right",
+        }
+    }
+}
+
+/// A foot centre on the ground, optionally with its own step timing.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct Footprint {
+    pub side: Side,
+    /// Foot centre, forward [m].
+    pub x_m: f64,
+    /// Foot centre, left [m].
+    pub y_m: f64,
+    /// Single-support time of the step that lands here [s]; the plan's timing when absent.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub single_support_s: Option<f64>,
+    /// Double-support time before the step that lands here [s]; the plan's timing when absent.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub double_support_s: Option<f64>,
+}
+
+impl Footprint {
+    /// A footprint with the plan's default timing.
+    pub fn new(side: Side, x_m: f64, y_m: f64) -> Self {
+        Footprint {
+            side,
+            x_m,
+            y_m,
+            single_support_s: None,
+            double_support_s: None,
+        }
+    }
+
+    /// Foot centre as `[x, y]` [m].
+    pub fn xy(&self) -> [f64; 2] {
+        [self.x_m, self.y_m]
+    }
+}
+
+/// Walking direction of the footprint generator.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(rename_all = "lowercase")]
+pub enum Direction {
+    Forward,
+    Backward,
+    /// Sideways to the left (+y).
+    Left,
+    /// Sideways to the right (−y).
+    Right,
+}
+
+/// Footprints for a straight walk from the origin: an initial stance `step_width_m` apart, `steps`
+/// steps of `stride_m`, and a closing step when the feet do not end side by side.
+///
+/// Forward and backward, each landing is `stride_m` ahead of (behind) the previous footprint.
+/// Sideways, each step moves the stepping foot `stride_m`; the leading foot steps first.
+pub fn generate(
+    steps: usize,
+    stride_m: f64,
+    step_width_m: f64,
+    direction: Direction,
+) -> Vec<Footprint> {
+    let half = step_width_m / 2.0;
+    // The foot that swings first: for sideways walking it is the leading one.
+    let first = match direction {
+        Direction::Left => Side::Left,
+        _ => Side::Right,
+    };
+    let mut left = [0.0, half];
+    let mut right = [0.0, -half];
+    let mut out = vec![
+        Footprint::new(first, 0.0, if first == Side::Left { half } else { -half }),
+        Footprint::new(
+            first.other(),
+            0.0,
+            if first == Side::Left { -half } else { half },
+        ),
+    ];
+    let mut side = first;
+    for _ in 0..steps {
+        let (moving, other) = match side {
+            Side::Left => (&mut left, right),
+            Side::Right => (&mut right, left),
+        };
+        match direction {
+            Direction::Forward => moving[0] = other[0] + stride_m,
+            Direction::Backward => moving[0] = other[0] - stride_m,
+            Direction::Left => moving[1] += stride_m,
+            Direction::Right => moving[1] -= stride_m,
+        }
+        out.push(Footprint::new(side, moving[0], moving[1]));
+        side = side.other();
+    }
+    let side_by_side = left[0] == right[0] && (left[1] - right[1] - step_width_m).abs() < 1e-12;
+    if !side_by_side {
+        let (moving, other) = match side {
+            Side::Left => (&mut left, right),
+            Side::Right => (&mut right, left),
+        };
+        moving[0] = other[0];
+        moving[1] = match side {
+            Side::Left => other[1] + step_width_m,
+            Side::Right => other[1] - step_width_m,
+        };
+        out.push(Footprint::new(side, moving[0], moving[1]));
+    }
+    out
+}
+
+/// What the feet do during a phase.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub enum Support {
+    /// Both feet on the ground, on these footprints (stance or double support).
+    Double { a: usize, b: usize },
+    /// One foot on `stance`; the other swings from footprint `from` to footprint `to`.
+    Single {
+        stance: usize,
+        from: usize,
+        to: usize,
+    },
+}
+
+impl Support {
+    /// Footprints in contact with the ground.
+    pub fn contacts(&self) -> (usize, Option<usize>) {
+        match *self {
+            Support::Double { a, b } => (a, Some(b)),
+            Support::Single { stance, .. } => (stance, None),
+        }
+    }
+}
+
+/// One phase of the walk: a time interval, its support, and the ZMP reference moving linearly
+/// from `zmp_from` to `zmp_to` over it.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Phase {
+    pub start_s: f64,
+    pub end_s: f64,
+    pub support: Support,
+    /// ZMP reference at `start_s` [m].
+    pub zmp_from: [f64; 2],
+    /// ZMP reference at `end_s` [m].
+    pub zmp_to: [f64; 2],
+}
+
+impl Phase {
+    /// Duration [s].
+    pub fn duration_s(&self) -> f64 {
+        self.end_s - self.start_s
+    }
+
+    /// Fraction of the phase elapsed at `t_s`, in [0, 1].
+    pub fn progress(&self, t_s: f64) -> f64 {
+        ((t_s - self.start_s) / self.duration_s()).clamp(0.0, 1.0)
+    }
+
+    /// ZMP reference at `t_s` [m]: linear between the phase's end points.
+    pub fn zmp_at(&self, t_s: f64) -> [f64; 2] {
+        let s = self.progress(t_s);
+        [
+            self.zmp_from[0] + (self.zmp_to[0] - self.zmp_from[0]) * s,
+            self.zmp_from[1] + (self.zmp_to[1] - self.zmp_from[1]) * s,
+        ]
+    }
+}
+
+/// Step timing used to lay out the phases (already validated: all times positive).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct StepTiming {
+    pub single_support_s: f64,
+    pub double_support_s: f64,
+    pub start_s: f64,
+    pub end_s: f64,
+}
+
+/// The walk's phases, back to back from t = 0 to [`Timeline::duration_s`].
+#[derive(Debug, Clone, PartialEq)]
+pub struct Timeline {
+    pub phases: Vec<Phase>,
+}
+
+impl Timeline {
+    /// Lays out the phases for footprints that have passed validation (at least two, sides
+    /// alternating).
+    pub fn new(footprints: &[Footprint], timing: StepTiming) -> Timeline {
+        let n = footprints.len();
+        let mid = |a: usize, b: usize| {
+            [
+                (footprints[a].x_m + footprints[b].x_m) / 2.0,
+                (footprints[a].y_m + footprints[b].y_m) / 2.0,
+            ]
+        };
+        let mut phases = Vec::with_capacity(2 * n + 1);
+        let mut t = 0.0;
+        let mut push = |phases: &mut Vec<Phase>, d: f64, support, from, to| {
+            phases.push(Phase {
+                start_s: t,
+                end_s: t + d,
+                support,
+                zmp_from: from,
+                zmp_to: to,
+            });
+            t += d;
+        };
+        let start = mid(0, 1);
+        push(
+            &mut phases,
+            timing.start_s,
+            Support::Double { a: 0, b: 1 },
+            start,
+            start,
+        );
+        let mut zmp = start;
+        for k in 2..n {
+            let f = &footprints[k];
+            let ds = f.double_support_s.unwrap_or(timing.double_support_s);
+            let ss = f.single_support_s.unwrap_or(timing.single_support_s);
+            let support_foot = footprints[k - 1].xy();
+            push(
+                &mut phases,
+                ds,
+                Support::Double { a: k - 2, b: k - 1 },
+                zmp,
+                support_foot,
+            );
+            push(
+                &mut phases,
+                ss,
+                Support::Single {
+                    stance: k - 1,
+                    from: k - 2,
+                    to: k,
+                },
+                support_foot,
+                support_foot,
+            );
+            zmp = support_foot;
+        }
+        let end = mid(n - 2, n - 1);
+        let last = Support::Double { a: n - 2, b: n - 1 };
+        push(&mut phases, timing.double_support_s, last, zmp, end);
+        push(&mut phases, timing.end_s, last, end, end);
+        Timeline { phases }
+    }
+
+    /// Total duration [s].
+    pub fn duration_s(&self) -> f64 {
+        self.phases.last().map_or(0.0, |p| p.end_s)
+    }
+
+    /// Index of the phase containing `t_s`, searching forward from `hint` (phases are visited
+    /// in time order when sampling, so this is amortised O(1)).
+    pub fn phase_index(&self, t_s: f64, hint: usize) -> usize {
+        let mut i = hint.min(self.phases.len() - 1);
+        while i > 0 && t_s < self.phases[i].start_s {
+            i -= 1;
+        }
+        while i + 1 < self.phases.len() && t_s >= self.phases[i].end_s {
+            i += 1;
+        }
+        i
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    const TIMING: StepTiming = StepTiming {
+        single_support_s: 0.5,
+        double_support_s: 0.1,
+        start_s: 1.0,
+        end_s: 1.0,
+    };
+
+    #[test]
+    fn forward_walk_closes_feet() {
+        let f = generate(8, 0.05, 0.08, Direction::Forward);
+        assert_eq!(f.len(), 11);
+        for (k, fp) in f.iter().enumerate().skip(2).take(8) {
+            assert!(
+                (fp.x_m - 0.05 * (k as f64 - 1.0)).abs() < 1e-12,
+                "footprint {k}"
+            );
+        }
+        let (a, b) = (&f[9], &f[10]);
+        assert_eq!(a.x_m, b.x_m);
+        assert!(((a.y_m - b.y_m).abs() - 0.08).abs() < 1e-12);
+    }
+
+    #[test]
+    fn sideways_leads_with_the_outer_foot() {
+        let f = generate(3, 0.02, 0.08, Direction::Left);
+        assert_eq!(f[2].side, Side::Left);
+        assert!((f[2].y_m - 0.06).abs() < 1e-12);
+        let (a, b) = (&f[f.len() - 2], &f[f.len() - 1]);
+        assert!(((a.y_m - b.y_m).abs() - 0.08).abs() < 1e-12);
+    }
+
+    #[test]
+    fn timeline_is_contiguous_and_zmp_continuous() {
+        let f = generate(4, 0.05, 0.08, Direction::Forward);
+        let tl = Timeline::new(&f, TIMING);
+        let expected = 2.0 + 5.0 * 0.6 + 0.1;
+        assert!((tl.duration_s() - expected).abs() < 1e-12);
+        for w in tl.phases.windows(2) {
+            assert_eq!(w[0].end_s, w[1].start_s);
+            assert_eq!(w[0].zmp_to, w[1].zmp_from);
+        }
+        // Single support rests on the stance foot.
+        for p in &tl.phases {
+            if let Support::Single { stance, .. } = p.support {
+                assert_eq!(p.zmp_from, f[stance].xy());
+                assert_eq!(p.zmp_to, f[stance].xy());
+            }
+        }
+    }
+
+    #[test]
+    fn phase_index_finds_phase_from_any_hint() {
+        let f = generate(2, 0.05, 0.08, Direction::Forward);
+        let tl = Timeline::new(&f, TIMING);
+        for hint in 0..tl.phases.len() {
+            assert_eq!(tl.phase_index(1.05, hint), 1);
+            assert_eq!(tl.phase_index(0.0, hint), 0);
+        }
+    }
+}

@@ -1,0 +1,216 @@
+//! Leg kinematics of the 10-DOF biped: closed-form inverse kinematics by the law of cosines
+//! (Huy et al. 2013, Eqs. 42–48) and forward kinematics to check it (Eqs. 1–9, in correct form).
+//!
+//! Each leg is the chain pelvis → hip roll (about +x) → hip pitch (+y) → knee (+y) → ankle pitch
+//! (+y) → ankle roll (+x) → foot, with REP-103 right-hand signs and zero = straight leg, foot flat.
+//! The thigh (knee–hip) has length l2, the shank (ankle–knee) l1. With the torso upright and the
+//! foot flat (the paper's assumptions), the leg is fixed by the vector `d` from hip to ankle:
+//!
+//! ```text
+//! hip_roll    = atan2(d_y, −d_z)                         (rolls the leg plane onto d)
+//! ρ           = √(d_y² + d_z²),  r = |d|
+//! knee        = acos((r² − l1² − l2²) / (2·l1·l2))      ∈ [0, π]   (Eq. 42/48: π − ∠ at the knee)
+//! hip_pitch   = atan2(−d_x, ρ) − atan2(l1·sin knee, l2 + l1·cos knee)   (Eq. 44/47)
+//! ankle_pitch = −(hip_pitch + knee),   ankle_roll = −hip_roll          (foot flat)
+//! ```
+//!
+//! The paper's support-leg (Σa, Eqs. 42–44) and swing-leg (Σh, Eqs. 45–48) solutions are the same
+//! triangle seen from either end; one function serves support, swing and double support.
+//!
+//! All trigonometry goes through `libm` so that native and WebAssembly builds agree to the bit.
+
+use libm::{acos, atan2, cos, sin, sqrt};
+use nalgebra::{Matrix3, Vector3};
+
+/// Joint names of one leg, in chain order.
+pub const JOINT_NAMES: [&str; 5] = ["hip_roll", "hip_pitch", "knee", "ankle_pitch", "ankle_roll"];
+
+/// The ten joint names, right leg first, as in `joints.csv`.
+pub const ALL_JOINT_NAMES: [&str; 10] = [
+    "r_hip_roll",
+    "r_hip_pitch",
+    "r_knee",
+    "r_ankle_pitch",
+    "r_ankle_roll",
+    "l_hip_roll",
+    "l_hip_pitch",
+    "l_knee",
+    "l_ankle_pitch",
+    "l_ankle_roll",
+];
+
+/// Link lengths of a leg.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Leg {
+    /// l1: ankle–knee [m].
+    pub shank_m: f64,
+    /// l2: knee–hip [m].
+    pub thigh_m: f64,
+}
+
+/// Joint angles of one leg [rad].
+#[derive(Debug, Clone, Copy, PartialEq, Default)]
+pub struct LegAngles {
+    pub hip_roll: f64,
+    pub hip_pitch: f64,
+    pub knee: f64,
+    pub ankle_pitch: f64,
+    pub ankle_roll: f64,
+}
+
+impl LegAngles {
+    /// Angles in [`JOINT_NAMES`] order.
+    pub fn as_array(&self) -> [f64; 5] {
+        [
+            self.hip_roll,
+            self.hip_pitch,
+            self.knee,
+            self.ankle_pitch,
+            self.ankle_roll,
+        ]
+    }
+}
+
+/// A hip–ankle distance the leg cannot span.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct OutOfReach {
+    pub distance_m: f64,
+    pub min_m: f64,
+    pub max_m: f64,
+}
+
+/// Joint positions of one leg from forward kinematics, relative to its hip joint [m], and the
+/// orientation of the foot in the pelvis frame.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct LegPoints {
+    pub knee: Vector3<f64>,
+    pub ankle: Vector3<f64>,
+    pub foot_rotation: Matrix3<f64>,
+}
+
+fn rot_x(a: f64) -> Matrix3<f64> {
+    let (s, c) = (sin(a), cos(a));
+    Matrix3::new(1.0, 0.0, 0.0, 0.0, c, -s, 0.0, s, c)
+}
+
+fn rot_y(a: f64) -> Matrix3<f64> {
+    let (s, c) = (sin(a), cos(a));
+    Matrix3::new(c, 0.0, s, 0.0, 1.0, 0.0, -s, 0.0, c)
+}
+
+impl Leg {
+    /// Shortest and longest hip–ankle distance the leg spans [m].
+    pub fn reach_m(&self) -> (f64, f64) {
+        (
+            (self.shank_m - self.thigh_m).abs(),
+            self.shank_m + self.thigh_m,
+        )
+    }
+
+    /// Inverse kinematics for the hip→ankle vector `d` (pelvis frame, torso upright, foot flat).
+    pub fn ik(&self, d: Vector3<f64>) -> Result<LegAngles, OutOfReach> {
+        let (l1, l2) = (self.shank_m, self.thigh_m);
+        let r = d.norm();
+        let (min_m, max_m) = self.reach_m();
+        if !(r >= min_m && r <= max_m && r > 0.0) {
+            return Err(OutOfReach {
+                distance_m: r,
+                min_m,
+                max_m,
+            });
+        }
+        let hip_roll = atan2(d.y, -d.z);
+        let rho = sqrt(d.y * d.y + d.z * d.z);
+        // Within reach the cosine is in [−1, 1] up to rounding; clamp only that rounding.
+        let cos_knee = ((r * r - l1 * l1 - l2 * l2) / (2.0 * l1 * l2)).clamp(-1.0, 1.0);
+        let knee = acos(cos_knee);
+        let hip_pitch = atan2(-d.x, rho) - atan2(l1 * sin(knee), l2 + l1 * cos(knee));
+        Ok(LegAngles {
+            hip_roll,
+            hip_pitch,
+            knee,
+            ankle_pitch: -(hip_pitch + knee),
+            ankle_roll: -hip_roll,
+        })
+    }
+
+    /// Forward kinematics: knee and ankle relative to the hip, and the foot's orientation.
+    pub fn fk(&self, q: &LegAngles) -> LegPoints {
+        let hip = rot_x(q.hip_roll) * rot_y(q.hip_pitch);
+        let knee = hip * Vector3::new(0.0, 0.0, -self.thigh_m);
+        let shank = hip * rot_y(q.knee);
+        let ankle = knee + shank * Vector3::new(0.0, 0.0, -self.shank_m);
+        LegPoints {
+            knee,
+            ankle,
+            foot_rotation: shank * rot_y(q.ankle_pitch) * rot_x(q.ankle_roll),
+        }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    const LEG: Leg = Leg {
+        shank_m: 0.10,
+        thigh_m: 0.12,
+    };
+
+    /// A small deterministic generator (SplitMix64) for reproducible random poses.
+    fn uniform(state: &mut u64) -> f64 {
+        *state = state.wrapping_add(0x9E37_79B9_7F4A_7C15);
+        let mut z = *state;
+        z = (z ^ (z >> 30)).wrapping_mul(0xBF58_476D_1CE4_E5B9);
+        z = (z ^ (z >> 27)).wrapping_mul(0x94D0_49BB_1331_11EB);
+        ((z ^ (z >> 31)) >> 11) as f64 / (1u64 << 53) as f64
+    }
+
+    #[test]
+    fn fk_of_ik_returns_the_hip_ankle_vector() {
+        let mut s = 7;
+        let (min, max) = LEG.reach_m();
+        for _ in 0..20_000 {
+            // Random direction in the lower half-space, random reachable length.
+            let az = uniform(&mut s) * std::f64::consts::TAU;
+            let el = 0.1 + uniform(&mut s) * 1.3;
+            let r = min + 1e-6 + uniform(&mut s) * (max - min - 2e-6);
+            let d = Vector3::new(
+                r * libm::cos(el) * libm::cos(az),
+                r * libm::cos(el) * libm::sin(az),
+                -r * libm::sin(el),
+            );
+            let q = LEG.ik(d).unwrap();
+            let p = LEG.fk(&q);
+            assert!((p.ankle - d).norm() < 1e-9, "d {d:?} fk {:?}", p.ankle);
+            assert!((p.foot_rotation - Matrix3::identity()).norm() < 1e-9);
+            assert!((0.0..=std::f64::consts::PI).contains(&q.knee));
+        }
+    }
+
+    #[test]
+    fn straight_leg_is_zero() {
+        let q = LEG.ik(Vector3::new(0.0, 0.0, -0.22)).unwrap();
+        for v in q.as_array() {
+            assert!(v.abs() < 1e-7, "{q:?}");
+        }
+    }
+
+    #[test]
+    fn bent_knee_points_forward() {
+        // Ankle below the hip, leg shortened: the knee moves forward (+x), knee angle positive.
+        let q = LEG.ik(Vector3::new(0.0, 0.0, -0.18)).unwrap();
+        assert!(q.knee > 0.0);
+        assert!(LEG.fk(&q).knee.x > 0.0);
+        assert!(q.hip_pitch < 0.0 && q.ankle_pitch < 0.0);
+    }
+
+    #[test]
+    fn out_of_reach_reports_distance_and_reach() {
+        let e = LEG.ik(Vector3::new(0.0, 0.0, -0.3)).unwrap_err();
+        assert_eq!(e.max_m, 0.22);
+        assert!((e.distance_m - 0.3).abs() < 1e-15);
+        let e = LEG.ik(Vector3::new(0.0, 0.0, -0.01)).unwrap_err();
+        assert!((e.min_m - 0.02).abs() < 1e-15);
+    }
+}

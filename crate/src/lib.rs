@@ -1,0 +1,35 @@
+//! # zmpwalk
+//!
+//! Walking patterns for a small 10-DOF biped (per leg: hip roll, hip pitch, knee, ankle pitch,
+//! ankle roll; no hip yaw), after Huy, Phuong, Loc & Cuong 2013, "A simple walking control method
+//! for biped robot with stable gait" (Journal of Computer Science and Cybernetics 29(2)).
+//!
+//! The robot is a 3D linear inverted pendulum on a horizontal plane — per axis a cart-table with
+//! state `[x, ẋ, ẍ]`, input jerk and output ZMP `p = x − (zc/g)·ẍ` — whose mass sits at the
+//! pelvis centre at height `zc`. Given footprints, the crate
+//!
+//! 1. lays out the support phases ([`footsteps`]) and the zigzag ZMP reference ([`zmp_reference`]),
+//! 2. finds a COM path whose model ZMP follows it ([`com`]: the paper's LQ servo, Kajita's preview
+//!    control, or the exact boundary-value solution),
+//! 3. moves the swing foot ([`swing`]) and solves both legs' joint angles in closed form, checked
+//!    by forward kinematics ([`kinematics`]),
+//! 4. samples the result into a joint table ([`table`]) and writes it out ([`export`]).
+//!
+//! [`walk::plan`] runs the whole pipeline. The core is pure computation: no I/O, no clocks, no
+//! web types; the command-line tool (`main.rs`) and the WebAssembly binding wrap it.
+
+pub mod com;
+pub mod error;
+pub mod export;
+pub mod footsteps;
+pub mod kinematics;
+pub mod plan;
+pub mod support;
+pub mod swing;
+pub mod table;
+pub mod walk;
+pub mod zmp_reference;
+
+pub use error::PlanError;
+pub use plan::Plan;
+pub use walk::{Walk, plan};

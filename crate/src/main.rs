@@ -1,0 +1,127 @@
+//! `zmpwalk`: plan a biped walk from a plan JSON and write its joint table.
+//!
+//! ```text
+//! zmpwalk plan --example                 print the default plan
+//! zmpwalk plan PLAN.json --out DIR       plan it, write DIR/joints.csv and DIR/result.json
+//! zmpwalk plan --example --out DIR       the same for the default plan
+//! ```
+//! Errors are one line on stderr and exit code 1; nothing is written.
+
+use clap::{Parser, Subcommand};
+use std::path::{Path, PathBuf};
+use std::process::ExitCode;
+use zmpwalk::export::{joints_csv, result_json};
+use zmpwalk::kinematics::ALL_JOINT_NAMES;
+use zmpwalk::table::JointTable;
+use zmpwalk::{Plan, Walk};
+
+#[derive(Parser)]
+#[command(
+    name = "zmpwalk",
+    version,
+    about = "Walking patterns for a 10-DOF biped (ZMP tracking, closed-form IK)"
+)]
+struct Cli {
+    #[command(subcommand)]
+    command: Command,
+}
+
+#[derive(Subcommand)]
+enum Command {
+    /// Plan a walk. With --example and no --out, print the default plan instead.
+    Plan {
+        /// The plan JSON (format zmpwalk-plan/1).
+        #[arg(required_unless_present = "example", conflicts_with = "example")]
+        plan: Option<PathBuf>,
+        /// Use the default plan (8 steps of 5 cm).
+        #[arg(long)]
+        example: bool,
+        /// Folder to write joints.csv and result.json into (created if missing).
+        #[arg(long)]
+        out: Option<PathBuf>,
+    },
+}
+
+fn main() -> ExitCode {
+    let cli = Cli::parse();
+    match run(cli.command) {
+        Ok(()) => ExitCode::SUCCESS,
+        Err(message) => {
+            eprintln!("error: {message}");
+            ExitCode::FAILURE
+        }
+    }
+}
+
+fn run(command: Command) -> Result<(), String> {
+    let Command::Plan { plan, example, out } = command;
+    let plan = match plan {
+        Some(path) => {
+            let text =
+                std::fs::read_to_string(&path).map_err(|e| format!("{}: {e}", path.display()))?;
+            Plan::from_json(&text).map_err(|e| e.to_string())?
+        }
+        None if out.is_none() => {
+            println!("{}", Plan::default().to_json());
+            return Ok(());
+        }
+        None => {
+            debug_assert!(example);
+            Plan::default()
+        }
+    };
+    let walk = zmpwalk::plan(&plan).map_err(|e| e.to_string())?;
+    let table = JointTable::new(&walk);
+    let files = [
+        ("joints.csv", joints_csv(&table)),
+        ("result.json", result_json(&walk, &table)),
+    ];
+    if let Some(dir) = &out {
+        write_all(dir, &files)?;
+    }
+    print_summary(&walk, out.as_deref(), &files);
+    Ok(())
+}
+
+fn write_all(dir: &Path, files: &[(&str, String)]) -> Result<(), String> {
+    std::fs::create_dir_all(dir).map_err(|e| format!("{}: {e}", dir.display()))?;
+    for (name, text) in files {
+        let path = dir.join(name);
+        std::fs::write(&path, text).map_err(|e| format!("{}: {e}", path.display()))?;
+    }
+    Ok(())
+}
+
+fn print_summary(walk: &Walk, out: Option<&Path>, files: &[(&str, String)]) {
+    let m = &walk.metrics;
+    println!("controller        {}", walk.plan.controller.kind.name());
+    println!("duration          {:.3} s", m.duration_s);
+    println!(
+        "samples           {} at dt {} s, {} exported every {} s",
+        m.samples, walk.plan.timing.dt_s, m.export_samples, walk.plan.timing.export_period_s
+    );
+    println!(
+        "max |ZMP - ref|   x {:.3} mm, y {:.3} mm",
+        m.max_zmp_error_m[0] * 1e3,
+        m.max_zmp_error_m[1] * 1e3
+    );
+    let where_ = if m.min_support_margin_m < 0.0 {
+        "OUTSIDE the support area"
+    } else {
+        "inside the support area"
+    };
+    println!(
+        "support margin    {:.3} mm at t = {:.3} s ({where_})",
+        m.min_support_margin_m * 1e3,
+        m.min_support_margin_t_s
+    );
+    println!("peak joint speed  [rad/s]");
+    for (name, v) in ALL_JOINT_NAMES.iter().zip(m.peak_joint_speed_rad_s) {
+        println!("  {name:<14} {v:.3}");
+    }
+    if let Some(dir) = out {
+        for (name, text) in files {
+            println!("wrote {} ({} bytes)", dir.join(name).display(), text.len());
+        }
+    }
+}

@@ -1,0 +1,510 @@
+//! The plan: the public input (JSON format `zmpwalk-plan/1`), its defaults and its validation.
+//!
+//! Frames follow REP-103: world x forward, y left, z up; metres, seconds, radians, kilograms.
+//! Every field has a default (an empty object `{}` is the default walk) and unknown fields are an
+//! error. [`Plan::from_json`] parses and validates; [`Plan::validate`] checks a plan built in code.
+
+use crate::error::PlanError;
+use crate::footsteps::{self, Direction, Footprint, Side, StepTiming};
+use serde::{Deserialize, Serialize};
+
+/// The `format` string this version reads and writes.
+pub const FORMAT: &str = "zmpwalk-plan/1";
+/// Largest number of samples (at `dt_s`) a plan may imply.
+pub const MAX_SAMPLES: usize = 1_000_000;
+/// Largest number of footprints a plan may list.
+pub const MAX_FOOTPRINTS: usize = 10_000;
+/// Longest preview horizon [s]: far beyond what preview control needs (Kajita uses 1.6 s), and a
+/// bound on the size of the preview-gain table.
+pub const MAX_PREVIEW_S: f64 = 10.0;
+
+/// Tolerance on `duration / dt` so that a duration that is a multiple of `dt` up to rounding
+/// keeps its last sample.
+const SAMPLE_EPS: f64 = 1e-9;
+
+/// A walk to plan: robot, timing, controller and footprints.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields, default)]
+pub struct Plan {
+    pub format: String,
+    pub robot: Robot,
+    pub timing: Timing,
+    pub controller: Controller,
+    pub footprints: Vec<Footprint>,
+}
+
+/// Geometry, masses and joint limits of the 10-DOF biped.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields, default)]
+pub struct Robot {
+    /// l1: ankle–knee length [m].
+    pub shank_m: f64,
+    /// l2: knee–hip length [m].
+    pub thigh_m: f64,
+    /// l3: distance between the two hip joints [m].
+    pub hip_width_m: f64,
+    /// Height of the ankle joint above the sole [m].
+    pub ankle_height_m: f64,
+    /// Sole length along x [m].
+    pub foot_length_m: f64,
+    /// Sole width along y [m].
+    pub foot_width_m: f64,
+    /// zc: height of the pelvis centre (the COM, by the paper's assumption) above the ground [m].
+    pub com_height_m: f64,
+    pub mass_kg: Masses,
+    pub joint_limits_rad: JointLimits,
+}
+
+/// Point masses at the pelvis centre and at each hip, knee and ankle joint (per joint, per leg) [kg].
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields, default)]
+pub struct Masses {
+    pub pelvis: f64,
+    pub hip: f64,
+    pub knee: f64,
+    pub ankle: f64,
+}
+
+/// `[lower, upper]` limits of each joint, the same for both legs [rad].
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields, default)]
+pub struct JointLimits {
+    pub hip_roll: [f64; 2],
+    pub hip_pitch: [f64; 2],
+    pub knee: [f64; 2],
+    pub ankle_pitch: [f64; 2],
+    pub ankle_roll: [f64; 2],
+}
+
+impl JointLimits {
+    /// Limits in the order of [`crate::kinematics::LegAngles::as_array`].
+    pub fn as_array(&self) -> [[f64; 2]; 5] {
+        [
+            self.hip_roll,
+            self.hip_pitch,
+            self.knee,
+            self.ankle_pitch,
+            self.ankle_roll,
+        ]
+    }
+}
+
+/// Step timing and sampling.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields, default)]
+pub struct Timing {
+    /// Planner sample period [s].
+    pub dt_s: f64,
+    /// Default single-support time of a step [s].
+    pub single_support_s: f64,
+    /// Default double-support time before a step [s].
+    pub double_support_s: f64,
+    /// Standing time before the first step [s].
+    pub start_s: f64,
+    /// Standing time after the last step [s].
+    pub end_s: f64,
+    /// Peak lift of the swing foot's sole [m].
+    pub step_height_m: f64,
+    /// Period of the exported joint table, an integer multiple of `dt_s` [s] (the paper's Tc).
+    pub export_period_s: f64,
+}
+
+/// Which COM generator to run, and its weights.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields, default)]
+pub struct Controller {
+    pub kind: ControllerKind,
+    /// Weight on the ZMP tracking error.
+    pub qe: f64,
+    /// Weight on the input (jerk for `preview`, its derivative for `lq_servo`).
+    pub r: f64,
+    /// Preview horizon of `preview` [s].
+    pub preview_s: f64,
+    /// `lq_servo` only: feed the reference this much early [s] (0 = the paper's method).
+    pub lead_s: f64,
+}
+
+/// The three COM generators.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(rename_all = "snake_case")]
+pub enum ControllerKind {
+    /// Huy et al. 2013: continuous-time optimal tracking with integral action (no preview).
+    LqServo,
+    /// Kajita et al. 2003: discrete preview control.
+    Preview,
+    /// Nishiwaki & Kagami 2002: the discretised ZMP equation solved over the whole walk.
+    Exact,
+}
+
+impl ControllerKind {
+    pub const ALL: [ControllerKind; 3] = [
+        ControllerKind::LqServo,
+        ControllerKind::Preview,
+        ControllerKind::Exact,
+    ];
+
+    /// Name as in the plan JSON.
+    pub fn name(self) -> &'static str {
+        match self {
+            ControllerKind::LqServo => "lq_servo",
+            ControllerKind::Preview => "preview",
+            ControllerKind::Exact => "exact",
+        }
+    }
+}
+
+impl Default for Plan {
+    /// The default walk: 8 forward steps of 5 cm and a closing step.
+    fn default() -> Self {
+        Plan {
+            format: FORMAT.to_string(),
+            robot: Robot::default(),
+            timing: Timing::default(),
+            controller: Controller::default(),
+            footprints: footsteps::generate(8, 0.05, 0.08, Direction::Forward),
+        }
+    }
+}
+
+impl Default for Robot {
+    fn default() -> Self {
+        Robot {
+            shank_m: 0.10,
+            thigh_m: 0.10,
+            hip_width_m: 0.08,
+            ankle_height_m: 0.03,
+            foot_length_m: 0.09,
+            foot_width_m: 0.05,
+            com_height_m: 0.20,
+            mass_kg: Masses::default(),
+            joint_limits_rad: JointLimits::default(),
+        }
+    }
+}
+
+impl Default for Masses {
+    fn default() -> Self {
+        Masses {
+            pelvis: 1.2,
+            hip: 0.0,
+            knee: 0.05,
+            ankle: 0.05,
+        }
+    }
+}
+
+impl Default for JointLimits {
+    fn default() -> Self {
+        JointLimits {
+            hip_roll: [-0.6, 0.6],
+            hip_pitch: [-1.6, 1.6],
+            knee: [0.0, 2.4],
+            ankle_pitch: [-1.2, 1.2],
+            ankle_roll: [-0.6, 0.6],
+        }
+    }
+}
+
+impl Default for Timing {
+    fn default() -> Self {
+        Timing {
+            dt_s: 0.005,
+            single_support_s: 0.5,
+            double_support_s: 0.1,
+            start_s: 1.0,
+            end_s: 1.0,
+            step_height_m: 0.02,
+            export_period_s: 0.01,
+        }
+    }
+}
+
+impl Default for Controller {
+    fn default() -> Self {
+        Controller {
+            kind: ControllerKind::Preview,
+            qe: 1.0,
+            r: 1e-6,
+            preview_s: 1.6,
+            lead_s: 0.0,
+        }
+    }
+}
+
+fn finite(field: &str, value: f64) -> Result<(), PlanError> {
+    if value.is_finite() {
+        Ok(())
+    } else {
+        Err(PlanError::NotFinite {
+            field: field.to_string(),
+            value,
+        })
+    }
+}
+
+fn positive(field: &str, value: f64) -> Result<(), PlanError> {
+    finite(field, value)?;
+    if value > 0.0 {
+        Ok(())
+    } else {
+        Err(PlanError::NotPositive {
+            field: field.to_string(),
+            value,
+        })
+    }
+}
+
+fn non_negative(field: &str, value: f64) -> Result<(), PlanError> {
+    finite(field, value)?;
+    if value >= 0.0 {
+        Ok(())
+    } else {
+        Err(PlanError::Negative {
+            field: field.to_string(),
+            value,
+        })
+    }
+}
+
+impl Plan {
+    /// Parses and validates a plan. Errors name the JSON path of the offending field.
+    pub fn from_json(text: &str) -> Result<Plan, PlanError> {
+        let de = &mut serde_json::Deserializer::from_str(text);
+        let plan: Plan = serde_path_to_error::deserialize(de).map_err(|e| {
+            let path = e.path().to_string();
+            let inner = e.into_inner();
+            let full = inner.to_string();
+            // serde_json appends " at line L column C"; keep the message and the numbers apart.
+            let message = match full.rfind(" at line ") {
+                Some(i) => full[..i].to_string(),
+                None => full,
+            };
+            PlanError::Json {
+                path,
+                message,
+                line: inner.line(),
+                column: inner.column(),
+            }
+        })?;
+        plan.validate()?;
+        Ok(plan)
+    }
+
+    /// Pretty JSON of the plan, with every default written out.
+    pub fn to_json(&self) -> String {
+        serde_json::to_string_pretty(self).expect("a plan always serialises")
+    }
+
+    /// Checks everything that can be checked before planning: format, numbers, footprints and
+    /// the sample budget. Reach and joint limits are checked while planning.
+    pub fn validate(&self) -> Result<(), PlanError> {
+        if self.format != FORMAT {
+            return Err(PlanError::Format {
+                expected: FORMAT,
+                found: self.format.clone(),
+            });
+        }
+        self.validate_robot()?;
+        self.validate_timing()?;
+        self.validate_controller()?;
+        self.validate_footprints()?;
+        let samples = (self.duration_s() / self.timing.dt_s + SAMPLE_EPS).floor() + 1.0;
+        if samples.is_nan() || samples > MAX_SAMPLES as f64 {
+            return Err(PlanError::TooManySamples {
+                samples,
+                duration_s: self.duration_s(),
+                dt_s: self.timing.dt_s,
+                limit: MAX_SAMPLES,
+            });
+        }
+        Ok(())
+    }
+
+    fn validate_robot(&self) -> Result<(), PlanError> {
+        let r = &self.robot;
+        for (field, v) in [
+            ("robot.shank_m", r.shank_m),
+            ("robot.thigh_m", r.thigh_m),
+            ("robot.hip_width_m", r.hip_width_m),
+            ("robot.ankle_height_m", r.ankle_height_m),
+            ("robot.foot_length_m", r.foot_length_m),
+            ("robot.foot_width_m", r.foot_width_m),
+            ("robot.com_height_m", r.com_height_m),
+            ("robot.mass_kg.pelvis", r.mass_kg.pelvis),
+        ] {
+            positive(field, v)?;
+        }
+        for (field, v) in [
+            ("robot.mass_kg.hip", r.mass_kg.hip),
+            ("robot.mass_kg.knee", r.mass_kg.knee),
+            ("robot.mass_kg.ankle", r.mass_kg.ankle),
+        ] {
+            non_negative(field, v)?;
+        }
+        if r.com_height_m <= r.ankle_height_m {
+            return Err(PlanError::ComBelowAnkle {
+                com_height_m: r.com_height_m,
+                ankle_height_m: r.ankle_height_m,
+            });
+        }
+        let limits = &r.joint_limits_rad;
+        for (name, [lo, hi]) in crate::kinematics::JOINT_NAMES.iter().zip(limits.as_array()) {
+            let field = format!("robot.joint_limits_rad.{name}");
+            finite(&field, lo)?;
+            finite(&field, hi)?;
+            if lo >= hi {
+                return Err(PlanError::EmptyRange {
+                    field,
+                    min: lo,
+                    max: hi,
+                });
+            }
+        }
+        Ok(())
+    }
+
+    fn validate_timing(&self) -> Result<(), PlanError> {
+        let t = &self.timing;
+        for (field, v) in [
+            ("timing.dt_s", t.dt_s),
+            ("timing.single_support_s", t.single_support_s),
+            ("timing.double_support_s", t.double_support_s),
+            ("timing.start_s", t.start_s),
+            ("timing.end_s", t.end_s),
+            ("timing.step_height_m", t.step_height_m),
+            ("timing.export_period_s", t.export_period_s),
+        ] {
+            positive(field, v)?;
+        }
+        let ratio = t.export_period_s / t.dt_s;
+        if ratio.round() < 1.0 || (ratio - ratio.round()).abs() > 1e-9 * ratio {
+            return Err(PlanError::ExportPeriod {
+                export_period_s: t.export_period_s,
+                dt_s: t.dt_s,
+            });
+        }
+        Ok(())
+    }
+
+    fn validate_controller(&self) -> Result<(), PlanError> {
+        let c = &self.controller;
+        positive("controller.qe", c.qe)?;
+        positive("controller.r", c.r)?;
+        positive("controller.preview_s", c.preview_s)?;
+        non_negative("controller.lead_s", c.lead_s)?;
+        if c.preview_s < self.timing.dt_s || c.preview_s > MAX_PREVIEW_S {
+            return Err(PlanError::OutOfRange {
+                field: "controller.preview_s".to_string(),
+                value: c.preview_s,
+                min: self.timing.dt_s,
+                max: MAX_PREVIEW_S,
+            });
+        }
+        Ok(())
+    }
+
+    fn validate_footprints(&self) -> Result<(), PlanError> {
+        let f = &self.footprints;
+        if f.len() < 2 {
+            return Err(PlanError::TooFewFootprints { count: f.len() });
+        }
+        if f.len() > MAX_FOOTPRINTS {
+            return Err(PlanError::TooManyFootprints {
+                count: f.len(),
+                limit: MAX_FOOTPRINTS,
+            });
+        }
+        for (i, fp) in f.iter().enumerate() {
+            finite(&format!("footprints[{i}].x_m"), fp.x_m)?;
+            finite(&format!("footprints[{i}].y_m"), fp.y_m)?;
+            if let Some(v) = fp.single_support_s {
+                positive(&format!("footprints[{i}].single_support_s"), v)?;
+            }
+            if let Some(v) = fp.double_support_s {
+                positive(&format!("footprints[{i}].double_support_s"), v)?;
+            }
+        }
+        for i in 1..f.len() {
+            if f[i].side == f[i - 1].side {
+                return Err(PlanError::SidesNotAlternating {
+                    index: i,
+                    previous: i - 1,
+                    side: f[i].side.name(),
+                });
+            }
+            let (left, right) = if f[i].side == Side::Left {
+                (i, i - 1)
+            } else {
+                (i - 1, i)
+            };
+            let min_gap_m = self.robot.foot_width_m;
+            if f[left].y_m - f[right].y_m < min_gap_m {
+                return Err(PlanError::FeetCrossed {
+                    left,
+                    right,
+                    left_y_m: f[left].y_m,
+                    right_y_m: f[right].y_m,
+                    min_gap_m,
+                });
+            }
+        }
+        Ok(())
+    }
+
+    /// Step timing with the plan's defaults.
+    pub fn step_timing(&self) -> StepTiming {
+        StepTiming {
+            single_support_s: self.timing.single_support_s,
+            double_support_s: self.timing.double_support_s,
+            start_s: self.timing.start_s,
+            end_s: self.timing.end_s,
+        }
+    }
+
+    /// Total duration of the walk [s] (stance, every step, the final double support, stance).
+    pub fn duration_s(&self) -> f64 {
+        let t = &self.timing;
+        let steps: f64 = self
+            .footprints
+            .iter()
+            .skip(2)
+            .map(|f| {
+                f.single_support_s.unwrap_or(t.single_support_s)
+                    + f.double_support_s.unwrap_or(t.double_support_s)
+            })
+            .sum();
+        t.start_s + steps + t.double_support_s + t.end_s
+    }
+
+    /// Number of samples at `dt_s`, t = 0, dt, … up to the duration (call after [`Plan::validate`]).
+    pub fn sample_count(&self) -> usize {
+        (self.duration_s() / self.timing.dt_s + SAMPLE_EPS).floor() as usize + 1
+    }
+
+    /// Export decimation: samples at `dt_s` per exported row.
+    pub fn export_stride(&self) -> usize {
+        (self.timing.export_period_s / self.timing.dt_s).round() as usize
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn empty_object_is_the_default_walk() {
+        assert_eq!(Plan::from_json("{}").unwrap(), Plan::default());
+    }
+
+    #[test]
+    fn default_round_trips_through_json() {
+        let p = Plan::default();
+        assert_eq!(Plan::from_json(&p.to_json()).unwrap(), p);
+    }
+
+    #[test]
+    fn default_walk_duration() {
+        // 1 s stance, 9 steps of 0.6 s, 0.1 s final double support, 1 s stance.
+        assert!((Plan::default().duration_s() - 7.5).abs() < 1e-12);
+    }
+}

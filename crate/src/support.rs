@@ -1,0 +1,133 @@
+//! Support area: the sole of the stance foot, or the convex hull of both soles in double support,
+//! and the signed distance of a point (a ZMP) to its boundary — positive inside, negative outside.
+//!
+//! Feet are flat and keep the world's orientation (the robot has no hip yaw), so each sole is the
+//! axis-aligned rectangle `foot_length × foot_width` centred on its footprint.
+
+use crate::footsteps::{Footprint, Support};
+
+/// A convex polygon of at most 8 vertices, counter-clockwise.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct SupportPolygon {
+    vertices: [[f64; 2]; 8],
+    len: usize,
+}
+
+fn cross(o: [f64; 2], a: [f64; 2], b: [f64; 2]) -> f64 {
+    (a[0] - o[0]) * (b[1] - o[1]) - (a[1] - o[1]) * (b[0] - o[0])
+}
+
+impl SupportPolygon {
+    /// The support area of a phase.
+    pub fn new(
+        support: Support,
+        footprints: &[Footprint],
+        foot_length_m: f64,
+        foot_width_m: f64,
+    ) -> Self {
+        let (hl, hw) = (foot_length_m / 2.0, foot_width_m / 2.0);
+        let mut points = [[0.0; 2]; 8];
+        let (a, b) = support.contacts();
+        let mut n = 0;
+        for f in std::iter::once(a).chain(b).map(|i| &footprints[i]) {
+            for (sx, sy) in [(-1.0, -1.0), (1.0, -1.0), (1.0, 1.0), (-1.0, 1.0)] {
+                points[n] = [f.x_m + sx * hl, f.y_m + sy * hw];
+                n += 1;
+            }
+        }
+        Self::hull(&mut points[..n])
+    }
+
+    /// Convex hull (Andrew's monotone chain) of up to 8 points.
+    fn hull(points: &mut [[f64; 2]]) -> Self {
+        points.sort_by(|p, q| p[0].total_cmp(&q[0]).then(p[1].total_cmp(&q[1])));
+        let n = points.len();
+        let mut v = [[0.0; 2]; 16];
+        let mut k = 0;
+        for &p in points.iter() {
+            while k >= 2 && cross(v[k - 2], v[k - 1], p) <= 0.0 {
+                k -= 1;
+            }
+            v[k] = p;
+            k += 1;
+        }
+        let lower = k + 1;
+        for &p in points[..n - 1].iter().rev() {
+            while k >= lower && cross(v[k - 2], v[k - 1], p) <= 0.0 {
+                k -= 1;
+            }
+            v[k] = p;
+            k += 1;
+        }
+        k -= 1; // the last point repeats the first
+        let mut vertices = [[0.0; 2]; 8];
+        vertices[..k].copy_from_slice(&v[..k]);
+        SupportPolygon { vertices, len: k }
+    }
+
+    /// Vertices, counter-clockwise.
+    pub fn vertices(&self) -> &[[f64; 2]] {
+        &self.vertices[..self.len]
+    }
+
+    /// Signed distance of `p` to the boundary [m]: > 0 inside, < 0 outside.
+    pub fn signed_distance(&self, p: [f64; 2]) -> f64 {
+        let v = self.vertices();
+        let mut inside = true;
+        let mut nearest = f64::INFINITY;
+        for i in 0..v.len() {
+            let (a, b) = (v[i], v[(i + 1) % v.len()]);
+            let e = [b[0] - a[0], b[1] - a[1]];
+            let len2 = e[0] * e[0] + e[1] * e[1];
+            let t = (((p[0] - a[0]) * e[0] + (p[1] - a[1]) * e[1]) / len2).clamp(0.0, 1.0);
+            let (dx, dy) = (p[0] - a[0] - t * e[0], p[1] - a[1] - t * e[1]);
+            nearest = nearest.min((dx * dx + dy * dy).sqrt());
+            if cross(a, b, p) < 0.0 {
+                inside = false;
+            }
+        }
+        if inside { nearest } else { -nearest }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::footsteps::Side;
+
+    fn feet() -> Vec<Footprint> {
+        vec![
+            Footprint::new(Side::Right, 0.0, -0.04),
+            Footprint::new(Side::Left, 0.05, 0.04),
+        ]
+    }
+
+    #[test]
+    fn single_sole_distances() {
+        let poly = SupportPolygon::new(
+            Support::Single {
+                stance: 0,
+                from: 1,
+                to: 1,
+            },
+            &feet(),
+            0.09,
+            0.05,
+        );
+        assert_eq!(poly.vertices().len(), 4);
+        assert!((poly.signed_distance([0.0, -0.04]) - 0.025).abs() < 1e-15);
+        assert!((poly.signed_distance([0.0, 0.0]) + 0.015).abs() < 1e-15);
+        assert!((poly.signed_distance([0.045, -0.04]) - 0.0).abs() < 1e-15);
+    }
+
+    #[test]
+    fn double_support_is_the_hull_of_both_soles() {
+        let poly = SupportPolygon::new(Support::Double { a: 0, b: 1 }, &feet(), 0.09, 0.05);
+        assert_eq!(poly.vertices().len(), 6);
+        // The midpoint between the feet lies inside the hull.
+        assert!(poly.signed_distance([0.025, 0.0]) > 0.0);
+        // Far outside: the distance to the nearest corner.
+        let d = poly.signed_distance([0.095 + 0.03, 0.065 + 0.04]);
+        assert!((d + 0.05).abs() < 1e-12, "{d}");
+    }
+}

@@ -1,0 +1,94 @@
+//! Swing foot: where each ankle joint is at every sample.
+//!
+//! A foot on the ground keeps its ankle at `(x, y, ankle_height)` above its footprint (feet flat,
+//! no slip). During single support the swing foot travels from its previous footprint to the
+//! next with smooth lift-off and touch-down — zero velocity and acceleration at both ends:
+//!
+//! ```text
+//! s(τ)   = 10τ³ − 15τ⁴ + 6τ⁵                      (horizontal blend, τ = phase progress)
+//! xy(τ)  = from + (to − from)·s(τ)
+//! z(τ)   = ankle_height + step_height · 64 τ³(1 − τ)³   (peak step_height at τ = ½)
+//! ```
+
+use crate::footsteps::{Footprint, Phase, Side, Support};
+
+/// One ankle joint: its position [m] and the footprint it stands on or swings to.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Ankle {
+    pub position: [f64; 3],
+    pub footprint: usize,
+}
+
+/// Ankle position along the swing path at progress `tau` ∈ [0, 1].
+pub fn swing_path(
+    from: [f64; 2],
+    to: [f64; 2],
+    tau: f64,
+    step_height_m: f64,
+    ankle_height_m: f64,
+) -> [f64; 3] {
+    let s = tau * tau * tau * (10.0 + tau * (-15.0 + 6.0 * tau));
+    let b = tau * (1.0 - tau);
+    [
+        from[0] + (to[0] - from[0]) * s,
+        from[1] + (to[1] - from[1]) * s,
+        ankle_height_m + step_height_m * 64.0 * b * b * b,
+    ]
+}
+
+/// Both ankles at time `t_s` within `phase`, as `[right, left]`.
+pub fn ankles(
+    phase: &Phase,
+    t_s: f64,
+    footprints: &[Footprint],
+    step_height_m: f64,
+    ankle_height_m: f64,
+) -> [Ankle; 2] {
+    let standing = |i: usize| Ankle {
+        position: [footprints[i].x_m, footprints[i].y_m, ankle_height_m],
+        footprint: i,
+    };
+    let (a, b) = match phase.support {
+        Support::Double { a, b } => (standing(a), standing(b)),
+        Support::Single { stance, from, to } => {
+            let swing = Ankle {
+                position: swing_path(
+                    footprints[from].xy(),
+                    footprints[to].xy(),
+                    phase.progress(t_s),
+                    step_height_m,
+                    ankle_height_m,
+                ),
+                footprint: to,
+            };
+            (standing(stance), swing)
+        }
+    };
+    if footprints[a.footprint].side == Side::Right {
+        [a, b]
+    } else {
+        [b, a]
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn lift_off_and_touch_down_are_smooth() {
+        let (from, to) = ([0.0, -0.04], [0.1, -0.04]);
+        let at = |t: f64| swing_path(from, to, t, 0.02, 0.03);
+        let h = 1e-6;
+        for t in [0.0f64, 1.0] {
+            let (lo, hi) = (at((t - h).max(0.0)), at((t + h).min(1.0)));
+            for i in 0..3 {
+                assert!((hi[i] - lo[i]).abs() / h < 1e-5, "velocity at τ={t}");
+            }
+        }
+        assert_eq!(at(0.0), [0.0, -0.04, 0.03]);
+        assert_eq!(at(1.0), [0.1, -0.04, 0.03]);
+        assert!((at(0.5)[2] - 0.05).abs() < 1e-15);
+        assert!((at(0.5)[0] - 0.05).abs() < 1e-15);
+    }
+}

@@ -1,0 +1,212 @@
+//! The pipeline: plan → timeline → ZMP reference → COM path → swing feet → IK (checked by FK) →
+//! per-sample poses and metrics. [`plan`] is the one entry point the CLI and the page call.
+
+use crate::com::{self, CartTable, ComAxis, Gains};
+use crate::error::PlanError;
+use crate::footsteps::{Side, Timeline};
+use crate::kinematics::{ALL_JOINT_NAMES, Leg};
+use crate::plan::{ControllerKind, Plan};
+use crate::support::SupportPolygon;
+use crate::swing;
+use crate::zmp_reference::ZmpReference;
+use nalgebra::Vector3;
+use serde::Serialize;
+
+/// The robot's configuration at one sample, world frame [m] / [rad]. Per-leg arrays are
+/// `[right, left]`.
+#[derive(Debug, Clone, Copy, PartialEq, Default)]
+pub struct Pose {
+    /// The ten joint angles in [`ALL_JOINT_NAMES`] order [rad].
+    pub joints: [f64; 10],
+    pub hip: [[f64; 3]; 2],
+    pub knee: [[f64; 3]; 2],
+    /// Ankle joints from forward kinematics.
+    pub ankle: [[f64; 3]; 2],
+}
+
+/// Summary numbers of a planned walk.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct Metrics {
+    pub duration_s: f64,
+    /// Samples at `dt_s`.
+    pub samples: usize,
+    /// Rows of the exported table.
+    pub export_samples: usize,
+    /// Largest |model ZMP − ZMP reference| per axis `[x, y]` [m].
+    pub max_zmp_error_m: [f64; 2],
+    /// Smallest signed distance of the model ZMP to the support-area boundary (negative =
+    /// outside) [m], and when it occurs [s].
+    pub min_support_margin_m: f64,
+    pub min_support_margin_t_s: f64,
+    /// Largest |joint speed| per joint, in [`ALL_JOINT_NAMES`] order [rad/s].
+    pub peak_joint_speed_rad_s: [f64; 10],
+    /// Largest distance between the IK target ankle and the FK ankle over all samples [m].
+    pub fk_max_error_m: f64,
+}
+
+/// A planned walk: everything the exports and the page draw from.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Walk {
+    pub plan: Plan,
+    pub timeline: Timeline,
+    pub gains: Gains,
+    /// Sample times [s].
+    pub t_s: Vec<f64>,
+    /// Phase index of each sample in `timeline.phases`.
+    pub phase: Vec<usize>,
+    /// ZMP reference `[x, y]` [m].
+    pub zmp_ref: [Vec<f64>; 2],
+    /// COM path and model ZMP, `[x, y]`.
+    pub com: [ComAxis; 2],
+    pub poses: Vec<Pose>,
+    /// Signed distance of the model ZMP to the support-area boundary per sample [m].
+    pub support_margin_m: Vec<f64>,
+    pub metrics: Metrics,
+}
+
+/// Plans a walk. Bad input is a [`PlanError`]; a ZMP outside the support area is reported in
+/// [`Metrics::min_support_margin_m`], not refused.
+pub fn plan(plan: &Plan) -> Result<Walk, PlanError> {
+    plan.validate()?;
+    let robot = &plan.robot;
+    let timing = &plan.timing;
+    let dt = timing.dt_s;
+    let zc = robot.com_height_m;
+    let timeline = Timeline::new(&plan.footprints, plan.step_timing());
+    let n = plan.sample_count();
+    let reference = ZmpReference::sample(&timeline, dt, n, 0.0);
+    let model = CartTable { dt_s: dt, zc_m: zc };
+    let lead = match plan.controller.kind {
+        ControllerKind::LqServo if plan.controller.lead_s > 0.0 => Some(ZmpReference::sample(
+            &timeline,
+            dt,
+            n,
+            plan.controller.lead_s,
+        )),
+        _ => None,
+    };
+    let fed = lead.as_ref().unwrap_or(&reference);
+    let (com, gains) = com::generate(&plan.controller, model, [&fed.zmp[0], &fed.zmp[1]])?;
+
+    let leg = Leg {
+        shank_m: robot.shank_m,
+        thigh_m: robot.thigh_m,
+    };
+    let limits = robot.joint_limits_rad.as_array();
+    let polygons: Vec<SupportPolygon> = timeline
+        .phases
+        .iter()
+        .map(|p| {
+            SupportPolygon::new(
+                p.support,
+                &plan.footprints,
+                robot.foot_length_m,
+                robot.foot_width_m,
+            )
+        })
+        .collect();
+    let mut poses = vec![Pose::default(); n];
+    let mut support_margin_m = vec![0.0; n];
+    let mut fk_max_error_m: f64 = 0.0;
+    for k in 0..n {
+        let t = reference.t_s[k];
+        let phase = &timeline.phases[reference.phase[k]];
+        let pelvis = Vector3::new(com[0].com[k], com[1].com[k], zc);
+        let ankles = swing::ankles(
+            phase,
+            t,
+            &plan.footprints,
+            timing.step_height_m,
+            robot.ankle_height_m,
+        );
+        let pose = &mut poses[k];
+        for (i, (side, ankle)) in [Side::Right, Side::Left]
+            .into_iter()
+            .zip(ankles)
+            .enumerate()
+        {
+            let half = robot.hip_width_m / 2.0;
+            let hip =
+                pelvis + Vector3::new(0.0, if side == Side::Left { half } else { -half }, 0.0);
+            let target = Vector3::from(ankle.position);
+            let q = leg.ik(target - hip).map_err(|e| PlanError::Unreachable {
+                footprint: ankle.footprint,
+                side: side.name(),
+                t_s: t,
+                distance_m: e.distance_m,
+                min_m: e.min_m,
+                max_m: e.max_m,
+            })?;
+            for (j, (value, [lo, hi])) in q.as_array().into_iter().zip(limits).enumerate() {
+                if !(lo..=hi).contains(&value) {
+                    return Err(PlanError::JointLimit {
+                        joint: ALL_JOINT_NAMES[5 * i + j],
+                        t_s: t,
+                        value_rad: value,
+                        min_rad: lo,
+                        max_rad: hi,
+                    });
+                }
+                pose.joints[5 * i + j] = value;
+            }
+            let points = leg.fk(&q);
+            let ankle_fk = hip + points.ankle;
+            fk_max_error_m = fk_max_error_m.max((ankle_fk - target).norm());
+            pose.hip[i] = hip.into();
+            pose.knee[i] = (hip + points.knee).into();
+            pose.ankle[i] = ankle_fk.into();
+        }
+        support_margin_m[k] =
+            polygons[reference.phase[k]].signed_distance([com[0].zmp[k], com[1].zmp[k]]);
+    }
+
+    let mut max_zmp_error_m = [0.0f64; 2];
+    for (axis, err) in max_zmp_error_m.iter_mut().enumerate() {
+        *err = com[axis]
+            .zmp
+            .iter()
+            .zip(&reference.zmp[axis])
+            .fold(0.0, |m, (z, r)| m.max((z - r).abs()));
+    }
+    let (min_k, min_support_margin_m) =
+        support_margin_m
+            .iter()
+            .copied()
+            .enumerate()
+            .fold(
+                (0, f64::INFINITY),
+                |best, (k, m)| if m < best.1 { (k, m) } else { best },
+            );
+    let mut peak_joint_speed_rad_s = [0.0f64; 10];
+    for w in poses.windows(2) {
+        for (peak, (a, b)) in peak_joint_speed_rad_s
+            .iter_mut()
+            .zip(w[0].joints.iter().zip(&w[1].joints))
+        {
+            *peak = peak.max((b - a).abs() / dt);
+        }
+    }
+    let stride = plan.export_stride();
+    let metrics = Metrics {
+        duration_s: timeline.duration_s(),
+        samples: n,
+        export_samples: (n - 1) / stride + 1,
+        max_zmp_error_m,
+        min_support_margin_m,
+        min_support_margin_t_s: reference.t_s[min_k],
+        peak_joint_speed_rad_s,
+        fk_max_error_m,
+    };
+    Ok(Walk {
+        plan: plan.clone(),
+        timeline,
+        gains,
+        t_s: reference.t_s,
+        phase: reference.phase,
+        zmp_ref: reference.zmp,
+        com,
+        poses,
+        support_margin_m,
+        metrics,
+    })
+}
