@@ -43,14 +43,14 @@ impl Side {
 #[serde(deny_unknown_fields)]
 pub struct Footprint {
     pub side: Side,
-    /// Foot centre, forward [m].
+    /// Foot centre, forward \[m\].
     pub x_m: f64,
-    /// Foot centre, left [m].
+    /// Foot centre, left \[m\].
     pub y_m: f64,
-    /// Single-support time of the step that lands here [s]; the plan's timing when absent.
+    /// Single-support time of the step that lands here \[s\]; the plan's timing when absent.
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub single_support_s: Option<f64>,
-    /// Double-support time before the step that lands here [s]; the plan's timing when absent.
+    /// Double-support time before the step that lands here \[s\]; the plan's timing when absent.
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub double_support_s: Option<f64>,
 }
@@ -67,7 +67,7 @@ impl Footprint {
         }
     }
 
-    /// Foot centre as `[x, y]` [m].
+    /// Foot centre as `[x, y]` \[m\].
     pub fn xy(&self) -> [f64; 2] {
         [self.x_m, self.y_m]
     }
@@ -173,14 +173,14 @@ pub struct Phase {
     pub start_s: f64,
     pub end_s: f64,
     pub support: Support,
-    /// ZMP reference at `start_s` [m].
+    /// ZMP reference at `start_s` \[m\].
     pub zmp_from: [f64; 2],
-    /// ZMP reference at `end_s` [m].
+    /// ZMP reference at `end_s` \[m\].
     pub zmp_to: [f64; 2],
 }
 
 impl Phase {
-    /// Duration [s].
+    /// Duration \[s\].
     pub fn duration_s(&self) -> f64 {
         self.end_s - self.start_s
     }
@@ -190,7 +190,7 @@ impl Phase {
         ((t_s - self.start_s) / self.duration_s()).clamp(0.0, 1.0)
     }
 
-    /// ZMP reference at `t_s` [m]: linear between the phase's end points.
+    /// ZMP reference at `t_s` \[m\]: linear between the phase's end points.
     pub fn zmp_at(&self, t_s: f64) -> [f64; 2] {
         let s = self.progress(t_s);
         [
@@ -279,7 +279,7 @@ impl Timeline {
         Timeline { phases }
     }
 
-    /// Total duration [s].
+    /// Total duration \[s\].
     pub fn duration_s(&self) -> f64 {
         self.phases.last().map_or(0.0, |p| p.end_s)
     }

@@ -42,13 +42,13 @@ pub const ALL_JOINT_NAMES: [&str; 10] = [
 /// Link lengths of a leg.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct Leg {
-    /// l1: ankle–knee [m].
+    /// l1: ankle–knee \[m\].
     pub shank_m: f64,
-    /// l2: knee–hip [m].
+    /// l2: knee–hip \[m\].
     pub thigh_m: f64,
 }
 
-/// Joint angles of one leg [rad].
+/// Joint angles of one leg \[rad\].
 #[derive(Debug, Clone, Copy, PartialEq, Default)]
 pub struct LegAngles {
     pub hip_roll: f64,
@@ -79,7 +79,7 @@ pub struct OutOfReach {
     pub max_m: f64,
 }
 
-/// Joint positions of one leg from forward kinematics, relative to its hip joint [m], and the
+/// Joint positions of one leg from forward kinematics, relative to its hip joint \[m\], and the
 /// orientation of the foot in the pelvis frame.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct LegPoints {
@@ -99,7 +99,7 @@ fn rot_y(a: f64) -> Matrix3<f64> {
 }
 
 impl Leg {
-    /// Shortest and longest hip–ankle distance the leg spans [m].
+    /// Shortest and longest hip–ankle distance the leg spans \[m\].
     pub fn reach_m(&self) -> (f64, f64) {
         (
             (self.shank_m - self.thigh_m).abs(),

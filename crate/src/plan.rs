@@ -14,7 +14,7 @@ pub const FORMAT: &str = "zmpwalk-plan/1";
 pub const MAX_SAMPLES: usize = 1_000_000;
 /// Largest number of footprints a plan may list.
 pub const MAX_FOOTPRINTS: usize = 10_000;
-/// Longest preview horizon [s]: far beyond what preview control needs (Kajita uses 1.6 s), and a
+/// Longest preview horizon \[s\]: far beyond what preview control needs (Kajita uses 1.6 s), and a
 /// bound on the size of the preview-gain table.
 pub const MAX_PREVIEW_S: f64 = 10.0;
 
@@ -37,25 +37,25 @@ pub struct Plan {
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields, default)]
 pub struct Robot {
-    /// l1: ankle–knee length [m].
+    /// l1: ankle–knee length \[m\].
     pub shank_m: f64,
-    /// l2: knee–hip length [m].
+    /// l2: knee–hip length \[m\].
     pub thigh_m: f64,
-    /// l3: distance between the two hip joints [m].
+    /// l3: distance between the two hip joints \[m\].
     pub hip_width_m: f64,
-    /// Height of the ankle joint above the sole [m].
+    /// Height of the ankle joint above the sole \[m\].
     pub ankle_height_m: f64,
-    /// Sole length along x [m].
+    /// Sole length along x \[m\].
     pub foot_length_m: f64,
-    /// Sole width along y [m].
+    /// Sole width along y \[m\].
     pub foot_width_m: f64,
-    /// zc: height of the pelvis centre (the COM, by the paper's assumption) above the ground [m].
+    /// zc: height of the pelvis centre (the COM, by the paper's assumption) above the ground \[m\].
     pub com_height_m: f64,
     pub mass_kg: Masses,
     pub joint_limits_rad: JointLimits,
 }
 
-/// Point masses at the pelvis centre and at each hip, knee and ankle joint (per joint, per leg) [kg].
+/// Point masses at the pelvis centre and at each hip, knee and ankle joint (per joint, per leg) \[kg\].
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields, default)]
 pub struct Masses {
@@ -65,7 +65,7 @@ pub struct Masses {
     pub ankle: f64,
 }
 
-/// `[lower, upper]` limits of each joint, the same for both legs [rad].
+/// `[lower, upper]` limits of each joint, the same for both legs \[rad\].
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields, default)]
 pub struct JointLimits {
@@ -93,19 +93,19 @@ impl JointLimits {
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields, default)]
 pub struct Timing {
-    /// Planner sample period [s].
+    /// Planner sample period \[s\].
     pub dt_s: f64,
-    /// Default single-support time of a step [s].
+    /// Default single-support time of a step \[s\].
     pub single_support_s: f64,
-    /// Default double-support time before a step [s].
+    /// Default double-support time before a step \[s\].
     pub double_support_s: f64,
-    /// Standing time before the first step [s].
+    /// Standing time before the first step \[s\].
     pub start_s: f64,
-    /// Standing time after the last step [s].
+    /// Standing time after the last step \[s\].
     pub end_s: f64,
-    /// Peak lift of the swing foot's sole [m].
+    /// Peak lift of the swing foot's sole \[m\].
     pub step_height_m: f64,
-    /// Period of the exported joint table, an integer multiple of `dt_s` [s] (the paper's Tc).
+    /// Period of the exported joint table, an integer multiple of `dt_s` \[s\] (the paper's Tc).
     pub export_period_s: f64,
 }
 
@@ -118,9 +118,9 @@ pub struct Controller {
     pub qe: f64,
     /// Weight on the input (jerk for `preview`, its derivative for `lq_servo`).
     pub r: f64,
-    /// Preview horizon of `preview` [s].
+    /// Preview horizon of `preview` \[s\].
     pub preview_s: f64,
-    /// `lq_servo` only: feed the reference this much early [s] (0 = the paper's method).
+    /// `lq_servo` only: feed the reference this much early \[s\] (0 = the paper's method).
     pub lead_s: f64,
 }
 
@@ -461,7 +461,7 @@ impl Plan {
         }
     }
 
-    /// Total duration of the walk [s] (stance, every step, the final double support, stance).
+    /// Total duration of the walk \[s\] (stance, every step, the final double support, stance).
     pub fn duration_s(&self) -> f64 {
         let t = &self.timing;
         let steps: f64 = self

@@ -70,7 +70,7 @@ impl SupportPolygon {
         &self.vertices[..self.len]
     }
 
-    /// Signed distance of `p` to the boundary [m]: > 0 inside, < 0 outside.
+    /// Signed distance of `p` to the boundary \[m\]: > 0 inside, < 0 outside.
     pub fn signed_distance(&self, p: [f64; 2]) -> f64 {
         let v = self.vertices();
         let mut inside = true;

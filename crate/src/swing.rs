@@ -12,7 +12,7 @@
 
 use crate::footsteps::{Footprint, Phase, Side, Support};
 
-/// One ankle joint: its position [m] and the footprint it stands on or swings to.
+/// One ankle joint: its position \[m\] and the footprint it stands on or swings to.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct Ankle {
     pub position: [f64; 3],

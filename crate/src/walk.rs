@@ -12,11 +12,11 @@ use crate::zmp_reference::ZmpReference;
 use nalgebra::Vector3;
 use serde::Serialize;
 
-/// The robot's configuration at one sample, world frame [m] / [rad]. Per-leg arrays are
+/// The robot's configuration at one sample, world frame \[m\] / \[rad\]. Per-leg arrays are
 /// `[right, left]`.
 #[derive(Debug, Clone, Copy, PartialEq, Default)]
 pub struct Pose {
-    /// The ten joint angles in [`ALL_JOINT_NAMES`] order [rad].
+    /// The ten joint angles in [`ALL_JOINT_NAMES`] order \[rad\].
     pub joints: [f64; 10],
     pub hip: [[f64; 3]; 2],
     pub knee: [[f64; 3]; 2],
@@ -32,15 +32,15 @@ pub struct Metrics {
     pub samples: usize,
     /// Rows of the exported table.
     pub export_samples: usize,
-    /// Largest |model ZMP − ZMP reference| per axis `[x, y]` [m].
+    /// Largest |model ZMP − ZMP reference| per axis `[x, y]` \[m\].
     pub max_zmp_error_m: [f64; 2],
     /// Smallest signed distance of the model ZMP to the support-area boundary (negative =
-    /// outside) [m], and when it occurs [s].
+    /// outside) \[m\], and when it occurs \[s\].
     pub min_support_margin_m: f64,
     pub min_support_margin_t_s: f64,
-    /// Largest |joint speed| per joint, in [`ALL_JOINT_NAMES`] order [rad/s].
+    /// Largest |joint speed| per joint, in [`ALL_JOINT_NAMES`] order \[rad/s\].
     pub peak_joint_speed_rad_s: [f64; 10],
-    /// Largest distance between the IK target ankle and the FK ankle over all samples [m].
+    /// Largest distance between the IK target ankle and the FK ankle over all samples \[m\].
     pub fk_max_error_m: f64,
 }
 
@@ -50,16 +50,16 @@ pub struct Walk {
     pub plan: Plan,
     pub timeline: Timeline,
     pub gains: Gains,
-    /// Sample times [s].
+    /// Sample times \[s\].
     pub t_s: Vec<f64>,
     /// Phase index of each sample in `timeline.phases`.
     pub phase: Vec<usize>,
-    /// ZMP reference `[x, y]` [m].
+    /// ZMP reference `[x, y]` \[m\].
     pub zmp_ref: [Vec<f64>; 2],
     /// COM path and model ZMP, `[x, y]`.
     pub com: [ComAxis; 2],
     pub poses: Vec<Pose>,
-    /// Signed distance of the model ZMP to the support-area boundary per sample [m].
+    /// Signed distance of the model ZMP to the support-area boundary per sample \[m\].
     pub support_margin_m: Vec<f64>,
     pub metrics: Metrics,
 }

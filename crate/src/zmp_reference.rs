@@ -8,11 +8,11 @@ use crate::footsteps::Timeline;
 /// The reference sampled at `t_k = k·dt` (+ a lead), with each sample's phase.
 #[derive(Debug, Clone, PartialEq)]
 pub struct ZmpReference {
-    /// Sample times [s] (without the lead).
+    /// Sample times \[s\] (without the lead).
     pub t_s: Vec<f64>,
     /// Phase index of each sample time in the timeline.
     pub phase: Vec<usize>,
-    /// ZMP reference `[x, y]` at `t_k + lead_s` [m].
+    /// ZMP reference `[x, y]` at `t_k + lead_s` \[m\].
     pub zmp: [Vec<f64>; 2],
 }
 

@@ -27,15 +27,15 @@ use crate::plan::{Controller, ControllerKind};
 use nalgebra::{Matrix3, RowVector3, Vector3};
 use serde::Serialize;
 
-/// Gravity acceleration g [m/s²].
+/// Gravity acceleration g \[m/s²\].
 pub const GRAVITY_M_S2: f64 = 9.81;
 
 /// The discrete cart-table model of one axis.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct CartTable {
-    /// Sample period [s].
+    /// Sample period \[s\].
     pub dt_s: f64,
-    /// zc: COM height [m].
+    /// zc: COM height \[m\].
     pub zc_m: f64,
 }
 
@@ -57,7 +57,7 @@ impl CartTable {
         RowVector3::new(1.0, 0.0, -self.zc_m / GRAVITY_M_S2)
     }
 
-    /// Model ZMP `p = x − (zc/g)·ẍ` [m].
+    /// Model ZMP `p = x − (zc/g)·ẍ` \[m\].
     pub fn zmp(&self, com_m: f64, comdd_m_s2: f64) -> f64 {
         com_m - self.zc_m / GRAVITY_M_S2 * comdd_m_s2
     }
@@ -66,13 +66,13 @@ impl CartTable {
 /// The COM path of one axis, one entry per sample, and the model ZMP it implies.
 #[derive(Debug, Clone, PartialEq, Default)]
 pub struct ComAxis {
-    /// COM position [m].
+    /// COM position \[m\].
     pub com: Vec<f64>,
-    /// COM velocity [m/s].
+    /// COM velocity \[m/s\].
     pub comd: Vec<f64>,
-    /// COM acceleration [m/s²].
+    /// COM acceleration \[m/s²\].
     pub comdd: Vec<f64>,
-    /// Model ZMP `com − (zc/g)·comdd` [m].
+    /// Model ZMP `com − (zc/g)·comdd` \[m\].
     pub zmp: Vec<f64>,
 }
 

@@ -1,0 +1,337 @@
+//! One test per bad-input path: each is a typed `PlanError` carrying the numbers that explain it,
+//! and its message names the field or footprint.
+
+use zmpwalk::footsteps::{Footprint, Side};
+use zmpwalk::plan::{MAX_FOOTPRINTS, MAX_SAMPLES};
+use zmpwalk::{Plan, PlanError};
+
+/// The default plan as JSON with one edit applied to its value tree.
+fn edited(edit: impl FnOnce(&mut serde_json::Value)) -> String {
+    let mut v: serde_json::Value = serde_json::from_str(&Plan::default().to_json()).unwrap();
+    edit(&mut v);
+    v.to_string()
+}
+
+fn parse_err(text: &str) -> PlanError {
+    Plan::from_json(text).expect_err("plan must be refused")
+}
+
+fn plan_err(plan: &Plan) -> PlanError {
+    zmpwalk::plan(plan).expect_err("plan must be refused")
+}
+
+#[test]
+fn bad_json_syntax() {
+    let e = parse_err("{\"robot\": {\"shank_m\": 0.1,, }}");
+    assert!(matches!(e, PlanError::Json { line: 1, .. }), "{e}");
+}
+
+#[test]
+fn truncated_json() {
+    let text = Plan::default().to_json();
+    let e = parse_err(&text[..text.len() / 2]);
+    assert!(matches!(e, PlanError::Json { .. }), "{e}");
+    assert!(e.to_string().contains("EOF"), "{e}");
+}
+
+#[test]
+fn unknown_field_is_named_with_its_path() {
+    let e = parse_err(r#"{"robot": {"shin_m": 0.1}}"#);
+    let msg = e.to_string();
+    assert!(msg.contains("shin_m") && msg.contains("robot"), "{msg}");
+}
+
+#[test]
+fn wrong_type_is_named_with_its_path() {
+    let e = parse_err(r#"{"timing": {"dt_s": "fast"}}"#);
+    match e {
+        PlanError::Json { path, .. } => assert_eq!(path, "timing.dt_s"),
+        other => panic!("{other}"),
+    }
+}
+
+#[test]
+fn wrong_format() {
+    let e = parse_err(r#"{"format": "zmpwalk-plan/9"}"#);
+    assert_eq!(
+        e,
+        PlanError::Format {
+            expected: "zmpwalk-plan/1",
+            found: "zmpwalk-plan/9".into()
+        }
+    );
+}
+
+#[test]
+fn out_of_range_number_in_json() {
+    // JSON has no NaN or infinity; an overflowing literal is refused by the parser.
+    let e = parse_err(r#"{"robot": {"shank_m": 1e999}}"#);
+    assert!(
+        matches!(e, PlanError::Json { ref path, .. } if path == "robot.shank_m"),
+        "{e}"
+    );
+}
+
+#[test]
+fn non_finite_value() {
+    let mut p = Plan::default();
+    p.robot.foot_length_m = f64::NAN;
+    let e = plan_err(&p);
+    assert!(
+        matches!(e, PlanError::NotFinite { ref field, .. } if field == "robot.foot_length_m"),
+        "{e}"
+    );
+    let mut p = Plan::default();
+    p.footprints[3].y_m = f64::INFINITY;
+    let e = plan_err(&p);
+    assert!(
+        matches!(e, PlanError::NotFinite { ref field, .. } if field == "footprints[3].y_m"),
+        "{e}"
+    );
+}
+
+#[test]
+fn zero_length() {
+    let e = parse_err(&edited(|v| v["robot"]["shank_m"] = 0.0.into()));
+    assert_eq!(
+        e,
+        PlanError::NotPositive {
+            field: "robot.shank_m".into(),
+            value: 0.0
+        }
+    );
+}
+
+#[test]
+fn negative_time() {
+    let e = parse_err(&edited(|v| v["timing"]["single_support_s"] = (-0.5).into()));
+    assert_eq!(
+        e,
+        PlanError::NotPositive {
+            field: "timing.single_support_s".into(),
+            value: -0.5
+        }
+    );
+}
+
+#[test]
+fn non_positive_footprint_timing() {
+    let e = parse_err(&edited(|v| {
+        v["footprints"][4]["double_support_s"] = 0.0.into()
+    }));
+    assert!(
+        matches!(e, PlanError::NotPositive { ref field, .. } if field == "footprints[4].double_support_s"),
+        "{e}"
+    );
+}
+
+#[test]
+fn negative_mass() {
+    let e = parse_err(&edited(|v| v["robot"]["mass_kg"]["knee"] = (-0.1).into()));
+    assert_eq!(
+        e,
+        PlanError::Negative {
+            field: "robot.mass_kg.knee".into(),
+            value: -0.1
+        }
+    );
+}
+
+#[test]
+fn zero_leg_mass_is_allowed_but_pelvis_mass_must_be_positive() {
+    assert!(Plan::from_json(&edited(|v| v["robot"]["mass_kg"]["ankle"] = 0.0.into())).is_ok());
+    let e = parse_err(&edited(|v| v["robot"]["mass_kg"]["pelvis"] = 0.0.into()));
+    assert!(
+        matches!(e, PlanError::NotPositive { ref field, .. } if field == "robot.mass_kg.pelvis"),
+        "{e}"
+    );
+}
+
+#[test]
+fn pelvis_below_ankle() {
+    let e = parse_err(&edited(|v| v["robot"]["com_height_m"] = 0.02.into()));
+    assert!(matches!(e, PlanError::ComBelowAnkle { .. }), "{e}");
+}
+
+#[test]
+fn empty_joint_range() {
+    let e = parse_err(&edited(|v| {
+        v["robot"]["joint_limits_rad"]["knee"] = serde_json::json!([1.0, 0.5])
+    }));
+    assert!(
+        matches!(e, PlanError::EmptyRange { ref field, .. } if field == "robot.joint_limits_rad.knee"),
+        "{e}"
+    );
+}
+
+#[test]
+fn preview_horizon_out_of_range() {
+    let e = parse_err(&edited(|v| v["controller"]["preview_s"] = 60.0.into()));
+    assert!(
+        matches!(e, PlanError::OutOfRange { ref field, value: 60.0, .. } if field == "controller.preview_s"),
+        "{e}"
+    );
+}
+
+#[test]
+fn too_many_samples() {
+    let e = parse_err(&edited(|v| {
+        v["timing"]["dt_s"] = 1e-6.into();
+        v["timing"]["export_period_s"] = 1e-6.into();
+    }));
+    match e {
+        PlanError::TooManySamples { samples, limit, .. } => {
+            assert_eq!(limit, MAX_SAMPLES);
+            assert!(samples > 7e6, "{samples}");
+        }
+        other => panic!("{other}"),
+    }
+}
+
+#[test]
+fn export_period_not_a_multiple_of_dt() {
+    let e = parse_err(&edited(|v| v["timing"]["export_period_s"] = 0.0125.into()));
+    assert_eq!(
+        e,
+        PlanError::ExportPeriod {
+            export_period_s: 0.0125,
+            dt_s: 0.005
+        }
+    );
+}
+
+#[test]
+fn fewer_than_two_footprints() {
+    let e = parse_err(r#"{"footprints": [{"side": "right", "x_m": 0, "y_m": -0.04}]}"#);
+    assert_eq!(e, PlanError::TooFewFootprints { count: 1 });
+}
+
+#[test]
+fn too_many_footprints() {
+    let p = Plan {
+        footprints: (0..=MAX_FOOTPRINTS)
+            .map(|i| {
+                let side = if i % 2 == 0 { Side::Right } else { Side::Left };
+                Footprint::new(side, 0.0, if i % 2 == 0 { -0.04 } else { 0.04 })
+            })
+            .collect(),
+        ..Plan::default()
+    };
+    let e = plan_err(&p);
+    assert_eq!(
+        e,
+        PlanError::TooManyFootprints {
+            count: MAX_FOOTPRINTS + 1,
+            limit: MAX_FOOTPRINTS
+        }
+    );
+}
+
+#[test]
+fn sides_not_alternating() {
+    let e = parse_err(&edited(|v| v["footprints"][5]["side"] = "right".into()));
+    assert_eq!(
+        e,
+        PlanError::SidesNotAlternating {
+            index: 5,
+            previous: 4,
+            side: "right"
+        }
+    );
+}
+
+#[test]
+fn left_foot_not_left_of_right_foot() {
+    let e = parse_err(&edited(|v| v["footprints"][3]["y_m"] = (-0.06).into()));
+    match e {
+        PlanError::FeetCrossed { left, right, .. } => assert_eq!((left, right), (3, 2)),
+        other => panic!("{other}"),
+    }
+}
+
+#[test]
+fn step_beyond_reach_names_footprint_time_and_distance() {
+    let mut p = Plan::default();
+    p.footprints[2].x_m = 0.25;
+    let e = plan_err(&p);
+    match e {
+        PlanError::Unreachable {
+            footprint,
+            t_s,
+            distance_m,
+            max_m,
+            ..
+        } => {
+            assert_eq!(footprint, 2);
+            assert!(distance_m > max_m && (max_m - 0.2).abs() < 1e-12);
+            assert!(t_s > 1.0 && t_s < 2.0, "{t_s}");
+        }
+        other => panic!("{other}"),
+    }
+}
+
+#[test]
+fn leg_too_short_for_the_pose() {
+    // A pelvis so low that the ankle comes closer to the hip than |l1 − l2|.
+    let mut p = Plan::default();
+    p.robot.shank_m = 0.05;
+    p.robot.thigh_m = 0.2;
+    p.robot.com_height_m = 0.1;
+    let e = plan_err(&p);
+    assert!(
+        matches!(e, PlanError::Unreachable { distance_m, min_m, .. } if distance_m < min_m),
+        "{e}"
+    );
+}
+
+#[test]
+fn joint_outside_its_limit() {
+    let mut p = Plan::default();
+    p.robot.joint_limits_rad.knee = [0.0, 1.0];
+    let e = plan_err(&p);
+    match e {
+        PlanError::JointLimit {
+            joint,
+            t_s,
+            value_rad,
+            max_rad,
+            ..
+        } => {
+            assert_eq!(joint, "r_knee");
+            assert_eq!(t_s, 0.0);
+            assert!(value_rad > max_rad);
+        }
+        other => panic!("{other}"),
+    }
+}
+
+#[test]
+fn riccati_without_solution() {
+    let mut p = Plan::default();
+    p.controller.qe = 1e300;
+    let e = plan_err(&p);
+    assert!(
+        matches!(
+            e,
+            PlanError::RiccatiFailed {
+                controller: "preview",
+                ..
+            }
+        ),
+        "{e}"
+    );
+}
+
+#[test]
+fn every_message_is_one_line() {
+    let texts = [
+        "{",
+        r#"{"robot": {"x": 1}}"#,
+        r#"{"format": "x"}"#,
+        r#"{"footprints": []}"#,
+    ];
+    for t in texts {
+        let msg = parse_err(t).to_string();
+        assert!(!msg.contains('\n'), "{msg}");
+    }
+}
