@@ -10,7 +10,7 @@
 //! hip_roll    = atan2(d_y, −d_z)                         (rolls the leg plane onto d)
 //! ρ           = √(d_y² + d_z²),  r = |d|
 //! knee        = acos((r² − l1² − l2²) / (2·l1·l2))      ∈ [0, π]   (Eq. 42/48: π − ∠ at the knee)
-//! hip_pitch   = atan2(−d_x, ρ) − atan2(l1·sin knee, l2 + l1·cos knee)   (Eq. 44/47)
+//! hip_pitch   = atan2(−d_x, ρ) − atan2(l1·sin knee, l2 + l1·cos knee)   (Eq. 44/47, in (−π, π])
 //! ankle_pitch = −(hip_pitch + knee),   ankle_roll = −hip_roll          (foot flat)
 //! ```
 //!
@@ -19,8 +19,8 @@
 //!
 //! All trigonometry goes through `libm` so that native and WebAssembly builds agree to the bit.
 
-use libm::{acos, atan2, cos, sin, sqrt};
-use nalgebra::{Matrix3, Vector3};
+use libm::{acos, atan2, sincos, sqrt};
+use nalgebra::Vector3;
 
 /// Joint names of one leg, in chain order.
 pub const JOINT_NAMES: [&str; 5] = ["hip_roll", "hip_pitch", "knee", "ankle_pitch", "ankle_roll"];
@@ -79,23 +79,11 @@ pub struct OutOfReach {
     pub max_m: f64,
 }
 
-/// Joint positions of one leg from forward kinematics, relative to its hip joint \[m\], and the
-/// orientation of the foot in the pelvis frame.
+/// Joint positions of one leg from forward kinematics, relative to its hip joint \[m\].
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct LegPoints {
     pub knee: Vector3<f64>,
     pub ankle: Vector3<f64>,
-    pub foot_rotation: Matrix3<f64>,
-}
-
-fn rot_x(a: f64) -> Matrix3<f64> {
-    let (s, c) = (sin(a), cos(a));
-    Matrix3::new(1.0, 0.0, 0.0, 0.0, c, -s, 0.0, s, c)
-}
-
-fn rot_y(a: f64) -> Matrix3<f64> {
-    let (s, c) = (sin(a), cos(a));
-    Matrix3::new(c, 0.0, s, 0.0, 1.0, 0.0, -s, 0.0, c)
 }
 
 impl Leg {
@@ -124,7 +112,12 @@ impl Leg {
         // Within reach the cosine is in [−1, 1] up to rounding; clamp only that rounding.
         let cos_knee = ((r * r - l1 * l1 - l2 * l2) / (2.0 * l1 * l2)).clamp(-1.0, 1.0);
         let knee = acos(cos_knee);
-        let hip_pitch = atan2(-d.x, rho) - atan2(l1 * sin(knee), l2 + l1 * cos(knee));
+        let sin_knee = sqrt(1.0 - cos_knee * cos_knee);
+        // hip_pitch = atan2(−d_x, ρ) − atan2(l1·sin knee, l2 + l1·cos knee), as one atan2 of the
+        // difference angle (reported in (−π, π]).
+        let (ya, xa) = (-d.x, rho);
+        let (yb, xb) = (l1 * sin_knee, l2 + l1 * cos_knee);
+        let hip_pitch = atan2(ya * xb - xa * yb, xa * xb + ya * yb);
         Ok(LegAngles {
             hip_roll,
             hip_pitch,
@@ -134,16 +127,20 @@ impl Leg {
         })
     }
 
-    /// Forward kinematics: knee and ankle relative to the hip, and the foot's orientation.
+    /// Forward kinematics: knee and ankle relative to the hip (paper Eqs. 4–9 in correct form).
+    ///
+    /// The pitch joints share the axis +y, so in the leg plane the thigh points at `hip_pitch`
+    /// and the shank at `hip_pitch + knee` from straight down; the hip roll then turns the plane
+    /// about +x: `R_x(roll)·(−l2·sin a − l1·sin b, 0, −l2·cos a − l1·cos b)`.
     pub fn fk(&self, q: &LegAngles) -> LegPoints {
-        let hip = rot_x(q.hip_roll) * rot_y(q.hip_pitch);
-        let knee = hip * Vector3::new(0.0, 0.0, -self.thigh_m);
-        let shank = hip * rot_y(q.knee);
-        let ankle = knee + shank * Vector3::new(0.0, 0.0, -self.shank_m);
+        let (sr, cr) = sincos(q.hip_roll);
+        let (sa, ca) = sincos(q.hip_pitch);
+        let (sb, cb) = sincos(q.hip_pitch + q.knee);
+        let roll = |x: f64, z: f64| Vector3::new(x, -z * sr, z * cr);
+        let (kx, kz) = (-self.thigh_m * sa, -self.thigh_m * ca);
         LegPoints {
-            knee,
-            ankle,
-            foot_rotation: shank * rot_y(q.ankle_pitch) * rot_x(q.ankle_roll),
+            knee: roll(kx, kz),
+            ankle: roll(kx - self.shank_m * sb, kz - self.shank_m * cb),
         }
     }
 }
@@ -151,6 +148,28 @@ impl Leg {
 #[cfg(test)]
 mod tests {
     use super::*;
+    use libm::{cos, sin};
+    use nalgebra::Matrix3;
+
+    fn rot_x(a: f64) -> Matrix3<f64> {
+        let (s, c) = (sin(a), cos(a));
+        Matrix3::new(1.0, 0.0, 0.0, 0.0, c, -s, 0.0, s, c)
+    }
+
+    fn rot_y(a: f64) -> Matrix3<f64> {
+        let (s, c) = (sin(a), cos(a));
+        Matrix3::new(c, 0.0, s, 0.0, 1.0, 0.0, -s, 0.0, c)
+    }
+
+    /// The whole chain pelvis → foot as a product of the five joint rotations: ankle position
+    /// relative to the hip and the foot's orientation.
+    fn chain(leg: &Leg, q: &LegAngles) -> (Vector3<f64>, Matrix3<f64>) {
+        let hip = rot_x(q.hip_roll) * rot_y(q.hip_pitch);
+        let shank = hip * rot_y(q.knee);
+        let ankle = hip * Vector3::new(0.0, 0.0, -leg.thigh_m)
+            + shank * Vector3::new(0.0, 0.0, -leg.shank_m);
+        (ankle, shank * rot_y(q.ankle_pitch) * rot_x(q.ankle_roll))
+    }
 
     const LEG: Leg = Leg {
         shank_m: 0.10,
@@ -183,7 +202,12 @@ mod tests {
             let q = LEG.ik(d).unwrap();
             let p = LEG.fk(&q);
             assert!((p.ankle - d).norm() < 1e-9, "d {d:?} fk {:?}", p.ankle);
-            assert!((p.foot_rotation - Matrix3::identity()).norm() < 1e-9);
+            let (ankle, foot) = chain(&LEG, &q);
+            assert!((ankle - d).norm() < 1e-9, "chain {ankle:?}");
+            assert!(
+                (foot - Matrix3::identity()).norm() < 1e-9,
+                "foot not flat: {foot}"
+            );
             assert!((0.0..=std::f64::consts::PI).contains(&q.knee));
         }
     }

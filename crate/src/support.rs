@@ -6,10 +6,12 @@
 
 use crate::footsteps::{Footprint, Support};
 
-/// A convex polygon of at most 8 vertices, counter-clockwise.
+/// A convex polygon of at most 8 vertices, counter-clockwise, with the inward unit normal and
+/// offset of each edge (`n·p − c` is the distance of `p` to the edge's line, positive inside).
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct SupportPolygon {
     vertices: [[f64; 2]; 8],
+    normals: [[f64; 3]; 8],
     len: usize,
 }
 
@@ -62,7 +64,19 @@ impl SupportPolygon {
         k -= 1; // the last point repeats the first
         let mut vertices = [[0.0; 2]; 8];
         vertices[..k].copy_from_slice(&v[..k]);
-        SupportPolygon { vertices, len: k }
+        let mut normals = [[0.0; 3]; 8];
+        for i in 0..k {
+            let (a, b) = (v[i], v[(i + 1) % k]);
+            let (ex, ey) = (b[0] - a[0], b[1] - a[1]);
+            let len = (ex * ex + ey * ey).sqrt();
+            let n = [-ey / len, ex / len];
+            normals[i] = [n[0], n[1], n[0] * a[0] + n[1] * a[1]];
+        }
+        SupportPolygon {
+            vertices,
+            normals,
+            len: k,
+        }
     }
 
     /// Vertices, counter-clockwise.
@@ -71,9 +85,18 @@ impl SupportPolygon {
     }
 
     /// Signed distance of `p` to the boundary \[m\]: > 0 inside, < 0 outside.
+    ///
+    /// Inside a convex polygon the nearest boundary point lies on the nearest edge line; outside,
+    /// it is the nearest point of the nearest edge segment.
     pub fn signed_distance(&self, p: [f64; 2]) -> f64 {
+        let inside = self.normals[..self.len]
+            .iter()
+            .map(|n| n[0] * p[0] + n[1] * p[1] - n[2])
+            .fold(f64::INFINITY, f64::min);
+        if inside >= 0.0 {
+            return inside;
+        }
         let v = self.vertices();
-        let mut inside = true;
         let mut nearest = f64::INFINITY;
         for i in 0..v.len() {
             let (a, b) = (v[i], v[(i + 1) % v.len()]);
@@ -81,12 +104,9 @@ impl SupportPolygon {
             let len2 = e[0] * e[0] + e[1] * e[1];
             let t = (((p[0] - a[0]) * e[0] + (p[1] - a[1]) * e[1]) / len2).clamp(0.0, 1.0);
             let (dx, dy) = (p[0] - a[0] - t * e[0], p[1] - a[1] - t * e[1]);
-            nearest = nearest.min((dx * dx + dy * dy).sqrt());
-            if cross(a, b, p) < 0.0 {
-                inside = false;
-            }
+            nearest = nearest.min(dx * dx + dy * dy);
         }
-        if inside { nearest } else { -nearest }
+        -nearest.sqrt()
     }
 }
 
@@ -129,5 +149,37 @@ mod tests {
         // Far outside: the distance to the nearest corner.
         let d = poly.signed_distance([0.095 + 0.03, 0.065 + 0.04]);
         assert!((d + 0.05).abs() < 1e-12, "{d}");
+    }
+
+    #[test]
+    fn signed_distance_matches_brute_force() {
+        let poly = SupportPolygon::new(Support::Double { a: 0, b: 1 }, &feet(), 0.09, 0.05);
+        let v = poly.vertices();
+        let mut state = 0x2545_F491_4F6C_DD1Du64;
+        let mut next = || {
+            state ^= state << 13;
+            state ^= state >> 7;
+            state ^= state << 17;
+            (state >> 11) as f64 / (1u64 << 53) as f64
+        };
+        for _ in 0..5000 {
+            let p = [-0.1 + 0.3 * next(), -0.15 + 0.3 * next()];
+            let mut nearest = f64::INFINITY;
+            let mut inside = true;
+            for i in 0..v.len() {
+                let (a, b) = (v[i], v[(i + 1) % v.len()]);
+                inside &= cross(a, b, p) >= 0.0;
+                for s in 0..=2000 {
+                    let t = s as f64 / 2000.0;
+                    let q = [a[0] + t * (b[0] - a[0]), a[1] + t * (b[1] - a[1])];
+                    nearest = nearest.min(((p[0] - q[0]).powi(2) + (p[1] - q[1]).powi(2)).sqrt());
+                }
+            }
+            let d = poly.signed_distance(p);
+            // Edges are at most 0.13 m long: 2000 steps sample them every 65 µm, so the brute
+            // force overestimates the distance by at most half of that.
+            assert!((d.abs() - nearest).abs() < 4e-5, "{p:?}: {d} vs {nearest}");
+            assert_eq!(d >= 0.0, inside, "{p:?}");
+        }
     }
 }
