@@ -130,4 +130,35 @@ pub enum PlanError {
         min_rad: f64,
         max_rad: f64,
     },
+    /// A servo map's `sign` is neither 1 nor −1.
+    #[error("{field}: must be 1 or -1, got {value}")]
+    ServoSign { field: String, value: i8 },
+    /// `export_period_s` is not a whole number of microseconds, which `gait.h` needs for
+    /// `ZMPWALK_PERIOD_US`.
+    #[error("timing.export_period_s: {} s is not a whole number of microseconds (gait.h gives the period as ZMPWALK_PERIOD_US)", Num(*.export_period_s))]
+    ExportPeriodMicroseconds { export_period_s: f64 },
+    /// A joint angle does not fit the firmware format: its integer code is outside the format's
+    /// range or the servo's `[min, max]`. Never clamped or wrapped.
+    #[error(
+        "export format {format}: joint {joint} at t = {t_s:.3} s: {value_rad:.4} rad gives {code:.1}, outside [{min}, {max}]"
+    )]
+    ExportRange {
+        format: String,
+        joint: &'static str,
+        t_s: f64,
+        value_rad: f64,
+        /// The code before rounding.
+        code: f64,
+        min: i64,
+        max: i64,
+    },
+    /// The firmware table is larger than `export.flash_budget_bytes`.
+    #[error(
+        "gait.h: the table takes {bytes} bytes of flash ({samples} rows x 10 joints x 2 bytes), more than export.flash_budget_bytes {budget_bytes}"
+    )]
+    FlashBudget {
+        bytes: u64,
+        samples: usize,
+        budget_bytes: u64,
+    },
 }

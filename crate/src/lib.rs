@@ -13,7 +13,8 @@
 //!    control, or the exact boundary-value solution),
 //! 3. moves the swing foot ([`swing`]) and solves both legs' joint angles in closed form, checked
 //!    by forward kinematics ([`kinematics`]),
-//! 4. samples the result into a joint table ([`table`]) and writes it out ([`export`]).
+//! 4. samples the result into a joint table ([`table`]) and writes it out ([`export`]: CSV, JSON,
+//!    and a C header of 16-bit integers for the robot's firmware, [`export::firmware`]).
 //!
 //! [`walk::plan`] runs the whole pipeline. The core is pure computation: no I/O, no clocks, no
 //! web types; the command-line tool (`main.rs`) and the WebAssembly binding wrap it.

@@ -30,6 +30,7 @@ pub struct Plan {
     pub robot: Robot,
     pub timing: Timing,
     pub controller: Controller,
+    pub export: Export,
     pub footprints: Vec<Footprint>,
 }
 
@@ -153,6 +154,272 @@ impl ControllerKind {
     }
 }
 
+/// The firmware export (`gait.h`, `joints_fixed.csv`, see [`crate::export::firmware`]): how each
+/// joint angle becomes a 16-bit integer, and how much flash the table may take.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields, default)]
+pub struct Export {
+    /// Number format of the table.
+    pub format: ExportFormat,
+    /// Servo maps of the `servo` format (checked always, used only by `servo`).
+    pub servo: Servo,
+    /// Largest table `gait.h` may hold \[bytes\]. The default, 131072, is about what a
+    /// dsPIC30F6014 has free.
+    pub flash_budget_bytes: u64,
+}
+
+/// Largest `N` of the `qN` format: Q0.15 radians would only span ±1 rad, and its name would be
+/// that of `q15` (angle/π).
+pub const MAX_FRAC_BITS: u8 = 14;
+
+/// Number format of the firmware table; in JSON the strings `q15`, `q0` … `q14`, `servo`.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(try_from = "String", into = "String")]
+pub enum ExportFormat {
+    /// `q15`: the angle divided by π as a signed Q15 fraction, 1 LSB = π/32768 rad ≈ 0.0055°.
+    Q15,
+    /// `qN`: the angle in radians as a signed 16-bit number with `frac_bits` = N fraction bits,
+    /// 1 LSB = 2^−N rad (`q12`: 1/4096 rad, range ±8 rad).
+    Radians { frac_bits: u8 },
+    /// `servo`: unsigned 16-bit servo units from the per-joint maps of [`Servo`].
+    Servo,
+}
+
+impl std::fmt::Display for ExportFormat {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        match self {
+            ExportFormat::Q15 => f.write_str("q15"),
+            ExportFormat::Radians { frac_bits } => write!(f, "q{frac_bits}"),
+            ExportFormat::Servo => f.write_str("servo"),
+        }
+    }
+}
+
+impl std::str::FromStr for ExportFormat {
+    type Err = String;
+
+    fn from_str(s: &str) -> Result<Self, String> {
+        match s {
+            "q15" => return Ok(ExportFormat::Q15),
+            "servo" => return Ok(ExportFormat::Servo),
+            _ => {}
+        }
+        // `q0` … `q14`, written plainly (no sign, no leading zero) so that it reads back the same.
+        let frac_bits = s.strip_prefix('q').and_then(|n| {
+            let bits = n.parse::<u8>().ok()?;
+            (bits <= MAX_FRAC_BITS && n == bits.to_string()).then_some(bits)
+        });
+        match frac_bits {
+            Some(frac_bits) => Ok(ExportFormat::Radians { frac_bits }),
+            None => Err(format!(
+                "unknown export format `{s}`, expected `q15` (angle/pi), `q0` ... `q{MAX_FRAC_BITS}` (radians with N fraction bits) or `servo`"
+            )),
+        }
+    }
+}
+
+impl TryFrom<String> for ExportFormat {
+    type Error = String;
+
+    fn try_from(s: String) -> Result<Self, String> {
+        s.parse()
+    }
+}
+
+impl From<ExportFormat> for String {
+    fn from(format: ExportFormat) -> String {
+        format.to_string()
+    }
+}
+
+/// The servos of the `servo` format: a preset for all joints and per-joint changes to it.
+#[derive(Debug, Clone, PartialEq, Default, Serialize, Deserialize)]
+#[serde(deny_unknown_fields, default)]
+pub struct Servo {
+    pub preset: ServoPreset,
+    /// Per-joint changes to the preset: the zero offsets and sign flips a robot needs after
+    /// assembly, or another servo on some joint.
+    pub joints: ServoJoints,
+}
+
+/// Common hobby servos, each a [`ServoMap`] (see [`ServoPreset::map`]).
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default, Serialize, Deserialize)]
+#[serde(rename_all = "snake_case")]
+pub enum ServoPreset {
+    /// RC servo pulse width \[µs\]: 1500 µs centre, 500–2500 µs over 180°.
+    #[default]
+    RcPwmUs,
+    /// Dynamixel AX-12 position: 0–1023, 1024 units over 300° (0.293°/unit), centre 512.
+    DynamixelAx,
+    /// Dynamixel X and MX position: 0–4095, 4096 units over 360° (0.088°/unit), centre 2048.
+    DynamixelX,
+    /// Kondo ICS position: 3500–11500 for ±135°, centre 7500.
+    KondoIcs,
+}
+
+impl ServoPreset {
+    pub const ALL: [ServoPreset; 4] = [
+        ServoPreset::RcPwmUs,
+        ServoPreset::DynamixelAx,
+        ServoPreset::DynamixelX,
+        ServoPreset::KondoIcs,
+    ];
+
+    /// Name as in the plan JSON.
+    pub fn name(self) -> &'static str {
+        match self {
+            ServoPreset::RcPwmUs => "rc_pwm_us",
+            ServoPreset::DynamixelAx => "dynamixel_ax",
+            ServoPreset::DynamixelX => "dynamixel_x",
+            ServoPreset::KondoIcs => "kondo_ics",
+        }
+    }
+
+    /// The preset's map, the same for every joint, sign +1.
+    pub fn map(self) -> ServoMap {
+        let per_degree = |units: f64, degrees: f64| units / degrees.to_radians();
+        let (zero, units_per_rad, min, max) = match self {
+            ServoPreset::RcPwmUs => (1500.0, per_degree(2000.0, 180.0), 500, 2500),
+            ServoPreset::DynamixelAx => (512.0, per_degree(1024.0, 300.0), 0, 1023),
+            ServoPreset::DynamixelX => (2048.0, per_degree(4096.0, 360.0), 0, 4095),
+            ServoPreset::KondoIcs => (7500.0, per_degree(8000.0, 270.0), 3500, 11500),
+        };
+        ServoMap {
+            zero,
+            sign: 1,
+            units_per_rad,
+            min,
+            max,
+        }
+    }
+}
+
+impl std::str::FromStr for ServoPreset {
+    type Err = String;
+
+    fn from_str(s: &str) -> Result<Self, String> {
+        ServoPreset::ALL
+            .into_iter()
+            .find(|p| p.name() == s)
+            .ok_or_else(|| {
+                let names: Vec<&str> = ServoPreset::ALL.iter().map(|p| p.name()).collect();
+                format!(
+                    "unknown servo preset `{s}`, expected one of {}",
+                    names.join(", ")
+                )
+            })
+    }
+}
+
+/// How a servo turns a joint angle into its command:
+/// `value = zero + sign · units_per_rad · angle`, which must lie in `[min, max]`.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct ServoMap {
+    /// Command at angle 0 (straight leg, foot flat) \[servo units\].
+    pub zero: f64,
+    /// +1 when the servo turns the joint's way (REP-103), −1 when it is mounted the other way.
+    pub sign: i8,
+    /// \[servo units / rad\], > 0.
+    pub units_per_rad: f64,
+    /// Smallest and largest command \[servo units\].
+    pub min: u16,
+    pub max: u16,
+}
+
+/// Changes to the preset for one joint; an absent field keeps the preset's value.
+#[derive(Debug, Clone, PartialEq, Default, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct ServoOverride {
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub zero: Option<f64>,
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub sign: Option<i8>,
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub units_per_rad: Option<f64>,
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub min: Option<u16>,
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub max: Option<u16>,
+}
+
+impl ServoOverride {
+    /// `base` with this override's fields put in.
+    pub fn apply(&self, base: ServoMap) -> ServoMap {
+        ServoMap {
+            zero: self.zero.unwrap_or(base.zero),
+            sign: self.sign.unwrap_or(base.sign),
+            units_per_rad: self.units_per_rad.unwrap_or(base.units_per_rad),
+            min: self.min.unwrap_or(base.min),
+            max: self.max.unwrap_or(base.max),
+        }
+    }
+}
+
+/// Per-joint servo overrides, by the names of [`crate::kinematics::ALL_JOINT_NAMES`].
+#[derive(Debug, Clone, PartialEq, Default, Serialize, Deserialize)]
+#[serde(deny_unknown_fields, default)]
+pub struct ServoJoints {
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub r_hip_roll: Option<ServoOverride>,
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub r_hip_pitch: Option<ServoOverride>,
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub r_knee: Option<ServoOverride>,
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub r_ankle_pitch: Option<ServoOverride>,
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub r_ankle_roll: Option<ServoOverride>,
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub l_hip_roll: Option<ServoOverride>,
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub l_hip_pitch: Option<ServoOverride>,
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub l_knee: Option<ServoOverride>,
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub l_ankle_pitch: Option<ServoOverride>,
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub l_ankle_roll: Option<ServoOverride>,
+}
+
+impl ServoJoints {
+    /// Overrides in [`crate::kinematics::ALL_JOINT_NAMES`] order.
+    pub fn as_array(&self) -> [Option<&ServoOverride>; 10] {
+        [
+            self.r_hip_roll.as_ref(),
+            self.r_hip_pitch.as_ref(),
+            self.r_knee.as_ref(),
+            self.r_ankle_pitch.as_ref(),
+            self.r_ankle_roll.as_ref(),
+            self.l_hip_roll.as_ref(),
+            self.l_hip_pitch.as_ref(),
+            self.l_knee.as_ref(),
+            self.l_ankle_pitch.as_ref(),
+            self.l_ankle_roll.as_ref(),
+        ]
+    }
+}
+
+impl Servo {
+    /// The map of each joint (preset, then its override), in
+    /// [`crate::kinematics::ALL_JOINT_NAMES`] order.
+    pub fn maps(&self) -> [ServoMap; 10] {
+        let base = self.preset.map();
+        self.joints
+            .as_array()
+            .map(|o| o.map_or(base, |o| o.apply(base)))
+    }
+}
+
+impl Default for Export {
+    fn default() -> Self {
+        Export {
+            format: ExportFormat::Q15,
+            servo: Servo::default(),
+            flash_budget_bytes: 131_072,
+        }
+    }
+}
+
 impl Default for Plan {
     /// The default walk: 8 forward steps of 5 cm and a closing step.
     fn default() -> Self {
@@ -161,6 +428,7 @@ impl Default for Plan {
             robot: Robot::default(),
             timing: Timing::default(),
             controller: Controller::default(),
+            export: Export::default(),
             footprints: footsteps::generate(8, 0.05, 0.08, Direction::Forward),
         }
     }
@@ -307,6 +575,7 @@ impl Plan {
         self.validate_robot()?;
         self.validate_timing()?;
         self.validate_controller()?;
+        self.validate_export()?;
         self.validate_footprints()?;
         let samples = (self.duration_s() / self.timing.dt_s + SAMPLE_EPS).floor() + 1.0;
         if samples.is_nan() || samples > MAX_SAMPLES as f64 {
@@ -399,6 +668,43 @@ impl Plan {
                 min: self.timing.dt_s,
                 max: MAX_PREVIEW_S,
             });
+        }
+        Ok(())
+    }
+
+    fn validate_export(&self) -> Result<(), PlanError> {
+        let e = &self.export;
+        if e.flash_budget_bytes == 0 {
+            return Err(PlanError::NotPositive {
+                field: "export.flash_budget_bytes".to_string(),
+                value: 0.0,
+            });
+        }
+        for ((name, map), given) in crate::kinematics::ALL_JOINT_NAMES
+            .iter()
+            .zip(e.servo.maps())
+            .zip(e.servo.joints.as_array())
+        {
+            // The presets are valid, so only an override can make a map bad.
+            if given.is_none() {
+                continue;
+            }
+            let field = format!("export.servo.joints.{name}");
+            finite(&format!("{field}.zero"), map.zero)?;
+            positive(&format!("{field}.units_per_rad"), map.units_per_rad)?;
+            if map.sign != 1 && map.sign != -1 {
+                return Err(PlanError::ServoSign {
+                    field: format!("{field}.sign"),
+                    value: map.sign,
+                });
+            }
+            if map.min >= map.max {
+                return Err(PlanError::EmptyRange {
+                    field,
+                    min: map.min.into(),
+                    max: map.max.into(),
+                });
+            }
         }
         Ok(())
     }

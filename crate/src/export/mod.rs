@@ -1,5 +1,8 @@
-//! Files written for a planned walk: `joints.csv` and `result.json`. The CLI writes them and the
-//! page offers them for download; both call these functions, so the bytes are the same.
+//! Files written for a planned walk: `joints.csv` and `result.json` here, `gait.h` and
+//! `joints_fixed.csv` in [`firmware`]. The CLI writes them and the page offers them for download;
+//! both call these functions, so the bytes are the same.
+
+pub mod firmware;
 
 use crate::com::Gains;
 use crate::plan::Plan;

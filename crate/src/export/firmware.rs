@@ -1,0 +1,520 @@
+//! Firmware export: the joint table as 16-bit integers, in a C99 header (`gait.h`) and a CSV
+//! (`joints_fixed.csv`). The CLI writes both and the page offers them; both call
+//! [`Firmware::encode`], so the bytes are the same.
+//!
+//! The paper plays the sampled joint trajectory back from a PIC18F4431 / dsPIC30F6014 (Huy et
+//! al. 2013). Here each joint angle θ \[rad\] becomes an integer code by an affine map per joint
+//! (a [`Quantizer`]):
+//!
+//! ```text
+//! code = round(zero + units_per_rad · θ)      must lie in [min, max]
+//! θ    ≈ (code − zero) / units_per_rad          within ½ LSB = 1 / (2·|units_per_rad|)
+//!
+//! q15    zero 0, units_per_rad 32768/π,   [−32768, 32767]   Q15 of θ/π, 1 LSB = π/32768 rad
+//! qN     zero 0, units_per_rad 2^N,       [−32768, 32767]   1 LSB = 2^−N rad
+//! servo  zero, sign · units_per_rad,      [min, max]        the joint's ServoMap, unsigned
+//! ```
+//!
+//! Rounding is to nearest, halves away from zero, as Microchip's `Q15()` macro does (that macro
+//! scales values ≥ 0 by 32767 rather than 32768, so for positive angles it can be one below the
+//! code here; the dsPIC's fractional arithmetic reads a Q15 code as code/32768, as written here).
+//! A code outside the range is a [`PlanError::ExportRange`], never clamped or wrapped.
+
+use crate::error::{Num, PlanError};
+use crate::kinematics::ALL_JOINT_NAMES;
+use crate::plan::{Export, ExportFormat, Plan};
+use crate::table::{COLUMNS, FIRST_JOINT, JointTable, WIDTH};
+use sha2::{Digest, Sha256};
+use std::fmt::Write;
+
+/// Number of joints in a table row.
+const JOINTS: usize = ALL_JOINT_NAMES.len();
+/// Bytes per table entry (16-bit integers).
+const ENTRY_BYTES: u64 = 2;
+/// Largest object the dsPIC's program-space-visibility window shows at once \[bytes\]; a larger
+/// table is placed with `space(prog)` instead of `space(psv)`.
+const PSV_PAGE_BYTES: u64 = 32_768;
+
+/// How one joint's angle becomes an integer code (see the module docs).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Quantizer {
+    /// Code at angle 0 (straight leg, foot flat).
+    pub zero: f64,
+    /// Codes per radian; negative for a servo mounted the other way \[1/rad\].
+    pub units_per_rad: f64,
+    /// Smallest and largest code the format holds.
+    pub min: i64,
+    pub max: i64,
+}
+
+impl Quantizer {
+    /// The map of every joint for an export section, in [`ALL_JOINT_NAMES`] order.
+    pub fn for_export(export: &Export) -> [Quantizer; JOINTS] {
+        let signed = |units_per_rad: f64| Quantizer {
+            zero: 0.0,
+            units_per_rad,
+            min: i16::MIN.into(),
+            max: i16::MAX.into(),
+        };
+        match export.format {
+            ExportFormat::Q15 => [signed(32768.0 / std::f64::consts::PI); JOINTS],
+            ExportFormat::Radians { frac_bits } => [signed(f64::from(1u32 << frac_bits)); JOINTS],
+            ExportFormat::Servo => export.servo.maps().map(|m| Quantizer {
+                zero: m.zero,
+                units_per_rad: f64::from(m.sign) * m.units_per_rad,
+                min: m.min.into(),
+                max: m.max.into(),
+            }),
+        }
+    }
+
+    /// The code of an angle before rounding.
+    pub fn scaled(&self, angle_rad: f64) -> f64 {
+        self.zero + self.units_per_rad * angle_rad
+    }
+
+    /// The code of an angle, or `None` when it falls outside `[min, max]`.
+    pub fn encode(&self, angle_rad: f64) -> Option<i64> {
+        let code = self.scaled(angle_rad).round();
+        (code >= self.min as f64 && code <= self.max as f64).then_some(code as i64)
+    }
+
+    /// The angle of a code \[rad\].
+    pub fn decode(&self, code: i64) -> f64 {
+        (code as f64 - self.zero) / self.units_per_rad
+    }
+
+    /// One code step \[rad\]; `decode(encode(θ))` is within half of it.
+    pub fn lsb_rad(&self) -> f64 {
+        1.0 / self.units_per_rad.abs()
+    }
+}
+
+/// The joint table in integers, ready to be written as `gait.h` and `joints_fixed.csv`.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Firmware {
+    /// The plan as used.
+    pub plan: Plan,
+    /// SHA-256 of [`Plan::to_json`] of the plan, lower-case hex.
+    pub plan_sha256: String,
+    /// Per joint, in [`ALL_JOINT_NAMES`] order.
+    pub quantizers: [Quantizer; JOINTS],
+    /// Time between rows \[µs\].
+    pub period_us: u64,
+    /// Rows of `WIDTH` integers in [`COLUMNS`] order: the time \[µs\], the ten joint codes and
+    /// the positions of the pelvis, the ankles and the ZMP \[µm\]. `gait.h` holds the joint codes.
+    pub data: Vec<i64>,
+}
+
+impl Firmware {
+    /// Encodes a planned walk's table with the plan's `export` section. Errors: an export period
+    /// that is not a whole number of microseconds, a table over the flash budget, an angle that
+    /// does not fit the format (naming joint, time, value and range).
+    pub fn encode(plan: &Plan, table: &JointTable) -> Result<Firmware, PlanError> {
+        let export_period_s = plan.timing.export_period_s;
+        let period_us = (export_period_s * 1e6).round();
+        if period_us < 1.0 || (export_period_s * 1e6 - period_us).abs() > 1e-6 {
+            return Err(PlanError::ExportPeriodMicroseconds { export_period_s });
+        }
+        let bytes = table.len() as u64 * JOINTS as u64 * ENTRY_BYTES;
+        if bytes > plan.export.flash_budget_bytes {
+            return Err(PlanError::FlashBudget {
+                bytes,
+                samples: table.len(),
+                budget_bytes: plan.export.flash_budget_bytes,
+            });
+        }
+        let quantizers = Quantizer::for_export(&plan.export);
+        let micro = |v: f64| (v * 1e6).round() as i64;
+        let mut data = Vec::with_capacity(table.data.len());
+        for row in table.rows() {
+            data.push(micro(row[0]));
+            for (j, q) in quantizers.iter().enumerate() {
+                let angle = row[FIRST_JOINT + j];
+                let code = q.encode(angle).ok_or_else(|| PlanError::ExportRange {
+                    format: plan.export.format.to_string(),
+                    joint: ALL_JOINT_NAMES[j],
+                    t_s: row[0],
+                    value_rad: angle,
+                    code: q.scaled(angle),
+                    min: q.min,
+                    max: q.max,
+                })?;
+                data.push(code);
+            }
+            data.extend(row[FIRST_JOINT + JOINTS..].iter().map(|&v| micro(v)));
+        }
+        let mut plan_sha256 = String::with_capacity(64);
+        for b in Sha256::digest(plan.to_json().as_bytes()) {
+            write!(plan_sha256, "{b:02x}").expect("writing to a String cannot fail");
+        }
+        Ok(Firmware {
+            plan: plan.clone(),
+            plan_sha256,
+            quantizers,
+            period_us: period_us as u64,
+            data,
+        })
+    }
+
+    /// Rows of `WIDTH` integers.
+    pub fn rows(&self) -> std::slice::ChunksExact<'_, i64> {
+        self.data.chunks_exact(WIDTH)
+    }
+
+    /// Number of rows.
+    pub fn len(&self) -> usize {
+        self.data.len() / WIDTH
+    }
+
+    /// True when there are no rows.
+    pub fn is_empty(&self) -> bool {
+        self.data.is_empty()
+    }
+
+    /// The ten codes of a row.
+    fn codes(row: &[i64]) -> &[i64] {
+        &row[FIRST_JOINT..FIRST_JOINT + JOINTS]
+    }
+
+    /// The joint angles back from the codes, row-major, ten per row \[rad\].
+    pub fn decode(&self) -> Vec<f64> {
+        self.rows()
+            .flat_map(|row| {
+                Firmware::codes(row)
+                    .iter()
+                    .zip(&self.quantizers)
+                    .map(|(&c, q)| q.decode(c))
+            })
+            .collect()
+    }
+
+    /// Flash taken by the table in `gait.h` \[bytes\].
+    pub fn flash_bytes(&self) -> u64 {
+        self.len() as u64 * JOINTS as u64 * ENTRY_BYTES
+    }
+
+    /// The C type of a table entry.
+    fn c_type(&self) -> &'static str {
+        match self.plan.export.format {
+            ExportFormat::Servo => "uint16_t",
+            ExportFormat::Q15 | ExportFormat::Radians { .. } => "int16_t",
+        }
+    }
+
+    /// `joints_fixed.csv`: the columns of `joints.csv` in integers, `t_us`, the ten joints as
+    /// codes (suffix the format, e.g. `r_knee_q15`) and the positions in micrometres (`_um`).
+    pub fn joints_fixed_csv(&self) -> String {
+        let tag = format!("_{}", self.plan.export.format);
+        let header: Vec<String> = COLUMNS
+            .iter()
+            .map(|c| {
+                if let Some(base) = c.strip_suffix("_rad") {
+                    format!("{base}{tag}")
+                } else if let Some(base) = c.strip_suffix("_s") {
+                    format!("{base}_us")
+                } else if let Some(base) = c.strip_suffix("_m") {
+                    format!("{base}_um")
+                } else {
+                    unreachable!("column {c} has a unit suffix")
+                }
+            })
+            .collect();
+        let mut out = String::with_capacity((self.len() + 1) * WIDTH * 8);
+        out.push_str(&header.join(","));
+        out.push('\n');
+        for row in self.rows() {
+            for (i, v) in row.iter().enumerate() {
+                if i > 0 {
+                    out.push(',');
+                }
+                write!(out, "{v}").expect("writing to a String cannot fail");
+            }
+            out.push('\n');
+        }
+        out
+    }
+
+    /// `gait.h`: a self-contained C99 header (only `<stdint.h>`, and `<avr/pgmspace.h>` on AVR)
+    /// with the plan's settings and digest, the units, the `#define`s and the table.
+    pub fn gait_h(&self) -> String {
+        let mut h = String::with_capacity(self.len() * JOINTS * 8 + 8192);
+        self.write_comment(&mut h);
+        self.write_defines(&mut h);
+        self.write_table(&mut h);
+        h
+    }
+
+    fn write_comment(&self, h: &mut String) {
+        let p = &self.plan;
+        let (r, t, c) = (&p.robot, &p.timing, &p.controller);
+        let own_timing = p
+            .footprints
+            .iter()
+            .filter(|f| f.single_support_s.is_some() || f.double_support_s.is_some())
+            .count();
+        let mut lines = vec![
+            "gait.h: a walking gait for a 10-DOF biped, planned by zmpwalk. Generated; do not edit."
+                .to_string(),
+            String::new(),
+            format!("Plan     sha256 {}", self.plan_sha256),
+            "         of the plan JSON as used, every default filled in (zmpwalk prints it)."
+                .to_string(),
+            format!(
+                "Robot    shank_m {}, thigh_m {}, hip_width_m {}, ankle_height_m {},",
+                Num(r.shank_m),
+                Num(r.thigh_m),
+                Num(r.hip_width_m),
+                Num(r.ankle_height_m)
+            ),
+            format!(
+                "         foot_length_m {}, foot_width_m {}, com_height_m {}",
+                Num(r.foot_length_m),
+                Num(r.foot_width_m),
+                Num(r.com_height_m)
+            ),
+            format!(
+                "Steps    {} footprints ({} steps{}), single_support_s {},",
+                p.footprints.len(),
+                p.footprints.len() - 2,
+                if own_timing > 0 {
+                    format!(", {own_timing} with their own timing")
+                } else {
+                    String::new()
+                },
+                Num(t.single_support_s)
+            ),
+            format!(
+                "         double_support_s {}, start_s {}, end_s {}, step_height_m {}: {:.3} s",
+                Num(t.double_support_s),
+                Num(t.start_s),
+                Num(t.end_s),
+                Num(t.step_height_m),
+                p.duration_s()
+            ),
+            format!(
+                "Planner  {}: qe {}, r {}, preview_s {}, lead_s {}; dt_s {}",
+                c.kind.name(),
+                Num(c.qe),
+                Num(c.r),
+                Num(c.preview_s),
+                Num(c.lead_s),
+                Num(t.dt_s)
+            ),
+            format!(
+                "Table    {} rows every {} us x 10 joints x 2 bytes = {} bytes of flash",
+                self.len(),
+                self.period_us,
+                self.flash_bytes()
+            ),
+            format!(
+                "         (export.flash_budget_bytes {})",
+                p.export.flash_budget_bytes
+            ),
+        ];
+        let half_lsb_deg = (self.quantizers[0].lsb_rad() / 2.0).to_degrees();
+        match p.export.format {
+            ExportFormat::Q15 => lines.extend([
+                "Format   q15: each value is the joint angle divided by pi, as a signed Q15 fraction:"
+                    .to_string(),
+                "           angle [rad] = value * ZMPWALK_RAD_PER_LSB   (pi / 32768)".to_string(),
+                format!("         rounded to nearest: within {half_lsb_deg:.4} deg (half an LSB) of the plan."),
+            ]),
+            ExportFormat::Radians { frac_bits } => lines.extend([
+                format!(
+                    "Format   q{frac_bits}: each value is the joint angle in radians with {frac_bits} fraction bits:"
+                ),
+                format!("           angle [rad] = value * ZMPWALK_RAD_PER_LSB   (2^-{frac_bits})"),
+                format!("         rounded to nearest: within {half_lsb_deg:.4} deg (half an LSB) of the plan."),
+            ]),
+            ExportFormat::Servo => {
+                lines.extend([
+                    format!(
+                        "Format   servo (preset {}): unsigned servo units, per joint",
+                        p.export.servo.preset.name()
+                    ),
+                    "           value = zero + sign * units_per_rad * angle [rad], in [min, max]"
+                        .to_string(),
+                    "           angle [rad] = (value - zero) / (sign * units_per_rad)".to_string(),
+                    "         rounded to nearest: within half a unit of the plan's angle.".to_string(),
+                    "           joint          zero       sign  units_per_rad        min    max"
+                        .to_string(),
+                ]);
+                for (name, m) in ALL_JOINT_NAMES.iter().zip(p.export.servo.maps()) {
+                    lines.push(format!(
+                        "           {name:<14} {:<10} {:<+5} {:<20} {:<6} {}",
+                        Num(m.zero).to_string(),
+                        m.sign,
+                        Num(m.units_per_rad).to_string(),
+                        m.min,
+                        m.max
+                    ));
+                }
+            }
+        }
+        lines.extend([
+            "Joints   REP-103 signs: rolls about +x (forward), pitches and knees about +y (left);"
+                .to_string(),
+            "         zero is the straight leg with the foot flat. Columns in ZMPWALK_J_* order."
+                .to_string(),
+            String::new(),
+            "Use: include this file in one .c file only. Every ZMPWALK_PERIOD_US microseconds"
+                .to_string(),
+            "send row k = 0 ... ZMPWALK_SAMPLES - 1 to the joints; ZMPWALK_READ(k, j) reads an"
+                .to_string(),
+            "entry from program memory on every compiler.".to_string(),
+        ]);
+        h.push_str("/*");
+        for (i, line) in lines.iter().enumerate() {
+            h.push_str(if i == 0 { " " } else { " * " });
+            h.push_str(line);
+            h.truncate(h.trim_end().len());
+            h.push('\n');
+        }
+        h.push_str(" */\n");
+    }
+
+    fn write_defines(&self, h: &mut String) {
+        /// `#define NAME VALUE /* NOTE */`, aligned.
+        fn define(h: &mut String, name: &str, value: String, note: &str) {
+            let line = if note.is_empty() {
+                format!("#define {name:<27} {value}\n")
+            } else {
+                format!("#define {name:<27} {value:<21} /* {note} */\n")
+            };
+            h.push_str(&line);
+        }
+        h.push_str("#ifndef ZMPWALK_GAIT_H\n#define ZMPWALK_GAIT_H\n\n#include <stdint.h>\n\n");
+        for (name, value, note) in [
+            ("SAMPLES", self.len().to_string(), "rows of ZMPWALK_JOINTS"),
+            (
+                "PERIOD_US",
+                self.period_us.to_string(),
+                "time between rows [us]",
+            ),
+            (
+                "JOINT_COUNT",
+                JOINTS.to_string(),
+                "columns of ZMPWALK_JOINTS",
+            ),
+            (
+                "TABLE_BYTES",
+                self.flash_bytes().to_string(),
+                "flash taken by ZMPWALK_JOINTS",
+            ),
+            (
+                "PLAN_SHA256",
+                format!("\"{}\"", self.plan_sha256),
+                "SHA-256 of the plan JSON",
+            ),
+        ] {
+            define(h, &format!("ZMPWALK_{name}"), value, note);
+        }
+        h.push_str("\n/* Column of each joint in a row. */\n");
+        for (j, name) in ALL_JOINT_NAMES.iter().enumerate() {
+            define(
+                h,
+                &format!("ZMPWALK_J_{}", name.to_uppercase()),
+                j.to_string(),
+                "",
+            );
+        }
+        h.push_str("\n/* Number format. */\n");
+        let rad_per_lsb = format!("{:?}", 1.0 / self.quantizers[0].units_per_rad);
+        match self.plan.export.format {
+            ExportFormat::Q15 => {
+                define(
+                    h,
+                    "ZMPWALK_FORMAT_Q15",
+                    "1".into(),
+                    "value = angle / pi in Q15",
+                );
+                define(h, "ZMPWALK_RAD_PER_LSB", rad_per_lsb, "pi / 32768");
+            }
+            ExportFormat::Radians { frac_bits } => {
+                define(
+                    h,
+                    "ZMPWALK_FORMAT_QN",
+                    "1".into(),
+                    "value = angle [rad] * 2^N",
+                );
+                define(h, "ZMPWALK_FRAC_BITS", frac_bits.to_string(), "N");
+                define(
+                    h,
+                    "ZMPWALK_RAD_PER_LSB",
+                    rad_per_lsb,
+                    &format!("2^-{frac_bits}"),
+                );
+            }
+            ExportFormat::Servo => {
+                define(
+                    h,
+                    "ZMPWALK_FORMAT_SERVO",
+                    "1".into(),
+                    "value in servo units",
+                );
+                h.push_str(
+                    "/* Initialisers, one number per joint in ZMPWALK_J_* order, e.g.\n\
+                     \x20  static const double zero[ZMPWALK_JOINT_COUNT] = ZMPWALK_SERVO_ZERO;\n\
+                     \x20  angle [rad] = (value - zero[j]) * rad_per_unit[j]\n\
+                     \x20  with rad_per_unit = sign / units_per_rad. */\n",
+                );
+                for (name, f) in [
+                    ("ZMPWALK_SERVO_ZERO", (|q| q.zero) as fn(&Quantizer) -> f64),
+                    ("ZMPWALK_SERVO_RAD_PER_UNIT", |q| 1.0 / q.units_per_rad),
+                ] {
+                    h.push_str(&format!("#define {name} {{ \\\n"));
+                    for (j, (joint, q)) in ALL_JOINT_NAMES.iter().zip(&self.quantizers).enumerate()
+                    {
+                        let sep = if j + 1 < JOINTS { "," } else { "" };
+                        let value = format!("{:?}{sep}", f(q));
+                        h.push_str(&format!("    {value:<24} /* {joint} */ \\\n"));
+                    }
+                    h.push_str("}\n");
+                }
+            }
+        }
+        let ty = self.c_type();
+        let xc16 = if self.flash_bytes() <= PSV_PAGE_BYTES {
+            "__psv__ __attribute__((space(psv)))"
+        } else {
+            "__prog__ __attribute__((space(prog)))"
+        };
+        write!(
+            h,
+            "\n/* Placement in program memory: dsPIC (XC16) space(psv) for a table that fits one\n\
+             \x20  32 KB PSV page, space(prog) for a larger one; AVR PROGMEM; elsewhere plain const\n\
+             \x20  (which XC8 puts in program memory on a PIC18). */\n\
+             #if defined(__XC16__)\n\
+             #define ZMPWALK_ROM {xc16}\n\
+             #define ZMPWALK_READ(k, j) (ZMPWALK_JOINTS[(k)][(j)])\n\
+             #elif defined(__AVR__)\n\
+             #include <avr/pgmspace.h>\n\
+             #define ZMPWALK_ROM PROGMEM\n\
+             #define ZMPWALK_READ(k, j) (({ty})pgm_read_word(&ZMPWALK_JOINTS[(k)][(j)]))\n\
+             #else\n\
+             #define ZMPWALK_ROM\n\
+             #define ZMPWALK_READ(k, j) (ZMPWALK_JOINTS[(k)][(j)])\n\
+             #endif\n\n"
+        )
+        .expect("writing to a String cannot fail");
+    }
+
+    fn write_table(&self, h: &mut String) {
+        writeln!(
+            h,
+            "static const ZMPWALK_ROM {} ZMPWALK_JOINTS[ZMPWALK_SAMPLES][ZMPWALK_JOINT_COUNT] = {{",
+            self.c_type()
+        )
+        .expect("writing to a String cannot fail");
+        for (k, row) in self.rows().enumerate() {
+            h.push_str("    {");
+            for (j, code) in Firmware::codes(row).iter().enumerate() {
+                let sep = if j + 1 < JOINTS { "," } else { "" };
+                write!(h, " {code:>6}{sep}").expect("writing to a String cannot fail");
+            }
+            h.push_str(if k + 1 < self.len() { " },\n" } else { " }\n" });
+        }
+        h.push_str("};\n\n#endif /* ZMPWALK_GAIT_H */\n");
+    }
+}
