@@ -499,7 +499,10 @@ impl Default for Controller {
     }
 }
 
-fn finite(field: &str, value: f64) -> Result<(), PlanError> {
+// The checks take the field's name as anything displayable, so that a name built with
+// `format_args!` costs nothing unless the check fails.
+
+fn finite(field: impl std::fmt::Display, value: f64) -> Result<(), PlanError> {
     if value.is_finite() {
         Ok(())
     } else {
@@ -510,8 +513,8 @@ fn finite(field: &str, value: f64) -> Result<(), PlanError> {
     }
 }
 
-fn positive(field: &str, value: f64) -> Result<(), PlanError> {
-    finite(field, value)?;
+fn positive(field: impl std::fmt::Display, value: f64) -> Result<(), PlanError> {
+    finite(&field, value)?;
     if value > 0.0 {
         Ok(())
     } else {
@@ -522,8 +525,8 @@ fn positive(field: &str, value: f64) -> Result<(), PlanError> {
     }
 }
 
-fn non_negative(field: &str, value: f64) -> Result<(), PlanError> {
-    finite(field, value)?;
+fn non_negative(field: impl std::fmt::Display, value: f64) -> Result<(), PlanError> {
+    finite(&field, value)?;
     if value >= 0.0 {
         Ok(())
     } else {
@@ -721,13 +724,13 @@ impl Plan {
             });
         }
         for (i, fp) in f.iter().enumerate() {
-            finite(&format!("footprints[{i}].x_m"), fp.x_m)?;
-            finite(&format!("footprints[{i}].y_m"), fp.y_m)?;
+            finite(format_args!("footprints[{i}].x_m"), fp.x_m)?;
+            finite(format_args!("footprints[{i}].y_m"), fp.y_m)?;
             if let Some(v) = fp.single_support_s {
-                positive(&format!("footprints[{i}].single_support_s"), v)?;
+                positive(format_args!("footprints[{i}].single_support_s"), v)?;
             }
             if let Some(v) = fp.double_support_s {
-                positive(&format!("footprints[{i}].double_support_s"), v)?;
+                positive(format_args!("footprints[{i}].double_support_s"), v)?;
             }
         }
         for i in 1..f.len() {
