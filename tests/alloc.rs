@@ -7,8 +7,8 @@ use zmpwalk::Plan;
 use zmpwalk::footsteps::{Direction, generate};
 use zmpwalk::table::JointTable;
 
-/// Counts allocations made by this test binary (one test in this file, so no other thread
-/// allocates while it counts).
+/// Counts allocations made by this test binary. The test harness's own thread may allocate now
+/// and then, so each count is the smallest of a few runs.
 struct Counting;
 
 static ALLOCATIONS: AtomicUsize = AtomicUsize::new(0);
@@ -35,12 +35,17 @@ fn allocations_for(steps: usize) -> (usize, usize) {
         footprints: generate(steps, 0.05, 0.08, Direction::Forward),
         ..Plan::default()
     };
-    let before = ALLOCATIONS.load(Ordering::Relaxed);
-    let walk = zmpwalk::plan(&plan).unwrap();
-    let table = JointTable::new(&walk);
-    let count = ALLOCATIONS.load(Ordering::Relaxed) - before;
-    std::hint::black_box(&table);
-    (count, walk.t_s.len())
+    let mut fewest = usize::MAX;
+    let mut samples = 0;
+    for _ in 0..5 {
+        let before = ALLOCATIONS.load(Ordering::Relaxed);
+        let walk = zmpwalk::plan(&plan).unwrap();
+        let table = JointTable::new(&walk);
+        fewest = fewest.min(ALLOCATIONS.load(Ordering::Relaxed) - before);
+        std::hint::black_box(&table);
+        samples = walk.t_s.len();
+    }
+    (fewest, samples)
 }
 
 #[test]

@@ -693,8 +693,8 @@ impl Plan {
                 continue;
             }
             let field = format!("export.servo.joints.{name}");
-            finite(&format!("{field}.zero"), map.zero)?;
-            positive(&format!("{field}.units_per_rad"), map.units_per_rad)?;
+            finite(format_args!("{field}.zero"), map.zero)?;
+            positive(format_args!("{field}.units_per_rad"), map.units_per_rad)?;
             if map.sign != 1 && map.sign != -1 {
                 return Err(PlanError::ServoSign {
                     field: format!("{field}.sign"),
