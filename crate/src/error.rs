@@ -131,3 +131,75 @@ pub enum PlanError {
         max_rad: f64,
     },
 }
+
+impl PlanError {
+    /// The footprint this error is about, when it is about one (the page highlights it): the
+    /// later footprint of a pair that does not alternate or whose soles cross, the footprint a
+    /// leg cannot reach, or the one named in the field path (`footprints[3].x_m`).
+    pub fn footprint(&self) -> Option<usize> {
+        match self {
+            PlanError::SidesNotAlternating { index, .. } => Some(*index),
+            PlanError::FeetCrossed { left, right, .. } => Some(*left.max(right)),
+            PlanError::Unreachable { footprint, .. } => Some(*footprint),
+            PlanError::Json { path: field, .. }
+            | PlanError::NotFinite { field, .. }
+            | PlanError::NotPositive { field, .. }
+            | PlanError::Negative { field, .. }
+            | PlanError::OutOfRange { field, .. } => footprint_in_path(field),
+            _ => None,
+        }
+    }
+}
+
+/// `3` for `footprints[3].x_m`; `None` for any other path.
+fn footprint_in_path(path: &str) -> Option<usize> {
+    path.strip_prefix("footprints[")?
+        .split_once(']')?
+        .0
+        .parse()
+        .ok()
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::Plan;
+
+    #[test]
+    fn footprint_errors_name_their_footprint() {
+        let mut p = Plan::default();
+        p.footprints[5].side = p.footprints[4].side;
+        assert_eq!(p.validate().unwrap_err().footprint(), Some(5));
+
+        let mut p = Plan::default();
+        p.footprints[3].y_m = -0.06;
+        let e = p.validate().unwrap_err();
+        assert!(matches!(e, PlanError::FeetCrossed { .. }), "{e}");
+        assert_eq!(e.footprint(), Some(3));
+
+        let mut p = Plan::default();
+        p.footprints[2].x_m = 0.25;
+        let e = crate::plan(&p).unwrap_err();
+        assert!(matches!(e, PlanError::Unreachable { .. }), "{e}");
+        assert_eq!(e.footprint(), Some(2));
+
+        let mut p = Plan::default();
+        p.footprints[7].x_m = f64::NAN;
+        assert_eq!(p.validate().unwrap_err().footprint(), Some(7));
+
+        let e = Plan::from_json(r#"{"footprints": [{"side": "left", "x_m": 0, "y_m": 0}, {"side": "right", "x_m": "a"}]}"#)
+            .unwrap_err();
+        assert_eq!(e.footprint(), Some(1), "{e}");
+    }
+
+    #[test]
+    fn other_errors_name_no_footprint() {
+        let mut p = Plan::default();
+        p.robot.shank_m = 0.0;
+        assert_eq!(p.validate().unwrap_err().footprint(), None);
+        let e = Plan::from_json(r#"{"robot": {"shin_m": 0.1}}"#).unwrap_err();
+        assert_eq!(e.footprint(), None);
+        assert_eq!(footprint_in_path("footprints"), None);
+        assert_eq!(footprint_in_path("footprints[x].y_m"), None);
+    }
+}

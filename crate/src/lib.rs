@@ -13,10 +13,12 @@
 //!    control, or the exact boundary-value solution),
 //! 3. moves the swing foot ([`swing`]) and solves both legs' joint angles in closed form, checked
 //!    by forward kinematics ([`kinematics`]),
-//! 4. samples the result into a joint table ([`table`]) and writes it out ([`export`]).
+//! 4. samples the result into a joint table ([`table`]) and writes it out ([`export`]);
+//!    [`scene`] holds the geometry the browser page draws.
 //!
 //! [`walk::plan`] runs the whole pipeline. The core is pure computation: no I/O, no clocks, no
-//! web types; the command-line tool (`main.rs`) and the WebAssembly binding wrap it.
+//! web types; the command-line tool (`main.rs`) and the WebAssembly binding (`wasm.rs`, built for
+//! `wasm32` only) wrap it.
 
 pub mod com;
 pub mod error;
@@ -24,11 +26,15 @@ pub mod export;
 pub mod footsteps;
 pub mod kinematics;
 pub mod plan;
+pub mod scene;
 pub mod support;
 pub mod swing;
 pub mod table;
 pub mod walk;
 pub mod zmp_reference;
+
+#[cfg(target_arch = "wasm32")]
+pub mod wasm;
 
 pub use error::PlanError;
 pub use plan::Plan;

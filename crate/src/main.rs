@@ -6,11 +6,16 @@
 //! zmpwalk plan --example --out DIR       the same for the default plan
 //! ```
 //! Errors are one line on stderr and exit code 1; nothing is written.
+//!
+//! Native only: `cargo test --target wasm32-unknown-unknown` builds every binary of the package,
+//! and there this one is empty.
+#![cfg_attr(target_arch = "wasm32", no_main)]
+#![cfg(not(target_arch = "wasm32"))]
 
 use clap::{Parser, Subcommand};
 use std::path::{Path, PathBuf};
 use std::process::ExitCode;
-use zmpwalk::export::{joints_csv, result_json};
+use zmpwalk::export::File;
 use zmpwalk::kinematics::ALL_JOINT_NAMES;
 use zmpwalk::table::JointTable;
 use zmpwalk::{Plan, Walk};
@@ -72,10 +77,7 @@ fn run(command: Command) -> Result<(), String> {
     };
     let walk = zmpwalk::plan(&plan).map_err(|e| e.to_string())?;
     let table = JointTable::new(&walk);
-    let files = [
-        ("joints.csv", joints_csv(&table)),
-        ("result.json", result_json(&walk, &table)),
-    ];
+    let files = File::ALL.map(|f| (f.name(), f.write(&walk, &table)));
     if let Some(dir) = &out {
         write_all(dir, &files)?;
     }

@@ -17,6 +17,13 @@ fn cross(o: [f64; 2], a: [f64; 2], b: [f64; 2]) -> f64 {
     (a[0] - o[0]) * (b[1] - o[1]) - (a[1] - o[1]) * (b[0] - o[0])
 }
 
+/// Corners of the sole centred on `center` \[m\], counter-clockwise from the back right one.
+pub fn sole_corners(center: [f64; 2], foot_length_m: f64, foot_width_m: f64) -> [[f64; 2]; 4] {
+    let (hl, hw) = (foot_length_m / 2.0, foot_width_m / 2.0);
+    [(-1.0, -1.0), (1.0, -1.0), (1.0, 1.0), (-1.0, 1.0)]
+        .map(|(sx, sy)| [center[0] + sx * hl, center[1] + sy * hw])
+}
+
 impl SupportPolygon {
     /// The support area of a phase.
     pub fn new(
@@ -25,13 +32,12 @@ impl SupportPolygon {
         foot_length_m: f64,
         foot_width_m: f64,
     ) -> Self {
-        let (hl, hw) = (foot_length_m / 2.0, foot_width_m / 2.0);
         let mut points = [[0.0; 2]; 8];
         let (a, b) = support.contacts();
         let mut n = 0;
         for f in std::iter::once(a).chain(b).map(|i| &footprints[i]) {
-            for (sx, sy) in [(-1.0, -1.0), (1.0, -1.0), (1.0, 1.0), (-1.0, 1.0)] {
-                points[n] = [f.x_m + sx * hl, f.y_m + sy * hw];
+            for corner in sole_corners(f.xy(), foot_length_m, foot_width_m) {
+                points[n] = corner;
                 n += 1;
             }
         }

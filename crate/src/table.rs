@@ -47,11 +47,10 @@ pub struct JointTable {
 impl JointTable {
     /// Decimates the walk's samples to the export period.
     pub fn new(walk: &Walk) -> JointTable {
-        let stride = walk.plan.export_stride();
         let zc = walk.plan.robot.com_height_m;
         let rows = walk.metrics.export_samples;
         let mut data = Vec::with_capacity(rows * WIDTH);
-        for k in (0..walk.t_s.len()).step_by(stride) {
+        for k in walk.export_indices() {
             let pose = &walk.poses[k];
             data.push(walk.t_s[k]);
             data.extend_from_slice(&pose.joints);

@@ -64,6 +64,13 @@ pub struct Walk {
     pub metrics: Metrics,
 }
 
+impl Walk {
+    /// Indices of the samples that go into the exported table (every `export_period_s`).
+    pub fn export_indices(&self) -> std::iter::StepBy<std::ops::Range<usize>> {
+        (0..self.t_s.len()).step_by(self.plan.export_stride())
+    }
+}
+
 /// Plans a walk. Bad input is a [`PlanError`]; a ZMP outside the support area is reported in
 /// [`Metrics::min_support_margin_m`], not refused.
 pub fn plan(plan: &Plan) -> Result<Walk, PlanError> {
@@ -209,4 +216,44 @@ pub fn plan(plan: &Plan) -> Result<Walk, PlanError> {
         support_margin_m,
         metrics,
     })
+}
+
+/// Plans the same footprints, robot and timing with each controller of [`ControllerKind::ALL`]
+/// (the plan's weights, horizon and lead), for the page's comparison table. A controller whose
+/// walk is refused (say, the lagging LQ servo drives a joint past its limit) has its error in
+/// its row.
+pub fn compare(plan: &Plan) -> [(ControllerKind, Result<Metrics, PlanError>); 3] {
+    ControllerKind::ALL.map(|kind| {
+        let mut p = plan.clone();
+        p.controller.kind = kind;
+        (kind, self::plan(&p).map(|walk| walk.metrics))
+    })
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn compare_runs_every_controller_in_order() {
+        let plan = Plan::default();
+        let rows = compare(&plan);
+        for ((kind, metrics), expected) in rows.iter().zip(ControllerKind::ALL) {
+            assert_eq!(*kind, expected);
+            let mut p = plan.clone();
+            p.controller.kind = expected;
+            assert_eq!(metrics.as_ref().unwrap(), &self::plan(&p).unwrap().metrics);
+        }
+        // The exact solution tracks the reference to rounding (README: < 1e-9 m).
+        let exact = rows[2].1.as_ref().unwrap();
+        assert!(exact.max_zmp_error_m.iter().all(|e| *e < 1e-9), "{exact:?}");
+    }
+
+    #[test]
+    fn export_indices_match_the_export_sample_count() {
+        let walk = plan(&Plan::default()).unwrap();
+        let idx: Vec<usize> = walk.export_indices().collect();
+        assert_eq!(idx.len(), walk.metrics.export_samples);
+        assert_eq!(idx[1] - idx[0], walk.plan.export_stride());
+    }
 }

@@ -1,5 +1,5 @@
 //! Files written for a planned walk: `joints.csv` and `result.json`. The CLI writes them and the
-//! page offers them for download; both call these functions, so the bytes are the same.
+//! page offers them for download; both go through [`File`], so the bytes are the same.
 
 use crate::com::Gains;
 use crate::plan::Plan;
@@ -10,6 +10,39 @@ use std::fmt::Write;
 
 /// `format` of `result.json`.
 pub const RESULT_FORMAT: &str = "zmpwalk-result/1";
+
+/// The files of a planned walk. [`File::ALL`] is the one list the CLI writes and the page offers
+/// for download; a new export format is a new variant here.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum File {
+    JointsCsv,
+    ResultJson,
+}
+
+impl File {
+    pub const ALL: [File; 2] = [File::JointsCsv, File::ResultJson];
+
+    /// File name.
+    pub fn name(self) -> &'static str {
+        match self {
+            File::JointsCsv => "joints.csv",
+            File::ResultJson => "result.json",
+        }
+    }
+
+    /// The file with this name, if there is one.
+    pub fn from_name(name: &str) -> Option<File> {
+        File::ALL.into_iter().find(|f| f.name() == name)
+    }
+
+    /// The file's text for a walk and its table.
+    pub fn write(self, walk: &Walk, table: &JointTable) -> String {
+        match self {
+            File::JointsCsv => joints_csv(table),
+            File::ResultJson => result_json(walk, table),
+        }
+    }
+}
 
 /// Writes `v` with 9 decimals (nanometres, nanoradians, nanoseconds), never as `-0`.
 fn push_number(out: &mut String, v: f64) {
@@ -86,5 +119,13 @@ mod tests {
             s.push(' ');
         }
         assert_eq!(s, "0.000000000 0.000000000 0.500000000 -0.250000000 ");
+    }
+
+    #[test]
+    fn files_are_found_by_name() {
+        for f in File::ALL {
+            assert_eq!(File::from_name(f.name()), Some(f));
+        }
+        assert_eq!(File::from_name("gait.c"), None);
     }
 }

@@ -1,0 +1,253 @@
+//! The browser binding: every `#[wasm_bindgen]` item of the crate (built for `wasm32` only).
+//!
+//! The plan goes in once, as the same JSON text the CLI reads ([`plan_walk`]); the walk comes
+//! back as a [`PlannedWalk`] whose bulk numbers leave Rust as typed arrays (`Float64Array`,
+//! row-major, fixed column order) and whose summary is a small plain object. A refused plan
+//! throws an `Error` named `PlanError` whose `message` is the CLI's text and whose `footprint`
+//! is the index of the offending footprint when there is one.
+//!
+//! | method | rows | columns |
+//! |---|---|---|
+//! | `table()` | export samples | [`table_columns`] (= `joints.csv`) |
+//! | `figure()` | export samples | [`figure_points`] × `[x, y, z]` |
+//! | `margins()` | export samples | support margin of the model ZMP \[m\] |
+//! | `phases()` (`Uint32Array`) | export samples | phase index into `support_polygons()` |
+//! | `support_polygons()` | phases | `start_s, end_s, n`, then 8 vertices `x, y` (first `n` used) |
+
+use crate::error::PlanError;
+use crate::export::File;
+use crate::footsteps::{self, Direction};
+use crate::plan::{MAX_FOOTPRINTS, Plan};
+use crate::scene::{self, Bounds, FIGURE_POINTS};
+use crate::support::sole_corners;
+use crate::table::{COLUMNS, JointTable};
+use crate::walk::{self, Metrics, Walk};
+use serde::Serialize;
+use wasm_bindgen::prelude::*;
+
+/// Values per row of `support_polygons()`: start, end, vertex count and 8 vertices.
+const POLYGON_STRIDE: usize = 3 + 2 * 8;
+
+/// A JS `Error` named `PlanError` with the error's text, and its footprint index if it has one.
+fn plan_error(e: &PlanError) -> js_sys::Error {
+    let error = js_sys::Error::new(&e.to_string());
+    error.set_name("PlanError");
+    if let Some(i) = e.footprint() {
+        js_sys::Reflect::set(&error, &"footprint".into(), &(i as f64).into())
+            .expect("an Error object takes new properties");
+    }
+    error
+}
+
+/// A plain JS object (maps as objects, `None` as `null`).
+fn to_js<T: Serialize>(value: &T) -> Result<JsValue, js_sys::Error> {
+    value
+        .serialize(&serde_wasm_bindgen::Serializer::json_compatible())
+        .map_err(|e| js_sys::Error::new(&e.to_string()))
+}
+
+/// The default plan (8 forward steps of 5 cm and a closing step) as pretty JSON.
+#[wasm_bindgen]
+pub fn default_plan_json() -> String {
+    Plan::default().to_json()
+}
+
+/// Footprints of a straight walk (see `footsteps::generate`), as an array of
+/// `{ side, x_m, y_m }`. `direction` is `forward`, `backward`, `left` or `right`.
+#[wasm_bindgen]
+pub fn generate_footprints(
+    steps: u32,
+    stride_m: f64,
+    step_width_m: f64,
+    direction: &str,
+) -> Result<JsValue, js_sys::Error> {
+    let direction: Direction = serde_wasm_bindgen::from_value(JsValue::from_str(direction))
+        .map_err(|e| js_sys::Error::new(&format!("direction: {e}")))?;
+    // The initial stance and at most one closing step come on top of the steps.
+    let count = steps as usize + 3;
+    if count > MAX_FOOTPRINTS {
+        return Err(plan_error(&PlanError::TooManyFootprints {
+            count,
+            limit: MAX_FOOTPRINTS,
+        }));
+    }
+    to_js(&footsteps::generate(
+        steps as usize,
+        stride_m,
+        step_width_m,
+        direction,
+    ))
+}
+
+/// Sole rectangles of footprints centred at `centres` (`x, y` pairs \[m\]): 4 corners `x, y`
+/// per footprint, counter-clockwise from the back right one.
+#[wasm_bindgen]
+pub fn sole_rectangles(centres: &[f64], foot_length_m: f64, foot_width_m: f64) -> Vec<f64> {
+    centres
+        .chunks_exact(2)
+        .flat_map(|c| sole_corners([c[0], c[1]], foot_length_m, foot_width_m))
+        .flatten()
+        .collect()
+}
+
+/// A round axis over `[lo, hi]` with at most `max_ticks` steps: `[min, max, step]`.
+#[wasm_bindgen]
+pub fn nice_axis(lo: f64, hi: f64, max_ticks: u32) -> Vec<f64> {
+    let a = scene::nice_axis(lo, hi, max_ticks as usize);
+    vec![a.min, a.max, a.step]
+}
+
+/// Column names of `table()`, as in `joints.csv`.
+#[wasm_bindgen]
+pub fn table_columns() -> Vec<String> {
+    COLUMNS.iter().map(|c| c.to_string()).collect()
+}
+
+/// Point names of `figure()`; each point is three values `x, y, z` \[m\].
+#[wasm_bindgen]
+pub fn figure_points() -> Vec<String> {
+    FIGURE_POINTS.iter().map(|c| c.to_string()).collect()
+}
+
+/// Names of the files `export_file` writes, as the CLI writes them.
+#[wasm_bindgen]
+pub fn export_file_names() -> Vec<String> {
+    File::ALL.iter().map(|f| f.name().to_string()).collect()
+}
+
+/// Parses, validates and plans a walk from plan JSON (format `zmpwalk-plan/1`).
+#[wasm_bindgen]
+pub fn plan_walk(plan_json: &str) -> Result<PlannedWalk, js_sys::Error> {
+    let plan = Plan::from_json(plan_json).map_err(|e| plan_error(&e))?;
+    let walk = walk::plan(&plan).map_err(|e| plan_error(&e))?;
+    let table = JointTable::new(&walk);
+    Ok(PlannedWalk { walk, table })
+}
+
+#[derive(Serialize)]
+struct ComparisonRow {
+    controller: &'static str,
+    /// Largest |model ZMP − reference| per axis `[x, y]` \[m\].
+    max_zmp_error_m: Option<[f64; 2]>,
+    min_support_margin_m: Option<f64>,
+    /// The largest of the ten joints' peak speeds \[rad/s\].
+    peak_joint_speed_rad_s: Option<f64>,
+    /// Why this controller's walk was refused.
+    error: Option<String>,
+}
+
+/// Plans the footprints with each of the three controllers: an array of `{ controller,
+/// max_zmp_error_m: [x, y], min_support_margin_m, peak_joint_speed_rad_s, error }` (numbers
+/// `null` and `error` set when that controller's walk is refused).
+#[wasm_bindgen]
+pub fn compare_controllers(plan_json: &str) -> Result<JsValue, js_sys::Error> {
+    let plan = Plan::from_json(plan_json).map_err(|e| plan_error(&e))?;
+    let rows = walk::compare(&plan).map(|(kind, result)| match result {
+        Ok(m) => ComparisonRow {
+            controller: kind.name(),
+            max_zmp_error_m: Some(m.max_zmp_error_m),
+            min_support_margin_m: Some(m.min_support_margin_m),
+            peak_joint_speed_rad_s: Some(
+                m.peak_joint_speed_rad_s
+                    .iter()
+                    .fold(0.0, |a: f64, b| a.max(*b)),
+            ),
+            error: None,
+        },
+        Err(e) => ComparisonRow {
+            controller: kind.name(),
+            max_zmp_error_m: None,
+            min_support_margin_m: None,
+            peak_joint_speed_rad_s: None,
+            error: Some(e.to_string()),
+        },
+    });
+    to_js(&rows)
+}
+
+/// A planned walk held on the Rust side; its numbers are copied out by the methods below.
+#[wasm_bindgen]
+pub struct PlannedWalk {
+    walk: Walk,
+    table: JointTable,
+}
+
+#[derive(Serialize)]
+struct Summary<'a> {
+    controller: &'static str,
+    footprints: usize,
+    dt_s: f64,
+    export_period_s: f64,
+    #[serde(flatten)]
+    metrics: &'a Metrics,
+    bounds: Bounds,
+}
+
+#[wasm_bindgen]
+impl PlannedWalk {
+    /// `{ controller, footprints, dt_s, export_period_s, duration_s, samples, export_samples,
+    /// max_zmp_error_m, min_support_margin_m, min_support_margin_t_s, peak_joint_speed_rad_s,
+    /// fk_max_error_m, bounds: { ground_m, x_m, y_m, joints_rad, height_m } }`.
+    pub fn summary(&self) -> Result<JsValue, js_sys::Error> {
+        let plan = &self.walk.plan;
+        to_js(&Summary {
+            controller: plan.controller.kind.name(),
+            footprints: plan.footprints.len(),
+            dt_s: plan.timing.dt_s,
+            export_period_s: plan.timing.export_period_s,
+            metrics: &self.walk.metrics,
+            bounds: Bounds::new(&self.walk),
+        })
+    }
+
+    /// The plan as used, every default written out (pretty JSON).
+    pub fn plan_json(&self) -> String {
+        self.walk.plan.to_json()
+    }
+
+    /// The joint table, row-major in [`table_columns`] order.
+    pub fn table(&self) -> Vec<f64> {
+        self.table.data.clone()
+    }
+
+    /// The stick figure per exported sample, row-major: [`figure_points`] × `[x, y, z]`.
+    pub fn figure(&self) -> Vec<f64> {
+        scene::figure_rows(&self.walk)
+    }
+
+    /// Signed distance of the model ZMP to the support-area boundary per exported sample \[m\].
+    pub fn margins(&self) -> Vec<f64> {
+        self.walk
+            .export_indices()
+            .map(|k| self.walk.support_margin_m[k])
+            .collect()
+    }
+
+    /// Phase index (into `support_polygons()`) per exported sample.
+    pub fn phases(&self) -> Vec<u32> {
+        self.walk
+            .export_indices()
+            .map(|k| self.walk.phase[k] as u32)
+            .collect()
+    }
+
+    /// Support polygon per phase: `start_s, end_s, n, x0, y0, …, x7, y7` (19 values per row).
+    pub fn support_polygons(&self) -> Vec<f64> {
+        let polygons = scene::support_polygons(&self.walk);
+        let mut out = Vec::with_capacity(polygons.len() * POLYGON_STRIDE);
+        for (phase, poly) in polygons {
+            let v = poly.vertices();
+            out.extend_from_slice(&[phase.start_s, phase.end_s, v.len() as f64]);
+            out.extend(v.iter().flatten());
+            out.resize(out.len() + 2 * (8 - v.len()), 0.0);
+        }
+        out
+    }
+
+    /// The text of an export file (one of [`export_file_names`]), byte for byte the CLI's.
+    pub fn export_file(&self, name: &str) -> Result<String, js_sys::Error> {
+        let file = File::from_name(name)
+            .ok_or_else(|| js_sys::Error::new(&format!("no export file named \"{name}\"")))?;
+        Ok(file.write(&self.walk, &self.table))
+    }
+}
