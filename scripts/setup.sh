@@ -1,20 +1,86 @@
 #!/usr/bin/env bash
 # Installs what building and testing zmpwalk needs, from the package registries only.
-# Idempotent: each step checks first. Used by .ci/run and by scripts/serve.sh.
+# Idempotent: each step checks first. Used by .ci/run (all parts) and by scripts/serve.sh.
+#
+#   scripts/setup.sh                      every part
+#   scripts/setup.sh toolchain wasm-bindgen   only these parts (what serving the page needs)
+#
+# Parts: toolchain (Rust components, wasm32 target, C compiler, python3), wasm-bindgen (the CLI
+# of the exact version in Cargo.lock), browser (Debian chromium + chromium-driver), node
+# (node_modules from package-lock.json: playwright-core).
 set -euo pipefail
 cd "$(dirname "$0")/.."
 
 step() { printf '\n== setup: %s\n' "$*"; }
 
-step "Rust components and the wasm32 target"
-rustup component add rustfmt clippy >/dev/null
-rustup target list --installed | grep -qx wasm32-unknown-unknown || rustup target add wasm32-unknown-unknown
+apt_updated=false
+apt_install() {
+    if [ "$apt_updated" = false ]; then
+        apt-get update
+        apt_updated=true
+    fi
+    DEBIAN_FRONTEND=noninteractive apt-get install -y --no-install-recommends "$@"
+}
 
-step "Debian packages (C compiler)"
-missing=()
-command -v cc >/dev/null || missing+=(gcc libc6-dev)
-if [ ${#missing[@]} -gt 0 ]; then
-    apt-get update
-    DEBIAN_FRONTEND=noninteractive apt-get install -y --no-install-recommends "${missing[@]}"
-fi
-echo "ok"
+toolchain() {
+    step "Rust components and the wasm32 target"
+    rustup component add rustfmt clippy >/dev/null
+    rustup target list --installed | grep -qx wasm32-unknown-unknown || rustup target add wasm32-unknown-unknown
+
+    step "Debian packages (C compiler, python3)"
+    local missing=()
+    command -v cc >/dev/null || missing+=(gcc libc6-dev)
+    command -v python3 >/dev/null || missing+=(python3)
+    if [ ${#missing[@]} -gt 0 ]; then apt_install "${missing[@]}"; fi
+    echo "ok"
+}
+
+wasm_bindgen() {
+    # The CLI must be the exact version of the wasm-bindgen crate in Cargo.lock (a schema string
+    # is checked). `--locked` is left out on purpose: a dependency version it pins is missing
+    # from the registry.
+    step "wasm-bindgen CLI"
+    local want have
+    want=$(cargo pkgid --locked wasm-bindgen | sed 's/.*@//')
+    have=$(wasm-bindgen --version 2>/dev/null | awk '{print $2}' || true)
+    if [ "$have" != "$want" ]; then
+        cargo install wasm-bindgen-cli --version "$want"
+    fi
+    wasm-bindgen --version
+}
+
+browser() {
+    step "Debian chromium and chromium-driver"
+    local missing=()
+    command -v chromium >/dev/null || missing+=(chromium)
+    command -v chromedriver >/dev/null || missing+=(chromium-driver)
+    if [ ${#missing[@]} -gt 0 ]; then apt_install "${missing[@]}"; fi
+    chromium --version 2>/dev/null
+}
+
+node_modules() {
+    step "node packages (npm ci: playwright-core)"
+    local missing=()
+    command -v node >/dev/null || missing+=(nodejs)
+    command -v npm >/dev/null || missing+=(npm)
+    if [ ${#missing[@]} -gt 0 ]; then apt_install "${missing[@]}"; fi
+    local want have
+    want=$(node -p 'require("./package.json").devDependencies["playwright-core"]')
+    have=$(node -p 'require("./node_modules/playwright-core/package.json").version' 2>/dev/null || true)
+    if [ "$have" != "$want" ]; then
+        npm ci --no-audit --no-fund
+    fi
+    echo "playwright-core $want"
+}
+
+parts=("$@")
+[ ${#parts[@]} -gt 0 ] || parts=(toolchain wasm-bindgen browser node)
+for part in "${parts[@]}"; do
+    case "$part" in
+        toolchain) toolchain ;;
+        wasm-bindgen) wasm_bindgen ;;
+        browser) browser ;;
+        node) node_modules ;;
+        *) echo "setup.sh: unknown part '$part' (toolchain, wasm-bindgen, browser, node)" >&2; exit 2 ;;
+    esac
+done

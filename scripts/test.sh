@@ -1,5 +1,6 @@
 #!/usr/bin/env bash
-# The one test command: formatting, lints, docs, every test, and the WebAssembly build.
+# The one test command: formatting, lints, docs, native tests, the WebAssembly build, the binding's
+# tests in headless Chromium and the page's end-to-end tests.
 set -euo pipefail
 cd "$(dirname "$0")/.."
 
@@ -20,5 +21,12 @@ RUSTDOCFLAGS="-D warnings" cargo doc --locked --no-deps
 step "cargo test (native)"
 cargo test --locked
 
-step "wasm32 build"
-cargo build --locked --release --target wasm32-unknown-unknown --lib
+step "wasm32 build and wasm-bindgen (web/pkg)"
+bash scripts/build-web.sh
+
+step "wasm-bindgen-test: the binding in headless Chromium"
+CARGO_TARGET_WASM32_UNKNOWN_UNKNOWN_RUNNER=wasm-bindgen-test-runner \
+    cargo test --locked --target wasm32-unknown-unknown --test web
+
+step "end-to-end: the playground in headless Chromium (playwright-core)"
+node --test tests/e2e/

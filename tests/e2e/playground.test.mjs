@@ -1,0 +1,310 @@
+// End-to-end tests of the playground (web/) in Debian's Chromium, driven by playwright-core and
+// run by `node --test tests/e2e/` (scripts/test.sh, after scripts/build-web.sh built web/pkg).
+// A static server for web/ runs in this process on a free loopback port. Every test fails on a
+// page error, a console error or a request that leaves the page's own origin. Screenshots of the
+// default view go to test-output/.
+import { after, before, test } from 'node:test';
+import assert from 'node:assert/strict';
+import { execFileSync } from 'node:child_process';
+import fs from 'node:fs/promises';
+import http from 'node:http';
+import os from 'node:os';
+import path from 'node:path';
+import { fileURLToPath } from 'node:url';
+import { chromium } from 'playwright-core';
+
+const ROOT = path.resolve(path.dirname(fileURLToPath(import.meta.url)), '../..');
+const WEB = path.join(ROOT, 'web');
+const OUTPUT = path.join(ROOT, 'test-output');
+const MIME = {
+  '.html': 'text/html; charset=utf-8',
+  '.js': 'text/javascript; charset=utf-8',
+  '.css': 'text/css; charset=utf-8',
+  '.wasm': 'application/wasm',
+  '.svg': 'image/svg+xml',
+  '.json': 'application/json',
+};
+const CHROMIUM_ARGS = [
+  '--disable-gpu',
+  '--disable-quic',
+  '--no-first-run',
+  '--disable-background-networking',
+  '--disable-component-update',
+  '--disable-sync',
+];
+
+let server;
+let origin;
+let browser;
+let context;
+let page;
+let problems = [];
+let tmp;
+
+function serve() {
+  return http.createServer(async (req, res) => {
+    const url = new URL(req.url, 'http://localhost');
+    const file = path.join(WEB, decodeURIComponent(url.pathname === '/' ? '/index.html' : url.pathname));
+    if (!file.startsWith(WEB + path.sep)) {
+      res.writeHead(403).end();
+      return;
+    }
+    try {
+      const body = await fs.readFile(file);
+      res.writeHead(200, { 'content-type': MIME[path.extname(file)] ?? 'application/octet-stream' });
+      res.end(body);
+    } catch {
+      res.writeHead(404).end('not found');
+    }
+  });
+}
+
+/** A new page in `ctx` that records errors and foreign requests into `problems`. */
+async function watchedPage(ctx) {
+  const p = await ctx.newPage();
+  p.on('pageerror', (e) => problems.push(`pageerror: ${e.message}`));
+  p.on('console', (m) => m.type() === 'error' && problems.push(`console error: ${m.text()}`));
+  p.on('request', (r) => !r.url().startsWith(origin) && problems.push(`request outside the page: ${r.url()}`));
+  return p;
+}
+
+async function open(p, hash = '') {
+  await p.goto(`${origin}/${hash}`);
+  await p.waitForSelector('body[data-ready="true"]', { timeout: 15000 });
+}
+
+const summary = (p, key) => p.textContent(`#summary dd[data-key="${key}"]`);
+const planJson = (p) => p.evaluate(() => window.playground.planJson());
+
+/** Page coordinates of a ground point (m) in the editor. */
+const at = (p, x, y) => p.evaluate(([x, y]) => window.playground.clientPoint(x, y), [x, y]);
+
+/** RGBA of the editor canvas's device pixel under a ground point. */
+async function editorPixel(p, x, y) {
+  return p.evaluate(([x, y]) => {
+    const { editor } = window.playground;
+    const [px, py] = editor.toScreen(x, y);
+    const dpr = window.devicePixelRatio || 1;
+    const ctx = editor.canvas.getContext('2d');
+    return Array.from(ctx.getImageData(Math.round(px * dpr), Math.round(py * dpr), 1, 1).data);
+  }, [x, y]);
+}
+
+/** How many pixels of a canvas are within `tol` of a colour. */
+async function countColour(p, id, [r, g, b], tol = 40) {
+  return p.evaluate(([id, r, g, b, tol]) => {
+    const c = document.getElementById(id);
+    const d = c.getContext('2d').getImageData(0, 0, c.width, c.height).data;
+    let n = 0;
+    for (let i = 0; i < d.length; i += 4) {
+      if (Math.abs(d[i] - r) + Math.abs(d[i + 1] - g) + Math.abs(d[i + 2] - b) < tol && d[i + 3] > 200) n++;
+    }
+    return n;
+  }, [id, r, g, b, tol]);
+}
+
+/** Waits for the next two animation frames, so the canvases show the latest state. */
+const drawn = (p) => p.evaluate(() => new Promise((r) => requestAnimationFrame(() => requestAnimationFrame(r))));
+
+before(async () => {
+  await fs.access(path.join(WEB, 'pkg', 'zmpwalk_bg.wasm')).catch(() => {
+    throw new Error('web/pkg is missing: run scripts/build-web.sh first');
+  });
+  await fs.mkdir(OUTPUT, { recursive: true });
+  tmp = await fs.mkdtemp(path.join(os.tmpdir(), 'zmpwalk-e2e-'));
+  server = serve();
+  await new Promise((resolve) => server.listen(0, '127.0.0.1', resolve));
+  origin = `http://127.0.0.1:${server.address().port}`;
+  const executablePath = execFileSync('sh', ['-c', 'command -v chromium'], { encoding: 'utf8' }).trim();
+  browser = await chromium.launch({ executablePath, args: CHROMIUM_ARGS });
+  context = await browser.newContext({ viewport: { width: 1280, height: 800 }, acceptDownloads: true });
+  page = await watchedPage(context);
+});
+
+after(async () => {
+  await browser?.close();
+  await new Promise((resolve) => server?.close(resolve));
+  if (tmp) await fs.rm(tmp, { recursive: true, force: true });
+});
+
+function assertNoProblems() {
+  const found = problems;
+  problems = [];
+  assert.deepEqual(found, []);
+}
+
+test('the default walk loads and is drawn', async () => {
+  await open(page);
+  assert.equal(await summary(page, 'footprints'), '11 (9 steps)');
+  assert.equal(await summary(page, 'duration'), '7.500 s');
+  assert.match(await summary(page, 'margin'), /inside the support area/);
+  await drawn(page);
+  // Inside footprint 0 (right, at x 0, y −0.04) away from the paths: the right foot's red.
+  const [r0, g0, b0] = await editorPixel(page, -0.035, -0.058);
+  assert.ok(r0 > g0 + 40 && r0 > b0 + 40, `footprint 0 pixel ${[r0, g0, b0]}`);
+  // Inside footprint 1 (left, at x 0, y 0.04): the left foot's blue.
+  const [r1, g1, b1] = await editorPixel(page, -0.035, 0.058);
+  assert.ok(b1 > r1 + 40 && b1 > g1, `footprint 1 pixel ${[r1, g1, b1]}`);
+  // The COM path (#6c3483) in the top view, the model ZMP (#1e8449) in the plots, the right
+  // leg (#c0392b) in the stick figure.
+  assert.ok((await countColour(page, 'editor', [0x6c, 0x34, 0x83])) > 300, 'COM path drawn');
+  assert.ok((await countColour(page, 'plots', [0x1e, 0x84, 0x49])) > 300, 'model ZMP plotted');
+  assert.ok((await countColour(page, 'figure', [0xc0, 0x39, 0x2b])) > 100, 'stick figure drawn');
+  // The comparison table fills in a moment after planning.
+  await page.waitForSelector('#compare tbody tr[data-controller="exact"]');
+  assert.equal(await page.locator('#compare tbody tr').count(), 3);
+  await page.screenshot({ path: path.join(OUTPUT, 'playground-default.png') });
+  await page.screenshot({ path: path.join(OUTPUT, 'playground-default-full.png'), fullPage: true });
+  assertNoProblems();
+});
+
+test('add, drag and delete a footprint by mouse; undo and redo', async () => {
+  // Add: a click on empty ground ahead of the final stance appends a left footprint.
+  const [ax, ay] = await at(page, 0.45, 0.04);
+  await page.mouse.click(ax, ay);
+  assert.equal(await summary(page, 'footprints'), '12 (10 steps)');
+  assert.equal(await summary(page, 'duration'), '8.100 s');
+  let plan = JSON.parse(await planJson(page));
+  assert.deepEqual(plan.footprints.at(-1), { side: 'left', x_m: 0.45, y_m: 0.04 });
+  // The walk ends with the COM between the last two footprints (0.4, −0.04) and (0.45, 0.04).
+  const comEnd = async () => (await summary(page, 'com-end')).match(/-?\d+\.\d+/g).map(Number);
+  let [cx, cy] = await comEnd();
+  assert.ok(Math.abs(cx - 0.425) < 2e-3 && Math.abs(cy) < 2e-3, `COM end ${cx}, ${cy}`);
+
+  // Drag it 2 cm forward and 2 cm left.
+  await page.mouse.move(ax, ay);
+  await page.mouse.down();
+  const [bx, by] = await at(page, 0.47, 0.06);
+  await page.mouse.move(bx, by, { steps: 8 });
+  await page.mouse.up();
+  plan = JSON.parse(await planJson(page));
+  assert.deepEqual(plan.footprints.at(-1), { side: 'left', x_m: 0.47, y_m: 0.06 });
+  assert.equal(await page.inputValue('#sel-x'), '0.47');
+  [cx, cy] = await comEnd();
+  assert.ok(Math.abs(cx - 0.435) < 2e-3 && Math.abs(cy - 0.01) < 2e-3, `COM end ${cx}, ${cy}`);
+
+  // Delete it with the keyboard (it is selected).
+  await page.keyboard.press('Delete');
+  assert.equal(await summary(page, 'footprints'), '11 (9 steps)');
+  assert.equal(await summary(page, 'duration'), '7.500 s');
+
+  // Undo brings it back where it was dragged; redo deletes it again; undo once more.
+  await page.keyboard.press('Control+z');
+  assert.equal(await summary(page, 'footprints'), '12 (10 steps)');
+  assert.deepEqual(JSON.parse(await planJson(page)).footprints.at(-1), { side: 'left', x_m: 0.47, y_m: 0.06 });
+  await page.keyboard.press('Control+Shift+z');
+  assert.equal(await summary(page, 'footprints'), '11 (9 steps)');
+  await page.keyboard.press('Control+z');
+  assert.equal(await summary(page, 'footprints'), '12 (10 steps)');
+  assertNoProblems();
+});
+
+test('a refused edit highlights the footprint and keeps the last valid walk', async () => {
+  const before = await planJson(page);
+  // Select footprint 3 (left, at x 0.1, y 0.04) and move it right of the right foot.
+  const [x, y] = await at(page, 0.1, 0.055);
+  await page.mouse.click(x, y);
+  assert.equal(await page.textContent('#selection-title'), 'footprint 3 (left)');
+  await page.fill('#sel-y', '-0.06');
+  await page.waitForSelector('#error:not([hidden])');
+  const error = await page.textContent('#error');
+  assert.match(error, /^footprints\[3\] \(left, y -0\.06 m\) must be left of footprints\[2\]/);
+  assert.match(error, /footprint 3 highlighted/);
+  assert.match(await summary(page, 'stale'), /last valid walk/);
+  await drawn(page);
+  // The refused footprint is drawn in the error red, at its new place.
+  const [r, g, b] = await editorPixel(page, 0.13, -0.075);
+  assert.ok(r > 200 && g < 140 && b < 140, `highlighted footprint pixel ${[r, g, b]}`);
+  // The last valid walk is still drawn: the COM path is on the canvas.
+  assert.ok((await countColour(page, 'editor', [0x6c, 0x34, 0x83])) > 300, 'COM path still drawn');
+  await page.click('#undo');
+  await page.waitForSelector('#error[hidden]', { state: 'attached' });
+  assert.equal(await planJson(page), before);
+  await page.keyboard.press('Escape');
+  assertNoProblems();
+});
+
+test('every setting re-plans at once', async () => {
+  await page.selectOption('#set-controller-kind', 'exact');
+  assert.equal(await summary(page, 'controller'), 'exact');
+  assert.match(await summary(page, 'zmp-error'), /^x 0\.000 mm, y 0\.000 mm$/);
+  await page.waitForSelector('#compare tbody tr.current[data-controller="exact"]');
+  await page.fill('#set-timing-single_support_s', '0.6');
+  assert.equal(await summary(page, 'duration'), '9.100 s');
+  await page.fill('#set-timing-single_support_s', '0.5');
+  await page.selectOption('#set-controller-kind', 'preview');
+  assert.equal(await summary(page, 'duration'), '8.100 s');
+  assert.equal(await summary(page, 'controller'), 'preview');
+  assertNoProblems();
+});
+
+test('a bad import says why and keeps the plan', async () => {
+  const before = await planJson(page);
+  await page.setInputFiles('#import', {
+    name: 'bad.json',
+    mimeType: 'application/json',
+    buffer: Buffer.from('{"robot": {"shin_m": 0.1}}'),
+  });
+  await page.waitForSelector('#status:not([hidden])');
+  const status = await page.textContent('#status');
+  assert.match(status, /^Import of bad\.json refused, the current plan is unchanged: plan JSON: robot\.shin_m: unknown field `shin_m`/);
+  assert.equal(await planJson(page), before);
+  assert.equal(await summary(page, 'footprints'), '12 (10 steps)');
+  assertNoProblems();
+});
+
+test('a reload and the shared link keep the edited plan', async () => {
+  const edited = await planJson(page);
+  await page.reload();
+  await page.waitForSelector('body[data-ready="true"]');
+  assert.equal(await planJson(page), edited);
+  assert.equal(await summary(page, 'footprints'), '12 (10 steps)');
+  // The link alone (another browser profile, nothing stored) opens the same plan.
+  const link = page.url();
+  assert.match(link, /#plan=[A-Za-z0-9_-]+$/);
+  const other = await browser.newContext({ viewport: { width: 1280, height: 800 } });
+  const p = await watchedPage(other);
+  await p.goto(link);
+  await p.waitForSelector('body[data-ready="true"]');
+  assert.equal(await planJson(p), edited);
+  await other.close();
+  assertNoProblems();
+});
+
+test('the downloaded files equal the CLI files for the same plan', async () => {
+  const plan = await page.evaluate(() => window.playground.app.planned.plan_json());
+  const planFile = path.join(tmp, 'plan.json');
+  await fs.writeFile(planFile, plan);
+  execFileSync('cargo', ['build', '--release', '--locked', '--quiet', '--bin', 'zmpwalk'], { cwd: ROOT, stdio: 'inherit' });
+  const cliOut = path.join(tmp, 'cli');
+  execFileSync(path.join(ROOT, 'target', 'release', 'zmpwalk'), ['plan', planFile, '--out', cliOut], { cwd: ROOT });
+  for (const name of ['joints.csv', 'result.json']) {
+    const [download] = await Promise.all([page.waitForEvent('download'), page.click(`#downloads button[data-file="${name}"]`)]);
+    assert.equal(download.suggestedFilename(), name);
+    const saved = path.join(tmp, `page-${name}`);
+    await download.saveAs(saved);
+    const [fromPage, fromCli] = await Promise.all([fs.readFile(saved), fs.readFile(path.join(cliOut, name))]);
+    assert.ok(fromPage.length > 1000, `${name}: ${fromPage.length} bytes`);
+    assert.ok(fromPage.equals(fromCli), `${name}: the page's ${fromPage.length} bytes differ from the CLI's ${fromCli.length}`);
+  }
+  assertNoProblems();
+});
+
+test('a broken plan in the link or in storage opens the default walk with a message', async () => {
+  const ctx = await browser.newContext({ viewport: { width: 1280, height: 800 } });
+  const p = await watchedPage(ctx);
+  await open(p, '#plan=not-a-plan');
+  assert.match(await p.textContent('#status'), /^The plan in the link could not be opened \(.+\); showing the default walk\.$/);
+  assert.equal(await summary(p, 'footprints'), '11 (9 steps)');
+  await ctx.close();
+
+  const ctx2 = await browser.newContext({ viewport: { width: 1280, height: 800 } });
+  const p2 = await watchedPage(ctx2);
+  await open(p2);
+  await p2.evaluate(() => localStorage.setItem('zmpwalk.plan', '{"footprints": 3}'));
+  await open(p2); // no hash: the stored plan is opened
+  assert.match(await p2.textContent('#status'), /^The plan in the browser storage could not be opened \(plan JSON: footprints: invalid type/);
+  assert.equal(await summary(p2, 'footprints'), '11 (9 steps)');
+  await ctx2.close();
+  assertNoProblems();
+});

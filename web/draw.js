@@ -1,0 +1,155 @@
+// Canvas helpers shared by the editor, the plots and the stick figure: device-pixel sizing,
+// colours, and drawing an axis whose round ticks come from Rust (nice_axis).
+import { nice_axis } from './pkg/zmpwalk.js';
+
+export const COLORS = {
+  right: '#c0392b',
+  left: '#2471a3',
+  zmpRef: '#e67e22',
+  zmp: '#1e8449',
+  com: '#6c3483',
+  support: 'rgba(30, 132, 73, 0.16)',
+  supportEdge: 'rgba(30, 132, 73, 0.7)',
+  grid: '#eceef1',
+  gridMajor: '#d5d9de',
+  axis: '#59636e',
+  text: '#1f2328',
+  bad: '#e00000',
+  cursor: '#111',
+};
+
+/** Sizes the canvas's backing store to its CSS box at the device pixel ratio. */
+export function fitCanvas(canvas) {
+  const dpr = window.devicePixelRatio || 1;
+  const w = canvas.clientWidth;
+  const h = canvas.clientHeight;
+  if (canvas.width !== Math.round(w * dpr) || canvas.height !== Math.round(h * dpr)) {
+    canvas.width = Math.round(w * dpr);
+    canvas.height = Math.round(h * dpr);
+  }
+  const ctx = canvas.getContext('2d');
+  ctx.setTransform(dpr, 0, 0, dpr, 0, 0);
+  return { ctx, w, h };
+}
+
+/** Round ticks over [lo, hi]: { min, max, step } from Rust. */
+export function axis(lo, hi, maxTicks) {
+  const [min, max, step] = nice_axis(lo, hi, maxTicks);
+  return { min, max, step };
+}
+
+/** Tick values of an axis (min, min + step, … max). */
+export function ticks(a) {
+  const n = Math.round((a.max - a.min) / a.step);
+  return Array.from({ length: n + 1 }, (_, i) => a.min + i * a.step);
+}
+
+/** A tick label with as many decimals as the step needs. */
+export function tickLabel(v, step) {
+  const decimals = Math.max(0, Math.ceil(-Math.log10(step) - 1e-9));
+  return (Math.abs(v) < step / 2 ? 0 : v).toFixed(decimals);
+}
+
+/** Strokes a polyline of n points given by x(i), y(i) in pixels. */
+export function polyline(ctx, n, x, y) {
+  ctx.beginPath();
+  for (let i = 0; i < n; i++) {
+    if (i === 0) ctx.moveTo(x(i), y(i));
+    else ctx.lineTo(x(i), y(i));
+  }
+  ctx.stroke();
+}
+
+/** A plot frame: rectangle in pixels plus the data axes, with metre/second → pixel maps. */
+export class Frame {
+  constructor(rect, xAxis, yAxis) {
+    this.rect = rect;
+    this.xAxis = xAxis;
+    this.yAxis = yAxis;
+  }
+  px(x) {
+    const { left, width } = this.rect;
+    return left + ((x - this.xAxis.min) / (this.xAxis.max - this.xAxis.min)) * width;
+  }
+  py(y) {
+    const { top, height } = this.rect;
+    return top + height - ((y - this.yAxis.min) / (this.yAxis.max - this.yAxis.min)) * height;
+  }
+  /** Data x of a pixel column. */
+  x(px) {
+    const { left, width } = this.rect;
+    return this.xAxis.min + ((px - left) / width) * (this.xAxis.max - this.xAxis.min);
+  }
+  contains(px, py) {
+    const r = this.rect;
+    return px >= r.left && px <= r.left + r.width && py >= r.top && py <= r.top + r.height;
+  }
+  /** Grid, tick labels and axis titles. */
+  drawAxes(ctx, xTitle, yTitle) {
+    const r = this.rect;
+    ctx.save();
+    ctx.font = '11px system-ui, sans-serif';
+    ctx.lineWidth = 1;
+    ctx.fillStyle = COLORS.axis;
+    ctx.strokeStyle = COLORS.grid;
+    ctx.textAlign = 'center';
+    ctx.textBaseline = 'top';
+    for (const t of ticks(this.xAxis)) {
+      const x = Math.round(this.px(t)) + 0.5;
+      ctx.beginPath();
+      ctx.moveTo(x, r.top);
+      ctx.lineTo(x, r.top + r.height);
+      ctx.stroke();
+      if (xTitle !== null) ctx.fillText(tickLabel(t, this.xAxis.step), x, r.top + r.height + 3);
+    }
+    ctx.textAlign = 'right';
+    ctx.textBaseline = 'middle';
+    for (const t of ticks(this.yAxis)) {
+      const y = Math.round(this.py(t)) + 0.5;
+      ctx.strokeStyle = Math.abs(t) < this.yAxis.step / 2 ? COLORS.gridMajor : COLORS.grid;
+      ctx.beginPath();
+      ctx.moveTo(r.left, y);
+      ctx.lineTo(r.left + r.width, y);
+      ctx.stroke();
+      ctx.fillText(tickLabel(t, this.yAxis.step), r.left - 4, y);
+    }
+    ctx.strokeStyle = COLORS.axis;
+    ctx.strokeRect(r.left + 0.5, r.top + 0.5, r.width, r.height);
+    ctx.fillStyle = COLORS.text;
+    if (xTitle) {
+      ctx.textAlign = 'right';
+      ctx.textBaseline = 'top';
+      ctx.fillText(xTitle, r.left + r.width, r.top + r.height + 15);
+    }
+    ctx.save();
+    ctx.translate(r.left - 40, r.top + r.height / 2);
+    ctx.rotate(-Math.PI / 2);
+    ctx.textAlign = 'center';
+    ctx.textBaseline = 'top';
+    ctx.fillText(yTitle, 0, 0);
+    ctx.restore();
+    ctx.restore();
+  }
+}
+
+/** A legend row at (x, y): colour swatches and names; dashed entries draw a dashed swatch. */
+export function legend(ctx, x, y, entries) {
+  ctx.save();
+  ctx.font = '11px system-ui, sans-serif';
+  ctx.textBaseline = 'middle';
+  ctx.textAlign = 'left';
+  for (const { color, label, dash } of entries) {
+    ctx.strokeStyle = color;
+    ctx.lineWidth = 2;
+    ctx.setLineDash(dash || []);
+    ctx.beginPath();
+    ctx.moveTo(x, y);
+    ctx.lineTo(x + 16, y);
+    ctx.stroke();
+    ctx.setLineDash([]);
+    ctx.fillStyle = COLORS.text;
+    ctx.fillText(label, x + 20, y);
+    x += 26 + ctx.measureText(label).width;
+  }
+  ctx.restore();
+}

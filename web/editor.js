@@ -1,0 +1,323 @@
+// The top-view footprint editor: draws the footprints (sole rectangles from Rust), the ZMP
+// reference, the model ZMP, the COM path and the support area of the current phase, and turns
+// mouse gestures into edits of the plan (app.addFootprint / moveFootprint / select / commit).
+// World frame: x forward to the right of the screen, y left upwards; view = centre + px per metre.
+import { sole_rectangles } from './pkg/zmpwalk.js';
+import { COLORS, axis, ticks, tickLabel, fitCanvas, legend } from './draw.js';
+
+const DRAG_THRESHOLD_PX = 4;
+
+export class Editor {
+  constructor(canvas, app) {
+    this.canvas = canvas;
+    this.app = app;
+    this.view = { cx: 0.2, cy: 0, scale: 1200 };
+    this.gesture = null;
+    canvas.addEventListener('pointerdown', (e) => this.down(e));
+    canvas.addEventListener('pointermove', (e) => this.move(e));
+    canvas.addEventListener('pointerup', (e) => this.up(e));
+    canvas.addEventListener('pointercancel', () => this.cancel());
+    canvas.addEventListener('wheel', (e) => this.wheel(e), { passive: false });
+  }
+
+  /** Centres and scales the view on a ground area [x_min, x_max, y_min, y_max] (m). */
+  fit([x0, x1, y0, y1]) {
+    const w = this.canvas.clientWidth;
+    const h = this.canvas.clientHeight;
+    const margin = 0.06;
+    this.view.cx = (x0 + x1) / 2;
+    this.view.cy = (y0 + y1) / 2;
+    this.view.scale = Math.min(w / (x1 - x0 + 2 * margin), h / (y1 - y0 + 2 * margin));
+  }
+
+  toScreen(x, y) {
+    const { cx, cy, scale } = this.view;
+    return [this.canvas.clientWidth / 2 + (x - cx) * scale, this.canvas.clientHeight / 2 - (y - cy) * scale];
+  }
+
+  toWorld(px, py) {
+    const { cx, cy, scale } = this.view;
+    return [cx + (px - this.canvas.clientWidth / 2) / scale, cy - (py - this.canvas.clientHeight / 2) / scale];
+  }
+
+  /** Sole corners of every footprint of the plan being edited: 8 numbers per footprint. */
+  soles() {
+    const { footprints, robot } = this.app.plan;
+    const centres = new Float64Array(2 * footprints.length);
+    footprints.forEach((f, i) => {
+      centres[2 * i] = f.x_m;
+      centres[2 * i + 1] = f.y_m;
+    });
+    return sole_rectangles(centres, robot.foot_length_m, robot.foot_width_m);
+  }
+
+  /** Index of the topmost footprint whose sole contains the world point, or null. */
+  hit(x, y) {
+    const s = this.soles();
+    for (let i = s.length / 8 - 1; i >= 0; i--) {
+      const xs = [s[8 * i], s[8 * i + 2], s[8 * i + 4], s[8 * i + 6]];
+      const ys = [s[8 * i + 1], s[8 * i + 3], s[8 * i + 5], s[8 * i + 7]];
+      if (x >= Math.min(...xs) && x <= Math.max(...xs) && y >= Math.min(...ys) && y <= Math.max(...ys)) return i;
+    }
+    return null;
+  }
+
+  down(e) {
+    if (e.button !== 0) return;
+    this.canvas.focus();
+    this.canvas.setPointerCapture(e.pointerId);
+    const [x, y] = this.toWorld(e.offsetX, e.offsetY);
+    const index = this.hit(x, y);
+    const f = index === null ? null : this.app.plan.footprints[index];
+    this.gesture = {
+      start: [e.offsetX, e.offsetY],
+      moved: false,
+      editing: false,
+      index,
+      grab: f ? [x - f.x_m, y - f.y_m] : null,
+      view: { ...this.view },
+    };
+    if (index !== null) this.app.select(index);
+  }
+
+  move(e) {
+    const g = this.gesture;
+    if (!g) {
+      const [x, y] = this.toWorld(e.offsetX, e.offsetY);
+      this.canvas.style.cursor = this.hit(x, y) === null ? '' : 'grab';
+      return;
+    }
+    const dx = e.offsetX - g.start[0];
+    const dy = e.offsetY - g.start[1];
+    if (!g.moved && Math.hypot(dx, dy) < DRAG_THRESHOLD_PX) return;
+    g.moved = true;
+    if (g.index !== null) {
+      this.canvas.classList.add('dragging');
+      const [x, y] = this.toWorld(e.offsetX, e.offsetY);
+      this.app.moveFootprint(g.index, x - g.grab[0], y - g.grab[1], !g.editing);
+      g.editing = true;
+    } else {
+      this.view.cx = g.view.cx - dx / this.view.scale;
+      this.view.cy = g.view.cy + dy / this.view.scale;
+      this.app.requestDraw();
+    }
+  }
+
+  up(e) {
+    const g = this.gesture;
+    if (!g) return;
+    this.gesture = null;
+    this.canvas.classList.remove('dragging');
+    if (g.editing) {
+      this.app.commit();
+    } else if (!g.moved && g.index === null) {
+      const [x, y] = this.toWorld(e.offsetX, e.offsetY);
+      this.app.addFootprint(x, y);
+    }
+  }
+
+  cancel() {
+    if (this.gesture?.editing) this.app.commit();
+    this.gesture = null;
+    this.canvas.classList.remove('dragging');
+  }
+
+  wheel(e) {
+    e.preventDefault();
+    const [x, y] = this.toWorld(e.offsetX, e.offsetY);
+    const factor = Math.exp(-e.deltaY * 0.0015);
+    this.view.scale = Math.min(20000, Math.max(40, this.view.scale * factor));
+    // Keep the point under the cursor in place.
+    const [px, py] = this.toScreen(x, y);
+    this.view.cx += (px - e.offsetX) / this.view.scale;
+    this.view.cy -= (py - e.offsetY) / this.view.scale;
+    this.app.requestDraw();
+  }
+
+  draw() {
+    const { ctx, w, h } = fitCanvas(this.canvas);
+    ctx.clearRect(0, 0, w, h);
+    const step = this.drawGrid(ctx, w, h);
+    const walk = this.app.walk;
+    const k = this.app.row();
+    if (walk) this.drawSupport(ctx, walk, k);
+    this.drawFootprints(ctx);
+    if (walk) this.drawPaths(ctx, walk, k);
+    this.drawLabels(ctx);
+    legend(ctx, 10, 12, [
+      { color: COLORS.zmpRef, label: 'ZMP reference', dash: [5, 3] },
+      { color: COLORS.zmp, label: 'model ZMP' },
+      { color: COLORS.com, label: 'COM' },
+      { color: COLORS.supportEdge, label: 'support area now' },
+      { color: COLORS.right, label: 'right foot' },
+      { color: COLORS.left, label: 'left foot' },
+    ]);
+    this.drawScaleBar(ctx, w, h, step);
+    if (this.app.error && walk) {
+      ctx.fillStyle = COLORS.bad;
+      ctx.font = '600 12px system-ui, sans-serif';
+      ctx.textAlign = 'right';
+      ctx.fillText('plan refused: paths show the last valid walk', w - 10, 14);
+    }
+  }
+
+  drawGrid(ctx, w, h) {
+    const [x0, y1] = this.toWorld(0, 0);
+    const [x1, y0] = this.toWorld(w, h);
+    const ax = axis(x0, x1, Math.max(2, Math.floor(w / 60)));
+    const ay = { ...axis(y0, y1, Math.max(2, Math.floor(h / 60))), step: ax.step };
+    ay.min = Math.floor(y0 / ax.step) * ax.step;
+    ay.max = Math.ceil(y1 / ax.step) * ax.step;
+    ctx.save();
+    ctx.lineWidth = 1;
+    ctx.font = '10px system-ui, sans-serif';
+    ctx.fillStyle = COLORS.axis;
+    for (const t of ticks(ax)) {
+      const [px] = this.toScreen(t, 0);
+      ctx.strokeStyle = Math.abs(t) < ax.step / 2 ? COLORS.gridMajor : COLORS.grid;
+      ctx.beginPath();
+      ctx.moveTo(Math.round(px) + 0.5, 0);
+      ctx.lineTo(Math.round(px) + 0.5, h);
+      ctx.stroke();
+      ctx.textAlign = 'left';
+      ctx.fillText(tickLabel(t, ax.step), px + 2, h - 4);
+    }
+    for (const t of ticks(ay)) {
+      const [, py] = this.toScreen(0, t);
+      ctx.strokeStyle = Math.abs(t) < ax.step / 2 ? COLORS.gridMajor : COLORS.grid;
+      ctx.beginPath();
+      ctx.moveTo(0, Math.round(py) + 0.5);
+      ctx.lineTo(w, Math.round(py) + 0.5);
+      ctx.stroke();
+      ctx.textAlign = 'right';
+      ctx.fillText(tickLabel(t, ax.step), w - 4, py - 2);
+    }
+    ctx.fillStyle = COLORS.text;
+    ctx.textAlign = 'left';
+    ctx.fillText('x [m] →', 6, h - 16);
+    ctx.textAlign = 'right';
+    ctx.fillText('↑ y [m]', w - 4, 30);
+    ctx.restore();
+    return ax.step;
+  }
+
+  drawScaleBar(ctx, w, h, step) {
+    const len = step * this.view.scale;
+    const x = w - 24 - len;
+    const y = h - 22;
+    ctx.save();
+    ctx.strokeStyle = COLORS.text;
+    ctx.lineWidth = 2;
+    ctx.beginPath();
+    ctx.moveTo(x, y - 4);
+    ctx.lineTo(x, y);
+    ctx.lineTo(x + len, y);
+    ctx.lineTo(x + len, y - 4);
+    ctx.stroke();
+    ctx.fillStyle = COLORS.text;
+    ctx.font = '11px system-ui, sans-serif';
+    ctx.textAlign = 'center';
+    ctx.fillText(`${tickLabel(step, step)} m`, x + len / 2, y - 6);
+    ctx.restore();
+  }
+
+  drawSupport(ctx, walk, k) {
+    const p = walk.polygons;
+    const o = 19 * walk.phases[k];
+    const n = p[o + 2];
+    ctx.save();
+    ctx.beginPath();
+    for (let i = 0; i < n; i++) {
+      const [sx, sy] = this.toScreen(p[o + 3 + 2 * i], p[o + 4 + 2 * i]);
+      if (i === 0) ctx.moveTo(sx, sy);
+      else ctx.lineTo(sx, sy);
+    }
+    ctx.closePath();
+    ctx.fillStyle = COLORS.support;
+    ctx.fill();
+    ctx.strokeStyle = COLORS.supportEdge;
+    ctx.lineWidth = 1.5;
+    ctx.stroke();
+    ctx.restore();
+  }
+
+  drawFootprints(ctx) {
+    const { footprints } = this.app.plan;
+    const s = this.soles();
+    const bad = this.app.error?.footprint;
+    ctx.save();
+    footprints.forEach((f, i) => {
+      const color = f.side === 'left' ? COLORS.left : COLORS.right;
+      ctx.beginPath();
+      for (let c = 0; c < 4; c++) {
+        const [sx, sy] = this.toScreen(s[8 * i + 2 * c], s[8 * i + 2 * c + 1]);
+        if (c === 0) ctx.moveTo(sx, sy);
+        else ctx.lineTo(sx, sy);
+      }
+      ctx.closePath();
+      ctx.globalAlpha = 0.55;
+      ctx.fillStyle = i === bad ? COLORS.bad : color;
+      ctx.fill();
+      ctx.globalAlpha = 1;
+      ctx.lineWidth = i === this.app.selected ? 3 : 1.5;
+      ctx.strokeStyle = i === bad ? COLORS.bad : i === this.app.selected ? COLORS.text : color;
+      ctx.setLineDash(i === bad ? [4, 3] : []);
+      ctx.stroke();
+      ctx.setLineDash([]);
+    });
+    ctx.restore();
+  }
+
+  /** Footprint numbers, on top of the paths. */
+  drawLabels(ctx) {
+    ctx.save();
+    ctx.font = '600 12px system-ui, sans-serif';
+    ctx.textAlign = 'center';
+    ctx.textBaseline = 'middle';
+    ctx.lineWidth = 3;
+    ctx.strokeStyle = 'rgba(255, 255, 255, 0.85)';
+    this.app.plan.footprints.forEach((f, i) => {
+      const [cx, cy] = this.toScreen(f.x_m, f.y_m);
+      const dy = f.side === 'left' ? 12 : -12; // beside the ZMP point at the foot's centre
+      ctx.fillStyle = f.side === 'left' ? COLORS.left : COLORS.right;
+      ctx.strokeText(String(i), cx, cy + dy);
+      ctx.fillText(String(i), cx, cy + dy);
+    });
+    ctx.restore();
+  }
+
+  drawPaths(ctx, walk, k) {
+    const { table, width, rows, col } = walk;
+    const path = (cx, cy, color, dash, lineWidth) => {
+      ctx.strokeStyle = color;
+      ctx.lineWidth = lineWidth;
+      ctx.setLineDash(dash);
+      ctx.beginPath();
+      for (let i = 0; i < rows; i++) {
+        const [sx, sy] = this.toScreen(table[i * width + cx], table[i * width + cy]);
+        if (i === 0) ctx.moveTo(sx, sy);
+        else ctx.lineTo(sx, sy);
+      }
+      ctx.stroke();
+      ctx.setLineDash([]);
+    };
+    ctx.save();
+    path(col.zmp_ref_x_m, col.zmp_ref_y_m, COLORS.zmpRef, [5, 3], 2);
+    path(col.zmp_x_m, col.zmp_y_m, COLORS.zmp, [], 1.5);
+    path(col.pelvis_x_m, col.pelvis_y_m, COLORS.com, [], 2);
+    const dot = (cx, cy, color, r) => {
+      const [sx, sy] = this.toScreen(table[k * width + cx], table[k * width + cy]);
+      ctx.beginPath();
+      ctx.arc(sx, sy, r, 0, 2 * Math.PI);
+      ctx.fillStyle = color;
+      ctx.fill();
+      ctx.strokeStyle = '#fff';
+      ctx.lineWidth = 1.5;
+      ctx.stroke();
+    };
+    dot(col.zmp_ref_x_m, col.zmp_ref_y_m, COLORS.zmpRef, 4);
+    dot(col.zmp_x_m, col.zmp_y_m, COLORS.zmp, 4);
+    dot(col.pelvis_x_m, col.pelvis_y_m, COLORS.com, 5);
+    ctx.restore();
+  }
+}

@@ -1,0 +1,133 @@
+// The stick figure: side (x–z, seen from the robot's right) and front (y–z, seen from ahead)
+// views of the pelvis, hips, knees, ankles and soles from forward kinematics, and the model ZMP
+// on the ground, at the current time. Each view follows the pelvis; both share one scale.
+import { COLORS, axis, fitCanvas, ticks, tickLabel } from './draw.js';
+
+export class Figure {
+  constructor(canvas, app) {
+    this.canvas = canvas;
+    this.app = app;
+  }
+
+  draw() {
+    const { ctx, w, h } = fitCanvas(this.canvas);
+    ctx.clearRect(0, 0, w, h);
+    const walk = this.app.walk;
+    if (!walk) return;
+    const k = this.app.row();
+    const { figure, fstride, pt, summary } = walk;
+    const p = (name) => {
+      const o = k * fstride + pt[name];
+      return [figure[o], figure[o + 1], figure[o + 2]];
+    };
+    const top = 18;
+    const ground = h - 24;
+    const scale = (ground - top) / (summary.bounds.height_m + 0.02);
+    const views = [
+      { title: 'side (x–z)', axis: 0, left: 0, near: 'r', far: 'l' },
+      { title: 'front (y–z)', axis: 1, left: w / 2, near: 'r', far: 'l' },
+    ];
+    for (const v of views) {
+      const vw = w / 2;
+      const centre = p('pelvis')[v.axis];
+      // Front view: seen from ahead, the robot's left (+y) is on the viewer's right.
+      const sx = (q) => v.left + vw / 2 + (q[v.axis] - centre) * scale;
+      const sy = (q) => ground - q[2] * scale;
+      ctx.save();
+      ctx.beginPath();
+      ctx.rect(v.left, 0, vw, h);
+      ctx.clip();
+      this.drawGround(ctx, v, vw, ground, centre, scale);
+      const legs = v.axis === 0 ? [v.far, v.near] : ['r', 'l'];
+      for (const side of legs) {
+        const color = side === 'l' ? COLORS.left : COLORS.right;
+        const faded = v.axis === 0 && side === v.far;
+        const chain = [`${side}_hip`, `${side}_knee`, `${side}_ankle`].map(p);
+        const sole = v.axis === 0 ? [`${side}_heel`, `${side}_toe`].map(p) : [`${side}_sole_right`, `${side}_sole_left`].map(p);
+        ctx.globalAlpha = faded ? 0.5 : 1;
+        ctx.strokeStyle = color;
+        ctx.lineWidth = 4;
+        ctx.lineCap = 'round';
+        ctx.lineJoin = 'round';
+        ctx.beginPath();
+        chain.forEach((q, i) => (i === 0 ? ctx.moveTo(sx(q), sy(q)) : ctx.lineTo(sx(q), sy(q))));
+        ctx.stroke();
+        ctx.lineWidth = 3;
+        ctx.beginPath();
+        ctx.moveTo(sx(sole[0]), sy(sole[0]));
+        ctx.lineTo(sx(chain[2]), sy(chain[2]));
+        ctx.lineTo(sx(sole[1]), sy(sole[1]));
+        ctx.closePath();
+        ctx.stroke();
+        ctx.fillStyle = '#fff';
+        for (const q of chain) {
+          ctx.beginPath();
+          ctx.arc(sx(q), sy(q), 2.5, 0, 2 * Math.PI);
+          ctx.fill();
+          ctx.stroke();
+        }
+        ctx.globalAlpha = 1;
+      }
+      // Pelvis: the line between the hips, and the COM at its centre.
+      const [rh, lh, pelvis] = [p('r_hip'), p('l_hip'), p('pelvis')];
+      ctx.strokeStyle = COLORS.text;
+      ctx.lineWidth = 4;
+      ctx.beginPath();
+      ctx.moveTo(sx(rh), sy(rh));
+      ctx.lineTo(sx(lh), sy(lh));
+      ctx.stroke();
+      ctx.fillStyle = COLORS.com;
+      ctx.beginPath();
+      ctx.arc(sx(pelvis), sy(pelvis), 5, 0, 2 * Math.PI);
+      ctx.fill();
+      const zmp = p('zmp');
+      ctx.fillStyle = COLORS.zmp;
+      ctx.beginPath();
+      ctx.moveTo(sx(zmp), sy(zmp) - 1);
+      ctx.lineTo(sx(zmp) - 6, sy(zmp) + 9);
+      ctx.lineTo(sx(zmp) + 6, sy(zmp) + 9);
+      ctx.closePath();
+      ctx.fill();
+      ctx.fillStyle = COLORS.text;
+      ctx.font = '600 11px system-ui, sans-serif';
+      ctx.textAlign = 'left';
+      ctx.fillText(v.title, v.left + 6, 12);
+      ctx.restore();
+    }
+    ctx.strokeStyle = COLORS.grid;
+    ctx.beginPath();
+    ctx.moveTo(w / 2 + 0.5, 0);
+    ctx.lineTo(w / 2 + 0.5, h);
+    ctx.stroke();
+    ctx.fillStyle = COLORS.axis;
+    ctx.font = '11px system-ui, sans-serif';
+    ctx.textAlign = 'right';
+    ctx.fillText('▲ model ZMP  ● COM', w - 6, 12);
+  }
+
+  /** Ground line with metric ticks, so the motion shows against it. */
+  drawGround(ctx, v, vw, ground, centre, scale) {
+    const lo = centre - vw / 2 / scale;
+    const hi = centre + vw / 2 / scale;
+    const a = axis(lo, hi, Math.max(2, Math.floor(vw / 50)));
+    ctx.strokeStyle = COLORS.axis;
+    ctx.lineWidth = 1;
+    ctx.beginPath();
+    ctx.moveTo(v.left, ground + 0.5);
+    ctx.lineTo(v.left + vw, ground + 0.5);
+    ctx.stroke();
+    ctx.fillStyle = COLORS.axis;
+    ctx.font = '10px system-ui, sans-serif';
+    ctx.textAlign = 'center';
+    for (const t of ticks(a)) {
+      const x = v.left + vw / 2 + (t - centre) * scale;
+      ctx.beginPath();
+      ctx.moveTo(x, ground);
+      ctx.lineTo(x, ground + 4);
+      ctx.stroke();
+      ctx.fillText(tickLabel(t, a.step), x, ground + 14);
+    }
+    ctx.textAlign = 'right';
+    ctx.fillText(v.axis === 0 ? 'x [m]' : 'y [m]', v.left + vw - 4, ground - 4);
+  }
+}

@@ -1,0 +1,133 @@
+// Time plots (the paper's Figs. 4, 5, 12–17): x and y of the ZMP reference, the model ZMP and the
+// COM, and the ten joint angles, against time, with the time cursor shared with the animation.
+// The curves are drawn once per plan into an off-screen canvas; each frame adds the cursor.
+import { COLORS, Frame, axis, fitCanvas, legend, polyline } from './draw.js';
+
+const JOINT_COLORS = {
+  hip_roll: '#1f77b4',
+  hip_pitch: '#ff7f0e',
+  knee: '#2ca02c',
+  ankle_pitch: '#9467bd',
+  ankle_roll: '#8c564b',
+};
+const LEFT_DASH = [5, 3];
+
+export class Plots {
+  constructor(canvas, app) {
+    this.canvas = canvas;
+    this.app = app;
+    this.cache = null;
+    this.frames = [];
+    const scrub = (e) => {
+      const frame = this.frames.find((f) => f.contains(e.offsetX, e.offsetY)) || this.frames[0];
+      if (frame) this.app.setTime(frame.x(e.offsetX));
+    };
+    canvas.addEventListener('pointerdown', (e) => {
+      canvas.setPointerCapture(e.pointerId);
+      this.scrubbing = true;
+      scrub(e);
+    });
+    canvas.addEventListener('pointermove', (e) => this.scrubbing && scrub(e));
+    canvas.addEventListener('pointerup', () => (this.scrubbing = false));
+  }
+
+  /** Forget the drawn curves (new walk). */
+  invalidate() {
+    this.cache = null;
+  }
+
+  draw() {
+    const { ctx, w, h } = fitCanvas(this.canvas);
+    const walk = this.app.walk;
+    ctx.clearRect(0, 0, w, h);
+    if (!walk) return;
+    const dpr = window.devicePixelRatio || 1;
+    if (!this.cache || this.cache.width !== this.canvas.width || this.cache.height !== this.canvas.height) {
+      this.cache = document.createElement('canvas');
+      this.cache.width = this.canvas.width;
+      this.cache.height = this.canvas.height;
+      const c = this.cache.getContext('2d');
+      c.setTransform(dpr, 0, 0, dpr, 0, 0);
+      this.drawCurves(c, w, h, walk);
+    }
+    ctx.drawImage(this.cache, 0, 0, w, h);
+    const t = this.app.t;
+    ctx.save();
+    ctx.strokeStyle = COLORS.cursor;
+    ctx.lineWidth = 1;
+    for (const f of this.frames) {
+      const x = Math.round(f.px(t)) + 0.5;
+      ctx.beginPath();
+      ctx.moveTo(x, f.rect.top);
+      ctx.lineTo(x, f.rect.top + f.rect.height);
+      ctx.stroke();
+    }
+    ctx.restore();
+  }
+
+  drawCurves(ctx, w, h, walk) {
+    const { table, width, rows, col, summary } = walk;
+    const b = summary.bounds;
+    const left = 58;
+    const right = 10;
+    const legendH = 18;
+    const ticksH = 16;
+    const titleH = 14;
+    const panelH = (h - titleH) / 3;
+    const tAxis = axis(0, summary.duration_s, Math.max(4, Math.floor((w - left) / 55)));
+    const value = (c) => (i) => table[i * width + c];
+    const time = value(col.t_s);
+    const panels = [
+      { range: b.x_m, title: 'x [m]', axis: 'x' },
+      { range: b.y_m, title: 'y [m]', axis: 'y' },
+      { range: b.joints_rad, title: 'joint angle [rad]' },
+    ];
+    this.frames = panels.map((p, n) => {
+      const top = n * panelH + legendH;
+      const rect = { left, top, width: w - left - right, height: panelH - legendH - ticksH };
+      return new Frame(rect, tAxis, axis(p.range[0], p.range[1], Math.max(2, Math.floor(rect.height / 28))));
+    });
+    panels.forEach((p, n) => {
+      const f = this.frames[n];
+      f.drawAxes(ctx, n === 2 ? 't [s]' : '', p.title);
+      ctx.save();
+      ctx.beginPath();
+      ctx.rect(f.rect.left, f.rect.top, f.rect.width, f.rect.height);
+      ctx.clip();
+      const x = (i) => f.px(time(i));
+      const line = (c, color, dash, lw) => {
+        ctx.strokeStyle = color;
+        ctx.lineWidth = lw;
+        ctx.setLineDash(dash);
+        polyline(ctx, rows, x, (i) => f.py(table[i * width + c]));
+        ctx.setLineDash([]);
+      };
+      if (p.axis) {
+        line(col[`zmp_ref_${p.axis}_m`], COLORS.zmpRef, [5, 3], 2);
+        line(col[`zmp_${p.axis}_m`], COLORS.zmp, [], 1.5);
+        line(col[`pelvis_${p.axis}_m`], COLORS.com, [], 1.5);
+      } else {
+        for (const side of ['r', 'l']) {
+          for (const [joint, color] of Object.entries(JOINT_COLORS)) {
+            line(col[`${side}_${joint}_rad`], color, side === 'l' ? LEFT_DASH : [], 1.3);
+          }
+        }
+      }
+      ctx.restore();
+      const ly = f.rect.top - legendH / 2;
+      if (p.axis) {
+        legend(ctx, left, ly, [
+          { color: COLORS.zmpRef, label: `ZMP reference ${p.axis}`, dash: [5, 3] },
+          { color: COLORS.zmp, label: `model ZMP ${p.axis}` },
+          { color: COLORS.com, label: `COM ${p.axis}` },
+        ]);
+      } else {
+        legend(ctx, left, ly, [
+          ...Object.entries(JOINT_COLORS).map(([joint, color]) => ({ color, label: joint.replace('_', ' ') })),
+          { color: COLORS.axis, label: 'right leg' },
+          { color: COLORS.axis, label: 'left leg', dash: LEFT_DASH },
+        ]);
+      }
+    });
+  }
+}
