@@ -12,8 +12,8 @@ cargo fmt --check
 step "cargo clippy (native, all targets)"
 cargo clippy --locked --all-targets -- -D warnings
 
-step "cargo clippy (wasm32 library)"
-cargo clippy --locked --target wasm32-unknown-unknown --lib -- -D warnings
+step "cargo clippy (wasm32 library and its browser test)"
+cargo clippy --locked --target wasm32-unknown-unknown --lib --test web -- -D warnings
 
 step "cargo doc"
 RUSTDOCFLAGS="-D warnings" cargo doc --locked --no-deps

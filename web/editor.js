@@ -140,8 +140,8 @@ export class Editor {
     const step = this.drawGrid(ctx, w, h);
     const walk = this.app.walk;
     const k = this.app.row();
-    if (walk) this.drawSupport(ctx, walk, k);
     this.drawFootprints(ctx);
+    if (walk) this.drawSupport(ctx, walk, k);
     if (walk) this.drawPaths(ctx, walk, k);
     this.drawLabels(ctx);
     legend(ctx, 10, 12, [
@@ -195,8 +195,7 @@ export class Editor {
     ctx.fillStyle = COLORS.text;
     ctx.textAlign = 'left';
     ctx.fillText('x [m] →', 6, h - 16);
-    ctx.textAlign = 'right';
-    ctx.fillText('↑ y [m]', w - 4, 30);
+    ctx.fillText('↑ y [m]', 6, 30);
     ctx.restore();
     return ax.step;
   }
@@ -236,7 +235,7 @@ export class Editor {
     ctx.fillStyle = COLORS.support;
     ctx.fill();
     ctx.strokeStyle = COLORS.supportEdge;
-    ctx.lineWidth = 1.5;
+    ctx.lineWidth = 2.5;
     ctx.stroke();
     ctx.restore();
   }

@@ -85,7 +85,7 @@ export class Plots {
     this.frames = panels.map((p, n) => {
       const top = n * panelH + legendH;
       const rect = { left, top, width: w - left - right, height: panelH - legendH - ticksH };
-      return new Frame(rect, tAxis, axis(p.range[0], p.range[1], Math.max(2, Math.floor(rect.height / 28))));
+      return new Frame(rect, tAxis, axis(p.range[0], p.range[1], Math.max(3, Math.floor(rect.height / 20))));
     });
     panels.forEach((p, n) => {
       const f = this.frames[n];

@@ -141,10 +141,10 @@ test('the default walk loads and is drawn', async () => {
   await drawn(page);
   // Inside footprint 0 (right, at x 0, y −0.04) away from the paths: the right foot's red.
   const [r0, g0, b0] = await editorPixel(page, -0.035, -0.058);
-  assert.ok(r0 > g0 + 40 && r0 > b0 + 40, `footprint 0 pixel ${[r0, g0, b0]}`);
+  assert.ok(r0 > g0 + 30 && r0 > b0 + 30, `footprint 0 pixel ${[r0, g0, b0]}`);
   // Inside footprint 1 (left, at x 0, y 0.04): the left foot's blue.
   const [r1, g1, b1] = await editorPixel(page, -0.035, 0.058);
-  assert.ok(b1 > r1 + 40 && b1 > g1, `footprint 1 pixel ${[r1, g1, b1]}`);
+  assert.ok(b1 > r1 + 30 && b1 > g1, `footprint 1 pixel ${[r1, g1, b1]}`);
   // The COM path (#6c3483) in the top view, the model ZMP (#1e8449) in the plots, the right
   // leg (#c0392b) in the stick figure.
   assert.ok((await countColour(page, 'editor', [0x6c, 0x34, 0x83])) > 300, 'COM path drawn');
