@@ -157,7 +157,7 @@ export class Editor {
       ctx.fillStyle = COLORS.bad;
       ctx.font = '600 12px system-ui, sans-serif';
       ctx.textAlign = 'right';
-      ctx.fillText('plan refused: paths show the last valid walk', w - 10, 14);
+      ctx.fillText('plan refused: paths show the last valid walk', w - 10, 32);
     }
   }
 

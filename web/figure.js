@@ -24,8 +24,8 @@ export class Figure {
     const ground = h - 24;
     const scale = (ground - top) / (summary.bounds.height_m + 0.02);
     const views = [
-      { title: 'side (x–z)', axis: 0, left: 0, near: 'r', far: 'l' },
-      { title: 'front (y–z)', axis: 1, left: w / 2, near: 'r', far: 'l' },
+      { title: 'side (x–z)', axis: 0, left: 0 },
+      { title: 'front (y–z)', axis: 1, left: w / 2 },
     ];
     for (const v of views) {
       const vw = w / 2;
@@ -38,10 +38,10 @@ export class Figure {
       ctx.rect(v.left, 0, vw, h);
       ctx.clip();
       this.drawGround(ctx, v, vw, ground, centre, scale);
-      const legs = v.axis === 0 ? [v.far, v.near] : ['r', 'l'];
-      for (const side of legs) {
+      // Seen from the right, the left leg is the far one: drawn first and faded.
+      for (const side of ['l', 'r']) {
         const color = side === 'l' ? COLORS.left : COLORS.right;
-        const faded = v.axis === 0 && side === v.far;
+        const faded = v.axis === 0 && side === 'l';
         const chain = [`${side}_hip`, `${side}_knee`, `${side}_ankle`].map(p);
         const sole = v.axis === 0 ? [`${side}_heel`, `${side}_toe`].map(p) : [`${side}_sole_right`, `${side}_sole_left`].map(p);
         ctx.globalAlpha = faded ? 0.5 : 1;

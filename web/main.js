@@ -27,6 +27,7 @@ const $ = (id) => document.getElementById(id);
 const app = {
   plan: null, // the plan being edited (may be refused)
   walk: null, // the last valid walk: arrays copied out of Rust
+  planned: null, // the PlannedWalk it was copied from (exports and plan.json come from it)
   error: null, // { message, footprint } of the refused plan being edited
   selected: null,
   t: 0,
@@ -293,6 +294,7 @@ function showPlanState() {
     err.hidden = true;
     err.textContent = '';
   }
+  $('compare-panel').classList.toggle('stale', Boolean(app.error));
   settings.show(app.plan, app.error?.message);
   showSelection();
   showSummary();

@@ -73,7 +73,7 @@ export class Settings {
     this.form = form;
     this.app = app;
     this.inputs = new Map();
-    this.snapshot = null;
+    this.typing = false; // an undo step is open for the field being typed in
     for (const group of GROUPS) {
       const fieldset = document.createElement('fieldset');
       const legend = document.createElement('legend');
@@ -113,13 +113,13 @@ export class Settings {
 
   edit(path, input) {
     const value = input.tagName === 'SELECT' ? input.value : input.value === '' ? NaN : Number(input.value);
-    this.app.change((plan) => set(plan, path, value), { undo: this.snapshot === null, persist: false });
-    this.snapshot = true;
+    this.app.change((plan) => set(plan, path, value), { undo: !this.typing, persist: false });
+    this.typing = true;
     if (input.tagName === 'SELECT') this.commit();
   }
 
   commit() {
-    this.snapshot = null;
+    this.typing = false;
     this.app.commit();
   }
 
