@@ -8,12 +8,17 @@
 //! ```
 //! `--format`, `--servo-preset` and `--flash-budget` override the plan's `export` section.
 //! Errors are one line on stderr and exit code 1; nothing is written.
+//!
+//! Native only: `cargo test --target wasm32-unknown-unknown` builds every binary of the package,
+//! and there this one is empty.
+#![cfg_attr(target_arch = "wasm32", no_main)]
+#![cfg(not(target_arch = "wasm32"))]
 
 use clap::{Parser, Subcommand};
 use std::path::{Path, PathBuf};
 use std::process::ExitCode;
 use zmpwalk::export::firmware::Firmware;
-use zmpwalk::export::{joints_csv, result_json};
+use zmpwalk::export::{Exports, File};
 use zmpwalk::kinematics::ALL_JOINT_NAMES;
 use zmpwalk::plan::{ExportFormat, ServoPreset};
 use zmpwalk::table::JointTable;
@@ -127,17 +132,12 @@ fn run(command: Command) -> Result<(), String> {
     let walk = zmpwalk::plan(&plan).map_err(|e| e.to_string())?;
     let table = JointTable::new(&walk);
     // Every file is made before any is written: an export error leaves nothing behind.
-    let firmware = Firmware::encode(&walk.plan, &table).map_err(|e| e.to_string())?;
-    let files = [
-        ("joints.csv", joints_csv(&table)),
-        ("result.json", result_json(&walk, &table)),
-        ("gait.h", firmware.gait_h()),
-        ("joints_fixed.csv", firmware.joints_fixed_csv()),
-    ];
+    let exports = Exports::new(&walk, &table).map_err(|e| e.to_string())?;
+    let files = File::ALL.map(|f| (f.name(), exports.file(f)));
     if let Some(dir) = &out {
         write_all(dir, &files)?;
     }
-    print_summary(&walk, &firmware, out.as_deref(), &files);
+    print_summary(&walk, exports.firmware(), out.as_deref(), &files);
     Ok(())
 }
 

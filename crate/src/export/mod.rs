@@ -1,18 +1,91 @@
 //! Files written for a planned walk: `joints.csv` and `result.json` here, `gait.h` and
 //! `joints_fixed.csv` in [`firmware`]. The CLI writes them and the page offers them for download;
-//! both call these functions, so the bytes are the same.
+//! both go through [`Exports`], so the bytes are the same.
 
 pub mod firmware;
 
 use crate::com::Gains;
+use crate::error::PlanError;
 use crate::plan::Plan;
 use crate::table::{COLUMNS, JointTable};
 use crate::walk::{Metrics, Walk};
+use firmware::Firmware;
 use serde::Serialize;
 use std::fmt::Write;
 
 /// `format` of `result.json`.
 pub const RESULT_FORMAT: &str = "zmpwalk-result/1";
+
+/// The files of a planned walk. [`File::ALL`] is the one list the CLI writes and the page offers
+/// for download; a new export format is a new variant here.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum File {
+    JointsCsv,
+    ResultJson,
+    GaitH,
+    JointsFixedCsv,
+}
+
+impl File {
+    pub const ALL: [File; 4] = [
+        File::JointsCsv,
+        File::ResultJson,
+        File::GaitH,
+        File::JointsFixedCsv,
+    ];
+
+    /// File name.
+    pub fn name(self) -> &'static str {
+        match self {
+            File::JointsCsv => "joints.csv",
+            File::ResultJson => "result.json",
+            File::GaitH => "gait.h",
+            File::JointsFixedCsv => "joints_fixed.csv",
+        }
+    }
+
+    /// The file with this name, if there is one.
+    pub fn from_name(name: &str) -> Option<File> {
+        File::ALL.into_iter().find(|f| f.name() == name)
+    }
+}
+
+/// Everything the files of a walk are made from. Encoding the firmware table is the one step
+/// that can fail (a value outside the format's range, a table over the flash budget), so it
+/// happens here, once, and making any [`File`] afterwards cannot fail.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Exports<'a> {
+    walk: &'a Walk,
+    table: &'a JointTable,
+    firmware: Firmware,
+}
+
+impl<'a> Exports<'a> {
+    /// Encodes the firmware table of `walk` (its plan's `export` section).
+    pub fn new(walk: &'a Walk, table: &'a JointTable) -> Result<Self, PlanError> {
+        let firmware = Firmware::encode(&walk.plan, table)?;
+        Ok(Exports {
+            walk,
+            table,
+            firmware,
+        })
+    }
+
+    /// The encoded firmware table.
+    pub fn firmware(&self) -> &Firmware {
+        &self.firmware
+    }
+
+    /// The text of one file.
+    pub fn file(&self, file: File) -> String {
+        match file {
+            File::JointsCsv => joints_csv(self.table),
+            File::ResultJson => result_json(self.walk, self.table),
+            File::GaitH => self.firmware.gait_h(),
+            File::JointsFixedCsv => self.firmware.joints_fixed_csv(),
+        }
+    }
+}
 
 /// Writes `v` with 9 decimals (nanometres, nanoradians, nanoseconds), never as `-0`.
 fn push_number(out: &mut String, v: f64) {
@@ -89,5 +162,13 @@ mod tests {
             s.push(' ');
         }
         assert_eq!(s, "0.000000000 0.000000000 0.500000000 -0.250000000 ");
+    }
+
+    #[test]
+    fn files_are_found_by_name() {
+        for f in File::ALL {
+            assert_eq!(File::from_name(f.name()), Some(f));
+        }
+        assert_eq!(File::from_name("gait.c"), None);
     }
 }
