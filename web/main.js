@@ -254,7 +254,7 @@ function download(name, text, type) {
 }
 
 /** One button per export file of the core (crate/src/export: File::ALL, the list the CLI
- * writes), so a new export file (gait.h) appears here by itself; and the plan itself. */
+ * writes, gait.h among them), so a new export file appears here by itself; and the plan itself. */
 function buildDownloads() {
   const box = $('downloads');
   for (const name of export_file_names()) {
