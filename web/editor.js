@@ -94,7 +94,7 @@ export class Editor {
     if (g.index !== null) {
       this.canvas.classList.add('dragging');
       const [x, y] = this.toWorld(e.offsetX, e.offsetY);
-      this.app.moveFootprint(g.index, x - g.grab[0], y - g.grab[1], !g.editing);
+      this.app.moveFootprint(g.index, x - g.grab[0], y - g.grab[1], !g.editing, e.timeStamp);
       g.editing = true;
     } else {
       this.view.cx = g.view.cx - dx / this.view.scale;
@@ -137,28 +137,54 @@ export class Editor {
   draw() {
     const { ctx, w, h } = fitCanvas(this.canvas);
     ctx.clearRect(0, 0, w, h);
-    const step = this.drawGrid(ctx, w, h);
+    // The grid (below) and the legend and scale bar (on top) change only with the view; they are
+    // drawn once into off-screen layers, so that a drag repaints only what moves.
+    const { under, over } = this.layers(w, h);
+    ctx.drawImage(under, 0, 0, w, h);
     const walk = this.app.walk;
     const k = this.app.row();
     this.drawFootprints(ctx);
     if (walk) this.drawSupport(ctx, walk, k);
     if (walk) this.drawPaths(ctx, walk, k);
     this.drawLabels(ctx);
-    legend(ctx, 10, 12, [
-      { color: COLORS.zmpRef, label: 'ZMP reference', dash: [5, 3] },
-      { color: COLORS.zmp, label: 'model ZMP' },
-      { color: COLORS.com, label: 'COM' },
-      { color: COLORS.supportEdge, label: 'support area now' },
-      { color: COLORS.right, label: 'right foot' },
-      { color: COLORS.left, label: 'left foot' },
-    ]);
-    this.drawScaleBar(ctx, w, h, step);
+    ctx.drawImage(over, 0, 0, w, h);
     if (this.app.error && walk) {
       ctx.fillStyle = COLORS.bad;
       ctx.font = '600 12px system-ui, sans-serif';
       ctx.textAlign = 'right';
       ctx.fillText('plan refused: paths show the last valid walk', w - 10, 32);
     }
+  }
+
+  /** The view-dependent layers, redrawn when the canvas size or the view changes. */
+  layers(w, h) {
+    const key = [this.canvas.width, this.canvas.height, this.view.cx, this.view.cy, this.view.scale].join();
+    if (this.layerKey !== key) {
+      const dpr = this.canvas.width / w;
+      const layer = () => {
+        const c = document.createElement('canvas');
+        c.width = this.canvas.width;
+        c.height = this.canvas.height;
+        const cx = c.getContext('2d');
+        cx.setTransform(dpr, 0, 0, dpr, 0, 0);
+        return [c, cx];
+      };
+      const [under, u] = layer();
+      const [over, o] = layer();
+      const step = this.drawGrid(u, w, h);
+      legend(o, 10, 12, [
+        { color: COLORS.zmpRef, label: 'ZMP reference', dash: [5, 3] },
+        { color: COLORS.zmp, label: 'model ZMP' },
+        { color: COLORS.com, label: 'COM' },
+        { color: COLORS.supportEdge, label: 'support area now' },
+        { color: COLORS.right, label: 'right foot' },
+        { color: COLORS.left, label: 'left foot' },
+      ]);
+      this.drawScaleBar(o, w, h, step);
+      this.cachedLayers = { under, over };
+      this.layerKey = key;
+    }
+    return this.cachedLayers;
   }
 
   drawGrid(ctx, w, h) {

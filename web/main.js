@@ -21,6 +21,7 @@ const STORAGE_KEY = 'zmpwalk.plan';
 const HASH_PREFIX = '#plan=';
 const UNDO_LIMIT = 200;
 const COMPARE_DELAY_MS = 200;
+const LATENCY_SAMPLES = 1000; // drag-to-repaint latencies kept for the benchmark (scripts/bench.sh)
 
 const $ = (id) => document.getElementById(id);
 
@@ -35,6 +36,13 @@ const app = {
   speed: 1,
   undoStack: [],
   redoStack: [],
+  // Drag-to-repaint latency, for the benchmark (bench/browser.mjs): from the oldest drag event
+  // not yet drawn to the end of the frame that draws it, measured from the handler's start
+  // (`latency_ms`) and from the event's timeStamp (`latency_from_event_ms`, which adds the time
+  // the browser held the event until the frame).
+  input: null, // { handled, stamp } of that event
+  latency_ms: [],
+  latency_from_event_ms: [],
 
   /** The exported row at the current time. */
   row() {
@@ -70,7 +78,9 @@ const app = {
     this.select(this.plan.footprints.length - 1);
   },
 
-  moveFootprint(index, x, y, first) {
+  /** Moves a footprint while it is dragged; `timeStamp` is the pointer event's. */
+  moveFootprint(index, x, y, first, timeStamp) {
+    this.input ??= { handled: performance.now(), stamp: timeStamp };
     this.change(
       (plan) => {
         plan.footprints[index].x_m = snap(x);
@@ -432,12 +442,26 @@ function frame(now) {
     lastFrame = null;
   }
   if (dirty) {
-    dirty = false;
+    // While a footprint is dragged the plots' curves, the slowest drawing, wait for a frame
+    // without new input: the top view follows the pointer within the frame.
+    const deferPlots = app.input !== null && plots.stale();
+    dirty = deferPlots;
     editor.draw();
-    plots.draw();
+    if (!deferPlots) plots.draw();
     figure.draw();
     $('scrub').value = String(app.row());
     $('time').value = `${app.t.toFixed(2)} s`;
+    if (app.input !== null) {
+      const now = performance.now();
+      for (const [list, since] of [
+        [app.latency_ms, app.input.handled],
+        [app.latency_from_event_ms, app.input.stamp],
+      ]) {
+        list.push(now - since);
+        if (list.length > LATENCY_SAMPLES) list.shift();
+      }
+      app.input = null;
+    }
   }
   requestAnimationFrame(frame);
 }

@@ -1,0 +1,101 @@
+// Browser benchmark: the planning pipeline timed inside headless Chromium, and the playground's
+// drag-to-repaint latency (pointer event → frame drawn) over 100 drags. Prints numbers; asserts
+// nothing about time. Run by scripts/bench.sh after scripts/build-web.sh.
+import fs from 'node:fs/promises';
+import path from 'node:path';
+import { WEB, launchChromium, serveWeb } from '../tests/e2e/harness.mjs';
+
+const DRAGS = 100;
+const REPS = 200;
+
+const { server, origin } = await serveWeb();
+const browser = await launchChromium();
+const page = await (await browser.newContext({ viewport: { width: 1280, height: 800 } })).newPage();
+const problems = [];
+page.on('pageerror', (e) => problems.push(e.message));
+page.on('console', (m) => m.type() === 'error' && problems.push(m.text()));
+await page.goto(`${origin}/`);
+await page.waitForSelector('body[data-ready="true"]');
+
+// The pipeline, called as the page calls it: plan JSON in, typed arrays out.
+const pipeline = await page.evaluate(async (reps) => {
+  const wasm = await import('./pkg/zmpwalk.js'); // the page's module, already initialised
+  const base = JSON.parse(wasm.default_plan_json());
+  const twenty = { ...base, footprints: wasm.generate_footprints(20, 0.05, 0.08, 'forward') };
+  const time = (f) => {
+    f(); // warm up
+    const t0 = performance.now();
+    for (let i = 0; i < reps; i++) f();
+    return ((performance.now() - t0) / reps) * 1000; // µs per run
+  };
+  const rows = [];
+  for (const [name, plan] of [['default walk', base], ['20-step walk', twenty]]) {
+    const json = JSON.stringify(plan);
+    const probe = wasm.plan_walk(json);
+    const samples = probe.summary().samples;
+    probe.free();
+    const plan_us = time(() => wasm.plan_walk(json).free());
+    const arrays_us = time(() => {
+      const w = wasm.plan_walk(json);
+      w.table();
+      w.figure();
+      w.margins();
+      w.free();
+    });
+    const csv_us = time(() => {
+      const w = wasm.plan_walk(json);
+      w.export_file('joints.csv');
+      w.free();
+    });
+    rows.push({ name, samples, plan_us, arrays_us, csv_us });
+  }
+  return rows;
+}, REPS);
+
+// Drag-to-repaint: drag footprint 4 back and forth, one pointer move per frame.
+await page.evaluate(() => {
+  const { app } = window.playground;
+  app.latency_ms.length = 0;
+  app.latency_from_event_ms.length = 0;
+});
+const fp = await page.evaluate(() => window.playground.app.plan.footprints[4]);
+const [x0, y0] = await page.evaluate(([x, y]) => window.playground.clientPoint(x, y), [fp.x_m, fp.y_m]);
+await page.mouse.move(x0, y0);
+await page.mouse.down();
+await page.mouse.move(x0 + 6, y0); // past the drag threshold
+const frame = () => page.evaluate(() => new Promise((r) => requestAnimationFrame(() => requestAnimationFrame(r))));
+await frame();
+for (let i = 0; i < DRAGS; i++) {
+  await page.mouse.move(x0 + 6 + (i % 2 ? 8 : 0), y0 + (i % 4 < 2 ? 0 : 3));
+  await frame();
+}
+await page.mouse.up();
+const [latency, fromEvent] = await page.evaluate(() => {
+  const { app } = window.playground;
+  return [app.latency_ms.slice(), app.latency_from_event_ms.slice()];
+});
+const wasmBytes = (await fs.stat(path.join(WEB, 'pkg', 'zmpwalk_bg.wasm'))).size;
+await browser.close();
+server.close();
+
+const pct = (v, p) => {
+  const s = [...v].sort((a, b) => a - b);
+  return s[Math.min(s.length - 1, Math.floor((p / 100) * s.length))];
+};
+console.log('\nChromium (headless), the pipeline as the page calls it');
+console.log('walk            samples   plan_walk µs   +typed arrays µs   +joints.csv µs   ns/sample (plan_walk)');
+for (const r of pipeline) {
+  console.log(
+    `${r.name.padEnd(15)} ${String(r.samples).padStart(7)} ${r.plan_us.toFixed(1).padStart(14)} ${r.arrays_us
+      .toFixed(1)
+      .padStart(18)} ${r.csv_us.toFixed(1).padStart(16)} ${((r.plan_us * 1000) / r.samples).toFixed(1).padStart(22)}`,
+  );
+}
+const stats = (v) => `p50 ${pct(v, 50).toFixed(2)} ms, p95 ${pct(v, 95).toFixed(2)} ms, max ${Math.max(...v).toFixed(2)} ms`;
+console.log(`\ndrag-to-repaint over ${latency.length} drags (pointer handler → frame drawn): ${stats(latency)}`);
+console.log(`  from the event's timeStamp (adds the browser holding it until the frame): ${stats(fromEvent)}`);
+console.log(`.wasm size: ${wasmBytes} bytes (${(wasmBytes / 1024).toFixed(1)} KiB)`);
+if (problems.length) {
+  console.error(`page problems: ${problems.join('; ')}`);
+  process.exitCode = 1;
+}
