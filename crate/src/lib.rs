@@ -22,11 +22,13 @@ pub mod com;
 pub mod error;
 pub mod export;
 pub mod footsteps;
+pub mod frontier;
 pub mod kinematics;
 pub mod plan;
 pub mod support;
 pub mod swing;
 pub mod table;
+pub mod verify;
 pub mod walk;
 pub mod zmp_reference;
 

@@ -4,6 +4,8 @@
 //! zmpwalk plan --example                 print the default plan
 //! zmpwalk plan PLAN.json --out DIR       plan it, write DIR/joints.csv and DIR/result.json
 //! zmpwalk plan --example --out DIR       the same for the default plan
+//! zmpwalk frontier PLAN.json             fastest stable single support per controller
+//! zmpwalk frontier --example             the same for the default plan
 //! ```
 //! Errors are one line on stderr and exit code 1; nothing is written.
 
@@ -11,8 +13,10 @@ use clap::{Parser, Subcommand};
 use std::path::{Path, PathBuf};
 use std::process::ExitCode;
 use zmpwalk::export::{joints_csv, result_json};
+use zmpwalk::frontier::{self, Bracket, Outcome, Trial};
 use zmpwalk::kinematics::ALL_JOINT_NAMES;
 use zmpwalk::table::JointTable;
+use zmpwalk::verify::{Cause, Verdict};
 use zmpwalk::{Plan, Walk};
 
 #[derive(Parser)]
@@ -40,6 +44,26 @@ enum Command {
         #[arg(long)]
         out: Option<PathBuf>,
     },
+    /// Per controller, the shortest single-support time (double support and footprint
+    /// overrides scaled in the same ratio) whose multi-mass ZMP verdict is still stable,
+    /// found by bisection to 10 ms.
+    Frontier {
+        /// The plan JSON (format zmpwalk-plan/1).
+        #[arg(required_unless_present = "example", conflicts_with = "example")]
+        plan: Option<PathBuf>,
+        /// Use the default plan (8 steps of 5 cm).
+        #[arg(long)]
+        example: bool,
+        /// Fastest single-support time to try [s].
+        #[arg(long, default_value_t = frontier::DEFAULT_BRACKET_S[0])]
+        min_s: f64,
+        /// Slowest single-support time to try [s].
+        #[arg(long, default_value_t = frontier::DEFAULT_BRACKET_S[1])]
+        max_s: f64,
+        /// Print the results as JSON instead of a table.
+        #[arg(long)]
+        json: bool,
+    },
 }
 
 fn main() -> ExitCode {
@@ -54,22 +78,42 @@ fn main() -> ExitCode {
 }
 
 fn run(command: Command) -> Result<(), String> {
-    let Command::Plan { plan, example, out } = command;
-    let plan = match plan {
+    match command {
+        Command::Plan {
+            plan: None,
+            out: None,
+            ..
+        } => {
+            println!("{}", Plan::default().to_json());
+            Ok(())
+        }
+        Command::Plan { plan, example, out } => run_plan(read_plan(plan, example)?, out),
+        Command::Frontier {
+            plan,
+            example,
+            min_s,
+            max_s,
+            json,
+        } => run_frontier(&read_plan(plan, example)?, min_s, max_s, json),
+    }
+}
+
+/// The plan at `path`, or the default plan for `--example`.
+fn read_plan(path: Option<PathBuf>, example: bool) -> Result<Plan, String> {
+    match path {
         Some(path) => {
             let text =
                 std::fs::read_to_string(&path).map_err(|e| format!("{}: {e}", path.display()))?;
-            Plan::from_json(&text).map_err(|e| e.to_string())?
-        }
-        None if out.is_none() => {
-            println!("{}", Plan::default().to_json());
-            return Ok(());
+            Plan::from_json(&text).map_err(|e| e.to_string())
         }
         None => {
             debug_assert!(example);
-            Plan::default()
+            Ok(Plan::default())
         }
-    };
+    }
+}
+
+fn run_plan(plan: Plan, out: Option<PathBuf>) -> Result<(), String> {
     let walk = zmpwalk::plan(&plan).map_err(|e| e.to_string())?;
     let table = JointTable::new(&walk);
     let files = [
@@ -81,6 +125,136 @@ fn run(command: Command) -> Result<(), String> {
     }
     print_summary(&walk, out.as_deref(), &files);
     Ok(())
+}
+
+fn print_verification(walk: &Walk) {
+    let v = &walk.verification;
+    let mb = &v.multibody;
+    let mm = |m: f64| format!("{:.3} mm", m * 1e3);
+    println!(
+        "multi-mass ZMP    max |ZMP - ref| x {}, y {}; off the model ZMP by up to x {}, y {}",
+        mm(mb.max_zmp_error_m[0]),
+        mm(mb.max_zmp_error_m[1]),
+        mm(mb.max_model_error_m[0]),
+        mm(mb.max_model_error_m[1])
+    );
+    println!(
+        "multi-mass margin {} at t = {:.3} s (required {})",
+        mm(mb.min_margin_m),
+        mb.min_margin_t_s,
+        mm(v.min_margin_m)
+    );
+    match &v.verdict {
+        Verdict::Stable => println!("verdict           STABLE"),
+        Verdict::Unstable(f) => {
+            let what = match f.cause {
+                Cause::Outside => "multi-mass ZMP outside the support area",
+                Cause::NearEdge => "multi-mass ZMP too close to the edge",
+                Cause::LiftOff => "vertical ground force not positive (the feet lift off)",
+            };
+            println!(
+                "verdict           UNSTABLE: {what} at t = {:.3} s, footprints[{}] ({}), margin {}",
+                f.t_s,
+                f.footprint,
+                f.side.name(),
+                mm(f.margin_m)
+            );
+        }
+    }
+    match &v.correction {
+        Some(c) => println!(
+            "correction        {} pass(es): max |ZMP - ref| x {} -> {}, y {} -> {}; margin {} -> {}",
+            c.passes,
+            mm(c.before.max_zmp_error_m[0]),
+            mm(c.after.max_zmp_error_m[0]),
+            mm(c.before.max_zmp_error_m[1]),
+            mm(c.after.max_zmp_error_m[1]),
+            mm(c.before.min_margin_m),
+            mm(c.after.min_margin_m)
+        ),
+        None if !v.verdict.is_stable() => println!(
+            "                  try \"verify\": {{\"multibody_correction\": true}}, or slower steps (zmpwalk frontier)"
+        ),
+        None => {}
+    }
+}
+
+fn run_frontier(plan: &Plan, min_s: f64, max_s: f64, json: bool) -> Result<(), String> {
+    let bracket = Bracket::new(min_s, max_s).map_err(|e| e.to_string())?;
+    let rows = frontier::frontier(plan, bracket).map_err(|e| e.to_string())?;
+    if json {
+        let text = serde_json::to_string_pretty(&rows).expect("frontier results serialise");
+        println!("{text}");
+        return Ok(());
+    }
+    let t = &plan.timing;
+    println!(
+        "plan: single support {} s, double support {} s; required margin {:.3} mm{}",
+        t.single_support_s,
+        t.double_support_s,
+        plan.verify.min_margin_m * 1e3,
+        if plan.verify.multibody_correction {
+            format!(", multi-body correction x{}", plan.verify.correction_passes)
+        } else {
+            String::new()
+        }
+    );
+    println!(
+        "searched single support in [{}, {}] s to {} s, double support scaled in the same ratio",
+        bracket.min_s,
+        bracket.max_s,
+        frontier::RESOLUTION_S
+    );
+    println!();
+    println!(
+        "{:<10} {:>9} {:>9} {:>11}  faster (not stable)",
+        "controller", "single_s", "double_s", "margin_mm"
+    );
+    for row in &rows {
+        let name = row.controller.name();
+        match &row.outcome {
+            Outcome::Stable {
+                fastest,
+                faster_unstable,
+            } => {
+                let margin = match fastest.trial {
+                    Trial::Stable { min_margin_m } => format!("{:.3}", min_margin_m * 1e3),
+                    _ => unreachable!("the fastest probe of a stable outcome is stable"),
+                };
+                let faster = match faster_unstable {
+                    Some(p) => format!("{:.3} s: {}", p.single_support_s, describe(&p.trial)),
+                    None => "none tried: the bracket's fastest end is stable".to_string(),
+                };
+                println!(
+                    "{name:<10} {:>9.3} {:>9.3} {margin:>11}  {faster}",
+                    fastest.single_support_s, fastest.double_support_s
+                );
+            }
+            Outcome::NoneStable { slowest } => println!(
+                "{name:<10} {:>9} {:>9} {:>11}  none stable in the bracket; at {:.3} s: {}",
+                "-",
+                "-",
+                "-",
+                slowest.single_support_s,
+                describe(&slowest.trial)
+            ),
+        }
+    }
+    Ok(())
+}
+
+fn describe(trial: &Trial) -> String {
+    match trial {
+        Trial::Stable { min_margin_m } => format!("stable, margin {:.3} mm", min_margin_m * 1e3),
+        Trial::Unstable {
+            min_margin_m,
+            first_failure_t_s,
+        } => format!(
+            "unstable from t = {first_failure_t_s:.3} s, min margin {:.3} mm",
+            min_margin_m * 1e3
+        ),
+        Trial::Refused { error } => format!("refused: {error}"),
+    }
 }
 
 fn write_all(dir: &Path, files: &[(&str, String)]) -> Result<(), String> {
@@ -115,6 +289,7 @@ fn print_summary(walk: &Walk, out: Option<&Path>, files: &[(&str, String)]) {
         m.min_support_margin_m * 1e3,
         m.min_support_margin_t_s
     );
+    print_verification(walk);
     println!("peak joint speed  [rad/s]");
     for (name, v) in ALL_JOINT_NAMES.iter().zip(m.peak_joint_speed_rad_s) {
         println!("  {name:<14} {v:.3}");

@@ -17,6 +17,8 @@ pub const MAX_FOOTPRINTS: usize = 10_000;
 /// Longest preview horizon \[s\]: far beyond what preview control needs (Kajita uses 1.6 s), and a
 /// bound on the size of the preview-gain table.
 pub const MAX_PREVIEW_S: f64 = 10.0;
+/// Most passes of the multi-body correction a plan may ask for.
+pub const MAX_CORRECTION_PASSES: u32 = 10;
 
 /// Tolerance on `duration / dt` so that a duration that is a multiple of `dt` up to rounding
 /// keeps its last sample.
@@ -31,6 +33,7 @@ pub struct Plan {
     pub timing: Timing,
     pub controller: Controller,
     pub footprints: Vec<Footprint>,
+    pub verify: Verify,
 }
 
 /// Geometry, masses and joint limits of the 10-DOF biped.
@@ -124,6 +127,21 @@ pub struct Controller {
     pub lead_s: f64,
 }
 
+/// Stability verification of the planned walk with the legs' masses ([`crate::verify`]).
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields, default)]
+pub struct Verify {
+    /// Smallest distance the multi-mass ZMP must keep inside the support area for the verdict
+    /// "stable" \[m\].
+    pub min_margin_m: f64,
+    /// Kajita et al. 2003's two-stage scheme: run the controller again on the reference minus
+    /// the multi-mass ZMP error, so that the ZMP of the robot with heavy legs follows the
+    /// reference too.
+    pub multibody_correction: bool,
+    /// Passes of the correction (each re-runs the controller and the IK), when it is on.
+    pub correction_passes: u32,
+}
+
 /// The three COM generators.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
 #[serde(rename_all = "snake_case")]
@@ -162,6 +180,7 @@ impl Default for Plan {
             timing: Timing::default(),
             controller: Controller::default(),
             footprints: footsteps::generate(8, 0.05, 0.08, Direction::Forward),
+            verify: Verify::default(),
         }
     }
 }
@@ -227,6 +246,16 @@ impl Default for Controller {
             r: 1e-6,
             preview_s: 1.6,
             lead_s: 0.0,
+        }
+    }
+}
+
+impl Default for Verify {
+    fn default() -> Self {
+        Verify {
+            min_margin_m: 0.005,
+            multibody_correction: false,
+            correction_passes: 1,
         }
     }
 }
@@ -308,6 +337,7 @@ impl Plan {
         self.validate_timing()?;
         self.validate_controller()?;
         self.validate_footprints()?;
+        self.validate_verify()?;
         let samples = (self.duration_s() / self.timing.dt_s + SAMPLE_EPS).floor() + 1.0;
         if samples.is_nan() || samples > MAX_SAMPLES as f64 {
             return Err(PlanError::TooManySamples {
@@ -447,6 +477,31 @@ impl Plan {
                     min_gap_m,
                 });
             }
+        }
+        Ok(())
+    }
+
+    fn validate_verify(&self) -> Result<(), PlanError> {
+        let v = &self.verify;
+        non_negative("verify.min_margin_m", v.min_margin_m)?;
+        // No point of a sole is farther than half its smaller side from the sole's edge: a
+        // larger margin can never be kept in single support.
+        let max = self.robot.foot_length_m.min(self.robot.foot_width_m) / 2.0;
+        if v.min_margin_m > max {
+            return Err(PlanError::OutOfRange {
+                field: "verify.min_margin_m".to_string(),
+                value: v.min_margin_m,
+                min: 0.0,
+                max,
+            });
+        }
+        if !(1..=MAX_CORRECTION_PASSES).contains(&v.correction_passes) {
+            return Err(PlanError::OutOfRange {
+                field: "verify.correction_passes".to_string(),
+                value: f64::from(v.correction_passes),
+                min: 1.0,
+                max: f64::from(MAX_CORRECTION_PASSES),
+            });
         }
         Ok(())
     }

@@ -1,5 +1,6 @@
 //! The pipeline: plan → timeline → ZMP reference → COM path → swing feet → IK (checked by FK) →
-//! per-sample poses and metrics. [`plan`] is the one entry point the CLI and the page call.
+//! per-sample poses and metrics → multi-mass ZMP verification (and, as an option, the
+//! multi-body correction). [`plan`] is the one entry point the CLI and the page call.
 
 use crate::com::{self, CartTable, ComAxis, Gains};
 use crate::error::PlanError;
@@ -8,6 +9,7 @@ use crate::kinematics::{ALL_JOINT_NAMES, Leg};
 use crate::plan::{ControllerKind, Plan};
 use crate::support::SupportPolygon;
 use crate::swing;
+use crate::verify::{Correction, MultiBody, Verdict, Verification};
 use crate::zmp_reference::ZmpReference;
 use nalgebra::Vector3;
 use serde::Serialize;
@@ -61,11 +63,23 @@ pub struct Walk {
     pub poses: Vec<Pose>,
     /// Signed distance of the model ZMP to the support-area boundary per sample \[m\].
     pub support_margin_m: Vec<f64>,
+    /// Support area of each phase of `timeline` (a sample's is `support[phase[k]]`).
+    pub support: Vec<SupportPolygon>,
+    /// The multi-mass ZMP per sample, with its support margin and the ground force.
+    pub multibody: MultiBody,
+    /// Multi-mass ZMP summary, verdict and correction ([`crate::verify`]).
+    pub verification: Verification,
     pub metrics: Metrics,
 }
 
 /// Plans a walk. Bad input is a [`PlanError`]; a ZMP outside the support area is reported in
-/// [`Metrics::min_support_margin_m`], not refused.
+/// [`Metrics::min_support_margin_m`] and [`Walk::verification`], not refused.
+///
+/// Stages: the controller tracks the ZMP reference and the IK solves every sample
+/// ([`track`](self)); the multi-mass ZMP of the result is verified ([`crate::verify`]); with
+/// `verify.multibody_correction` the controller runs again on the reference minus the
+/// multi-mass ZMP error, `verify.correction_passes` times (Kajita et al. 2003's two-stage
+/// scheme), and the last pass is the walk.
 pub fn plan(plan: &Plan) -> Result<Walk, PlanError> {
     plan.validate()?;
     let robot = &plan.robot;
@@ -75,7 +89,6 @@ pub fn plan(plan: &Plan) -> Result<Walk, PlanError> {
     let timeline = Timeline::new(&plan.footprints, plan.step_timing());
     let n = plan.sample_count();
     let reference = ZmpReference::sample(&timeline, dt, n, 0.0);
-    let model = CartTable { dt_s: dt, zc_m: zc };
     let lead = match plan.controller.kind {
         ControllerKind::LqServo if plan.controller.lead_s > 0.0 => Some(ZmpReference::sample(
             &timeline,
@@ -86,14 +99,7 @@ pub fn plan(plan: &Plan) -> Result<Walk, PlanError> {
         _ => None,
     };
     let fed = lead.as_ref().unwrap_or(&reference);
-    let (com, gains) = com::generate(&plan.controller, model, [&fed.zmp[0], &fed.zmp[1]])?;
-
-    let leg = Leg {
-        shank_m: robot.shank_m,
-        thigh_m: robot.thigh_m,
-    };
-    let limits = robot.joint_limits_rad.as_array();
-    let polygons: Vec<SupportPolygon> = timeline
+    let support: Vec<SupportPolygon> = timeline
         .phases
         .iter()
         .map(|p| {
@@ -105,60 +111,50 @@ pub fn plan(plan: &Plan) -> Result<Walk, PlanError> {
             )
         })
         .collect();
-    let mut poses = vec![Pose::default(); n];
-    let mut support_margin_m = vec![0.0; n];
-    let mut fk_max_error_m: f64 = 0.0;
-    for k in 0..n {
-        let t = reference.t_s[k];
-        let phase = &timeline.phases[reference.phase[k]];
-        let pelvis = Vector3::new(com[0].com[k], com[1].com[k], zc);
-        let ankles = swing::ankles(
-            phase,
-            t,
-            &plan.footprints,
-            timing.step_height_m,
-            robot.ankle_height_m,
-        );
-        let pose = &mut poses[k];
-        for (i, (side, ankle)) in [Side::Right, Side::Left]
-            .into_iter()
-            .zip(ankles)
-            .enumerate()
-        {
-            let half = robot.hip_width_m / 2.0;
-            let hip =
-                pelvis + Vector3::new(0.0, if side == Side::Left { half } else { -half }, 0.0);
-            let target = Vector3::from(ankle.position);
-            let q = leg.ik(target - hip).map_err(|e| PlanError::Unreachable {
-                footprint: ankle.footprint,
-                side: side.name(),
-                t_s: t,
-                distance_m: e.distance_m,
-                min_m: e.min_m,
-                max_m: e.max_m,
-            })?;
-            for (j, (value, [lo, hi])) in q.as_array().into_iter().zip(limits).enumerate() {
-                if !(lo..=hi).contains(&value) {
-                    return Err(PlanError::JointLimit {
-                        joint: ALL_JOINT_NAMES[5 * i + j],
-                        t_s: t,
-                        value_rad: value,
-                        min_rad: lo,
-                        max_rad: hi,
-                    });
-                }
-                pose.joints[5 * i + j] = value;
-            }
-            let points = leg.fk(&q);
-            let ankle_fk = hip + points.ankle;
-            fk_max_error_m = fk_max_error_m.max((ankle_fk - target).norm());
-            pose.hip[i] = hip.into();
-            pose.knee[i] = (hip + points.knee).into();
-            pose.ankle[i] = ankle_fk.into();
+    let stage = Stage {
+        plan,
+        timeline: &timeline,
+        reference: &reference,
+        support: &support,
+        model: CartTable { dt_s: dt, zc_m: zc },
+    };
+    let mut tracked = stage.track([&fed.zmp[0], &fed.zmp[1]])?;
+    let mut multibody = stage.multibody(&tracked);
+    let correction = if plan.verify.multibody_correction {
+        let before = multibody.summary(&reference.t_s, &reference.zmp, &tracked.com);
+        let before_stable = stage.verdict(&multibody).is_stable();
+        for _ in 0..plan.verify.correction_passes {
+            // Feed the reference minus what the one-mass model misses.
+            let corrected: [Vec<f64>; 2] = [0, 1].map(|a| {
+                (0..n)
+                    .map(|k| fed.zmp[a][k] - (multibody.zmp_m[a][k] - tracked.com[a].zmp[k]))
+                    .collect()
+            });
+            tracked = stage.track([&corrected[0], &corrected[1]])?;
+            multibody = stage.multibody(&tracked);
         }
-        support_margin_m[k] =
-            polygons[reference.phase[k]].signed_distance([com[0].zmp[k], com[1].zmp[k]]);
-    }
+        Some(Correction {
+            passes: plan.verify.correction_passes,
+            before,
+            before_stable,
+            after: multibody.summary(&reference.t_s, &reference.zmp, &tracked.com),
+        })
+    } else {
+        None
+    };
+    let verification = Verification {
+        min_margin_m: plan.verify.min_margin_m,
+        multibody: multibody.summary(&reference.t_s, &reference.zmp, &tracked.com),
+        verdict: stage.verdict(&multibody),
+        correction,
+    };
+    let Tracked {
+        com,
+        gains,
+        poses,
+        support_margin_m,
+        fk_max_error_m,
+    } = tracked;
 
     let mut max_zmp_error_m = [0.0f64; 2];
     for (axis, err) in max_zmp_error_m.iter_mut().enumerate() {
@@ -207,6 +203,126 @@ pub fn plan(plan: &Plan) -> Result<Walk, PlanError> {
         com,
         poses,
         support_margin_m,
+        support,
+        multibody,
+        verification,
         metrics,
     })
+}
+
+/// One controller pass and its IK.
+struct Tracked {
+    com: [ComAxis; 2],
+    gains: Gains,
+    poses: Vec<Pose>,
+    support_margin_m: Vec<f64>,
+    fk_max_error_m: f64,
+}
+
+/// What every pass of [`plan`] shares.
+struct Stage<'a> {
+    plan: &'a Plan,
+    timeline: &'a Timeline,
+    reference: &'a ZmpReference,
+    support: &'a [SupportPolygon],
+    model: CartTable,
+}
+
+impl Stage<'_> {
+    /// Runs the controller on `fed` (`[x, y]` per sample), then the IK (checked by FK) and the
+    /// model ZMP's support margin at every sample.
+    fn track(&self, fed: [&[f64]; 2]) -> Result<Tracked, PlanError> {
+        let plan = self.plan;
+        let robot = &plan.robot;
+        let timing = &plan.timing;
+        let zc = robot.com_height_m;
+        let reference = self.reference;
+        let n = reference.t_s.len();
+        let (com, gains) = com::generate(&plan.controller, self.model, fed)?;
+        let leg = Leg {
+            shank_m: robot.shank_m,
+            thigh_m: robot.thigh_m,
+        };
+        let limits = robot.joint_limits_rad.as_array();
+        let mut poses = vec![Pose::default(); n];
+        let mut support_margin_m = vec![0.0; n];
+        let mut fk_max_error_m: f64 = 0.0;
+        for k in 0..n {
+            let t = reference.t_s[k];
+            let phase = &self.timeline.phases[reference.phase[k]];
+            let pelvis = Vector3::new(com[0].com[k], com[1].com[k], zc);
+            let ankles = swing::ankles(
+                phase,
+                t,
+                &plan.footprints,
+                timing.step_height_m,
+                robot.ankle_height_m,
+            );
+            let pose = &mut poses[k];
+            for (i, (side, ankle)) in [Side::Right, Side::Left]
+                .into_iter()
+                .zip(ankles)
+                .enumerate()
+            {
+                let half = robot.hip_width_m / 2.0;
+                let hip =
+                    pelvis + Vector3::new(0.0, if side == Side::Left { half } else { -half }, 0.0);
+                let target = Vector3::from(ankle.position);
+                let q = leg.ik(target - hip).map_err(|e| PlanError::Unreachable {
+                    footprint: ankle.footprint,
+                    side: side.name(),
+                    t_s: t,
+                    distance_m: e.distance_m,
+                    min_m: e.min_m,
+                    max_m: e.max_m,
+                })?;
+                for (j, (value, [lo, hi])) in q.as_array().into_iter().zip(limits).enumerate() {
+                    if !(lo..=hi).contains(&value) {
+                        return Err(PlanError::JointLimit {
+                            joint: ALL_JOINT_NAMES[5 * i + j],
+                            t_s: t,
+                            value_rad: value,
+                            min_rad: lo,
+                            max_rad: hi,
+                        });
+                    }
+                    pose.joints[5 * i + j] = value;
+                }
+                let points = leg.fk(&q);
+                let ankle_fk = hip + points.ankle;
+                fk_max_error_m = fk_max_error_m.max((ankle_fk - target).norm());
+                pose.hip[i] = hip.into();
+                pose.knee[i] = (hip + points.knee).into();
+                pose.ankle[i] = ankle_fk.into();
+            }
+            support_margin_m[k] =
+                self.support[reference.phase[k]].signed_distance([com[0].zmp[k], com[1].zmp[k]]);
+        }
+        Ok(Tracked {
+            com,
+            gains,
+            poses,
+            support_margin_m,
+            fk_max_error_m,
+        })
+    }
+
+    fn multibody(&self, tracked: &Tracked) -> MultiBody {
+        MultiBody::new(
+            self.plan,
+            &tracked.com,
+            &tracked.poses,
+            self.support,
+            &self.reference.phase,
+        )
+    }
+
+    fn verdict(&self, multibody: &MultiBody) -> Verdict {
+        multibody.verdict(
+            self.plan,
+            &self.reference.t_s,
+            &self.timeline.phases,
+            &self.reference.phase,
+        )
+    }
 }

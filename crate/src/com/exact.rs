@@ -9,9 +9,11 @@
 //! a·x_{k−1} + (1 − 2a)·x_k + a·x_{k+1} = p_k,   a = −zc/(g·dt²),   k = 0…N−1
 //! ```
 //!
-//! closed by the COM resting on the first and last ZMP: `x_{−1} = p_0`, `x_N = p_{N−1}`. The
-//! matrix is strictly diagonally dominant, so the Thomas algorithm solves it in O(N) without
-//! pivoting, and the model ZMP equals the reference up to rounding.
+//! closed by the robot standing still before the first sample and holding its last pose after
+//! the last one, `x_{−1} = x_0`, `x_N = x_{N−1}` (what a firmware playing the table back does,
+//! and the boundary rule of [`crate::verify`]): the first and last diagonal entries become
+//! `1 − a`. The matrix is strictly diagonally dominant, so the Thomas algorithm solves it in
+//! O(N) without pivoting, and the model ZMP equals the reference up to rounding.
 
 use super::{CartTable, ComAxis, GRAVITY_M_S2};
 
@@ -22,24 +24,15 @@ pub fn solve(model: CartTable, reference: &[f64]) -> ComAxis {
     let a = -model.zc_m / (GRAVITY_M_S2 * dt * dt);
     let diag = 1.0 - 2.0 * a;
     let mut out = ComAxis::with_len(n);
-    let (first, last) = (reference[0], reference[n - 1]);
-    // Forward sweep: `comd` holds the modified super-diagonal, `com` the modified right side.
-    let rhs = |k: usize| {
-        let mut d = reference[k];
-        if k == 0 {
-            d -= a * first;
-        }
-        if k == n - 1 {
-            d -= a * last;
-        }
-        d
-    };
+    // `x_{−1} = x_0` and `x_N = x_{N−1}` fold into the first and last diagonal entries.
+    let diagonal =
+        |k: usize| diag + if k == 0 { a } else { 0.0 } + if k + 1 == n { a } else { 0.0 };
     let mut c_prev = 0.0;
     let mut d_prev = 0.0;
-    for k in 0..n {
-        let denom = diag - a * c_prev;
+    for (k, &p) in reference.iter().enumerate() {
+        let denom = diagonal(k) - a * c_prev;
         let c = a / denom;
-        let d = (rhs(k) - a * d_prev) / denom;
+        let d = (p - a * d_prev) / denom;
         out.comd[k] = c;
         out.com[k] = d;
         c_prev = c;
@@ -49,8 +42,12 @@ pub fn solve(model: CartTable, reference: &[f64]) -> ComAxis {
         out.com[k] -= out.comd[k] * out.com[k + 1];
     }
     for k in 0..n {
-        let prev = if k == 0 { first } else { out.com[k - 1] };
-        let next = if k + 1 == n { last } else { out.com[k + 1] };
+        let prev = if k == 0 { out.com[0] } else { out.com[k - 1] };
+        let next = if k + 1 == n {
+            out.com[n - 1]
+        } else {
+            out.com[k + 1]
+        };
         out.comdd[k] = (next - 2.0 * out.com[k] + prev) / (dt * dt);
         out.comd[k] = (next - prev) / (2.0 * dt);
         out.zmp[k] = model.zmp(out.com[k], out.comdd[k]);
@@ -79,7 +76,16 @@ mod tests {
         for (z, r) in axis.zmp.iter().zip(&reference) {
             assert!((z - r).abs() < 1e-9);
         }
-        assert!(axis.com[0].abs() < 1e-6 && axis.comd[0].abs() < 1e-5);
-        assert!(axis.com[1499].abs() < 1e-6 && axis.comd[1499].abs() < 1e-5);
+        // At rest before the first and after the last sample: x_{−1} = x_0, x_N = x_{N−1}.
+        assert_eq!(
+            axis.comd[0],
+            (axis.com[1] - axis.com[0]) / (2.0 * model.dt_s)
+        );
+        assert!(axis.comd[0].abs() < 1e-5 && axis.comd[1499].abs() < 1e-5);
+        // 300 samples (1.5 s) from the nearest reference jump of 4 cm, the COM has settled on
+        // the ZMP up to the stable mode λ^300, λ ≈ exp(−dt·√(g/zc)): about 1.1e-6 m.
+        let settle = 0.04 * libm::exp(-300.0 * model.dt_s * (GRAVITY_M_S2 / model.zc_m).sqrt());
+        assert!(axis.com[0].abs() < 2.0 * settle, "{}", axis.com[0]);
+        assert!(axis.com[1499].abs() < 2.0 * settle, "{}", axis.com[1499]);
     }
 }

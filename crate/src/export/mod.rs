@@ -4,6 +4,7 @@
 use crate::com::Gains;
 use crate::plan::Plan;
 use crate::table::{COLUMNS, JointTable};
+use crate::verify::Verification;
 use crate::walk::{Metrics, Walk};
 use serde::Serialize;
 use std::fmt::Write;
@@ -54,16 +55,19 @@ struct ResultJson<'a> {
     plan: &'a Plan,
     gains: &'a Gains,
     metrics: &'a Metrics,
+    verification: &'a Verification,
     table: TableJson<'a>,
 }
 
-/// `result.json`: the plan as used (defaults filled in), the gains, the metrics and the table.
+/// `result.json`: the plan as used (defaults filled in), the gains, the metrics, the
+/// verification (multi-mass ZMP, verdict, correction) and the table.
 pub fn result_json(walk: &Walk, table: &JointTable) -> String {
     let result = ResultJson {
         format: RESULT_FORMAT,
         plan: &walk.plan,
         gains: &walk.gains,
         metrics: &walk.metrics,
+        verification: &walk.verification,
         table: TableJson {
             columns: &COLUMNS,
             rows: table.rows().collect(),

@@ -1,0 +1,216 @@
+//! The fastest stable gait: per controller, the shortest single-support time at which the
+//! verdict of [`crate::verify`] is still *stable*.
+//!
+//! A trial time `s` rescales the plan's step timing by `s / timing.single_support_s`: the
+//! single and the double support, and every footprint's own overrides of them. Standing at the
+//! start and the end, the robot, the weights and the verification settings stay as planned.
+//! Each trial is a full [`crate::walk::plan`] (with the multi-body correction when the plan asks
+//! for it); a trial the planner refuses (a joint past its limit, too many samples, …) counts as
+//! not stable.
+//!
+//! The search brackets `[min_s, max_s]`: if the slowest time is not stable, no time in the
+//! bracket is reported stable (a result, not an error); if the fastest is stable, it is the
+//! answer; otherwise bisection keeps a stable upper and an unstable lower end until they are
+//! [`RESOLUTION_S`] apart and reports the stable one. Bisection assumes that walking slower
+//! never makes the verdict worse; the answer is always a time verified stable with a time at
+//! most [`RESOLUTION_S`] faster verified not stable.
+
+use crate::error::PlanError;
+use crate::plan::{ControllerKind, Plan};
+use crate::verify::Verdict;
+use serde::Serialize;
+
+/// Width of the final bisection interval \[s\].
+pub const RESOLUTION_S: f64 = 0.01;
+/// Default search bracket of the single-support time \[s\].
+pub const DEFAULT_BRACKET_S: [f64; 2] = [0.1, 20.0];
+
+/// The single-support times to search \[s\].
+#[derive(Debug, Clone, Copy, PartialEq, Serialize)]
+pub struct Bracket {
+    pub min_s: f64,
+    pub max_s: f64,
+}
+
+impl Default for Bracket {
+    fn default() -> Self {
+        Bracket {
+            min_s: DEFAULT_BRACKET_S[0],
+            max_s: DEFAULT_BRACKET_S[1],
+        }
+    }
+}
+
+impl Bracket {
+    /// A bracket with `0 < min_s` and `min_s + RESOLUTION_S ≤ max_s`.
+    pub fn new(min_s: f64, max_s: f64) -> Result<Bracket, PlanError> {
+        for (field, v) in [("frontier.min_s", min_s), ("frontier.max_s", max_s)] {
+            if !v.is_finite() {
+                return Err(PlanError::NotFinite {
+                    field: field.to_string(),
+                    value: v,
+                });
+            }
+        }
+        if min_s <= 0.0 {
+            return Err(PlanError::NotPositive {
+                field: "frontier.min_s".to_string(),
+                value: min_s,
+            });
+        }
+        if max_s < min_s + RESOLUTION_S {
+            return Err(PlanError::EmptyRange {
+                field: "frontier bracket (min_s + 0.01 s <= max_s)".to_string(),
+                min: min_s,
+                max: max_s,
+            });
+        }
+        Ok(Bracket { min_s, max_s })
+    }
+}
+
+/// What one trial time gave.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+#[serde(tag = "result", rename_all = "snake_case")]
+pub enum Trial {
+    /// Stable, with the smallest multi-mass support margin \[m\].
+    Stable { min_margin_m: f64 },
+    /// Planned, but the verdict is unstable (see the walk's verification for details).
+    Unstable {
+        min_margin_m: f64,
+        first_failure_t_s: f64,
+    },
+    /// The planner refused the rescaled plan; its message.
+    Refused { error: String },
+}
+
+impl Trial {
+    fn is_stable(&self) -> bool {
+        matches!(self, Trial::Stable { .. })
+    }
+}
+
+/// One trial time, its double support and what it gave.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct Probe {
+    pub single_support_s: f64,
+    pub double_support_s: f64,
+    #[serde(flatten)]
+    pub trial: Trial,
+}
+
+/// The answer for one controller.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+#[serde(tag = "outcome", rename_all = "snake_case")]
+pub enum Outcome {
+    /// The shortest stable single-support time found and, when the bracket's fastest end is not
+    /// stable, the fastest time tried that is not (at most [`RESOLUTION_S`] faster).
+    Stable {
+        fastest: Probe,
+        faster_unstable: Option<Probe>,
+    },
+    /// Not even the slowest time of the bracket is stable; what it gave.
+    NoneStable { slowest: Probe },
+}
+
+/// The frontier of one controller.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct Frontier {
+    pub controller: ControllerKind,
+    pub bracket: Bracket,
+    pub outcome: Outcome,
+    /// Walks planned for this controller.
+    pub trials: usize,
+}
+
+/// `plan` with its step timing scaled so that the default single support is `single_support_s`.
+pub fn rescaled(plan: &Plan, single_support_s: f64) -> Plan {
+    let ratio = single_support_s / plan.timing.single_support_s;
+    let mut p = plan.clone();
+    p.timing.single_support_s = single_support_s;
+    p.timing.double_support_s *= ratio;
+    for f in &mut p.footprints {
+        f.single_support_s = f.single_support_s.map(|s| s * ratio);
+        f.double_support_s = f.double_support_s.map(|s| s * ratio);
+    }
+    p
+}
+
+/// Plans `plan` rescaled to `single_support_s` and judges it.
+pub fn trial(plan: &Plan, single_support_s: f64) -> Trial {
+    match crate::walk::plan(&rescaled(plan, single_support_s)) {
+        Ok(walk) => {
+            let min_margin_m = walk.verification.multibody.min_margin_m;
+            match walk.verification.verdict {
+                Verdict::Stable => Trial::Stable { min_margin_m },
+                Verdict::Unstable(f) => Trial::Unstable {
+                    min_margin_m,
+                    first_failure_t_s: f.t_s,
+                },
+            }
+        }
+        Err(e) => Trial::Refused {
+            error: e.to_string(),
+        },
+    }
+}
+
+/// The frontier of `plan` with `controller`. The plan itself must be valid.
+pub fn search(
+    plan: &Plan,
+    controller: ControllerKind,
+    bracket: Bracket,
+) -> Result<Frontier, PlanError> {
+    plan.validate()?;
+    let mut plan = plan.clone();
+    plan.controller.kind = controller;
+    let mut trials = 0;
+    let mut run = |s: f64| {
+        trials += 1;
+        Probe {
+            single_support_s: s,
+            double_support_s: plan.timing.double_support_s * s / plan.timing.single_support_s,
+            trial: trial(&plan, s),
+        }
+    };
+    let slow = run(bracket.max_s);
+    let outcome = if !slow.trial.is_stable() {
+        Outcome::NoneStable { slowest: slow }
+    } else {
+        let fast = run(bracket.min_s);
+        if fast.trial.is_stable() {
+            Outcome::Stable {
+                fastest: fast,
+                faster_unstable: None,
+            }
+        } else {
+            let (mut unstable, mut stable) = (fast, slow);
+            while stable.single_support_s - unstable.single_support_s > RESOLUTION_S {
+                let probe = run((unstable.single_support_s + stable.single_support_s) / 2.0);
+                if probe.trial.is_stable() {
+                    stable = probe;
+                } else {
+                    unstable = probe;
+                }
+            }
+            Outcome::Stable {
+                fastest: stable,
+                faster_unstable: Some(unstable),
+            }
+        }
+    };
+    Ok(Frontier {
+        controller,
+        bracket,
+        outcome,
+        trials,
+    })
+}
+
+/// The frontier of every controller of [`ControllerKind::ALL`].
+pub fn frontier(plan: &Plan, bracket: Bracket) -> Result<Vec<Frontier>, PlanError> {
+    ControllerKind::ALL
+        .iter()
+        .map(|&kind| search(plan, kind, bracket))
+        .collect()
+}

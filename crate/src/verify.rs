@@ -1,0 +1,289 @@
+//! Will it stay up? The ZMP of the robot *with* its legs' masses, its distance to the support
+//! area, and a verdict.
+//!
+//! The planner (like the paper) models the robot as one mass at the pelvis centre. The real
+//! robot also carries point masses at each hip, knee and ankle (the paper's Sec. 2.1). Their COM
+//! is the mass-weighted mean of the seven points — the paper's Eqs. 10–12, which are misprinted
+//! (Eq. 11's denominator, Eq. 12's numerator and denominator); in correct form, with `M = Σ mᵢ`
+//! over the pelvis C, the hips B, K, the knees B₁, K₁ and the ankles B₂, E:
+//!
+//! ```text
+//! x_com = Σ mᵢ xᵢ / M,   y_com = Σ mᵢ yᵢ / M,   z_com = Σ mᵢ zᵢ / M          (Eqs. 10–12)
+//! ```
+//!
+//! and the ZMP of the point masses (moments about the ground point where the horizontal
+//! moments of gravity and inertia vanish; Kajita et al. 2003, the multibody ZMP used for their
+//! two-stage preview control) is
+//!
+//! ```text
+//! p_x = Σ mᵢ((z̈ᵢ + g)·xᵢ − ẍᵢ·zᵢ) / Σ mᵢ(z̈ᵢ + g)
+//! p_y = Σ mᵢ((z̈ᵢ + g)·yᵢ − ÿᵢ·zᵢ) / Σ mᵢ(z̈ᵢ + g)
+//! ```
+//!
+//! With the pelvis alone (zero leg masses, z̈ = 0 at the constant height zc) this is the
+//! cart-table's `p = x − (zc/g)·ẍ` (the paper's Eqs. 30–31). The denominator is the vertical
+//! ground reaction force `N = Σ mᵢ(z̈ᵢ + g)`; when it is not positive the feet would leave the
+//! ground and the ZMP does not exist.
+//!
+//! Positions are the pelvis on the COM path at height zc and the hip, knee and ankle joints of
+//! both legs from forward kinematics ([`Pose`]). Accelerations are central second differences
+//! at `dt`, `r̈_k = (r_{k+1} − 2r_k + r_{k−1})/dt²`. At the ends the robot stands still before
+//! the first sample (`r_{−1} = r_0`) and holds the last pose after the last one (`r_N = r_{N−1}`),
+//! which is what a firmware playing the table back does.
+//!
+//! The support area of a sample is that of its phase ([`SupportPolygon`]): the stance sole, or
+//! the convex hull of both soles in double support. The verdict is *stable* when at every sample
+//! the multi-mass ZMP exists and lies inside with at least `verify.min_margin_m`; otherwise it
+//! names the first sample that fails, its footprint and its margin.
+
+use crate::com::{ComAxis, GRAVITY_M_S2};
+use crate::footsteps::{Phase, Side, Support};
+use crate::plan::Plan;
+use crate::support::SupportPolygon;
+use crate::walk::Pose;
+use serde::Serialize;
+
+/// Number of point masses: pelvis, two hips, two knees, two ankles.
+const POINTS: usize = 7;
+
+/// The multi-mass ZMP of a walk, per sample.
+#[derive(Debug, Clone, PartialEq, Default)]
+pub struct MultiBody {
+    /// Multi-mass ZMP `[x, y]` \[m\]. Where the ground force is not positive (see
+    /// `normal_force_n`) the ZMP does not exist and these hold the model ZMP instead.
+    pub zmp_m: [Vec<f64>; 2],
+    /// Vertical ground reaction force `Σ mᵢ(z̈ᵢ + g)` \[N\].
+    pub normal_force_n: Vec<f64>,
+    /// Signed distance of the multi-mass ZMP to the support-area boundary (negative = outside)
+    /// \[m\]; the model ZMP's where the ground force is not positive.
+    pub margin_m: Vec<f64>,
+}
+
+/// Summary of a multi-mass ZMP.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize)]
+pub struct ZmpSummary {
+    /// Largest |multi-mass ZMP − ZMP reference| per axis `[x, y]` \[m\].
+    pub max_zmp_error_m: [f64; 2],
+    /// Largest |multi-mass ZMP − model ZMP| per axis: what the one-mass model misses \[m\].
+    pub max_model_error_m: [f64; 2],
+    /// Smallest signed distance to the support-area boundary \[m\], and when \[s\].
+    pub min_margin_m: f64,
+    pub min_margin_t_s: f64,
+    /// Smallest vertical ground force over the walk \[N\] (≤ 0: the feet leave the ground).
+    pub min_normal_force_n: f64,
+}
+
+/// Why a sample fails the verdict.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize)]
+#[serde(rename_all = "snake_case")]
+pub enum Cause {
+    /// The multi-mass ZMP is outside the support area.
+    Outside,
+    /// Inside, but closer to the edge than `verify.min_margin_m`.
+    NearEdge,
+    /// The vertical ground force is not positive: the feet would leave the ground.
+    LiftOff,
+}
+
+/// The first sample that fails the verdict.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize)]
+pub struct Failure {
+    pub cause: Cause,
+    /// Time \[s\] and sample index.
+    pub t_s: f64,
+    pub sample: usize,
+    /// The stance footprint, or in double support the one nearer to the ZMP, and its side.
+    pub footprint: usize,
+    pub side: Side,
+    /// Signed distance of the multi-mass ZMP to the support-area boundary \[m\].
+    pub margin_m: f64,
+    /// Multi-mass ZMP `[x, y]` \[m\] and the vertical ground force \[N\] at that sample.
+    pub zmp_m: [f64; 2],
+    pub normal_force_n: f64,
+}
+
+/// Will the robot with its leg masses stay up?
+#[derive(Debug, Clone, Copy, PartialEq, Serialize)]
+#[serde(tag = "verdict", content = "first_failure", rename_all = "snake_case")]
+pub enum Verdict {
+    /// The multi-mass ZMP stays inside with at least the required margin at every sample.
+    Stable,
+    /// It does not; the first failing sample.
+    Unstable(Failure),
+}
+
+impl Verdict {
+    /// True for [`Verdict::Stable`].
+    pub fn is_stable(&self) -> bool {
+        matches!(self, Verdict::Stable)
+    }
+}
+
+/// The walk's multi-mass ZMP before and after the multi-body correction.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize)]
+pub struct Correction {
+    /// Passes run.
+    pub passes: u32,
+    /// The first (uncorrected) pass and its verdict.
+    pub before: ZmpSummary,
+    pub before_stable: bool,
+    /// After the last pass (the same as [`Verification::multibody`]).
+    pub after: ZmpSummary,
+}
+
+/// The verification written to `result.json` and shown in the CLI summary.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize)]
+pub struct Verification {
+    /// The required margin `verify.min_margin_m` \[m\].
+    pub min_margin_m: f64,
+    pub multibody: ZmpSummary,
+    #[serde(flatten)]
+    pub verdict: Verdict,
+    /// Present when `verify.multibody_correction` is on.
+    pub correction: Option<Correction>,
+}
+
+/// Central second difference of `f` at `k` over `n` samples, with the robot at rest before
+/// the first sample and holding the last pose after the last one.
+fn second_difference(
+    f: impl Fn(usize) -> [[f64; 3]; POINTS],
+    k: usize,
+    n: usize,
+    dt: f64,
+) -> [[f64; 3]; POINTS] {
+    let here = f(k);
+    let prev = if k == 0 { here } else { f(k - 1) };
+    let next = if k + 1 == n { here } else { f(k + 1) };
+    let mut out = [[0.0; 3]; POINTS];
+    for i in 0..POINTS {
+        for j in 0..3 {
+            out[i][j] = (next[i][j] - 2.0 * here[i][j] + prev[i][j]) / (dt * dt);
+        }
+    }
+    out
+}
+
+impl MultiBody {
+    /// The multi-mass ZMP of a tracked walk: its COM path (`com`, the pelvis at height zc), its
+    /// poses, and per sample the phase whose support polygon applies.
+    pub fn new(
+        plan: &Plan,
+        com: &[ComAxis; 2],
+        poses: &[Pose],
+        polygons: &[SupportPolygon],
+        phase: &[usize],
+    ) -> MultiBody {
+        let n = poses.len();
+        let dt = plan.timing.dt_s;
+        let zc = plan.robot.com_height_m;
+        let m = &plan.robot.mass_kg;
+        let mass = [m.pelvis, m.hip, m.hip, m.knee, m.knee, m.ankle, m.ankle];
+        let points = |k: usize| {
+            let p = &poses[k];
+            [
+                [com[0].com[k], com[1].com[k], zc],
+                p.hip[0],
+                p.hip[1],
+                p.knee[0],
+                p.knee[1],
+                p.ankle[0],
+                p.ankle[1],
+            ]
+        };
+        let mut out = MultiBody {
+            zmp_m: [Vec::with_capacity(n), Vec::with_capacity(n)],
+            normal_force_n: Vec::with_capacity(n),
+            margin_m: Vec::with_capacity(n),
+        };
+        for k in 0..n {
+            let r = points(k);
+            let a = second_difference(points, k, n, dt);
+            let (mut num_x, mut num_y, mut force) = (0.0, 0.0, 0.0);
+            for i in 0..POINTS {
+                let fz = mass[i] * (a[i][2] + GRAVITY_M_S2);
+                num_x += fz * r[i][0] - mass[i] * a[i][0] * r[i][2];
+                num_y += fz * r[i][1] - mass[i] * a[i][1] * r[i][2];
+                force += fz;
+            }
+            let zmp = if force > 0.0 {
+                [num_x / force, num_y / force]
+            } else {
+                [com[0].zmp[k], com[1].zmp[k]]
+            };
+            out.zmp_m[0].push(zmp[0]);
+            out.zmp_m[1].push(zmp[1]);
+            out.normal_force_n.push(force);
+            out.margin_m.push(polygons[phase[k]].signed_distance(zmp));
+        }
+        out
+    }
+
+    /// Summary against the ZMP reference and the model ZMP.
+    pub fn summary(&self, t_s: &[f64], zmp_ref: &[Vec<f64>; 2], com: &[ComAxis; 2]) -> ZmpSummary {
+        let max_abs_diff = |a: &[f64], b: &[f64]| {
+            a.iter()
+                .zip(b)
+                .fold(0.0f64, |m, (u, v)| m.max((u - v).abs()))
+        };
+        let (min_k, min_margin_m) =
+            self.margin_m
+                .iter()
+                .copied()
+                .enumerate()
+                .fold(
+                    (0, f64::INFINITY),
+                    |best, (k, m)| if m < best.1 { (k, m) } else { best },
+                );
+        ZmpSummary {
+            max_zmp_error_m: [0, 1].map(|a| max_abs_diff(&self.zmp_m[a], &zmp_ref[a])),
+            max_model_error_m: [0, 1].map(|a| max_abs_diff(&self.zmp_m[a], &com[a].zmp)),
+            min_margin_m,
+            min_margin_t_s: t_s[min_k],
+            min_normal_force_n: self
+                .normal_force_n
+                .iter()
+                .copied()
+                .fold(f64::INFINITY, f64::min),
+        }
+    }
+
+    /// The verdict: the first sample whose ground force is not positive or whose margin is
+    /// below `plan.verify.min_margin_m`. `phases` and `phase` give each sample's support.
+    pub fn verdict(&self, plan: &Plan, t_s: &[f64], phases: &[Phase], phase: &[usize]) -> Verdict {
+        let min_margin = plan.verify.min_margin_m;
+        let failing = (0..self.margin_m.len())
+            .find(|&k| !(self.normal_force_n[k] > 0.0 && self.margin_m[k] >= min_margin));
+        let Some(k) = failing else {
+            return Verdict::Stable;
+        };
+        let zmp = [self.zmp_m[0][k], self.zmp_m[1][k]];
+        let footprint = match phases[phase[k]].support {
+            Support::Single { stance, .. } => stance,
+            Support::Double { a, b } => {
+                let d2 = |i: usize| {
+                    let [dx, dy] = [0, 1].map(|a| plan.footprints[i].xy()[a] - zmp[a]);
+                    dx * dx + dy * dy
+                };
+                if d2(b) < d2(a) { b } else { a }
+            }
+        };
+        let (margin_m, normal_force_n) = (self.margin_m[k], self.normal_force_n[k]);
+        let cause = if normal_force_n <= 0.0 {
+            Cause::LiftOff
+        } else if margin_m < 0.0 {
+            Cause::Outside
+        } else {
+            Cause::NearEdge
+        };
+        Verdict::Unstable(Failure {
+            cause,
+            t_s: t_s[k],
+            sample: k,
+            footprint,
+            side: plan.footprints[footprint].side,
+            margin_m,
+            zmp_m: zmp,
+            normal_force_n,
+        })
+    }
+}
