@@ -35,8 +35,10 @@ fn walk(p: &Plan) -> Walk {
 #[test]
 fn massless_legs_give_the_model_zmp_for_exact() {
     // The exact solver's acceleration is the same central difference of the COM that the
-    // verification takes, so in the interior the two ZMPs agree to rounding: p = x − (zc/g)ẍ
-    // evaluated as (m·g·x − m·ẍ·zc)/(m·g), a few ulps of |x| ≤ 0.2 m: 1e-12 m.
+    // verification takes, with the same start (at rest before the first sample), so up to the
+    // last sample the two ZMPs agree to rounding: p = x − (zc/g)ẍ evaluated as
+    // (m·g·x − m·ẍ·zc)/(m·g), a few ulps of |x| ≤ 0.2 m: 1e-12 m. At the last sample the
+    // verification takes the difference of the one before, ẍ_{N−2}.
     let mut p = short_plan(ControllerKind::Exact);
     p.robot.mass_kg = Masses {
         pelvis: 1.0,
@@ -46,11 +48,19 @@ fn massless_legs_give_the_model_zmp_for_exact() {
     };
     let w = walk(&p);
     let n = w.t_s.len();
+    let zc_g = p.robot.com_height_m / GRAVITY_M_S2;
     for axis in 0..2 {
-        for k in 1..n - 1 {
+        for k in 0..n - 1 {
             let d = w.multibody.zmp_m[axis][k] - w.com[axis].zmp[k];
             assert!(d.abs() < 1e-12, "axis {axis} k {k}: {d}");
         }
+        let dd = &w.com[axis].comdd;
+        let d = w.multibody.zmp_m[axis][n - 1] - w.com[axis].zmp[n - 1];
+        let predicted = -zc_g * (dd[n - 2] - dd[n - 1]);
+        assert!(
+            (d - predicted).abs() < 1e-12,
+            "axis {axis} last: {d} vs {predicted}"
+        );
     }
     for k in 0..n {
         assert_eq!(w.multibody.normal_force_n[k], GRAVITY_M_S2);
@@ -87,15 +97,15 @@ fn massless_legs_give_the_model_zmp_for_preview_up_to_the_difference_error() {
             );
             largest = largest.max(d.abs());
         }
-        // After the last sample the pose is held (x_N = x_{N−1}); going back along the last
-        // cubic, x_{N−2} = x − ẋ·dt + ẍ·dt²/2 − u·dt³/6, so the difference there is exactly
-        //   p_multi − p_model = (zc/g)·(ẋ/dt + ẍ/2 + u·dt/6),   u·dt = ẍ_{N−1} − ẍ_{N−2}:
-        // stopping dead costs about (zc/g)·|ẋ|/dt of ZMP. Rounding: ẋ/dt adds 1e-13 m.
-        let (v, dd) = (&w.com[axis].comd, &w.com[axis].comdd);
-        let dt = p.timing.dt_s;
-        let stop = zc_g * (v[n - 1] / dt + dd[n - 1] / 2.0 + (dd[n - 1] - dd[n - 2]) / 6.0);
+        // The last sample takes the difference of the one before, so there
+        //   p_multi − p_model = −(zc/g)·(ẍ_{N−2} + Δ²ẍ_{N−2}/6 − ẍ_{N−1}).
+        let predicted =
+            -zc_g * (dd[n - 2] + (dd[n - 1] - 2.0 * dd[n - 2] + dd[n - 3]) / 6.0 - dd[n - 1]);
         let d = w.multibody.zmp_m[axis][n - 1] - w.com[axis].zmp[n - 1];
-        assert!((d - stop).abs() < 1e-11, "axis {axis} last: {d} vs {stop}");
+        assert!(
+            (d - predicted).abs() < 1e-11,
+            "axis {axis} last: {d} vs {predicted}"
+        );
     }
     // And the finite-difference error as such is far below a millimetre.
     assert!(largest < 1e-4, "{largest}");
@@ -317,6 +327,30 @@ fn more_correction_passes_converge_for_the_exact_controller() {
     }
     for w in errors.windows(2) {
         assert!(w[1] < 0.75 * w[0], "{errors:?}");
+    }
+}
+
+#[test]
+fn regression_preview_correction_does_not_feed_back_the_end_of_the_walk() {
+    // With the last sample judged as the robot stopping dead (r_N = r_{N−1}), each pass fed the
+    // stop's ZMP blip back into preview control's last reference samples, the COM ended faster,
+    // the blip grew, and from the third pass the walk diverged (default walk: 23, 127 mm, then
+    // out of reach; this shorter walk fails its verdict at four passes). With
+    // the last sample's difference taken one sample earlier the passes converge on preview
+    // control's own tracking error.
+    let mut p = short_plan(ControllerKind::Preview);
+    heavy_legs(&mut p);
+    p.verify.multibody_correction = true;
+    let mut errors = Vec::new();
+    for passes in 1..=6 {
+        p.verify.correction_passes = passes;
+        let w = walk(&p);
+        let c = w.verification.correction.unwrap();
+        errors.push(c.after.max_zmp_error_m[0].max(c.after.max_zmp_error_m[1]));
+        assert_eq!(w.verification.verdict, Verdict::Stable, "{passes} passes");
+    }
+    for w in errors.windows(2) {
+        assert!(w[1] <= w[0], "{errors:?}");
     }
 }
 

@@ -2,7 +2,7 @@
 //!
 //! A plan that is malformed, inconsistent or asks the robot for a pose it cannot take is a
 //! [`PlanError`]. A plan that runs but whose ZMP leaves the support area is *not* an error: that
-//! outcome is reported in [`crate::walk::Metrics`].
+//! outcome is reported in [`crate::walk::Metrics`] and [`crate::verify::Verification`].
 
 use std::fmt;
 use thiserror::Error;
@@ -35,7 +35,7 @@ pub enum PlanError {
         column: usize,
     },
     /// `format` is not the one this version reads.
-    #[error("format: expected \"{expected}\", found \"{found}\"")]
+    #[error("format: expected \"{expected}\", found {found:?}")]
     Format {
         expected: &'static str,
         found: String,

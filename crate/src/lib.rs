@@ -13,7 +13,10 @@
 //!    control, or the exact boundary-value solution),
 //! 3. moves the swing foot ([`swing`]) and solves both legs' joint angles in closed form, checked
 //!    by forward kinematics ([`kinematics`]),
-//! 4. samples the result into a joint table ([`table`]) and writes it out ([`export`]).
+//! 4. samples the result into a joint table ([`table`]) and writes it out ([`export`]),
+//! 5. checks the walk with the legs' masses — multi-mass ZMP, support margins, a verdict and an
+//!    optional multi-body correction ([`verify`]) — and finds the fastest stable gait per
+//!    controller ([`frontier`]).
 //!
 //! [`walk::plan`] runs the whole pipeline. The core is pure computation: no I/O, no clocks, no
 //! web types; the command-line tool (`main.rs`) and the WebAssembly binding wrap it.

@@ -17,6 +17,13 @@ pub const MAX_FOOTPRINTS: usize = 10_000;
 /// Longest preview horizon \[s\]: far beyond what preview control needs (Kajita uses 1.6 s), and a
 /// bound on the size of the preview-gain table.
 pub const MAX_PREVIEW_S: f64 = 10.0;
+/// Largest robot dimension or step height \[m\]: far beyond any biped, and small enough that
+/// squares and sums of lengths stay exact to well below a nanometre.
+pub const MAX_LENGTH_M: f64 = 100.0;
+/// Largest footprint coordinate \[m\] (1000 km from the origin).
+pub const MAX_COORDINATE_M: f64 = 1e6;
+/// Largest point mass \[kg\].
+pub const MAX_MASS_KG: f64 = 1e6;
 /// Most passes of the multi-body correction a plan may ask for.
 pub const MAX_CORRECTION_PASSES: u32 = 10;
 
@@ -260,6 +267,20 @@ impl Default for Verify {
     }
 }
 
+/// `text` with control characters escaped (`\n` → `\\n`), so that a key or value quoted from
+/// the input keeps an error message on one line.
+fn one_line(text: &str) -> String {
+    let mut out = String::with_capacity(text.len());
+    for c in text.chars() {
+        if c.is_control() {
+            out.extend(c.escape_default());
+        } else {
+            out.push(c);
+        }
+    }
+    out
+}
+
 fn finite(field: &str, value: f64) -> Result<(), PlanError> {
     if value.is_finite() {
         Ok(())
@@ -279,6 +300,21 @@ fn positive(field: &str, value: f64) -> Result<(), PlanError> {
         Err(PlanError::NotPositive {
             field: field.to_string(),
             value,
+        })
+    }
+}
+
+/// `value` within `[min, max]` (after the sign checks above).
+fn within(field: &str, value: f64, min: f64, max: f64) -> Result<(), PlanError> {
+    finite(field, value)?;
+    if (min..=max).contains(&value) {
+        Ok(())
+    } else {
+        Err(PlanError::OutOfRange {
+            field: field.to_string(),
+            value,
+            min,
+            max,
         })
     }
 }
@@ -309,8 +345,8 @@ impl Plan {
                 None => full,
             };
             PlanError::Json {
-                path,
-                message,
+                path: one_line(&path),
+                message: one_line(&message),
                 line: inner.line(),
                 column: inner.column(),
             }
@@ -360,16 +396,19 @@ impl Plan {
             ("robot.foot_length_m", r.foot_length_m),
             ("robot.foot_width_m", r.foot_width_m),
             ("robot.com_height_m", r.com_height_m),
-            ("robot.mass_kg.pelvis", r.mass_kg.pelvis),
         ] {
             positive(field, v)?;
+            within(field, v, 0.0, MAX_LENGTH_M)?;
         }
+        positive("robot.mass_kg.pelvis", r.mass_kg.pelvis)?;
+        within("robot.mass_kg.pelvis", r.mass_kg.pelvis, 0.0, MAX_MASS_KG)?;
         for (field, v) in [
             ("robot.mass_kg.hip", r.mass_kg.hip),
             ("robot.mass_kg.knee", r.mass_kg.knee),
             ("robot.mass_kg.ankle", r.mass_kg.ankle),
         ] {
             non_negative(field, v)?;
+            within(field, v, 0.0, MAX_MASS_KG)?;
         }
         if r.com_height_m <= r.ankle_height_m {
             return Err(PlanError::ComBelowAnkle {
@@ -406,6 +445,7 @@ impl Plan {
         ] {
             positive(field, v)?;
         }
+        within("timing.step_height_m", t.step_height_m, 0.0, MAX_LENGTH_M)?;
         let ratio = t.export_period_s / t.dt_s;
         if ratio.round() < 1.0 || (ratio - ratio.round()).abs() > 1e-9 * ratio {
             return Err(PlanError::ExportPeriod {
@@ -445,8 +485,10 @@ impl Plan {
             });
         }
         for (i, fp) in f.iter().enumerate() {
-            finite(&format!("footprints[{i}].x_m"), fp.x_m)?;
-            finite(&format!("footprints[{i}].y_m"), fp.y_m)?;
+            for (axis, v) in [("x_m", fp.x_m), ("y_m", fp.y_m)] {
+                let field = format!("footprints[{i}].{axis}");
+                within(&field, v, -MAX_COORDINATE_M, MAX_COORDINATE_M)?;
+            }
             if let Some(v) = fp.single_support_s {
                 positive(&format!("footprints[{i}].single_support_s"), v)?;
             }

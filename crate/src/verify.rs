@@ -27,9 +27,12 @@
 //!
 //! Positions are the pelvis on the COM path at height zc and the hip, knee and ankle joints of
 //! both legs from forward kinematics ([`Pose`]). Accelerations are central second differences
-//! at `dt`, `r̈_k = (r_{k+1} − 2r_k + r_{k−1})/dt²`. At the ends the robot stands still before
-//! the first sample (`r_{−1} = r_0`) and holds the last pose after the last one (`r_N = r_{N−1}`),
-//! which is what a firmware playing the table back does.
+//! at `dt`, `r̈_k = (r_{k+1} − 2r_k + r_{k−1})/dt²`. Before the first sample the robot stands
+//! still (`r_{−1} = r_0`: every generator starts at rest); at the last sample the difference of
+//! the sample before is used, so the check covers the table as planned and not the stop when a
+//! firmware holds its last row (the walk ends standing for `end_s`, so that stop is slight).
+//! Judging that stop instead would make the multi-body correction feed it back into the last
+//! reference samples pass after pass, and diverge.
 //!
 //! The support area of a sample is that of its phase ([`SupportPolygon`]): the stance sole, or
 //! the convex hull of both soles in double support. The verdict is *stable* when at every sample
@@ -47,7 +50,7 @@ use serde::Serialize;
 const POINTS: usize = 7;
 
 /// The multi-mass ZMP of a walk, per sample.
-#[derive(Debug, Clone, PartialEq, Default)]
+#[derive(Debug, Clone, PartialEq)]
 pub struct MultiBody {
     /// Multi-mass ZMP `[x, y]` \[m\]. Where the ground force is not positive (see
     /// `normal_force_n`) the ZMP does not exist and these hold the model ZMP instead.
@@ -144,13 +147,15 @@ pub struct Verification {
 }
 
 /// Central second difference of `f` at `k` over `n` samples, with the robot at rest before
-/// the first sample and holding the last pose after the last one.
+/// the first sample, and at the last sample the difference of the one before.
 fn second_difference(
     f: impl Fn(usize) -> [[f64; 3]; POINTS],
     k: usize,
     n: usize,
     dt: f64,
 ) -> [[f64; 3]; POINTS] {
+    // At the last sample the difference centred one sample earlier (n ≥ 2).
+    let k = if k + 1 == n && n >= 2 { k - 1 } else { k };
     let here = f(k);
     let prev = if k == 0 { here } else { f(k - 1) };
     let next = if k + 1 == n { here } else { f(k + 1) };

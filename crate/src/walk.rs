@@ -75,8 +75,8 @@ pub struct Walk {
 /// Plans a walk. Bad input is a [`PlanError`]; a ZMP outside the support area is reported in
 /// [`Metrics::min_support_margin_m`] and [`Walk::verification`], not refused.
 ///
-/// Stages: the controller tracks the ZMP reference and the IK solves every sample
-/// ([`track`](self)); the multi-mass ZMP of the result is verified ([`crate::verify`]); with
+/// Stages: the controller tracks the ZMP reference and the IK solves every sample (one
+/// tracking pass); the multi-mass ZMP of the result is verified ([`crate::verify`]); with
 /// `verify.multibody_correction` the controller runs again on the reference minus the
 /// multi-mass ZMP error, `verify.correction_passes` times (Kajita et al. 2003's two-stage
 /// scheme), and the last pass is the walk.
