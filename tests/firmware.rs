@@ -588,7 +588,7 @@ fn golden_default_walk_gait_h() {
         (h.len(), digest.as_str()),
         (
             69_350,
-            "1dc3ad19162da445e3a8a24d14962f632621d252bc8778a49151413a56b87625"
+            "0230e2996cd468c3a7248215b1f61a1bc35730972f33cf7bc58ad2e378092be2"
         )
     );
 }

@@ -14,8 +14,10 @@
 //! 3. moves the swing foot ([`swing`]) and solves both legs' joint angles in closed form, checked
 //!    by forward kinematics ([`kinematics`]),
 //! 4. samples the result into a joint table ([`table`]) and writes it out ([`export`]: CSV, JSON,
-//!    and a C header of 16-bit integers for the robot's firmware, [`export::firmware`]);
-//!    [`scene`] holds the geometry the browser page draws.
+//!    and a C header of 16-bit integers for the robot's firmware, [`export::firmware`]),
+//! 5. checks the walk with the legs' masses — multi-mass ZMP, support margins, a verdict and an
+//!    optional multi-body correction ([`verify`]) — and finds the fastest stable gait per
+//!    controller ([`frontier`]); [`scene`] holds the geometry the browser page draws.
 //!
 //! [`walk::plan`] runs the whole pipeline. The core is pure computation: no I/O, no clocks, no
 //! web types; the command-line tool (`main.rs`) and the WebAssembly binding (`wasm.rs`, built for
@@ -25,12 +27,14 @@ pub mod com;
 pub mod error;
 pub mod export;
 pub mod footsteps;
+pub mod frontier;
 pub mod kinematics;
 pub mod plan;
 pub mod scene;
 pub mod support;
 pub mod swing;
 pub mod table;
+pub mod verify;
 pub mod walk;
 pub mod zmp_reference;
 

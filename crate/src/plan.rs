@@ -17,6 +17,15 @@ pub const MAX_FOOTPRINTS: usize = 10_000;
 /// Longest preview horizon \[s\]: far beyond what preview control needs (Kajita uses 1.6 s), and a
 /// bound on the size of the preview-gain table.
 pub const MAX_PREVIEW_S: f64 = 10.0;
+/// Largest robot dimension or step height \[m\]: far beyond any biped, and small enough that
+/// squares and sums of lengths stay exact to well below a nanometre.
+pub const MAX_LENGTH_M: f64 = 100.0;
+/// Largest footprint coordinate \[m\] (1000 km from the origin).
+pub const MAX_COORDINATE_M: f64 = 1e6;
+/// Largest point mass \[kg\].
+pub const MAX_MASS_KG: f64 = 1e6;
+/// Most passes of the multi-body correction a plan may ask for.
+pub const MAX_CORRECTION_PASSES: u32 = 10;
 
 /// Tolerance on `duration / dt` so that a duration that is a multiple of `dt` up to rounding
 /// keeps its last sample.
@@ -32,6 +41,7 @@ pub struct Plan {
     pub controller: Controller,
     pub export: Export,
     pub footprints: Vec<Footprint>,
+    pub verify: Verify,
 }
 
 /// Geometry, masses and joint limits of the 10-DOF biped.
@@ -123,6 +133,21 @@ pub struct Controller {
     pub preview_s: f64,
     /// `lq_servo` only: feed the reference this much early \[s\] (0 = the paper's method).
     pub lead_s: f64,
+}
+
+/// Stability verification of the planned walk with the legs' masses ([`crate::verify`]).
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields, default)]
+pub struct Verify {
+    /// Smallest distance the multi-mass ZMP must keep inside the support area for the verdict
+    /// "stable" \[m\].
+    pub min_margin_m: f64,
+    /// Kajita et al. 2003's two-stage scheme: run the controller again on the reference minus
+    /// the multi-mass ZMP error, so that the ZMP of the robot with heavy legs follows the
+    /// reference too.
+    pub multibody_correction: bool,
+    /// Passes of the correction (each re-runs the controller and the IK), when it is on.
+    pub correction_passes: u32,
 }
 
 /// The three COM generators.
@@ -430,6 +455,7 @@ impl Default for Plan {
             controller: Controller::default(),
             export: Export::default(),
             footprints: footsteps::generate(8, 0.05, 0.08, Direction::Forward),
+            verify: Verify::default(),
         }
     }
 }
@@ -499,6 +525,30 @@ impl Default for Controller {
     }
 }
 
+impl Default for Verify {
+    fn default() -> Self {
+        Verify {
+            min_margin_m: 0.005,
+            multibody_correction: false,
+            correction_passes: 1,
+        }
+    }
+}
+
+/// `text` with control characters escaped (`\n` → `\\n`), so that a key or value quoted from
+/// the input keeps an error message on one line.
+fn one_line(text: &str) -> String {
+    let mut out = String::with_capacity(text.len());
+    for c in text.chars() {
+        if c.is_control() {
+            out.extend(c.escape_default());
+        } else {
+            out.push(c);
+        }
+    }
+    out
+}
+
 // The checks take the field's name as anything displayable, so that a name built with
 // `format_args!` costs nothing unless the check fails.
 
@@ -521,6 +571,21 @@ fn positive(field: impl std::fmt::Display, value: f64) -> Result<(), PlanError> 
         Err(PlanError::NotPositive {
             field: field.to_string(),
             value,
+        })
+    }
+}
+
+/// `value` within `[min, max]` (after the sign checks above).
+fn within(field: impl std::fmt::Display, value: f64, min: f64, max: f64) -> Result<(), PlanError> {
+    finite(&field, value)?;
+    if (min..=max).contains(&value) {
+        Ok(())
+    } else {
+        Err(PlanError::OutOfRange {
+            field: field.to_string(),
+            value,
+            min,
+            max,
         })
     }
 }
@@ -551,8 +616,8 @@ impl Plan {
                 None => full,
             };
             PlanError::Json {
-                path,
-                message,
+                path: one_line(&path),
+                message: one_line(&message),
                 line: inner.line(),
                 column: inner.column(),
             }
@@ -580,6 +645,7 @@ impl Plan {
         self.validate_controller()?;
         self.validate_export()?;
         self.validate_footprints()?;
+        self.validate_verify()?;
         let samples = (self.duration_s() / self.timing.dt_s + SAMPLE_EPS).floor() + 1.0;
         if samples.is_nan() || samples > MAX_SAMPLES as f64 {
             return Err(PlanError::TooManySamples {
@@ -602,16 +668,19 @@ impl Plan {
             ("robot.foot_length_m", r.foot_length_m),
             ("robot.foot_width_m", r.foot_width_m),
             ("robot.com_height_m", r.com_height_m),
-            ("robot.mass_kg.pelvis", r.mass_kg.pelvis),
         ] {
             positive(field, v)?;
+            within(field, v, 0.0, MAX_LENGTH_M)?;
         }
+        positive("robot.mass_kg.pelvis", r.mass_kg.pelvis)?;
+        within("robot.mass_kg.pelvis", r.mass_kg.pelvis, 0.0, MAX_MASS_KG)?;
         for (field, v) in [
             ("robot.mass_kg.hip", r.mass_kg.hip),
             ("robot.mass_kg.knee", r.mass_kg.knee),
             ("robot.mass_kg.ankle", r.mass_kg.ankle),
         ] {
             non_negative(field, v)?;
+            within(field, v, 0.0, MAX_MASS_KG)?;
         }
         if r.com_height_m <= r.ankle_height_m {
             return Err(PlanError::ComBelowAnkle {
@@ -648,6 +717,7 @@ impl Plan {
         ] {
             positive(field, v)?;
         }
+        within("timing.step_height_m", t.step_height_m, 0.0, MAX_LENGTH_M)?;
         let ratio = t.export_period_s / t.dt_s;
         if ratio.round() < 1.0 || (ratio - ratio.round()).abs() > 1e-9 * ratio {
             return Err(PlanError::ExportPeriod {
@@ -724,8 +794,14 @@ impl Plan {
             });
         }
         for (i, fp) in f.iter().enumerate() {
-            finite(format_args!("footprints[{i}].x_m"), fp.x_m)?;
-            finite(format_args!("footprints[{i}].y_m"), fp.y_m)?;
+            for (axis, v) in [("x_m", fp.x_m), ("y_m", fp.y_m)] {
+                within(
+                    format_args!("footprints[{i}].{axis}"),
+                    v,
+                    -MAX_COORDINATE_M,
+                    MAX_COORDINATE_M,
+                )?;
+            }
             if let Some(v) = fp.single_support_s {
                 positive(format_args!("footprints[{i}].single_support_s"), v)?;
             }
@@ -756,6 +832,31 @@ impl Plan {
                     min_gap_m,
                 });
             }
+        }
+        Ok(())
+    }
+
+    fn validate_verify(&self) -> Result<(), PlanError> {
+        let v = &self.verify;
+        non_negative("verify.min_margin_m", v.min_margin_m)?;
+        // No point of a sole is farther than half its smaller side from the sole's edge: a
+        // larger margin can never be kept in single support.
+        let max = self.robot.foot_length_m.min(self.robot.foot_width_m) / 2.0;
+        if v.min_margin_m > max {
+            return Err(PlanError::OutOfRange {
+                field: "verify.min_margin_m".to_string(),
+                value: v.min_margin_m,
+                min: 0.0,
+                max,
+            });
+        }
+        if !(1..=MAX_CORRECTION_PASSES).contains(&v.correction_passes) {
+            return Err(PlanError::OutOfRange {
+                field: "verify.correction_passes".to_string(),
+                value: f64::from(v.correction_passes),
+                min: 1.0,
+                max: f64::from(MAX_CORRECTION_PASSES),
+            });
         }
         Ok(())
     }
