@@ -4,6 +4,7 @@
 set -euo pipefail
 cd "$(dirname "$0")/.."
 
-cargo build --locked --release --target wasm32-unknown-unknown --lib
-wasm-bindgen --target web --out-dir web/pkg target/wasm32-unknown-unknown/release/zmpwalk.wasm
+cargo build --locked --profile wasm-release --target wasm32-unknown-unknown --lib
+wasm-bindgen --target web --remove-name-section --remove-producers-section --out-dir web/pkg \
+    target/wasm32-unknown-unknown/wasm-release/zmpwalk.wasm
 echo "web/pkg/zmpwalk_bg.wasm: $(wc -c <web/pkg/zmpwalk_bg.wasm) bytes"

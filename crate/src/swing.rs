@@ -10,7 +10,8 @@
 //! z(τ)   = ankle_height + step_height · 64 τ³(1 − τ)³   (peak step_height at τ = ½)
 //! ```
 
-use crate::footsteps::{Footprint, Phase, Side, Support};
+use crate::footsteps::{Footprint, Phase, Side, Support, Timeline};
+use crate::plan::Plan;
 
 /// One ankle joint: its position \[m\] and the footprint it stands on or swings to.
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -34,6 +35,28 @@ pub fn swing_path(
         from[1] + (to[1] - from[1]) * s,
         ankle_height_m + step_height_m * 64.0 * b * b * b,
     ]
+}
+
+/// Pipeline stage: both ankles at every sample, `[right, left]` (they do not depend on the COM
+/// path, so one pass serves every controller pass of the planner).
+pub fn ankle_targets(
+    plan: &Plan,
+    timeline: &Timeline,
+    t_s: &[f64],
+    phase: &[usize],
+) -> Vec<[Ankle; 2]> {
+    t_s.iter()
+        .zip(phase)
+        .map(|(&t, &p)| {
+            ankles(
+                &timeline.phases[p],
+                t,
+                &plan.footprints,
+                plan.timing.step_height_m,
+                plan.robot.ankle_height_m,
+            )
+        })
+        .collect()
 }
 
 /// Both ankles at time `t_s` within `phase`, as `[right, left]`.

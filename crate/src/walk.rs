@@ -8,7 +8,7 @@ use crate::footsteps::{Side, Timeline};
 use crate::kinematics::{ALL_JOINT_NAMES, Leg};
 use crate::plan::{ControllerKind, Plan};
 use crate::support::SupportPolygon;
-use crate::swing;
+use crate::swing::{self, Ankle};
 use crate::verify::{Correction, MultiBody, Verdict, Verification};
 use crate::zmp_reference::ZmpReference;
 use nalgebra::Vector3;
@@ -118,11 +118,13 @@ pub fn plan(plan: &Plan) -> Result<Walk, PlanError> {
             )
         })
         .collect();
+    let ankles = swing::ankle_targets(plan, &timeline, &reference.t_s, &reference.phase);
     let stage = Stage {
         plan,
         timeline: &timeline,
         reference: &reference,
         support: &support,
+        ankles: &ankles,
         model: CartTable { dt_s: dt, zc_m: zc },
     };
     let mut tracked = stage.track([&fed.zmp[0], &fed.zmp[1]])?;
@@ -232,6 +234,7 @@ struct Stage<'a> {
     timeline: &'a Timeline,
     reference: &'a ZmpReference,
     support: &'a [SupportPolygon],
+    ankles: &'a [[Ankle; 2]],
     model: CartTable,
 }
 
@@ -239,72 +242,10 @@ impl Stage<'_> {
     /// Runs the controller on `fed` (`[x, y]` per sample), then the IK (checked by FK) and the
     /// model ZMP's support margin at every sample.
     fn track(&self, fed: [&[f64]; 2]) -> Result<Tracked, PlanError> {
-        let plan = self.plan;
-        let robot = &plan.robot;
-        let timing = &plan.timing;
-        let zc = robot.com_height_m;
-        let reference = self.reference;
-        let n = reference.t_s.len();
-        let (com, gains) = com::generate(&plan.controller, self.model, fed)?;
-        let leg = Leg {
-            shank_m: robot.shank_m,
-            thigh_m: robot.thigh_m,
-        };
-        let limits = robot.joint_limits_rad.as_array();
-        let mut poses = vec![Pose::default(); n];
-        let mut support_margin_m = vec![0.0; n];
-        let mut fk_max_error_m: f64 = 0.0;
-        for k in 0..n {
-            let t = reference.t_s[k];
-            let phase = &self.timeline.phases[reference.phase[k]];
-            let pelvis = Vector3::new(com[0].com[k], com[1].com[k], zc);
-            let ankles = swing::ankles(
-                phase,
-                t,
-                &plan.footprints,
-                timing.step_height_m,
-                robot.ankle_height_m,
-            );
-            let pose = &mut poses[k];
-            for (i, (side, ankle)) in [Side::Right, Side::Left]
-                .into_iter()
-                .zip(ankles)
-                .enumerate()
-            {
-                let half = robot.hip_width_m / 2.0;
-                let hip =
-                    pelvis + Vector3::new(0.0, if side == Side::Left { half } else { -half }, 0.0);
-                let target = Vector3::from(ankle.position);
-                let q = leg.ik(target - hip).map_err(|e| PlanError::Unreachable {
-                    footprint: ankle.footprint,
-                    side: side.name(),
-                    t_s: t,
-                    distance_m: e.distance_m,
-                    min_m: e.min_m,
-                    max_m: e.max_m,
-                })?;
-                for (j, (value, [lo, hi])) in q.as_array().into_iter().zip(limits).enumerate() {
-                    if !(lo..=hi).contains(&value) {
-                        return Err(PlanError::JointLimit {
-                            joint: ALL_JOINT_NAMES[5 * i + j],
-                            t_s: t,
-                            value_rad: value,
-                            min_rad: lo,
-                            max_rad: hi,
-                        });
-                    }
-                    pose.joints[5 * i + j] = value;
-                }
-                let points = leg.fk(&q);
-                let ankle_fk = hip + points.ankle;
-                fk_max_error_m = fk_max_error_m.max((ankle_fk - target).norm());
-                pose.hip[i] = hip.into();
-                pose.knee[i] = (hip + points.knee).into();
-                pose.ankle[i] = ankle_fk.into();
-            }
-            support_margin_m[k] =
-                self.support[reference.phase[k]].signed_distance([com[0].zmp[k], com[1].zmp[k]]);
-        }
+        let (com, gains) = com::generate(&self.plan.controller, self.model, fed)?;
+        let (poses, fk_max_error_m) =
+            solve_poses(self.plan, &self.reference.t_s, &com, self.ankles)?;
+        let support_margin_m = support_margins(self.support, &self.reference.phase, &com);
         Ok(Tracked {
             com,
             gains,
@@ -332,6 +273,80 @@ impl Stage<'_> {
             &self.reference.phase,
         )
     }
+}
+
+/// Pipeline stage: both legs' joint angles at every sample by closed-form IK, each checked by
+/// FK. The pelvis is at the COM path at height zc, the hips `hip_width_m / 2` to either side,
+/// the ankles at `ankles` (from [`swing::ankle_targets`]). Returns the poses and the largest FK
+/// error \[m\]; a target out of reach or an angle outside its limit is a [`PlanError`].
+pub fn solve_poses(
+    plan: &Plan,
+    t_s: &[f64],
+    com: &[ComAxis; 2],
+    ankles: &[[Ankle; 2]],
+) -> Result<(Vec<Pose>, f64), PlanError> {
+    let robot = &plan.robot;
+    let leg = Leg {
+        shank_m: robot.shank_m,
+        thigh_m: robot.thigh_m,
+    };
+    let limits = robot.joint_limits_rad.as_array();
+    let half = robot.hip_width_m / 2.0;
+    let mut poses = vec![Pose::default(); t_s.len()];
+    let mut fk_max_error_m: f64 = 0.0;
+    for (k, (pose, targets)) in poses.iter_mut().zip(ankles).enumerate() {
+        let pelvis = Vector3::new(com[0].com[k], com[1].com[k], robot.com_height_m);
+        for (i, (side, ankle)) in [Side::Right, Side::Left]
+            .into_iter()
+            .zip(targets)
+            .enumerate()
+        {
+            let hip =
+                pelvis + Vector3::new(0.0, if side == Side::Left { half } else { -half }, 0.0);
+            let target = Vector3::from(ankle.position);
+            let q = leg.ik(target - hip).map_err(|e| PlanError::Unreachable {
+                footprint: ankle.footprint,
+                side: side.name(),
+                t_s: t_s[k],
+                distance_m: e.distance_m,
+                min_m: e.min_m,
+                max_m: e.max_m,
+            })?;
+            for (j, (value, [lo, hi])) in q.as_array().into_iter().zip(limits).enumerate() {
+                if !(lo..=hi).contains(&value) {
+                    return Err(PlanError::JointLimit {
+                        joint: ALL_JOINT_NAMES[5 * i + j],
+                        t_s: t_s[k],
+                        value_rad: value,
+                        min_rad: lo,
+                        max_rad: hi,
+                    });
+                }
+                pose.joints[5 * i + j] = value;
+            }
+            let points = leg.fk(&q);
+            let ankle_fk = hip + points.ankle;
+            fk_max_error_m = fk_max_error_m.max((ankle_fk - target).norm());
+            pose.hip[i] = hip.into();
+            pose.knee[i] = (hip + points.knee).into();
+            pose.ankle[i] = ankle_fk.into();
+        }
+    }
+    Ok((poses, fk_max_error_m))
+}
+
+/// Pipeline stage: signed distance of the model ZMP to the support area of each sample's phase
+/// (negative = outside) \[m\].
+pub fn support_margins(
+    support: &[SupportPolygon],
+    phase: &[usize],
+    com: &[ComAxis; 2],
+) -> Vec<f64> {
+    phase
+        .iter()
+        .enumerate()
+        .map(|(k, &p)| support[p].signed_distance([com[0].zmp[k], com[1].zmp[k]]))
+        .collect()
 }
 
 /// Plans the same footprints, robot and timing with each controller of [`ControllerKind::ALL`]

@@ -414,7 +414,7 @@ impl Firmware {
         for (j, name) in ALL_JOINT_NAMES.iter().enumerate() {
             define(
                 h,
-                &format!("ZMPWALK_J_{}", name.to_uppercase()),
+                &format!("ZMPWALK_J_{}", name.to_ascii_uppercase()),
                 j.to_string(),
                 "",
             );

@@ -1,0 +1,9 @@
+#!/usr/bin/env bash
+# Benchmarks (numbers, not tests): every pipeline stage natively, the pipeline inside headless
+# Chromium, the page's drag-to-repaint latency and the .wasm size. See README "Performance".
+set -euo pipefail
+cd "$(dirname "$0")/.."
+
+bash scripts/build-web.sh
+cargo run --locked --release --example bench
+node bench/browser.mjs
