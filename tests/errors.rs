@@ -5,16 +5,8 @@ use zmpwalk::footsteps::{Footprint, Side};
 use zmpwalk::plan::{MAX_FOOTPRINTS, MAX_SAMPLES};
 use zmpwalk::{Plan, PlanError};
 
-/// The default plan as JSON with one edit applied to its value tree.
-fn edited(edit: impl FnOnce(&mut serde_json::Value)) -> String {
-    let mut v: serde_json::Value = serde_json::from_str(&Plan::default().to_json()).unwrap();
-    edit(&mut v);
-    v.to_string()
-}
-
-fn parse_err(text: &str) -> PlanError {
-    Plan::from_json(text).expect_err("plan must be refused")
-}
+mod edit;
+use edit::{edited, parse_err};
 
 fn plan_err(plan: &Plan) -> PlanError {
     zmpwalk::plan(plan).expect_err("plan must be refused")

@@ -13,6 +13,9 @@ use zmpwalk::plan::{ExportFormat, ServoOverride, ServoPreset};
 use zmpwalk::table::{FIRST_JOINT, JointTable, WIDTH};
 use zmpwalk::{Plan, PlanError};
 
+mod edit;
+use edit::{edited, parse_err};
+
 /// Slack on top of ½ LSB for the floating-point decode itself \[rad\].
 const DECODE_EPS_RAD: f64 = 1e-12;
 
@@ -287,17 +290,6 @@ fn export_period_not_whole_microseconds() {
             export_period_s: 0.0012345
         }
     );
-}
-
-/// The default plan as JSON with one edit applied to its value tree.
-fn edited(edit: impl FnOnce(&mut serde_json::Value)) -> String {
-    let mut v: serde_json::Value = serde_json::from_str(&Plan::default().to_json()).unwrap();
-    edit(&mut v);
-    v.to_string()
-}
-
-fn parse_err(text: &str) -> PlanError {
-    Plan::from_json(text).expect_err("plan must be refused")
 }
 
 #[test]

@@ -43,7 +43,7 @@ use crate::com::{ComAxis, GRAVITY_M_S2};
 use crate::footsteps::{Phase, Side, Support};
 use crate::plan::Plan;
 use crate::support::SupportPolygon;
-use crate::walk::Pose;
+use crate::walk::{Pose, max_abs_diff, min_with_index};
 use serde::Serialize;
 
 /// Number of point masses: pelvis, two hips, two knees, two ankles.
@@ -225,20 +225,7 @@ impl MultiBody {
 
     /// Summary against the ZMP reference and the model ZMP.
     pub fn summary(&self, t_s: &[f64], zmp_ref: &[Vec<f64>; 2], com: &[ComAxis; 2]) -> ZmpSummary {
-        let max_abs_diff = |a: &[f64], b: &[f64]| {
-            a.iter()
-                .zip(b)
-                .fold(0.0f64, |m, (u, v)| m.max((u - v).abs()))
-        };
-        let (min_k, min_margin_m) =
-            self.margin_m
-                .iter()
-                .copied()
-                .enumerate()
-                .fold(
-                    (0, f64::INFINITY),
-                    |best, (k, m)| if m < best.1 { (k, m) } else { best },
-                );
+        let (min_k, min_margin_m) = min_with_index(&self.margin_m);
         ZmpSummary {
             max_zmp_error_m: [0, 1].map(|a| max_abs_diff(&self.zmp_m[a], &zmp_ref[a])),
             max_model_error_m: [0, 1].map(|a| max_abs_diff(&self.zmp_m[a], &com[a].zmp)),

@@ -165,23 +165,8 @@ pub fn plan(plan: &Plan) -> Result<Walk, PlanError> {
         fk_max_error_m,
     } = tracked;
 
-    let mut max_zmp_error_m = [0.0f64; 2];
-    for (axis, err) in max_zmp_error_m.iter_mut().enumerate() {
-        *err = com[axis]
-            .zmp
-            .iter()
-            .zip(&reference.zmp[axis])
-            .fold(0.0, |m, (z, r)| m.max((z - r).abs()));
-    }
-    let (min_k, min_support_margin_m) =
-        support_margin_m
-            .iter()
-            .copied()
-            .enumerate()
-            .fold(
-                (0, f64::INFINITY),
-                |best, (k, m)| if m < best.1 { (k, m) } else { best },
-            );
+    let max_zmp_error_m = [0, 1].map(|a| max_abs_diff(&com[a].zmp, &reference.zmp[a]));
+    let (min_k, min_support_margin_m) = min_with_index(&support_margin_m);
     let mut peak_joint_speed_rad_s = [0.0f64; 10];
     for w in poses.windows(2) {
         for (peak, (a, b)) in peak_joint_speed_rad_s
@@ -273,6 +258,23 @@ impl Stage<'_> {
             &self.reference.phase,
         )
     }
+}
+
+/// Largest |a − b| over two series.
+pub(crate) fn max_abs_diff(a: &[f64], b: &[f64]) -> f64 {
+    a.iter().zip(b).fold(0.0, |m, (u, v)| m.max((u - v).abs()))
+}
+
+/// The smallest value of a series and its index (the first, on ties).
+pub(crate) fn min_with_index(values: &[f64]) -> (usize, f64) {
+    values
+        .iter()
+        .copied()
+        .enumerate()
+        .fold(
+            (0, f64::INFINITY),
+            |best, (k, m)| if m < best.1 { (k, m) } else { best },
+        )
 }
 
 /// Pipeline stage: both legs' joint angles at every sample by closed-form IK, each checked by
