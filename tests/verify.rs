@@ -492,6 +492,76 @@ fn frontier_scales_footprint_overrides() {
 }
 
 #[test]
+fn frontier_candidate_is_the_plan_its_probes_judged() {
+    // Searched with exact from a plan that names another controller: the candidate carries the
+    // controller, and planning it gives each probe's verdict and margin to the bit.
+    let p = short_plan(ControllerKind::Preview);
+    let bracket = Bracket::new(0.1, 0.6).unwrap();
+    let f = frontier::search(&p, ControllerKind::Exact, bracket).unwrap();
+    let fastest = f
+        .outcome
+        .fastest()
+        .expect("exact is stable in the bracket")
+        .clone();
+    let faster = f
+        .outcome
+        .nearest_not_stable()
+        .expect("0.1 s is not stable")
+        .clone();
+    for probe in [&fastest, &faster] {
+        let c = frontier::candidate(&p, ControllerKind::Exact, probe.single_support_s);
+        assert_eq!(c.controller.kind, ControllerKind::Exact);
+        assert_eq!(c.timing.single_support_s, probe.single_support_s);
+        assert_eq!(c.timing.double_support_s, probe.double_support_s);
+        assert_eq!(c.footprints, p.footprints);
+        let w = walk(&c);
+        let margin = w.verification.multibody.min_margin_m;
+        match (&probe.trial, &w.verification.verdict) {
+            (Trial::Stable { min_margin_m }, Verdict::Stable) => assert_eq!(*min_margin_m, margin),
+            (
+                Trial::Unstable {
+                    min_margin_m,
+                    first_failure_t_s,
+                },
+                Verdict::Unstable(failure),
+            ) => {
+                assert_eq!(*min_margin_m, margin);
+                assert_eq!(*first_failure_t_s, failure.t_s);
+            }
+            (trial, verdict) => panic!("{trial:?} but the candidate plans {verdict:?}"),
+        }
+    }
+    // The CLI's last column names the faster time and what it gave.
+    assert_eq!(
+        f.outcome.note(),
+        format!("{:.3} s: {}", faster.single_support_s, faster.trial)
+    );
+    assert!(faster.trial.to_string().starts_with("unstable from t = "));
+}
+
+#[test]
+fn frontier_outcome_without_a_stable_time_has_no_fastest() {
+    let p = short_plan(ControllerKind::LqServo);
+    let bracket = Bracket::new(0.2, 1.0).unwrap();
+    let f = frontier::search(&p, ControllerKind::LqServo, bracket).unwrap();
+    assert!(f.outcome.fastest().is_none());
+    let slowest = f.outcome.nearest_not_stable().unwrap();
+    assert_eq!(slowest.single_support_s, 1.0);
+    assert_eq!(
+        f.outcome.note(),
+        format!("none stable in the bracket; at 1.000 s: {}", slowest.trial)
+    );
+    // A bracket whose fast end is stable bounds nothing.
+    let f = frontier::search(&p, ControllerKind::Exact, Bracket::new(0.5, 0.6).unwrap()).unwrap();
+    assert_eq!(f.outcome.fastest().unwrap().single_support_s, 0.5);
+    assert!(f.outcome.nearest_not_stable().is_none());
+    assert_eq!(
+        f.outcome.note(),
+        "none tried: the bracket's fastest end is stable"
+    );
+}
+
+#[test]
 fn frontier_of_an_invalid_plan_is_its_error() {
     let mut p = short_plan(ControllerKind::Exact);
     p.timing.dt_s = -1.0;

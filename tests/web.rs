@@ -9,8 +9,11 @@ use wasm_bindgen::{JsCast, JsValue};
 use wasm_bindgen_test::*;
 use zmpwalk::export::{Exports, File};
 use zmpwalk::footsteps::{self, Direction, Footprint};
+use zmpwalk::frontier::{self, Bracket, Probe, Trial};
+use zmpwalk::plan::{ControllerKind, Masses};
 use zmpwalk::scene::{self, FIGURE_POINTS};
 use zmpwalk::table::{COLUMNS, JointTable, WIDTH};
+use zmpwalk::verify::Verdict;
 use zmpwalk::wasm::{self, PlannedWalk};
 use zmpwalk::{Plan, PlanError};
 
@@ -225,4 +228,234 @@ fn errors_are_js_errors() {
     let value: JsValue = e.into();
     assert!(value.is_instance_of::<js_sys::Error>());
     assert!(value.dyn_ref::<js_sys::Error>().is_some());
+}
+
+/// The default walk with legs heavy enough to fail the verdict (README, "Will it stay up?").
+fn heavy_legs() -> Plan {
+    let mut p = Plan::default();
+    p.robot.mass_kg = Masses {
+        pelvis: 0.6,
+        hip: 0.1,
+        knee: 0.4,
+        ankle: 0.4,
+    };
+    p
+}
+
+/// Three steps of the default robot: a frontier search in a debug build stays quick.
+fn short_plan() -> Plan {
+    Plan {
+        footprints: footsteps::generate(3, 0.05, 0.08, Direction::Forward),
+        ..Plan::default()
+    }
+}
+
+fn pair(obj: &JsValue, key: &str) -> [f64; 2] {
+    let a = js_sys::Array::from(&get(obj, key));
+    assert_eq!(a.length(), 2, "{key}");
+    [a.get(0).as_f64().unwrap(), a.get(1).as_f64().unwrap()]
+}
+
+/// A plain object's multi-mass ZMP summary equals the core's.
+fn assert_zmp_summary(js: &JsValue, core: &zmpwalk::verify::ZmpSummary) {
+    assert_eq!(pair(js, "max_zmp_error_m"), core.max_zmp_error_m);
+    assert_eq!(pair(js, "max_model_error_m"), core.max_model_error_m);
+    assert_eq!(number(js, "min_margin_m"), core.min_margin_m);
+    assert_eq!(number(js, "min_margin_t_s"), core.min_margin_t_s);
+    assert_eq!(number(js, "min_normal_force_n"), core.min_normal_force_n);
+}
+
+#[wasm_bindgen_test]
+fn verification_is_the_core_verification() {
+    let mut corrected = heavy_legs();
+    corrected.verify.multibody_correction = true;
+    for plan in [Plan::default(), heavy_legs(), corrected] {
+        let walk = zmpwalk::plan(&plan).unwrap();
+        let core = &walk.verification;
+        let v = wasm::plan_walk(&plan.to_json())
+            .unwrap()
+            .verification()
+            .unwrap();
+        assert_eq!(number(&v, "min_margin_m"), core.min_margin_m);
+        assert_zmp_summary(&get(&v, "multibody"), &core.multibody);
+        match &core.verdict {
+            Verdict::Stable => {
+                assert_eq!(get(&v, "verdict").as_string().unwrap(), "stable");
+                for key in ["first_failure", "cause_text", "failure_phase"] {
+                    assert!(get(&v, key).is_undefined(), "{key}");
+                }
+            }
+            Verdict::Unstable(f) => {
+                assert_eq!(get(&v, "verdict").as_string().unwrap(), "unstable");
+                let ff = get(&v, "first_failure");
+                assert_eq!(get(&ff, "cause").as_string().unwrap(), "near_edge");
+                assert_eq!(number(&ff, "t_s"), f.t_s);
+                assert_eq!(number(&ff, "sample"), f.sample as f64);
+                assert_eq!(number(&ff, "footprint"), f.footprint as f64);
+                assert_eq!(get(&ff, "side").as_string().unwrap(), f.side.name());
+                assert_eq!(number(&ff, "margin_m"), f.margin_m);
+                assert_eq!(pair(&ff, "zmp_m"), f.zmp_m);
+                assert_eq!(
+                    get(&v, "cause_text").as_string().unwrap(),
+                    f.cause.description()
+                );
+                assert_eq!(number(&v, "failure_phase"), walk.phase[f.sample] as f64);
+            }
+        }
+        match &core.correction {
+            None => assert!(get(&v, "correction").is_null()),
+            Some(c) => {
+                let js = get(&v, "correction");
+                assert_eq!(number(&js, "passes"), f64::from(c.passes));
+                assert_eq!(get(&js, "before_stable").as_bool(), Some(c.before_stable));
+                assert_zmp_summary(&get(&js, "before"), &c.before);
+                assert_zmp_summary(&get(&js, "after"), &c.after);
+            }
+        }
+    }
+    // The heavy legs fail, and the correction brings them back (README).
+    let heavy = zmpwalk::plan(&heavy_legs()).unwrap();
+    assert!(!heavy.verification.verdict.is_stable());
+}
+
+#[wasm_bindgen_test]
+fn multibody_rows_are_the_core_multi_mass_zmp_at_the_export_samples() {
+    let plan = heavy_legs();
+    let walk = zmpwalk::plan(&plan).unwrap();
+    let planned = wasm::plan_walk(&plan.to_json()).unwrap();
+    let rows = planned.multibody();
+    assert_eq!(rows.len(), 3 * walk.metrics.export_samples);
+    for (row, k) in rows.chunks_exact(3).zip(walk.export_indices()) {
+        let mb = &walk.multibody;
+        assert_eq!(row, [mb.zmp_m[0][k], mb.zmp_m[1][k], mb.margin_m[k]]);
+    }
+    // The plots' ranges cover both margins and the required one.
+    let bounds = get(&planned.summary().unwrap(), "bounds");
+    let b = scene::Bounds::new(&walk);
+    assert_eq!(pair(&bounds, "margin_m"), b.margin_m);
+    assert_eq!(pair(&bounds, "x_m"), b.x_m);
+}
+
+/// A probe object equals the core's probe.
+fn assert_probe(js: &JsValue, core: &Probe) {
+    assert_eq!(number(js, "single_support_s"), core.single_support_s);
+    assert_eq!(number(js, "double_support_s"), core.double_support_s);
+    let result = get(js, "result").as_string().unwrap();
+    match &core.trial {
+        Trial::Stable { min_margin_m } => {
+            assert_eq!(result, "stable");
+            assert_eq!(number(js, "min_margin_m"), *min_margin_m);
+        }
+        Trial::Unstable {
+            min_margin_m,
+            first_failure_t_s,
+        } => {
+            assert_eq!(result, "unstable");
+            assert_eq!(number(js, "min_margin_m"), *min_margin_m);
+            assert_eq!(number(js, "first_failure_t_s"), *first_failure_t_s);
+        }
+        Trial::Refused { error } => {
+            assert_eq!(result, "refused");
+            assert_eq!(get(js, "error").as_string().unwrap(), *error);
+        }
+    }
+}
+
+#[wasm_bindgen_test]
+fn frontier_rows_are_the_core_frontier() {
+    let plan = short_plan();
+    let bracket = Bracket::new(0.1, 0.6).unwrap();
+    let core = frontier::frontier(&plan, bracket).unwrap();
+    let rows = js_sys::Array::from(&wasm::frontier(&plan.to_json(), 0.1, 0.6).unwrap());
+    assert_eq!(rows.length(), 3);
+    for (row, f) in rows.iter().zip(&core) {
+        assert_eq!(
+            get(&row, "controller").as_string().unwrap(),
+            f.controller.name()
+        );
+        assert_eq!(number(&row, "trials"), f.trials as f64);
+        assert_eq!(get(&row, "note").as_string().unwrap(), f.outcome.note());
+        match f.outcome.fastest() {
+            Some(p) => assert_probe(&get(&row, "fastest"), p),
+            None => assert!(get(&row, "fastest").is_null()),
+        }
+        match f.outcome.nearest_not_stable() {
+            Some(p) => assert_probe(&get(&row, "nearest_not_stable"), p),
+            None => assert!(get(&row, "nearest_not_stable").is_null()),
+        }
+    }
+    // lq_servo finds nothing at these speeds; exact does.
+    assert!(get(&rows.get(0), "fastest").is_null());
+    assert!(!get(&rows.get(2), "fastest").is_null());
+    assert_eq!(
+        wasm::frontier_bracket(),
+        frontier::DEFAULT_BRACKET_S.to_vec()
+    );
+}
+
+/// The error `frontier` or `frontier_plan` threw: its name, message and footprint property.
+fn thrown(e: js_sys::Error) -> (String, String, JsValue) {
+    let footprint = get(&e, "footprint");
+    (String::from(e.name()), String::from(e.message()), footprint)
+}
+
+#[wasm_bindgen_test]
+fn frontier_refuses_a_bad_bracket_or_plan() {
+    let json = short_plan().to_json();
+    let (name, message, _) = thrown(wasm::frontier(&json, 0.5, 0.2).unwrap_err());
+    assert_eq!(name, "PlanError");
+    assert_eq!(message, Bracket::new(0.5, 0.2).unwrap_err().to_string());
+    let (_, message, _) = thrown(wasm::frontier(&json, f64::NAN, 1.0).unwrap_err());
+    assert!(message.contains("frontier.min_s"), "{message}");
+    let (name, message, _) = thrown(wasm::frontier("{\"timing\": 1}", 0.1, 0.6).unwrap_err());
+    assert_eq!(name, "PlanError");
+    assert!(message.starts_with("plan JSON: timing:"), "{message}");
+    let mut crossed = Plan::default();
+    crossed.footprints[3].y_m = -0.06;
+    let (_, message, footprint) = thrown(wasm::frontier(&crossed.to_json(), 0.1, 0.6).unwrap_err());
+    assert_eq!(message, crossed.validate().unwrap_err().to_string());
+    assert_eq!(footprint.as_f64(), Some(3.0));
+}
+
+#[wasm_bindgen_test]
+fn frontier_plan_is_the_core_candidate() {
+    let mut plan = Plan::default();
+    plan.footprints[4].single_support_s = Some(0.8);
+    let json = wasm::frontier_plan(&plan.to_json(), "exact", 0.25).unwrap();
+    let expected = frontier::candidate(&plan, ControllerKind::Exact, 0.25);
+    assert_eq!(json, expected.to_json());
+    let applied = Plan::from_json(&json).unwrap();
+    assert_eq!(applied.controller.kind, ControllerKind::Exact);
+    assert_eq!(applied.timing.single_support_s, 0.25);
+    assert_eq!(applied.footprints[4].single_support_s, Some(0.4));
+    // The page's plan goes back in as it came out.
+    assert_eq!(
+        wasm::plan_walk(&json).unwrap().plan_json(),
+        expected.to_json()
+    );
+}
+
+#[wasm_bindgen_test]
+fn frontier_plan_refuses_bad_input() {
+    let json = Plan::default().to_json();
+    let (name, message, _) = thrown(wasm::frontier_plan(&json, "fastest", 0.2).unwrap_err());
+    assert_eq!(name, "Error");
+    assert!(
+        message.starts_with("controller: unknown variant `fastest`"),
+        "{message}"
+    );
+    // A time that makes no plan is the plan's own error, never a NaN in the JSON.
+    for s in [f64::NAN, 0.0, -0.1] {
+        let expected = frontier::candidate(&Plan::default(), ControllerKind::Preview, s)
+            .validate()
+            .unwrap_err();
+        let (name, message, _) = thrown(wasm::frontier_plan(&json, "preview", s).unwrap_err());
+        assert_eq!(name, "PlanError");
+        assert_eq!(message, expected.to_string());
+    }
+    let mut crossed = Plan::default();
+    crossed.footprints[3].y_m = -0.06;
+    let (_, _, footprint) =
+        thrown(wasm::frontier_plan(&crossed.to_json(), "exact", 0.2).unwrap_err());
+    assert_eq!(footprint.as_f64(), Some(3.0));
 }

@@ -19,6 +19,7 @@ use crate::error::PlanError;
 use crate::plan::{ControllerKind, Plan};
 use crate::verify::Verdict;
 use serde::Serialize;
+use std::fmt;
 
 /// Width of the final bisection interval \[s\].
 pub const RESOLUTION_S: f64 = 0.01;
@@ -90,6 +91,26 @@ impl Trial {
     }
 }
 
+/// The trial in words, as the CLI's table and the page print it.
+impl fmt::Display for Trial {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        match self {
+            Trial::Stable { min_margin_m } => {
+                write!(f, "stable, margin {:.3} mm", min_margin_m * 1e3)
+            }
+            Trial::Unstable {
+                min_margin_m,
+                first_failure_t_s,
+            } => write!(
+                f,
+                "unstable from t = {first_failure_t_s:.3} s, min margin {:.3} mm",
+                min_margin_m * 1e3
+            ),
+            Trial::Refused { error } => write!(f, "refused: {error}"),
+        }
+    }
+}
+
 /// One trial time, its double support and what it gave.
 #[derive(Debug, Clone, PartialEq, Serialize)]
 pub struct Probe {
@@ -111,6 +132,46 @@ pub enum Outcome {
     },
     /// Not even the slowest time of the bracket is stable; what it gave.
     NoneStable { slowest: Probe },
+}
+
+impl Outcome {
+    /// The shortest stable single support found, if any.
+    pub fn fastest(&self) -> Option<&Probe> {
+        match self {
+            Outcome::Stable { fastest, .. } => Some(fastest),
+            Outcome::NoneStable { .. } => None,
+        }
+    }
+
+    /// The probe that bounds the answer: the fastest time tried that is not stable, or, when
+    /// nothing is stable, the bracket's slowest end. `None` when the bracket's fastest end is
+    /// stable.
+    pub fn nearest_not_stable(&self) -> Option<&Probe> {
+        match self {
+            Outcome::Stable {
+                faster_unstable, ..
+            } => faster_unstable.as_ref(),
+            Outcome::NoneStable { slowest } => Some(slowest),
+        }
+    }
+
+    /// [`Outcome::nearest_not_stable`] in words, as the last column of the CLI's table.
+    pub fn note(&self) -> String {
+        match self {
+            Outcome::Stable {
+                faster_unstable: Some(p),
+                ..
+            } => format!("{:.3} s: {}", p.single_support_s, p.trial),
+            Outcome::Stable {
+                faster_unstable: None,
+                ..
+            } => "none tried: the bracket's fastest end is stable".to_string(),
+            Outcome::NoneStable { slowest } => format!(
+                "none stable in the bracket; at {:.3} s: {}",
+                slowest.single_support_s, slowest.trial
+            ),
+        }
+    }
 }
 
 /// The frontier of one controller.
@@ -136,9 +197,23 @@ pub fn rescaled(plan: &Plan, single_support_s: f64) -> Plan {
     p
 }
 
+/// The plan a trial of `controller` at `single_support_s` plans: `plan` with that controller
+/// and its step timing [`rescaled`]. Applying a frontier result to a plan is this plan with the
+/// result's `single_support_s` (what the page's "Apply" does).
+pub fn candidate(plan: &Plan, controller: ControllerKind, single_support_s: f64) -> Plan {
+    let mut p = rescaled(plan, single_support_s);
+    p.controller.kind = controller;
+    p
+}
+
 /// Plans `plan` rescaled to `single_support_s` and judges it.
 pub fn trial(plan: &Plan, single_support_s: f64) -> Trial {
-    match crate::walk::plan(&rescaled(plan, single_support_s)) {
+    judge(&rescaled(plan, single_support_s))
+}
+
+/// Plans `plan` as it is and judges it.
+fn judge(plan: &Plan) -> Trial {
+    match crate::walk::plan(plan) {
         Ok(walk) => {
             let min_margin_m = walk.verification.multibody.min_margin_m;
             match walk.verification.verdict {
@@ -162,15 +237,14 @@ pub fn search(
     bracket: Bracket,
 ) -> Result<Frontier, PlanError> {
     plan.validate()?;
-    let mut plan = plan.clone();
-    plan.controller.kind = controller;
     let mut trials = 0;
     let mut run = |s: f64| {
         trials += 1;
+        let p = candidate(plan, controller, s);
         Probe {
             single_support_s: s,
-            double_support_s: plan.timing.double_support_s * s / plan.timing.single_support_s,
-            trial: trial(&plan, s),
+            double_support_s: p.timing.double_support_s,
+            trial: judge(&p),
         }
     };
     let slow = run(bracket.max_s);

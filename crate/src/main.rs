@@ -21,11 +21,11 @@ use std::path::{Path, PathBuf};
 use std::process::ExitCode;
 use zmpwalk::export::firmware::Firmware;
 use zmpwalk::export::{Exports, File};
-use zmpwalk::frontier::{self, Bracket, Outcome, Trial};
+use zmpwalk::frontier::{self, Bracket, Trial};
 use zmpwalk::kinematics::ALL_JOINT_NAMES;
 use zmpwalk::plan::{ExportFormat, ServoPreset};
 use zmpwalk::table::JointTable;
-use zmpwalk::verify::{Cause, Verdict};
+use zmpwalk::verify::Verdict;
 use zmpwalk::{Plan, Walk};
 
 #[derive(Parser)]
@@ -204,13 +204,9 @@ fn print_verification(walk: &Walk) {
     match &v.verdict {
         Verdict::Stable => println!("verdict           STABLE"),
         Verdict::Unstable(f) => {
-            let what = match f.cause {
-                Cause::Outside => "multi-mass ZMP outside the support area",
-                Cause::NearEdge => "multi-mass ZMP too close to the edge",
-                Cause::LiftOff => "vertical ground force not positive (the feet lift off)",
-            };
             println!(
-                "verdict           UNSTABLE: {what} at t = {:.3} s, footprints[{}] ({}), margin {}",
+                "verdict           UNSTABLE: {} at t = {:.3} s, footprints[{}] ({}), margin {}",
+                f.cause.description(),
                 f.t_s,
                 f.footprint,
                 f.side.name(),
@@ -269,49 +265,22 @@ fn run_frontier(plan: &Plan, min_s: f64, max_s: f64, json: bool) -> Result<(), S
     );
     for row in &rows {
         let name = row.controller.name();
-        match &row.outcome {
-            Outcome::Stable {
-                fastest,
-                faster_unstable,
-            } => {
+        let note = row.outcome.note();
+        match row.outcome.fastest() {
+            Some(fastest) => {
                 let margin = match fastest.trial {
                     Trial::Stable { min_margin_m } => format!("{:.3}", min_margin_m * 1e3),
                     _ => unreachable!("the fastest probe of a stable outcome is stable"),
                 };
-                let faster = match faster_unstable {
-                    Some(p) => format!("{:.3} s: {}", p.single_support_s, describe(&p.trial)),
-                    None => "none tried: the bracket's fastest end is stable".to_string(),
-                };
                 println!(
-                    "{name:<10} {:>9.3} {:>9.3} {margin:>11}  {faster}",
+                    "{name:<10} {:>9.3} {:>9.3} {margin:>11}  {note}",
                     fastest.single_support_s, fastest.double_support_s
                 );
             }
-            Outcome::NoneStable { slowest } => println!(
-                "{name:<10} {:>9} {:>9} {:>11}  none stable in the bracket; at {:.3} s: {}",
-                "-",
-                "-",
-                "-",
-                slowest.single_support_s,
-                describe(&slowest.trial)
-            ),
+            None => println!("{name:<10} {:>9} {:>9} {:>11}  {note}", "-", "-", "-"),
         }
     }
     Ok(())
-}
-
-fn describe(trial: &Trial) -> String {
-    match trial {
-        Trial::Stable { min_margin_m } => format!("stable, margin {:.3} mm", min_margin_m * 1e3),
-        Trial::Unstable {
-            min_margin_m,
-            first_failure_t_s,
-        } => format!(
-            "unstable from t = {first_failure_t_s:.3} s, min margin {:.3} mm",
-            min_margin_m * 1e3
-        ),
-        Trial::Refused { error } => format!("refused: {error}"),
-    }
 }
 
 fn write_all(dir: &Path, files: &[(&str, String)]) -> Result<(), String> {

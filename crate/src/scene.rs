@@ -85,13 +85,16 @@ pub fn support_polygons(walk: &Walk) -> Vec<(Phase, SupportPolygon)> {
 /// Ranges of what the page plots, over the exported samples: `[min, max]`.
 #[derive(Debug, Clone, PartialEq, Serialize)]
 pub struct Bounds {
-    /// Ground area covered by the soles, the COM path and the ZMP: `[x_min, x_max, y_min,
+    /// Ground area covered by the soles, the COM path and both ZMPs: `[x_min, x_max, y_min,
     /// y_max]` \[m\].
     pub ground_m: [f64; 4],
-    /// x of the ZMP reference, the model ZMP and the COM \[m\].
+    /// x of the ZMP reference, the model ZMP, the multi-mass ZMP and the COM \[m\].
     pub x_m: [f64; 2],
-    /// y of the ZMP reference, the model ZMP and the COM \[m\].
+    /// y of the ZMP reference, the model ZMP, the multi-mass ZMP and the COM \[m\].
     pub y_m: [f64; 2],
+    /// Support margins of the model and the multi-mass ZMP, with zero and the required margin
+    /// `verify.min_margin_m` \[m\].
+    pub margin_m: [f64; 2],
     /// The ten joint angles \[rad\].
     pub joints_rad: [f64; 2],
     /// Highest point of the figure \[m\].
@@ -108,6 +111,7 @@ impl Bounds {
         let empty = [f64::INFINITY, f64::NEG_INFINITY];
         let (mut gx, mut gy, mut x, mut y, mut joints) = (empty, empty, empty, empty, empty);
         let mut height_m: f64 = 0.0;
+        let mut margin = [0.0, walk.plan.verify.min_margin_m];
         let robot = &walk.plan.robot;
         for f in &walk.plan.footprints {
             for [cx, cy] in
@@ -124,12 +128,15 @@ impl Bounds {
                 for v in [
                     walk.zmp_ref[axis][k],
                     walk.com[axis].zmp[k],
+                    walk.multibody.zmp_m[axis][k],
                     walk.com[axis].com[k],
                 ] {
                     widen(range, v);
                     widen(ground, v);
                 }
             }
+            widen(&mut margin, walk.support_margin_m[k]);
+            widen(&mut margin, walk.multibody.margin_m[k]);
             for &q in &walk.poses[k].joints {
                 widen(&mut joints, q);
             }
@@ -141,6 +148,7 @@ impl Bounds {
             ground_m: [gx[0], gx[1], gy[0], gy[1]],
             x_m: x,
             y_m: y,
+            margin_m: margin,
             joints_rad: joints,
             height_m,
         }
@@ -245,6 +253,18 @@ mod tests {
         assert!(b.x_m[0] >= b.ground_m[0] && b.x_m[1] <= b.ground_m[1]);
         assert!(b.joints_rad[0] < 0.0 && b.joints_rad[1] > 0.0);
         assert!((b.height_m - 0.20).abs() < 1e-12);
+        // Both margins, zero and the required margin, and nothing wider.
+        let margins = walk
+            .export_indices()
+            .flat_map(|k| [walk.support_margin_m[k], walk.multibody.margin_m[k]]);
+        let (lo, hi) = margins.fold((0.0f64, walk.plan.verify.min_margin_m), |(lo, hi), m| {
+            (lo.min(m), hi.max(m))
+        });
+        assert_eq!(b.margin_m, [lo, hi]);
+        for k in walk.export_indices() {
+            let [x, y] = [0, 1].map(|a| walk.multibody.zmp_m[a][k]);
+            assert!(b.x_m[0] <= x && x <= b.x_m[1] && b.y_m[0] <= y && y <= b.y_m[1]);
+        }
     }
 
     #[test]

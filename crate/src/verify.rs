@@ -88,6 +88,17 @@ pub enum Cause {
     LiftOff,
 }
 
+impl Cause {
+    /// The cause in words, as the CLI summary and the page print it.
+    pub fn description(self) -> &'static str {
+        match self {
+            Cause::Outside => "multi-mass ZMP outside the support area",
+            Cause::NearEdge => "multi-mass ZMP too close to the edge",
+            Cause::LiftOff => "vertical ground force not positive (the feet lift off)",
+        }
+    }
+}
+
 /// The first sample that fails the verdict.
 #[derive(Debug, Clone, Copy, PartialEq, Serialize)]
 pub struct Failure {

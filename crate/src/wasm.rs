@@ -13,20 +13,29 @@
 //! | `margins()` | export samples | support margin of the model ZMP \[m\] |
 //! | `phases()` (`Uint32Array`) | export samples | phase index into `support_polygons()` |
 //! | `support_polygons()` | phases | `start_s, end_s, n`, then 8 vertices `x, y` (first `n` used) |
+//! | `multibody()` | export samples | multi-mass ZMP `x, y` \[m\], its support margin \[m\] |
+//!
+//! The verification ([`PlannedWalk::verification`]) and the fastest stable gait ([`frontier`],
+//! [`frontier_plan`]) come back as small plain objects, from the same core functions as the
+//! CLI's summary and its `frontier` subcommand.
 
 use crate::error::PlanError;
 use crate::export::{Exports, File};
 use crate::footsteps::{self, Direction};
-use crate::plan::{MAX_FOOTPRINTS, Plan};
+use crate::frontier::{self, Bracket, Probe};
+use crate::plan::{ControllerKind, MAX_FOOTPRINTS, Plan};
 use crate::scene::{self, Bounds, FIGURE_POINTS};
 use crate::support::sole_corners;
 use crate::table::{COLUMNS, JointTable};
+use crate::verify::{Verdict, Verification};
 use crate::walk::{self, Metrics, Walk};
 use serde::Serialize;
 use wasm_bindgen::prelude::*;
 
 /// Values per row of `support_polygons()`: start, end, vertex count and 8 vertices.
 const POLYGON_STRIDE: usize = 3 + 2 * 8;
+/// Values per row of `multibody()`: multi-mass ZMP x, y and its support margin.
+const MULTIBODY_STRIDE: usize = 3;
 
 /// A JS `Error` named `PlanError` with the error's text, and its footprint index if it has one.
 fn plan_error(e: &PlanError) -> js_sys::Error {
@@ -165,6 +174,68 @@ pub fn compare_controllers(plan_json: &str) -> Result<JsValue, js_sys::Error> {
     to_js(&rows)
 }
 
+/// The default search bracket of [`frontier`]: `[min_s, max_s]` of the single support \[s\].
+#[wasm_bindgen]
+pub fn frontier_bracket() -> Vec<f64> {
+    frontier::DEFAULT_BRACKET_S.to_vec()
+}
+
+#[derive(Serialize)]
+struct FrontierRow<'a> {
+    controller: &'static str,
+    /// The shortest stable single support found, `null` when none in the bracket is stable.
+    fastest: Option<&'a Probe>,
+    /// The fastest time tried that is not stable, or (none stable) the bracket's slowest end;
+    /// `null` when the bracket's fastest end is stable.
+    nearest_not_stable: Option<&'a Probe>,
+    /// `nearest_not_stable` in words, the last column of the CLI's table.
+    note: String,
+    /// Walks planned for this controller.
+    trials: usize,
+}
+
+/// The fastest stable gait (`zmpwalk frontier`): per controller, the shortest single support
+/// in `[min_s, max_s]` whose verdict is stable, by bisection to 10 ms. An array of `{
+/// controller, fastest, nearest_not_stable, note, trials }` where a probe is `{
+/// single_support_s, double_support_s, result: "stable" | "unstable" | "refused",
+/// min_margin_m, first_failure_t_s, error }`. Plans dozens of walks.
+#[wasm_bindgen]
+pub fn frontier(plan_json: &str, min_s: f64, max_s: f64) -> Result<JsValue, js_sys::Error> {
+    let plan = Plan::from_json(plan_json).map_err(|e| plan_error(&e))?;
+    let bracket = Bracket::new(min_s, max_s).map_err(|e| plan_error(&e))?;
+    let results = frontier::frontier(&plan, bracket).map_err(|e| plan_error(&e))?;
+    let rows: Vec<FrontierRow> = results
+        .iter()
+        .map(|f| FrontierRow {
+            controller: f.controller.name(),
+            fastest: f.outcome.fastest(),
+            nearest_not_stable: f.outcome.nearest_not_stable(),
+            note: f.outcome.note(),
+            trials: f.trials,
+        })
+        .collect();
+    to_js(&rows)
+}
+
+/// A frontier result applied: the plan with `controller` (`lq_servo`, `preview` or `exact`) and
+/// its step timing rescaled to `single_support_s` (double support and footprint overrides in
+/// the same ratio), as the trial planned it; pretty JSON with every default written out.
+#[wasm_bindgen]
+pub fn frontier_plan(
+    plan_json: &str,
+    controller: &str,
+    single_support_s: f64,
+) -> Result<String, js_sys::Error> {
+    // Read as the plan JSON reads `controller.kind`, with its message.
+    let kind: ControllerKind = serde_json::from_value(controller.into())
+        .map_err(|e| js_sys::Error::new(&format!("controller: {e}")))?;
+    let plan = Plan::from_json(plan_json).map_err(|e| plan_error(&e))?;
+    plan.validate().map_err(|e| plan_error(&e))?;
+    let applied = frontier::candidate(&plan, kind, single_support_s);
+    applied.validate().map_err(|e| plan_error(&e))?;
+    Ok(applied.to_json())
+}
+
 /// A planned walk held on the Rust side; its numbers are copied out by the methods below.
 #[wasm_bindgen]
 pub struct PlannedWalk {
@@ -183,11 +254,21 @@ struct Summary<'a> {
     bounds: Bounds,
 }
 
+#[derive(Serialize)]
+struct VerificationView<'a> {
+    #[serde(flatten)]
+    verification: &'a Verification,
+    #[serde(skip_serializing_if = "Option::is_none")]
+    cause_text: Option<&'static str>,
+    #[serde(skip_serializing_if = "Option::is_none")]
+    failure_phase: Option<usize>,
+}
+
 #[wasm_bindgen]
 impl PlannedWalk {
     /// `{ controller, footprints, dt_s, export_period_s, duration_s, samples, export_samples,
     /// max_zmp_error_m, min_support_margin_m, min_support_margin_t_s, peak_joint_speed_rad_s,
-    /// fk_max_error_m, bounds: { ground_m, x_m, y_m, joints_rad, height_m } }`.
+    /// fk_max_error_m, bounds: { ground_m, x_m, y_m, margin_m, joints_rad, height_m } }`.
     pub fn summary(&self) -> Result<JsValue, js_sys::Error> {
         let plan = &self.walk.plan;
         to_js(&Summary {
@@ -242,6 +323,36 @@ impl PlannedWalk {
             out.resize(out.len() + 2 * (8 - v.len()), 0.0);
         }
         out
+    }
+
+    /// The multi-mass ZMP per exported sample, row-major: `x, y` \[m\] and its signed
+    /// distance to the support-area boundary \[m\] (negative = outside).
+    pub fn multibody(&self) -> Vec<f64> {
+        let mb = &self.walk.multibody;
+        let mut out = Vec::with_capacity(self.walk.metrics.export_samples * MULTIBODY_STRIDE);
+        for k in self.walk.export_indices() {
+            out.extend_from_slice(&[mb.zmp_m[0][k], mb.zmp_m[1][k], mb.margin_m[k]]);
+        }
+        out
+    }
+
+    /// The verification, as in `result.json`: `{ min_margin_m, multibody: { max_zmp_error_m,
+    /// max_model_error_m, min_margin_m, min_margin_t_s, min_normal_force_n }, verdict: "stable" |
+    /// "unstable", first_failure: { cause, t_s, sample, footprint, side, margin_m, zmp_m,
+    /// normal_force_n } (unstable only), correction: { passes, before, before_stable, after } |
+    /// null }`, and for an unstable walk `cause_text` (the cause in the CLI's words) and
+    /// `failure_phase` (the row of `support_polygons()` the failing sample stands on).
+    pub fn verification(&self) -> Result<JsValue, js_sys::Error> {
+        let v = &self.walk.verification;
+        let failure = match &v.verdict {
+            Verdict::Stable => None,
+            Verdict::Unstable(f) => Some(f),
+        };
+        to_js(&VerificationView {
+            verification: v,
+            cause_text: failure.map(|f| f.cause.description()),
+            failure_phase: failure.map(|f| self.walk.phase[f.sample]),
+        })
     }
 
     /// The text of an export file (one of [`export_file_names`]), byte for byte the CLI's.
