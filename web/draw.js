@@ -7,6 +7,7 @@ export const COLORS = {
   left: '#2471a3',
   zmpRef: '#e67e22',
   zmp: '#1e8449',
+  multibody: '#0097a7', // the multi-mass ZMP (verification)
   com: '#6c3483',
   support: 'rgba(30, 132, 73, 0.16)',
   supportEdge: 'rgba(30, 132, 73, 0.7)',
@@ -14,7 +15,8 @@ export const COLORS = {
   gridMajor: '#d5d9de',
   axis: '#59636e',
   text: '#1f2328',
-  bad: '#e00000',
+  bad: '#e00000', // a refused footprint, the first failure of the verdict
+  good: '#1a7f37',
   cursor: '#111',
 };
 

@@ -1,6 +1,8 @@
 // The top-view footprint editor: draws the footprints (sole rectangles from Rust), the ZMP
-// reference, the model ZMP, the COM path and the support area of the current phase, and turns
-// mouse gestures into edits of the plan (app.addFootprint / moveFootprint / select / commit).
+// reference, the model ZMP, the multi-mass ZMP, the COM path, the support area of the current
+// phase and the verdict with its first failure (where the multi-mass ZMP fails, on the support
+// area it fails), and turns mouse gestures into edits of the plan (app.addFootprint /
+// moveFootprint / select / commit).
 // World frame: x forward to the right of the screen, y left upwards; view = centre + px per metre.
 import { sole_rectangles } from './pkg/zmpwalk.js';
 import { COLORS, axis, ticks, tickLabel, fitCanvas, legend } from './draw.js';
@@ -147,6 +149,7 @@ export class Editor {
     if (walk) this.drawSupport(ctx, walk, k);
     if (walk) this.drawPaths(ctx, walk, k);
     this.drawLabels(ctx);
+    if (walk) this.drawVerdict(ctx, walk, w);
     ctx.drawImage(over, 0, 0, w, h);
     if (this.app.error && walk) {
       ctx.fillStyle = COLORS.bad;
@@ -175,6 +178,7 @@ export class Editor {
       legend(o, 10, 12, [
         { color: COLORS.zmpRef, label: 'ZMP reference', dash: [5, 3] },
         { color: COLORS.zmp, label: 'model ZMP' },
+        { color: COLORS.multibody, label: 'multi-mass ZMP' },
         { color: COLORS.com, label: 'COM' },
         { color: COLORS.supportEdge, label: 'support area now' },
         { color: COLORS.right, label: 'right foot' },
@@ -247,23 +251,27 @@ export class Editor {
   }
 
   drawSupport(ctx, walk, k) {
-    const p = walk.polygons;
-    const o = 19 * walk.phases[k];
-    const n = p[o + 2];
     ctx.save();
-    ctx.beginPath();
-    for (let i = 0; i < n; i++) {
-      const [sx, sy] = this.toScreen(p[o + 3 + 2 * i], p[o + 4 + 2 * i]);
-      if (i === 0) ctx.moveTo(sx, sy);
-      else ctx.lineTo(sx, sy);
-    }
-    ctx.closePath();
+    this.tracePolygon(ctx, walk, walk.phases[k]);
     ctx.fillStyle = COLORS.support;
     ctx.fill();
     ctx.strokeStyle = COLORS.supportEdge;
     ctx.lineWidth = 2.5;
     ctx.stroke();
     ctx.restore();
+  }
+
+  /** A path around the support polygon of a phase (a row of walk.polygons: start, end, n, 8 x, y). */
+  tracePolygon(ctx, walk, phase) {
+    const p = walk.polygons;
+    const o = 19 * phase;
+    ctx.beginPath();
+    for (let i = 0; i < p[o + 2]; i++) {
+      const [sx, sy] = this.toScreen(p[o + 3 + 2 * i], p[o + 4 + 2 * i]);
+      if (i === 0) ctx.moveTo(sx, sy);
+      else ctx.lineTo(sx, sy);
+    }
+    ctx.closePath();
   }
 
   drawFootprints(ctx) {
@@ -329,6 +337,17 @@ export class Editor {
     ctx.save();
     path(col.zmp_ref_x_m, col.zmp_ref_y_m, COLORS.zmpRef, [5, 3], 2);
     path(col.zmp_x_m, col.zmp_y_m, COLORS.zmp, [], 1.5);
+    // The multi-mass ZMP: walk.mb holds x, y, margin per row.
+    const mb = walk.mb;
+    ctx.strokeStyle = COLORS.multibody;
+    ctx.lineWidth = 1.5;
+    ctx.beginPath();
+    for (let i = 0; i < rows; i++) {
+      const [sx, sy] = this.toScreen(mb[3 * i], mb[3 * i + 1]);
+      if (i === 0) ctx.moveTo(sx, sy);
+      else ctx.lineTo(sx, sy);
+    }
+    ctx.stroke();
     path(col.pelvis_x_m, col.pelvis_y_m, COLORS.com, [], 2);
     const dot = (cx, cy, color, r) => {
       const [sx, sy] = this.toScreen(table[k * width + cx], table[k * width + cy]);
@@ -342,7 +361,62 @@ export class Editor {
     };
     dot(col.zmp_ref_x_m, col.zmp_ref_y_m, COLORS.zmpRef, 4);
     dot(col.zmp_x_m, col.zmp_y_m, COLORS.zmp, 4);
+    const [mx, my] = this.toScreen(mb[3 * k], mb[3 * k + 1]);
+    ctx.beginPath();
+    ctx.arc(mx, my, 4, 0, 2 * Math.PI);
+    ctx.fillStyle = COLORS.multibody;
+    ctx.fill();
+    ctx.strokeStyle = '#fff';
+    ctx.lineWidth = 1.5;
+    ctx.stroke();
     dot(col.pelvis_x_m, col.pelvis_y_m, COLORS.com, 5);
+    ctx.restore();
+  }
+
+  /** The verdict (top right) and, for an unstable walk, its first failure: the support area it
+   * fails on (dashed) and a marker at the multi-mass ZMP there, with its time. */
+  drawVerdict(ctx, walk, w) {
+    const v = walk.verification;
+    const f = v.first_failure;
+    ctx.save();
+    ctx.font = '600 12px system-ui, sans-serif';
+    ctx.textAlign = 'right';
+    if (!this.app.error) {
+      const text = f ? `UNSTABLE: first failure at t = ${f.t_s.toFixed(3)} s` : 'STABLE';
+      const tw = ctx.measureText(text).width;
+      ctx.fillStyle = 'rgba(255, 255, 255, 0.9)';
+      ctx.fillRect(w - 16 - tw, 22, tw + 12, 18);
+      ctx.fillStyle = f ? COLORS.bad : COLORS.good;
+      ctx.fillText(text, w - 10, 36);
+    }
+    if (f) {
+      this.tracePolygon(ctx, walk, v.failure_phase);
+      ctx.strokeStyle = COLORS.bad;
+      ctx.lineWidth = 2;
+      ctx.setLineDash([6, 4]);
+      ctx.stroke();
+      ctx.setLineDash([]);
+      const [x, y] = this.toScreen(f.zmp_m[0], f.zmp_m[1]);
+      ctx.beginPath();
+      ctx.arc(x, y, 9, 0, 2 * Math.PI);
+      ctx.moveTo(x - 13, y);
+      ctx.lineTo(x + 13, y);
+      ctx.moveTo(x, y - 13);
+      ctx.lineTo(x, y + 13);
+      ctx.lineWidth = 2;
+      ctx.stroke();
+      ctx.beginPath();
+      ctx.arc(x, y, 4, 0, 2 * Math.PI);
+      ctx.fillStyle = COLORS.bad;
+      ctx.fill();
+      const label = `first failure, t = ${f.t_s.toFixed(3)} s`;
+      const lw = ctx.measureText(label).width;
+      ctx.fillStyle = 'rgba(255, 255, 255, 0.9)';
+      ctx.fillRect(x + 10, y - 28, lw + 8, 17);
+      ctx.fillStyle = COLORS.bad;
+      ctx.textAlign = 'left';
+      ctx.fillText(label, x + 14, y - 15);
+    }
     ctx.restore();
   }
 }

@@ -8,6 +8,9 @@ import init, {
   default_plan_json,
   export_file_names,
   figure_points,
+  frontier,
+  frontier_bracket,
+  frontier_plan,
   generate_footprints,
   plan_walk,
   table_columns,
@@ -134,6 +137,8 @@ function adopt(planned) {
     margins: planned.margins(),
     phases: planned.phases(),
     polygons: planned.support_polygons(),
+    mb: planned.multibody(), // per row: multi-mass ZMP x, y and its support margin
+    verification: planned.verification(),
   };
   app.planned?.free();
   app.planned = planned;
@@ -314,6 +319,7 @@ function showPlanState() {
     err.textContent = '';
   }
   $('compare-panel').classList.toggle('stale', Boolean(app.error));
+  showFrontierState();
   settings.show(app.plan, app.error?.message);
   showSelection();
   showSummary();
@@ -338,20 +344,48 @@ function showSummary() {
     ['samples', 'samples', `${s.samples} at dt ${s.dt_s} s, ${s.export_samples} every ${s.export_period_s} s`],
     ['zmp-error', 'max |ZMP − ref|', `x ${(s.max_zmp_error_m[0] * 1e3).toFixed(3)} mm, y ${(s.max_zmp_error_m[1] * 1e3).toFixed(3)} mm`],
     ['margin', 'support margin', `${(s.min_support_margin_m * 1e3).toFixed(3)} mm at t = ${s.min_support_margin_t_s.toFixed(3)} s (${inside ? 'inside' : 'OUTSIDE'} the support area)`, !inside],
+    ...verificationRows(app.walk.verification),
     ['com-end', 'COM at the end', `x ${comEnd[0].toFixed(4)} m, y ${comEnd[1].toFixed(4)} m`],
     ['peak-speed', 'peak joint speed', `${peak.v.toFixed(3)} rad/s (${jointNames[peak.i]})`],
     ['fk', 'IK checked by FK', `max ankle error ${s.fk_max_error_m.toExponential(1)} m`],
   ];
   if (app.error) rows.unshift(['stale', 'shown', 'the last valid walk (the edited plan is refused)', true]);
-  for (const [key, term, value, bad] of rows) {
+  for (const [key, term, value, bad, good] of rows) {
     const dt = document.createElement('dt');
     dt.textContent = term;
     const dd = document.createElement('dd');
     dd.dataset.key = key;
     dd.textContent = value;
     if (bad) dd.classList.add('bad');
+    if (good) dd.classList.add('good');
     dl.append(dt, dd);
   }
+}
+
+/** The verification rows of the summary, the facts of the CLI summary: the multi-mass ZMP,
+ * its margin, the verdict and the correction's before and after. */
+function verificationRows(v) {
+  const mm = (m) => `${(m * 1e3).toFixed(3)} mm`;
+  const mb = v.multibody;
+  const stable = v.verdict === 'stable';
+  const f = v.first_failure;
+  const rows = [
+    ['mb-error', 'multi-mass ZMP', `max |ZMP − ref| x ${mm(mb.max_zmp_error_m[0])}, y ${mm(mb.max_zmp_error_m[1])}; ` +
+      `off the model ZMP by up to x ${mm(mb.max_model_error_m[0])}, y ${mm(mb.max_model_error_m[1])}`],
+    ['mb-margin', 'multi-mass margin', `${mm(mb.min_margin_m)} at t = ${mb.min_margin_t_s.toFixed(3)} s (required ${mm(v.min_margin_m)})`, !stable],
+    ['verdict', 'verdict', stable ? 'STABLE'
+      : `UNSTABLE: ${v.cause_text} at t = ${f.t_s.toFixed(3)} s, footprints[${f.footprint}] (${f.side}), margin ${mm(f.margin_m)}`,
+    !stable, stable],
+  ];
+  const c = v.correction;
+  if (c) {
+    rows.push(['correction', 'correction', `${c.passes} pass(es): max |ZMP − ref| x ${mm(c.before.max_zmp_error_m[0])} → ` +
+      `${mm(c.after.max_zmp_error_m[0])}, y ${mm(c.before.max_zmp_error_m[1])} → ${mm(c.after.max_zmp_error_m[1])}; ` +
+      `margin ${mm(c.before.min_margin_m)} → ${mm(c.after.min_margin_m)} (${c.before_stable ? 'stable' : 'unstable'} before)`]);
+  } else if (!stable) {
+    rows.push(['hint', 'try', 'the multi-body correction (Settings › Verification), or slower steps (Fastest stable gait)']);
+  }
+  return rows;
 }
 
 function showComparison() {
@@ -422,6 +456,106 @@ function wireSelection() {
     });
   }
   $('sel-delete').addEventListener('click', () => app.deleteSelected());
+}
+
+// ---- fastest stable gait (frontier) ---------------------------------------------------------
+
+// The plans the table shown holds for: the searched plan and the plans made by applying its rows
+// (their frontier is the same). Searching plans dozens of walks: only on the button, never while
+// editing.
+let searched = null; // { plans: Set of plan JSON }
+
+function showFrontierStatus(message, bad = false) {
+  const el = $('frontier-status');
+  el.textContent = message;
+  el.hidden = !message;
+  el.classList.toggle('bad', bad);
+}
+
+/** Dims the table and disables "Apply" once the plan is not the one searched. */
+function showFrontierState() {
+  if (!searched) return;
+  const stale = !searched.plans.has(JSON.stringify(app.plan));
+  $('frontier-panel').classList.toggle('stale', stale);
+  for (const b of $('frontier').querySelectorAll('button')) b.disabled = stale;
+  for (const tr of $('frontier').querySelectorAll('tr[data-controller]')) {
+    tr.classList.toggle('current', !stale && tr.dataset.controller === app.plan.controller.kind);
+  }
+  $('frontier-stale').hidden = !stale;
+}
+
+async function runFrontier() {
+  const json = JSON.stringify(app.plan);
+  const button = $('frontier-run');
+  button.disabled = true;
+  showFrontierStatus('Searching: dozens of walks per controller …');
+  // Let the status show before the search holds the page.
+  await new Promise((resolve) => requestAnimationFrame(() => setTimeout(resolve, 0)));
+  let rows;
+  try {
+    rows = frontier(json, Number($('frontier-min').value), Number($('frontier-max').value));
+  } catch (e) {
+    showFrontierStatus(e.message, true);
+    return;
+  } finally {
+    button.disabled = false;
+  }
+  searched = { plans: new Set([json]) };
+  const trials = rows.reduce((n, r) => n + r.trials, 0);
+  showFrontierStatus(`${trials} walks planned.`);
+  const table = $('frontier');
+  const body = table.tBodies[0];
+  body.replaceChildren();
+  for (const r of rows) {
+    const tr = body.insertRow();
+    tr.dataset.controller = r.controller;
+    tr.insertCell().textContent = r.controller;
+    const p = r.fastest;
+    const cells = p ? [p.single_support_s.toFixed(3), p.double_support_s.toFixed(3), (p.min_margin_m * 1e3).toFixed(3)] : ['–', '–', '–'];
+    for (const text of cells) tr.insertCell().textContent = text;
+    const apply = tr.insertCell();
+    // Below the numbers: the nearest time that is not stable, in the CLI's words.
+    const note = body.insertRow().insertCell();
+    note.colSpan = 5;
+    note.className = 'note';
+    note.textContent = p && r.nearest_not_stable ? `faster: ${r.note}` : r.note;
+    note.classList.toggle('bad', !p);
+    if (p) {
+      const b = document.createElement('button');
+      b.type = 'button';
+      b.textContent = 'Apply';
+      b.title = `Use ${r.controller} with single support ${p.single_support_s.toFixed(3)} s`;
+      b.addEventListener('click', () => applyFrontier(r.controller, p));
+      apply.append(b);
+    }
+  }
+  table.hidden = false;
+  showFrontierState();
+}
+
+/** Puts a row's controller and timing into the plan (the core rescales it as the search did). */
+function applyFrontier(controller, probe) {
+  let next;
+  try {
+    next = JSON.parse(frontier_plan(JSON.stringify(app.plan), controller, probe.single_support_s));
+  } catch (e) {
+    showFrontierStatus(e.message, true);
+    return;
+  }
+  app.change((plan) => Object.assign(plan, next));
+  searched.plans.add(JSON.stringify(app.plan));
+  showFrontierState();
+  showStatus(`Applied ${controller}: single support ${probe.single_support_s.toFixed(3)} s, double support ${probe.double_support_s.toFixed(3)} s.`);
+}
+
+function wireFrontier() {
+  const [min, max] = frontier_bracket();
+  $('frontier-min').value = String(min);
+  $('frontier-max').value = String(max);
+  $('frontier-form').addEventListener('submit', (e) => {
+    e.preventDefault();
+    runFrontier();
+  });
 }
 
 // ---- animation ------------------------------------------------------------------------------
@@ -583,6 +717,7 @@ async function start() {
   wireKeys();
   wireGenerator();
   wireImport();
+  wireFrontier();
   const { planned, message } = openingPlan();
   load(planned ?? plan_walk(default_plan_json()));
   if (message) showStatus(message, true);

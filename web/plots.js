@@ -1,6 +1,8 @@
-// Time plots (the paper's Figs. 4, 5, 12–17): x and y of the ZMP reference, the model ZMP and the
-// COM, and the ten joint angles, against time, with the time cursor shared with the animation.
-// The curves are drawn once per plan into an off-screen canvas; each frame adds the cursor.
+// Time plots (the paper's Figs. 4, 5, 12–17): x and y of the ZMP reference, the model ZMP, the
+// multi-mass ZMP and the COM, the ten joint angles, and the support margins of both ZMPs with the
+// required margin, against time, with the time cursor shared with the animation and the first
+// failure of the verdict marked. The curves are drawn once per plan into an off-screen canvas;
+// each frame adds the cursor.
 import { COLORS, Frame, axis, fitCanvas, legend, polyline } from './draw.js';
 
 const JOINT_COLORS = {
@@ -71,14 +73,15 @@ export class Plots {
   }
 
   drawCurves(ctx, w, h, walk) {
-    const { table, width, rows, col, summary } = walk;
+    const { table, width, rows, col, summary, mb, margins, verification } = walk;
+    const failure = verification.first_failure;
     const b = summary.bounds;
     const left = 58;
     const right = 10;
     const legendH = 18;
     const ticksH = 16;
     const titleH = 14;
-    const panelH = (h - titleH) / 3;
+    const panelH = (h - titleH) / 4;
     const tAxis = axis(0, summary.duration_s, Math.max(4, Math.floor((w - left) / 55)));
     const value = (c) => (i) => table[i * width + c];
     const time = value(col.t_s);
@@ -86,6 +89,7 @@ export class Plots {
       { range: b.x_m, title: 'x [m]', axis: 'x' },
       { range: b.y_m, title: 'y [m]', axis: 'y' },
       { range: b.joints_rad, title: 'joint angle [rad]' },
+      { range: b.margin_m, title: 'margin [m]', margins: true },
     ];
     this.frames = panels.map((p, n) => {
       const top = n * panelH + legendH;
@@ -94,23 +98,46 @@ export class Plots {
     });
     panels.forEach((p, n) => {
       const f = this.frames[n];
-      f.drawAxes(ctx, n === 2 ? 't [s]' : '', p.title);
+      f.drawAxes(ctx, n === panels.length - 1 ? 't [s]' : '', p.title);
       ctx.save();
       ctx.beginPath();
       ctx.rect(f.rect.left, f.rect.top, f.rect.width, f.rect.height);
       ctx.clip();
       const x = (i) => f.px(time(i));
-      const line = (c, color, dash, lw) => {
+      // A curve of v(row); line() of a table column.
+      const series = (v, color, lw, dash = []) => {
         ctx.strokeStyle = color;
         ctx.lineWidth = lw;
         ctx.setLineDash(dash);
-        polyline(ctx, rows, x, (i) => f.py(table[i * width + c]));
+        polyline(ctx, rows, x, (i) => f.py(v(i)));
         ctx.setLineDash([]);
       };
+      const line = (c, color, dash, lw) => series(value(c), color, lw, dash);
       if (p.axis) {
+        const a = p.axis === 'x' ? 0 : 1;
         line(col[`zmp_ref_${p.axis}_m`], COLORS.zmpRef, [5, 3], 2);
         line(col[`zmp_${p.axis}_m`], COLORS.zmp, [], 1.5);
+        series((i) => mb[3 * i + a], COLORS.multibody, 1.5);
         line(col[`pelvis_${p.axis}_m`], COLORS.com, [], 1.5);
+      } else if (p.margins) {
+        // The required margin: the verdict wants the multi-mass ZMP above this line.
+        const y = Math.round(f.py(verification.min_margin_m)) + 0.5;
+        ctx.strokeStyle = COLORS.bad;
+        ctx.lineWidth = 1;
+        ctx.setLineDash([4, 3]);
+        ctx.beginPath();
+        ctx.moveTo(f.rect.left, y);
+        ctx.lineTo(f.rect.left + f.rect.width, y);
+        ctx.stroke();
+        ctx.setLineDash([]);
+        series((i) => margins[i], COLORS.zmp, 1.5);
+        series((i) => mb[3 * i + 2], COLORS.multibody, 1.5);
+        if (failure) {
+          ctx.beginPath();
+          ctx.arc(f.px(failure.t_s), f.py(failure.margin_m), 4, 0, 2 * Math.PI);
+          ctx.fillStyle = COLORS.bad;
+          ctx.fill();
+        }
       } else {
         for (const side of ['r', 'l']) {
           for (const [joint, color] of Object.entries(JOINT_COLORS)) {
@@ -118,13 +145,33 @@ export class Plots {
           }
         }
       }
+      if (failure) {
+        // The first failure of the verdict, through every panel.
+        const fx = Math.round(f.px(failure.t_s)) + 0.5;
+        ctx.strokeStyle = COLORS.bad;
+        ctx.lineWidth = 2;
+        ctx.setLineDash([6, 3]);
+        ctx.beginPath();
+        ctx.moveTo(fx, f.rect.top);
+        ctx.lineTo(fx, f.rect.top + f.rect.height);
+        ctx.stroke();
+        ctx.setLineDash([]);
+      }
       ctx.restore();
       const ly = f.rect.top - legendH / 2;
       if (p.axis) {
         legend(ctx, left, ly, [
           { color: COLORS.zmpRef, label: `ZMP reference ${p.axis}`, dash: [5, 3] },
           { color: COLORS.zmp, label: `model ZMP ${p.axis}` },
+          { color: COLORS.multibody, label: `multi-mass ZMP ${p.axis}` },
           { color: COLORS.com, label: `COM ${p.axis}` },
+        ]);
+      } else if (p.margins) {
+        legend(ctx, left, ly, [
+          { color: COLORS.zmp, label: 'model ZMP margin' },
+          { color: COLORS.multibody, label: 'multi-mass ZMP margin' },
+          { color: COLORS.bad, label: 'required margin', dash: [4, 3] },
+          ...(failure ? [{ color: COLORS.bad, label: `first failure, t = ${failure.t_s.toFixed(3)} s`, dash: [6, 3] }] : []),
         ]);
       } else {
         legend(ctx, left, ly, [

@@ -1,7 +1,14 @@
 // The settings form: one labelled input per plan field; every change re-plans at once
 // (app.change), and a whole typing session is one undo step.
+//
+// A field is [path, label, kind, enabled]: kind is the number input's step, an array of options
+// (a select) or CHECKBOX (a boolean); `enabled(plan)`, if given, says when the field applies.
 
 const JOINTS = ['hip_roll', 'hip_pitch', 'knee', 'ankle_pitch', 'ankle_roll'];
+const CHECKBOX = 'checkbox';
+
+/** Enabled only for these controllers. */
+const only = (...kinds) => (plan) => kinds.includes(plan.controller?.kind);
 
 const GROUPS = [
   {
@@ -18,7 +25,7 @@ const GROUPS = [
   },
   {
     legend: 'Masses',
-    note: 'Point masses at the pelvis and at each hip, knee and ankle; the cart-table model puts the COM at the pelvis centre.',
+    note: 'Point masses at the pelvis and at each hip, knee and ankle; the cart-table model puts the COM at the pelvis centre, the verification uses them all.',
     fields: [
       ['robot.mass_kg.pelvis', 'pelvis [kg]', 0.05],
       ['robot.mass_kg.hip', 'each hip [kg]', 0.01],
@@ -42,12 +49,21 @@ const GROUPS = [
     legend: 'Controller',
     fields: [
       ['controller.kind', 'COM generator', ['lq_servo', 'preview', 'exact']],
-      ['controller.qe', 'qe (ZMP error weight)', 'any', ['lq_servo', 'preview']],
-      ['controller.r', 'r (input weight)', 'any', ['lq_servo', 'preview']],
-      ['controller.preview_s', 'preview horizon [s]', 0.1, ['preview']],
-      ['controller.lead_s', 'lead [s]', 0.05, ['lq_servo']],
+      ['controller.qe', 'qe (ZMP error weight)', 'any', only('lq_servo', 'preview')],
+      ['controller.r', 'r (input weight)', 'any', only('lq_servo', 'preview')],
+      ['controller.preview_s', 'preview horizon [s]', 0.1, only('preview')],
+      ['controller.lead_s', 'lead [s]', 0.05, only('lq_servo')],
     ],
     note: 'lq_servo: the paper (no preview, lags); preview: Kajita 2003; exact: the ZMP equation solved over the walk.',
+  },
+  {
+    legend: 'Verification',
+    fields: [
+      ['verify.min_margin_m', 'required margin [m]', 0.001],
+      ['verify.multibody_correction', 'multi-body correction', CHECKBOX],
+      ['verify.correction_passes', 'correction passes', 1, (plan) => plan.verify?.multibody_correction === true],
+    ],
+    note: 'Stable when the multi-mass ZMP (every point mass) keeps this margin inside the support area; the correction runs the controller again on its error (Kajita 2003).',
   },
   {
     legend: 'Firmware export (gait.h)',
@@ -88,7 +104,7 @@ export class Settings {
       const legend = document.createElement('legend');
       legend.textContent = group.legend;
       fieldset.append(legend);
-      for (const [path, label, kind, controllers] of group.fields) {
+      for (const [path, label, kind, enabled] of group.fields) {
         const id = `set-${path.replaceAll('.', '-')}`;
         const lab = document.createElement('label');
         lab.htmlFor = id;
@@ -97,6 +113,9 @@ export class Settings {
         if (Array.isArray(kind)) {
           input = document.createElement('select');
           for (const option of kind) input.add(new Option(option, option));
+        } else if (kind === CHECKBOX) {
+          input = document.createElement('input');
+          input.type = 'checkbox';
         } else {
           input = document.createElement('input');
           input.type = 'number';
@@ -107,7 +126,7 @@ export class Settings {
         input.addEventListener('input', () => this.edit(path, input));
         input.addEventListener('change', () => this.commit());
         fieldset.append(lab, input);
-        this.inputs.set(path, { input, controllers });
+        this.inputs.set(path, { input, enabled });
       }
       if (group.note) {
         const note = document.createElement('p');
@@ -121,10 +140,14 @@ export class Settings {
   }
 
   edit(path, input) {
-    const value = input.tagName === 'SELECT' ? input.value : input.value === '' ? NaN : Number(input.value);
+    const choice = input.tagName === 'SELECT' || input.type === 'checkbox'; // one click, one edit
+    let value;
+    if (input.type === 'checkbox') value = input.checked;
+    else if (input.tagName === 'SELECT') value = input.value;
+    else value = input.value === '' ? NaN : Number(input.value);
     this.app.change((plan) => set(plan, path, value), { undo: !this.typing, persist: false });
     this.typing = true;
-    if (input.tagName === 'SELECT') this.commit();
+    if (choice) this.commit();
   }
 
   commit() {
@@ -134,13 +157,13 @@ export class Settings {
 
   /** Shows the plan's values (except in the field being typed in) and marks the refused field. */
   show(plan, errorMessage) {
-    const kind = plan.controller?.kind;
-    for (const [path, { input, controllers }] of this.inputs) {
-      if (document.activeElement !== input) {
-        const v = get(plan, path);
+    for (const [path, { input, enabled }] of this.inputs) {
+      const v = get(plan, path);
+      if (input.type === 'checkbox') input.checked = v === true;
+      else if (document.activeElement !== input) {
         input.value = v === null || v === undefined || Number.isNaN(v) ? '' : String(v);
       }
-      input.disabled = controllers !== undefined && !controllers.includes(kind);
+      input.disabled = enabled !== undefined && !enabled(plan);
       const field = path.replace(/\.\d$/, ''); // a joint-limit pair is one field in messages
       input.classList.toggle('bad', Boolean(errorMessage && errorMessage.includes(`${field}:`)));
     }

@@ -65,6 +65,36 @@ async function countColour(p, id, [r, g, b], tol = 40) {
   }, [id, r, g, b, tol]);
 }
 
+/** The CLI binary (release), built once; the page's numbers are checked against it. */
+let cliBinary = null;
+function cli(args) {
+  if (!cliBinary) {
+    execFileSync('cargo', ['build', '--release', '--locked', '--quiet', '--bin', 'zmpwalk'], { cwd: ROOT, stdio: 'inherit' });
+    cliBinary = path.join(ROOT, 'target', 'release', 'zmpwalk');
+  }
+  return execFileSync(cliBinary, args, { cwd: ROOT, encoding: 'utf8' });
+}
+
+/** Writes the page's plan (every default written out) to a file for the CLI. */
+async function planFile(p, name) {
+  const file = path.join(tmp, name);
+  await fs.writeFile(file, await p.evaluate(() => window.playground.app.planned.plan_json()));
+  return file;
+}
+
+/** The text of a line of the CLI summary after its label column (`verdict           …`). */
+function cliLine(summaryText, label) {
+  const line = summaryText.split('\n').find((l) => l.startsWith(label.padEnd(18)));
+  assert.ok(line, `no ${label} line in\n${summaryText}`);
+  return line.slice(18);
+}
+
+const numbers = (text) => text.match(/-?\d+\.\d+/g).map(Number);
+
+// Colours of web/draw.js (COLORS): the multi-mass ZMP and the first failure.
+const MULTIBODY = [0x00, 0x97, 0xa7];
+const FAILURE = [0xe0, 0x00, 0x00];
+
 /** Waits for the next two animation frames, so the canvases show the latest state. */
 const drawn = (p) => p.evaluate(() => new Promise((r) => requestAnimationFrame(() => requestAnimationFrame(r))));
 
@@ -106,6 +136,12 @@ test('the default walk loads and is drawn', async () => {
   assert.ok((await countColour(page, 'editor', [0x6c, 0x34, 0x83])) > 300, 'COM path drawn');
   assert.ok((await countColour(page, 'plots', [0x1e, 0x84, 0x49])) > 300, 'model ZMP plotted');
   assert.ok((await countColour(page, 'figure', [0xc0, 0x39, 0x2b])) > 100, 'stick figure drawn');
+  // The verification: the verdict, and the multi-mass ZMP drawn in the top view and the plots.
+  assert.equal(await summary(page, 'verdict'), 'STABLE');
+  assert.match(await summary(page, 'mb-margin'), /^\d+\.\d{3} mm at t = \d+\.\d{3} s \(required 5\.000 mm\)$/);
+  assert.ok((await countColour(page, 'editor', MULTIBODY)) > 300, 'multi-mass ZMP drawn');
+  assert.ok((await countColour(page, 'plots', MULTIBODY)) > 300, 'multi-mass ZMP plotted');
+  assert.equal(await countColour(page, 'editor', FAILURE), 0, 'no failure marked');
   // The comparison table fills in a moment after planning.
   await page.waitForSelector('#compare tbody tr[data-controller="exact"]');
   assert.equal(await page.locator('#compare tbody tr').count(), 3);
@@ -228,12 +264,8 @@ test('a reload and the shared link keep the edited plan', async () => {
 });
 
 test('the downloaded files equal the CLI files for the same plan', async () => {
-  const plan = await page.evaluate(() => window.playground.app.planned.plan_json());
-  const planFile = path.join(tmp, 'plan.json');
-  await fs.writeFile(planFile, plan);
-  execFileSync('cargo', ['build', '--release', '--locked', '--quiet', '--bin', 'zmpwalk'], { cwd: ROOT, stdio: 'inherit' });
   const cliOut = path.join(tmp, 'cli');
-  execFileSync(path.join(ROOT, 'target', 'release', 'zmpwalk'), ['plan', planFile, '--out', cliOut], { cwd: ROOT });
+  cli(['plan', await planFile(page, 'plan.json'), '--out', cliOut]);
   for (const name of ['joints.csv', 'result.json', 'gait.h', 'joints_fixed.csv']) {
     const [download] = await Promise.all([page.waitForEvent('download'), page.click(`#downloads button[data-file="${name}"]`)]);
     assert.equal(download.suggestedFilename(), name);
@@ -262,5 +294,92 @@ test('a broken plan in the link or in storage opens the default walk with a mess
   assert.match(await p2.textContent('#status'), /^The plan in the browser storage could not be opened \(plan JSON: footprints: invalid type/);
   assert.equal(await summary(p2, 'footprints'), '11 (9 steps)');
   await ctx2.close();
+  assertNoProblems();
+});
+
+test('heavy legs: UNSTABLE with the failure marked; the multi-body correction makes them STABLE', async () => {
+  const ctx = await browser.newContext({ viewport: { width: 1280, height: 800 } });
+  const p = await watchedPage(ctx);
+  await open(p);
+  for (const [part, kg] of [['pelvis', '0.6'], ['hip', '0.1'], ['knee', '0.4'], ['ankle', '0.4']]) {
+    await p.fill(`#set-robot-mass_kg-${part}`, kg);
+  }
+  // The verdict says what the CLI says for the same plan, to the digit.
+  const uncorrected = cli(['plan', await planFile(p, 'heavy.json')]);
+  const verdict = await summary(p, 'verdict');
+  assert.match(verdict, /^UNSTABLE: multi-mass ZMP too close to the edge at t = \d+\.\d{3} s, footprints\[1\] \(left\)/);
+  assert.equal(verdict, cliLine(uncorrected, 'verdict'));
+  assert.deepEqual(numbers(await summary(p, 'mb-margin')), numbers(cliLine(uncorrected, 'multi-mass margin')));
+  assert.match(await summary(p, 'hint'), /multi-body correction/);
+  await drawn(p);
+  // The first failure: a marker at the multi-mass ZMP where it fails, a line in every plot.
+  const failure = await p.evaluate(() => window.playground.app.walk.verification.first_failure);
+  const [r, g, b] = await editorPixel(p, failure.zmp_m[0], failure.zmp_m[1]);
+  assert.ok(r > 200 && g < 60 && b < 60, `failure marker pixel ${[r, g, b]}`);
+  assert.ok((await countColour(p, 'editor', FAILURE)) > 150, 'failure and its support area marked');
+  // (the plots also draw the required margin in that colour, unstable or not)
+  const plotsMarked = await countColour(p, 'plots', FAILURE);
+  await p.evaluate(() => window.scrollTo(0, 0)); // the settings inputs scrolled the page
+  await p.screenshot({ path: path.join(OUTPUT, 'playground-unstable.png') });
+
+  // The correction: a checkbox; the passes field applies only with it.
+  assert.equal(await p.isEnabled('#set-verify-correction_passes'), false);
+  await p.check('#set-verify-multibody_correction');
+  assert.equal(await p.isEnabled('#set-verify-correction_passes'), true);
+  assert.equal(await summary(p, 'verdict'), 'STABLE');
+  assert.equal(JSON.parse(await planJson(p)).verify.multibody_correction, true);
+  const corrected = cli(['plan', await planFile(p, 'heavy-corrected.json')]);
+  const correction = await summary(p, 'correction');
+  assert.match(correction, /^1 pass\(es\): .+ \(unstable before\)$/);
+  assert.deepEqual(numbers(correction), numbers(cliLine(corrected, 'correction')));
+  await drawn(p);
+  assert.equal(await countColour(p, 'editor', FAILURE), 0, 'no failure marked');
+  const plotsClear = await countColour(p, 'plots', FAILURE);
+  assert.ok(plotsMarked - plotsClear > 150, `failure line in the plots: ${plotsMarked} then ${plotsClear} pixels`);
+  await p.evaluate(() => window.scrollTo(0, 0)); // the settings inputs scrolled the page
+  await p.screenshot({ path: path.join(OUTPUT, 'playground-corrected.png') });
+  await ctx.close();
+  assertNoProblems();
+});
+
+test('the fastest stable gait panel: one row per controller, as the CLI finds it; apply one', async () => {
+  const ctx = await browser.newContext({ viewport: { width: 1280, height: 800 } });
+  const p = await watchedPage(ctx);
+  await open(p);
+  // A bracket the core refuses says why.
+  await p.fill('#frontier-max', '0.05');
+  await p.click('#frontier-run');
+  await p.waitForSelector('#frontier-status.bad');
+  assert.match(await p.textContent('#frontier-status'), /^frontier bracket/);
+  await p.fill('#frontier-max', '20');
+  const before = JSON.parse(await planJson(p));
+  await p.click('#frontier-run');
+  await p.waitForSelector('#frontier tr[data-controller="exact"]', { timeout: 30000 });
+  assert.equal(await p.locator('#frontier tr[data-controller]').count(), 3);
+  const expected = JSON.parse(cli(['frontier', await planFile(p, 'frontier.json'), '--json']));
+  for (const row of expected) {
+    const cells = await p.locator(`#frontier tr[data-controller="${row.controller}"] td`).allTextContents();
+    const fastest = row.outcome.fastest;
+    assert.deepEqual(cells.slice(0, 3), [row.controller, fastest.single_support_s.toFixed(3), fastest.double_support_s.toFixed(3)]);
+  }
+  // The search leaves the plan alone; Apply puts a row's controller and timing into it.
+  assert.deepEqual(JSON.parse(await planJson(p)), before);
+  const preview = expected.find((r) => r.controller === 'preview').outcome.fastest;
+  await p.click('#frontier tr[data-controller="preview"] button');
+  const applied = JSON.parse(await planJson(p));
+  assert.equal(applied.controller.kind, 'preview');
+  assert.equal(applied.timing.single_support_s, preview.single_support_s);
+  assert.equal(applied.timing.double_support_s, preview.double_support_s);
+  assert.notEqual(applied.timing.single_support_s, before.timing.single_support_s);
+  assert.equal(await summary(p, 'verdict'), 'STABLE');
+  assert.notEqual(await summary(p, 'duration'), '7.500 s');
+  assert.match(await p.getAttribute('#frontier tr[data-controller="preview"]', 'class'), /current/);
+  await p.locator('#frontier-panel').screenshot({ path: path.join(OUTPUT, 'playground-frontier.png') });
+  // Another edit makes the table stale: dimmed, nothing to apply until searched again.
+  await p.fill('#set-timing-step_height_m', '0.025');
+  await p.waitForSelector('#frontier-panel.stale');
+  assert.equal(await p.isEnabled('#frontier tr[data-controller="exact"] button'), false);
+  assert.equal(await p.isVisible('#frontier-stale'), true);
+  await ctx.close();
   assertNoProblems();
 });
