@@ -337,16 +337,17 @@ export class Editor {
     ctx.save();
     path(col.zmp_ref_x_m, col.zmp_ref_y_m, COLORS.zmpRef, [5, 3], 2);
     path(col.zmp_x_m, col.zmp_y_m, COLORS.zmp, [], 1.5);
-    // The multi-mass ZMP: walk.mb holds x, y, margin per row.
+    // The multi-mass ZMP (walk.mb holds x, y, margin per row), mapped with the screen position
+    // of the world origin taken once: toScreen reads the canvas size, and per point that costs
+    // more than the stroke while a footprint is dragged.
     const mb = walk.mb;
+    const [ox, oy] = this.toScreen(0, 0);
+    const scale = this.view.scale;
     ctx.strokeStyle = COLORS.multibody;
     ctx.lineWidth = 1.5;
     ctx.beginPath();
-    for (let i = 0; i < rows; i++) {
-      const [sx, sy] = this.toScreen(mb[3 * i], mb[3 * i + 1]);
-      if (i === 0) ctx.moveTo(sx, sy);
-      else ctx.lineTo(sx, sy);
-    }
+    ctx.moveTo(ox + mb[0] * scale, oy - mb[1] * scale);
+    for (let i = 1; i < rows; i++) ctx.lineTo(ox + mb[3 * i] * scale, oy - mb[3 * i + 1] * scale);
     ctx.stroke();
     path(col.pelvis_x_m, col.pelvis_y_m, COLORS.com, [], 2);
     const dot = (cx, cy, color, r) => {
@@ -376,47 +377,61 @@ export class Editor {
   /** The verdict (top right) and, for an unstable walk, its first failure: the support area it
    * fails on (dashed) and a marker at the multi-mass ZMP there, with its time. */
   drawVerdict(ctx, walk, w) {
-    const v = walk.verification;
-    const f = v.first_failure;
-    ctx.save();
-    ctx.font = '600 12px system-ui, sans-serif';
-    ctx.textAlign = 'right';
+    const f = walk.verification.first_failure;
+    const dpr = this.canvas.width / w;
     if (!this.app.error) {
       const text = f ? `UNSTABLE: first failure at t = ${f.t_s.toFixed(3)} s` : 'STABLE';
-      const tw = ctx.measureText(text).width;
-      ctx.fillStyle = 'rgba(255, 255, 255, 0.9)';
-      ctx.fillRect(w - 16 - tw, 22, tw + 12, 18);
-      ctx.fillStyle = f ? COLORS.bad : COLORS.good;
-      ctx.fillText(text, w - 10, 36);
+      const b = this.textBox('verdict', text, f ? COLORS.bad : COLORS.good, dpr);
+      ctx.drawImage(b.canvas, w - 4 - b.w, 22, b.w, b.h);
     }
-    if (f) {
-      this.tracePolygon(ctx, walk, v.failure_phase);
-      ctx.strokeStyle = COLORS.bad;
-      ctx.lineWidth = 2;
-      ctx.setLineDash([6, 4]);
-      ctx.stroke();
-      ctx.setLineDash([]);
-      const [x, y] = this.toScreen(f.zmp_m[0], f.zmp_m[1]);
-      ctx.beginPath();
-      ctx.arc(x, y, 9, 0, 2 * Math.PI);
-      ctx.moveTo(x - 13, y);
-      ctx.lineTo(x + 13, y);
-      ctx.moveTo(x, y - 13);
-      ctx.lineTo(x, y + 13);
-      ctx.lineWidth = 2;
-      ctx.stroke();
-      ctx.beginPath();
-      ctx.arc(x, y, 4, 0, 2 * Math.PI);
-      ctx.fillStyle = COLORS.bad;
-      ctx.fill();
-      const label = `first failure, t = ${f.t_s.toFixed(3)} s`;
-      const lw = ctx.measureText(label).width;
-      ctx.fillStyle = 'rgba(255, 255, 255, 0.9)';
-      ctx.fillRect(x + 10, y - 28, lw + 8, 17);
-      ctx.fillStyle = COLORS.bad;
-      ctx.textAlign = 'left';
-      ctx.fillText(label, x + 14, y - 15);
-    }
+    if (!f) return;
+    ctx.save();
+    this.tracePolygon(ctx, walk, walk.verification.failure_phase);
+    ctx.strokeStyle = COLORS.bad;
+    ctx.lineWidth = 2;
+    ctx.setLineDash([6, 4]);
+    ctx.stroke();
+    ctx.setLineDash([]);
+    const [x, y] = this.toScreen(f.zmp_m[0], f.zmp_m[1]);
+    ctx.beginPath();
+    ctx.arc(x, y, 9, 0, 2 * Math.PI);
+    ctx.moveTo(x - 13, y);
+    ctx.lineTo(x + 13, y);
+    ctx.moveTo(x, y - 13);
+    ctx.lineTo(x, y + 13);
+    ctx.stroke();
+    ctx.beginPath();
+    ctx.arc(x, y, 4, 0, 2 * Math.PI);
+    ctx.fillStyle = COLORS.bad;
+    ctx.fill();
     ctx.restore();
+    const b = this.textBox('failure', `first failure, t = ${f.t_s.toFixed(3)} s`, COLORS.bad, dpr);
+    ctx.drawImage(b.canvas, x + 10, y - 28, b.w, b.h);
+  }
+
+  /** A line of bold text on a white box, drawn once per slot and text into a small off-screen
+   * canvas: while a footprint is dragged the top view repaints every frame, and text is slow. */
+  textBox(slot, text, color, dpr) {
+    this.boxes ??= new Map();
+    const key = `${text}|${color}|${dpr}`;
+    const cached = this.boxes.get(slot);
+    if (cached?.key === key) return cached;
+    const font = '600 12px system-ui, sans-serif';
+    const canvas = document.createElement('canvas');
+    const c = canvas.getContext('2d');
+    c.font = font;
+    const w = Math.ceil(c.measureText(text).width) + 10;
+    const h = 17;
+    canvas.width = Math.round(w * dpr);
+    canvas.height = Math.round(h * dpr);
+    c.setTransform(dpr, 0, 0, dpr, 0, 0);
+    c.fillStyle = 'rgba(255, 255, 255, 0.9)';
+    c.fillRect(0, 0, w, h);
+    c.font = font;
+    c.fillStyle = color;
+    c.fillText(text, 5, 13);
+    const box = { key, canvas, w, h };
+    this.boxes.set(slot, box);
+    return box;
   }
 }
