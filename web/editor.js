@@ -320,38 +320,25 @@ export class Editor {
   }
 
   drawPaths(ctx, walk, k) {
-    const { table, width, rows, col } = walk;
-    const path = (cx, cy, color, dash, lineWidth) => {
+    const { table, width, rows, col, mb } = walk;
+    // Rows of `data` (`stride` values each; walk.mb holds x, y, margin per row) mapped with the
+    // screen position of the world origin taken once: toScreen reads the canvas size, and per
+    // point that costs more than the stroke while a footprint is dragged.
+    const [ox, oy] = this.toScreen(0, 0);
+    const scale = this.view.scale;
+    const at = (data, stride, cx, cy, i) => [ox + data[i * stride + cx] * scale, oy - data[i * stride + cy] * scale];
+    const path = (data, stride, cx, cy, color, dash, lineWidth) => {
       ctx.strokeStyle = color;
       ctx.lineWidth = lineWidth;
       ctx.setLineDash(dash);
       ctx.beginPath();
-      for (let i = 0; i < rows; i++) {
-        const [sx, sy] = this.toScreen(table[i * width + cx], table[i * width + cy]);
-        if (i === 0) ctx.moveTo(sx, sy);
-        else ctx.lineTo(sx, sy);
-      }
+      ctx.moveTo(...at(data, stride, cx, cy, 0));
+      for (let i = 1; i < rows; i++) ctx.lineTo(...at(data, stride, cx, cy, i));
       ctx.stroke();
       ctx.setLineDash([]);
     };
-    ctx.save();
-    path(col.zmp_ref_x_m, col.zmp_ref_y_m, COLORS.zmpRef, [5, 3], 2);
-    path(col.zmp_x_m, col.zmp_y_m, COLORS.zmp, [], 1.5);
-    // The multi-mass ZMP (walk.mb holds x, y, margin per row), mapped with the screen position
-    // of the world origin taken once: toScreen reads the canvas size, and per point that costs
-    // more than the stroke while a footprint is dragged.
-    const mb = walk.mb;
-    const [ox, oy] = this.toScreen(0, 0);
-    const scale = this.view.scale;
-    ctx.strokeStyle = COLORS.multibody;
-    ctx.lineWidth = 1.5;
-    ctx.beginPath();
-    ctx.moveTo(ox + mb[0] * scale, oy - mb[1] * scale);
-    for (let i = 1; i < rows; i++) ctx.lineTo(ox + mb[3 * i] * scale, oy - mb[3 * i + 1] * scale);
-    ctx.stroke();
-    path(col.pelvis_x_m, col.pelvis_y_m, COLORS.com, [], 2);
-    const dot = (cx, cy, color, r) => {
-      const [sx, sy] = this.toScreen(table[k * width + cx], table[k * width + cy]);
+    const dot = (data, stride, cx, cy, color, r) => {
+      const [sx, sy] = at(data, stride, cx, cy, k);
       ctx.beginPath();
       ctx.arc(sx, sy, r, 0, 2 * Math.PI);
       ctx.fillStyle = color;
@@ -360,17 +347,15 @@ export class Editor {
       ctx.lineWidth = 1.5;
       ctx.stroke();
     };
-    dot(col.zmp_ref_x_m, col.zmp_ref_y_m, COLORS.zmpRef, 4);
-    dot(col.zmp_x_m, col.zmp_y_m, COLORS.zmp, 4);
-    const [mx, my] = this.toScreen(mb[3 * k], mb[3 * k + 1]);
-    ctx.beginPath();
-    ctx.arc(mx, my, 4, 0, 2 * Math.PI);
-    ctx.fillStyle = COLORS.multibody;
-    ctx.fill();
-    ctx.strokeStyle = '#fff';
-    ctx.lineWidth = 1.5;
-    ctx.stroke();
-    dot(col.pelvis_x_m, col.pelvis_y_m, COLORS.com, 5);
+    ctx.save();
+    path(table, width, col.zmp_ref_x_m, col.zmp_ref_y_m, COLORS.zmpRef, [5, 3], 2);
+    path(table, width, col.zmp_x_m, col.zmp_y_m, COLORS.zmp, [], 1.5);
+    path(mb, 3, 0, 1, COLORS.multibody, [], 1.5);
+    path(table, width, col.pelvis_x_m, col.pelvis_y_m, COLORS.com, [], 2);
+    dot(table, width, col.zmp_ref_x_m, col.zmp_ref_y_m, COLORS.zmpRef, 4);
+    dot(table, width, col.zmp_x_m, col.zmp_y_m, COLORS.zmp, 4);
+    dot(mb, 3, 0, 1, COLORS.multibody, 4);
+    dot(table, width, col.pelvis_x_m, col.pelvis_y_m, COLORS.com, 5);
     ctx.restore();
   }
 
