@@ -4,7 +4,9 @@
 use std::path::PathBuf;
 use std::process::{Command, Output};
 use zmpwalk::Plan;
-use zmpwalk::table::COLUMNS;
+use zmpwalk::export::firmware::Firmware;
+use zmpwalk::plan::{ExportFormat, ServoPreset};
+use zmpwalk::table::{COLUMNS, JointTable};
 
 fn zmpwalk(args: &[&str]) -> Output {
     Command::new(env!("CARGO_BIN_EXE_zmpwalk"))
@@ -227,4 +229,98 @@ fn frontier_with_an_empty_bracket_is_one_error_line() {
     assert!(err.starts_with("error: frontier bracket"), "{err}");
     assert_eq!(err.lines().count(), 1, "{err}");
     assert!(o.stdout.is_empty());
+}
+
+// ---- the firmware export flags ----------------------------------------------------------
+
+#[test]
+fn cli_writes_the_same_bytes_as_the_core_with_its_flags() {
+    let dir = scratch("firmware-flags");
+    let out = dir.join("out");
+    let run = zmpwalk(&[
+        "plan",
+        "--example",
+        "--out",
+        out.to_str().unwrap(),
+        "--servo-preset",
+        "kondo_ics",
+        "--flash-budget",
+        "20000",
+    ]);
+    let stdout = String::from_utf8_lossy(&run.stdout);
+    assert!(
+        run.status.success(),
+        "{}",
+        String::from_utf8_lossy(&run.stderr)
+    );
+    let mut plan = Plan::default();
+    plan.export.format = ExportFormat::Servo;
+    plan.export.servo.preset = ServoPreset::KondoIcs;
+    plan.export.flash_budget_bytes = 20_000;
+    let fw = Firmware::encode(&plan, &JointTable::new(&zmpwalk::plan(&plan).unwrap())).unwrap();
+    assert_eq!(
+        std::fs::read_to_string(out.join("gait.h")).unwrap(),
+        fw.gait_h()
+    );
+    assert_eq!(
+        std::fs::read_to_string(out.join("joints_fixed.csv")).unwrap(),
+        fw.joints_fixed_csv()
+    );
+    assert!(
+        stdout.contains("export            servo (kondo_ics): 751 rows x 10 joints, 15020 bytes of flash (budget 20000 bytes)"),
+        "{stdout}"
+    );
+    assert!(
+        stdout.contains(&format!("plan sha256       {}", fw.plan_sha256)),
+        "{stdout}"
+    );
+    std::fs::remove_dir_all(&dir).unwrap();
+}
+
+#[test]
+fn cli_export_error_writes_nothing() {
+    let dir = scratch("firmware-error");
+    let out = dir.join("out");
+    let run = zmpwalk(&[
+        "plan",
+        "--example",
+        "--out",
+        out.to_str().unwrap(),
+        "--flash-budget",
+        "1000",
+    ]);
+    assert_eq!(run.status.code(), Some(1));
+    let stderr = String::from_utf8_lossy(&run.stderr);
+    assert!(
+        stderr.starts_with("error: gait.h:") && stderr.contains("15020"),
+        "{stderr}"
+    );
+    assert!(!out.exists());
+    std::fs::remove_dir_all(&dir).unwrap();
+}
+
+#[test]
+fn cli_servo_preset_conflicts_with_another_format() {
+    let run = zmpwalk(&[
+        "plan",
+        "--example",
+        "--format",
+        "q15",
+        "--servo-preset",
+        "dynamixel_ax",
+    ]);
+    assert_eq!(run.status.code(), Some(1));
+    let stderr = String::from_utf8_lossy(&run.stderr);
+    assert!(
+        stderr.contains("--servo-preset needs --format servo"),
+        "{stderr}"
+    );
+}
+
+#[test]
+fn cli_example_prints_the_plan_with_the_overrides() {
+    let run = zmpwalk(&["plan", "--example", "--format", "q13"]);
+    assert!(run.status.success());
+    let plan = Plan::from_json(&String::from_utf8_lossy(&run.stdout)).unwrap();
+    assert_eq!(plan.export.format, ExportFormat::Radians { frac_bits: 13 });
 }
