@@ -49,6 +49,9 @@ use serde::Serialize;
 /// Number of point masses: pelvis, two hips, two knees, two ankles.
 const POINTS: usize = 7;
 
+/// Positions of the point masses at one sample \[m\].
+type Points = [[f64; 3]; POINTS];
+
 /// The multi-mass ZMP of a walk, per sample.
 #[derive(Debug, Clone, PartialEq)]
 pub struct MultiBody {
@@ -157,28 +160,6 @@ pub struct Verification {
     pub correction: Option<Correction>,
 }
 
-/// Central second difference of `f` at `k` over `n` samples, with the robot at rest before
-/// the first sample, and at the last sample the difference of the one before.
-fn second_difference(
-    f: impl Fn(usize) -> [[f64; 3]; POINTS],
-    k: usize,
-    n: usize,
-    dt: f64,
-) -> [[f64; 3]; POINTS] {
-    // At the last sample the difference centred one sample earlier (n ≥ 2).
-    let k = if k + 1 == n && n >= 2 { k - 1 } else { k };
-    let here = f(k);
-    let prev = if k == 0 { here } else { f(k - 1) };
-    let next = if k + 1 == n { here } else { f(k + 1) };
-    let mut out = [[0.0; 3]; POINTS];
-    for i in 0..POINTS {
-        for j in 0..3 {
-            out[i][j] = (next[i][j] - 2.0 * here[i][j] + prev[i][j]) / (dt * dt);
-        }
-    }
-    out
-}
-
 impl MultiBody {
     /// The multi-mass ZMP of a tracked walk: its COM path (`com`, the pelvis at height zc), its
     /// poses, and per sample the phase whose support polygon applies.
@@ -194,7 +175,7 @@ impl MultiBody {
         let zc = plan.robot.com_height_m;
         let m = &plan.robot.mass_kg;
         let mass = [m.pelvis, m.hip, m.hip, m.knee, m.knee, m.ankle, m.ankle];
-        let points = |k: usize| {
+        let points = |k: usize| -> Points {
             let p = &poses[k];
             [
                 [com[0].com[k], com[1].com[k], zc],
@@ -211,9 +192,28 @@ impl MultiBody {
             normal_force_n: Vec::with_capacity(n),
             margin_m: Vec::with_capacity(n),
         };
+        // Accelerations by central second differences over a sliding window of three samples,
+        // with the robot at rest before the first sample (`prev` = `here` at k = 0); at the last
+        // sample the difference centred one sample earlier (n ≥ 2).
+        let inv_dt2 = 1.0 / (dt * dt);
+        let difference = |prev: &Points, here: &Points, next: &Points| {
+            let mut a = [[0.0; 3]; POINTS];
+            for i in 0..POINTS {
+                for j in 0..3 {
+                    a[i][j] = (next[i][j] - 2.0 * here[i][j] + prev[i][j]) * inv_dt2;
+                }
+            }
+            a
+        };
+        let mut prev = points(0);
+        let mut here = prev;
+        let mut next = if n > 1 { points(1) } else { here };
+        let mut a = [[0.0; 3]; POINTS];
         for k in 0..n {
-            let r = points(k);
-            let a = second_difference(points, k, n, dt);
+            if k + 1 < n || n < 2 {
+                a = difference(&prev, &here, &next);
+            }
+            let r = here;
             let (mut num_x, mut num_y, mut force) = (0.0, 0.0, 0.0);
             for i in 0..POINTS {
                 let fz = mass[i] * (a[i][2] + GRAVITY_M_S2);
@@ -230,6 +230,9 @@ impl MultiBody {
             out.zmp_m[1].push(zmp[1]);
             out.normal_force_n.push(force);
             out.margin_m.push(polygons[phase[k]].signed_distance(zmp));
+            prev = here;
+            here = next;
+            next = if k + 2 < n { points(k + 2) } else { here };
         }
         out
     }

@@ -167,14 +167,19 @@ pub fn plan(plan: &Plan) -> Result<Walk, PlanError> {
 
     let max_zmp_error_m = [0, 1].map(|a| max_abs_diff(&com[a].zmp, &reference.zmp[a]));
     let (min_k, min_support_margin_m) = min_with_index(&support_margin_m);
+    // The largest step of each joint, divided by dt once (division is monotonic, so this is
+    // the largest of the per-sample speeds to the bit).
     let mut peak_joint_speed_rad_s = [0.0f64; 10];
     for w in poses.windows(2) {
         for (peak, (a, b)) in peak_joint_speed_rad_s
             .iter_mut()
             .zip(w[0].joints.iter().zip(&w[1].joints))
         {
-            *peak = peak.max((b - a).abs() / dt);
+            *peak = peak.max((b - a).abs());
         }
+    }
+    for peak in &mut peak_joint_speed_rad_s {
+        *peak /= dt;
     }
     let stride = plan.export_stride();
     let metrics = Metrics {
