@@ -22,11 +22,17 @@ const pipeline = await page.evaluate(async (reps) => {
   const wasm = await import('./pkg/zmpwalk.js'); // the page's module, already initialised
   const base = JSON.parse(wasm.default_plan_json());
   const twenty = { ...base, footprints: wasm.generate_footprints(20, 0.05, 0.08, 'forward') };
+  // µs per run: the fastest of 5 batches, after a warm-up long enough for the engine to
+  // compile the module's hot functions with its optimising tier.
   const time = (f) => {
-    f(); // warm up
-    const t0 = performance.now();
     for (let i = 0; i < reps; i++) f();
-    return ((performance.now() - t0) / reps) * 1000; // µs per run
+    let best = Infinity;
+    for (let b = 0; b < 5; b++) {
+      const t0 = performance.now();
+      for (let i = 0; i < reps / 5; i++) f();
+      best = Math.min(best, ((performance.now() - t0) / (reps / 5)) * 1000);
+    }
+    return best;
   };
   const rows = [];
   for (const [name, plan] of [['default walk', base], ['20-step walk', twenty]]) {
