@@ -191,9 +191,13 @@ fn comparison_has_one_row_per_controller() {
     let plan = Plan::default();
     let rows = js_sys::Array::from(&wasm::compare_controllers(&plan.to_json()).unwrap());
     assert_eq!(rows.length(), 3);
-    for (row, (kind, metrics)) in rows.iter().zip(zmpwalk::walk::compare(&plan)) {
+    for (row, (kind, native)) in rows.iter().zip(zmpwalk::walk::compare(&plan)) {
         assert_eq!(get(&row, "controller").as_string().unwrap(), kind.name());
-        let m = metrics.unwrap();
+        let native = native.unwrap();
+        let m = native.metrics;
+        let v = native.verification;
+        assert_eq!(number(&row, "multibody_margin_m"), v.multibody.min_margin_m);
+        assert_eq!(get(&row, "stable").as_bool(), Some(v.verdict.is_stable()));
         assert_eq!(number(&row, "min_support_margin_m"), m.min_support_margin_m);
         let peak = m
             .peak_joint_speed_rad_s

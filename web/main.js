@@ -406,7 +406,7 @@ function showComparison() {
     tr.insertCell().textContent = r.controller;
     if (r.error) {
       const td = tr.insertCell();
-      td.colSpan = 3;
+      td.colSpan = 4;
       td.className = 'refused';
       td.textContent = `refused: ${r.error}`;
       continue;
@@ -416,6 +416,9 @@ function showComparison() {
     margin.textContent = mm(r.min_support_margin_m);
     margin.classList.toggle('bad', r.min_support_margin_m < 0);
     tr.insertCell().textContent = r.peak_joint_speed_rad_s.toFixed(2);
+    const verdict = tr.insertCell();
+    verdict.textContent = `${r.stable ? 'stable' : 'UNSTABLE'} (${mm(r.multibody_margin_m)})`;
+    verdict.classList.toggle('bad', !r.stable);
   }
 }
 

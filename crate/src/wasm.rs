@@ -141,26 +141,32 @@ struct ComparisonRow {
     min_support_margin_m: Option<f64>,
     /// The largest of the ten joints' peak speeds \[rad/s\].
     peak_joint_speed_rad_s: Option<f64>,
+    /// Smallest margin of the multi-mass ZMP \[m\] and whether the verdict is stable.
+    multibody_margin_m: Option<f64>,
+    stable: Option<bool>,
     /// Why this controller's walk was refused.
     error: Option<String>,
 }
 
 /// Plans the footprints with each of the three controllers: an array of `{ controller,
-/// max_zmp_error_m: [x, y], min_support_margin_m, peak_joint_speed_rad_s, error }` (numbers
-/// `null` and `error` set when that controller's walk is refused).
+/// max_zmp_error_m: [x, y], min_support_margin_m, peak_joint_speed_rad_s, multibody_margin_m,
+/// stable, error }` (the others `null` and `error` set when that controller's walk is refused).
 #[wasm_bindgen]
 pub fn compare_controllers(plan_json: &str) -> Result<JsValue, js_sys::Error> {
     let plan = Plan::from_json(plan_json).map_err(|e| plan_error(&e))?;
     let rows = walk::compare(&plan).map(|(kind, result)| match result {
-        Ok(m) => ComparisonRow {
+        Ok(row) => ComparisonRow {
             controller: kind.name(),
-            max_zmp_error_m: Some(m.max_zmp_error_m),
-            min_support_margin_m: Some(m.min_support_margin_m),
+            max_zmp_error_m: Some(row.metrics.max_zmp_error_m),
+            min_support_margin_m: Some(row.metrics.min_support_margin_m),
             peak_joint_speed_rad_s: Some(
-                m.peak_joint_speed_rad_s
+                row.metrics
+                    .peak_joint_speed_rad_s
                     .iter()
                     .fold(0.0, |a: f64, b| a.max(*b)),
             ),
+            multibody_margin_m: Some(row.verification.multibody.min_margin_m),
+            stable: Some(row.verification.verdict.is_stable()),
             error: None,
         },
         Err(e) => ComparisonRow {
@@ -168,6 +174,8 @@ pub fn compare_controllers(plan_json: &str) -> Result<JsValue, js_sys::Error> {
             max_zmp_error_m: None,
             min_support_margin_m: None,
             peak_joint_speed_rad_s: None,
+            multibody_margin_m: None,
+            stable: None,
             error: Some(e.to_string()),
         },
     });

@@ -145,6 +145,11 @@ test('the default walk loads and is drawn', async () => {
   // The comparison table fills in a moment after planning.
   await page.waitForSelector('#compare tbody tr[data-controller="exact"]');
   assert.equal(await page.locator('#compare tbody tr').count(), 3);
+  // The verdict column: the paper's servo leaves the feet on this walk, preview and exact do not.
+  const verdicts = await page.$$eval('#compare tbody tr', (rows) => rows.map((r) => r.cells[4].textContent));
+  assert.match(verdicts[0], /^UNSTABLE \(-?\d+\.\d\)$/);
+  assert.match(verdicts[1], /^stable \(\d+\.\d\)$/);
+  assert.match(verdicts[2], /^stable \(\d+\.\d\)$/);
   await page.screenshot({ path: path.join(OUTPUT, 'playground-default.png') });
   await page.screenshot({ path: path.join(OUTPUT, 'playground-default-full.png'), fullPage: true });
   assertNoProblems();
