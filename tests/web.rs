@@ -118,7 +118,7 @@ fn figure_margins_phases_and_polygons_have_their_documented_layout() {
     assert_eq!(polygons.len(), phase_count * 19);
     for (row, (phase, poly)) in polygons
         .chunks_exact(19)
-        .zip(scene::support_polygons(&walk))
+        .zip(walk.timeline.phases.iter().zip(&walk.support))
     {
         assert_eq!([row[0], row[1]], [phase.start_s, phase.end_s]);
         let n = row[2] as usize;

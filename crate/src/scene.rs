@@ -1,13 +1,11 @@
 //! What the page draws, in metres and seconds: the stick figure at every exported sample, the
-//! support polygon of every phase, the ranges of the plotted quantities and the tick spacing of
-//! an axis. The page only maps these numbers to pixels.
+//! ranges of the plotted quantities and the tick spacing of an axis (the support polygon of every
+//! phase is `Walk::support`). The page only maps these numbers to pixels.
 //!
 //! The figure is the robot of [`crate::kinematics`]: the pelvis centre (the COM) at height `zc`,
 //! the hip joints `hip_width / 2` to either side, knees and ankles from forward kinematics, and
 //! each flat sole `ankle_height` below its ankle, `foot_length × foot_width` about it.
 
-use crate::footsteps::Phase;
-use crate::support::SupportPolygon;
 use crate::walk::Walk;
 use serde::Serialize;
 
@@ -61,24 +59,6 @@ pub fn figure_rows(walk: &Walk) -> Vec<f64> {
     walk.export_indices()
         .flat_map(|k| figure(walk, k))
         .flatten()
-        .collect()
-}
-
-/// The support polygon of every phase of the walk, in `walk.timeline.phases` order.
-pub fn support_polygons(walk: &Walk) -> Vec<(Phase, SupportPolygon)> {
-    let robot = &walk.plan.robot;
-    walk.timeline
-        .phases
-        .iter()
-        .map(|p| {
-            let poly = SupportPolygon::new(
-                p.support,
-                &walk.plan.footprints,
-                robot.foot_length_m,
-                robot.foot_width_m,
-            );
-            (*p, poly)
-        })
         .collect()
 }
 
@@ -227,20 +207,6 @@ mod tests {
         assert!((fig[0][1] - fig[1][1] - 0.04).abs() < 1e-12);
         assert!((fig[8][1] - fig[0][1] - 0.04).abs() < 1e-12);
         assert_eq!(fig[1][2], 0.20);
-    }
-
-    #[test]
-    fn support_polygons_follow_the_timeline() {
-        let walk = crate::plan(&Plan::default()).unwrap();
-        let polys = support_polygons(&walk);
-        assert_eq!(polys.len(), walk.timeline.phases.len());
-        // Every sample's model ZMP distance matches its phase's polygon.
-        for (k, &phase) in walk.phase.iter().enumerate().step_by(37) {
-            let d = polys[phase]
-                .1
-                .signed_distance([walk.com[0].zmp[k], walk.com[1].zmp[k]]);
-            assert_eq!(d, walk.support_margin_m[k]);
-        }
     }
 
     #[test]

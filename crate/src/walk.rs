@@ -405,6 +405,17 @@ mod tests {
     }
 
     #[test]
+    fn support_polygons_follow_the_timeline() {
+        let walk = plan(&Plan::default()).unwrap();
+        assert_eq!(walk.support.len(), walk.timeline.phases.len());
+        // Every sample's model ZMP distance matches its phase's polygon.
+        for (k, &phase) in walk.phase.iter().enumerate().step_by(37) {
+            let d = walk.support[phase].signed_distance([walk.com[0].zmp[k], walk.com[1].zmp[k]]);
+            assert_eq!(d, walk.support_margin_m[k]);
+        }
+    }
+
+    #[test]
     fn export_indices_match_the_export_sample_count() {
         let walk = plan(&Plan::default()).unwrap();
         let idx: Vec<usize> = walk.export_indices().collect();

@@ -322,9 +322,9 @@ impl PlannedWalk {
 
     /// Support polygon per phase: `start_s, end_s, n, x0, y0, …, x7, y7` (19 values per row).
     pub fn support_polygons(&self) -> Vec<f64> {
-        let polygons = scene::support_polygons(&self.walk);
-        let mut out = Vec::with_capacity(polygons.len() * POLYGON_STRIDE);
-        for (phase, poly) in polygons {
+        let walk = &self.walk;
+        let mut out = Vec::with_capacity(walk.support.len() * POLYGON_STRIDE);
+        for (phase, poly) in walk.timeline.phases.iter().zip(&walk.support) {
             let v = poly.vertices();
             out.extend_from_slice(&[phase.start_s, phase.end_s, v.len() as f64]);
             out.extend(v.iter().flatten());
