@@ -20,6 +20,10 @@ use zmpwalk::walk::{solve_poses, support_margins};
 use zmpwalk::zmp_reference::ZmpReference;
 use zmpwalk::{Plan, swing};
 
+/// The CLI's allocator, so that the numbers are the CLI's (see Cargo.toml).
+#[global_allocator]
+static ALLOCATOR: mimalloc::MiMalloc = mimalloc::MiMalloc;
+
 /// Microseconds per call of `f`: the fastest of 7 batches of about 30 ms each.
 fn time_us(mut f: impl FnMut()) -> f64 {
     f();
@@ -133,7 +137,8 @@ fn bench_walk(name: &str, plan: &Plan) {
     let steps = (plan.controller.preview_s / dt).round() as usize;
     let pc = PreviewControl::new(model, plan.controller.qe, plan.controller.r, steps).unwrap();
     let mut out = vec![0.0; n];
-    let recursive_us = time_us(|| pc.preview_sums(black_box(&reference.zmp[1]), &mut out));
+    let recursive_us =
+        time_us(|| pc.preview_sums([black_box(&reference.zmp[1][..])], [&mut out[..]]));
     let direct_us = time_us(|| pc.preview_sums_direct(black_box(&reference.zmp[1]), &mut out));
     println!(
         "  preview sums, one axis ({steps} preview samples): recursive {recursive_us:.1} µs, direct {direct_us:.1} µs, direct / recursive = {:.1}",

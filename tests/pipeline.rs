@@ -1,8 +1,10 @@
 //! Identities of the planned walk, on the default plan and each COM generator.
 
+use nalgebra::Vector3;
 use zmpwalk::com::{ComAxis, GRAVITY_M_S2, Gains};
 use zmpwalk::export::{joints_csv, result_json};
 use zmpwalk::footsteps::Support;
+use zmpwalk::kinematics::{Leg, LegAngles};
 use zmpwalk::plan::ControllerKind;
 use zmpwalk::table::{COLUMNS, FIRST_JOINT, JointTable};
 use zmpwalk::{Plan, Walk};
@@ -136,6 +138,33 @@ fn forward_kinematics_returns_every_ik_target() {
             "{kind:?}: {}",
             w.metrics.fk_max_error_m
         );
+        // The pipeline checks the exported rows; here every sample: FK of the joint angles puts
+        // the knee where the IK placed it and the ankle on its target.
+        let leg = Leg {
+            shank_m: w.plan.robot.shank_m,
+            thigh_m: w.plan.robot.thigh_m,
+        };
+        for (k, pose) in w.poses.iter().enumerate() {
+            for i in 0..2 {
+                let j = &pose.joints[5 * i..5 * i + 5];
+                let q = LegAngles {
+                    hip_roll: j[0],
+                    hip_pitch: j[1],
+                    knee: j[2],
+                    ankle_pitch: j[3],
+                    ankle_roll: j[4],
+                };
+                let fk = leg.fk(&q);
+                let hip = Vector3::from(pose.hip[i]);
+                for (what, fk, planned) in [
+                    ("knee", fk.knee, pose.knee[i]),
+                    ("ankle", fk.ankle, pose.ankle[i]),
+                ] {
+                    let e = (hip + fk - Vector3::from(planned)).norm();
+                    assert!(e < 1e-9, "{kind:?} sample {k} leg {i} {what}: {e}");
+                }
+            }
+        }
     }
 }
 

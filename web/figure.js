@@ -1,5 +1,5 @@
 // The stick figure: side (x–z, seen from the robot's right) and front (y–z, seen from ahead)
-// views of the pelvis, hips, knees, ankles and soles from forward kinematics, and the model ZMP
+// views of the pelvis, hips, knees, ankles and soles as the IK solves them, and the model ZMP
 // on the ground, at the current time. Each view follows the pelvis; both share one scale.
 import { COLORS, axis, fitCanvas, ticks, tickLabel } from './draw.js';
 

@@ -347,7 +347,7 @@ function showSummary() {
     ...verificationRows(app.walk.verification),
     ['com-end', 'COM at the end', `x ${comEnd[0].toFixed(4)} m, y ${comEnd[1].toFixed(4)} m`],
     ['peak-speed', 'peak joint speed', `${peak.v.toFixed(3)} rad/s (${jointNames[peak.i]})`],
-    ['fk', 'IK checked by FK', `max ankle error ${s.fk_max_error_m.toExponential(1)} m`],
+    ['fk', 'Table rows checked by FK', `max ankle error ${s.fk_max_error_m.toExponential(1)} m`],
   ];
   if (app.error) rows.unshift(['stale', 'shown', 'the last valid walk (the edited plan is refused)', true]);
   for (const [key, term, value, bad, good] of rows) {

@@ -17,6 +17,11 @@
 //! The paper's support-leg (Σa, Eqs. 42–44) and swing-leg (Σh, Eqs. 45–48) solutions are the same
 //! triangle seen from either end; one function serves support, swing and double support.
 //!
+//! The IK also places the knee, from the same triangle and without further trigonometry: the
+//! two atan2 arguments of `hip_pitch` are (r²·sin, r²·cos) of it, and those of `hip_roll` are
+//! (ρ·sin, ρ·cos) of it, so `knee = R_x(hip_roll)·(−l2·sin hip_pitch, 0, −l2·cos hip_pitch)`.
+//! [`Leg::fk`] computes the chain from the angles alone, to check them.
+//!
 //! All trigonometry goes through `libm` so that native and WebAssembly builds agree to the bit.
 
 use libm::{acos, atan2, sincos, sqrt};
@@ -79,6 +84,37 @@ pub struct OutOfReach {
     pub max_m: f64,
 }
 
+/// A leg solved by [`Leg::ik`]: its knee relative to the hip \[m\], and the arguments of the
+/// three inverse trigonometric functions that give its joint angles ([`LegSolution::angles`]).
+/// The trigonometry is kept apart so that a caller solving many legs can run it in a pass of
+/// its own, where consecutive evaluations overlap.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct LegSolution {
+    pub knee: Vector3<f64>,
+    /// `hip_roll = atan2(roll[0], roll[1])`, `knee = acos(cos_knee)`,
+    /// `hip_pitch = atan2(pitch[0], pitch[1])`.
+    roll: [f64; 2],
+    cos_knee: f64,
+    pitch: [f64; 2],
+}
+
+impl LegSolution {
+    /// The joint angles \[rad\]; the ankle keeps the foot flat.
+    #[inline]
+    pub fn angles(&self) -> LegAngles {
+        let hip_roll = atan2(self.roll[0], self.roll[1]);
+        let knee = acos(self.cos_knee);
+        let hip_pitch = atan2(self.pitch[0], self.pitch[1]);
+        LegAngles {
+            hip_roll,
+            hip_pitch,
+            knee,
+            ankle_pitch: -(hip_pitch + knee),
+            ankle_roll: -hip_roll,
+        }
+    }
+}
+
 /// Joint positions of one leg from forward kinematics, relative to its hip joint \[m\].
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct LegPoints {
@@ -96,9 +132,11 @@ impl Leg {
     }
 
     /// Inverse kinematics for the hip→ankle vector `d` (pelvis frame, torso upright, foot flat).
-    pub fn ik(&self, d: Vector3<f64>) -> Result<LegAngles, OutOfReach> {
+    #[inline]
+    pub fn ik(&self, d: Vector3<f64>) -> Result<LegSolution, OutOfReach> {
         let (l1, l2) = (self.shank_m, self.thigh_m);
-        let r = d.norm();
+        let r2 = d.norm_squared();
+        let r = r2.sqrt();
         let (min_m, max_m) = self.reach_m();
         if !(r >= min_m && r <= max_m && r > 0.0) {
             return Err(OutOfReach {
@@ -107,23 +145,28 @@ impl Leg {
                 max_m,
             });
         }
-        let hip_roll = atan2(d.y, -d.z);
         let rho = sqrt(d.y * d.y + d.z * d.z);
         // Within reach the cosine is in [−1, 1] up to rounding; clamp only that rounding.
-        let cos_knee = ((r * r - l1 * l1 - l2 * l2) / (2.0 * l1 * l2)).clamp(-1.0, 1.0);
-        let knee = acos(cos_knee);
+        let cos_knee = ((r2 - l1 * l1 - l2 * l2) / (2.0 * l1 * l2)).clamp(-1.0, 1.0);
         let sin_knee = sqrt(1.0 - cos_knee * cos_knee);
         // hip_pitch = atan2(−d_x, ρ) − atan2(l1·sin knee, l2 + l1·cos knee), as one atan2 of the
-        // difference angle (reported in (−π, π]).
+        // difference angle (reported in (−π, π]); both vectors have length r.
         let (ya, xa) = (-d.x, rho);
         let (yb, xb) = (l1 * sin_knee, l2 + l1 * cos_knee);
-        let hip_pitch = atan2(ya * xb - xa * yb, xa * xb + ya * yb);
-        Ok(LegAngles {
-            hip_roll,
-            hip_pitch,
-            knee,
-            ankle_pitch: -(hip_pitch + knee),
-            ankle_roll: -hip_roll,
+        let (y, x) = (ya * xb - xa * yb, xa * xb + ya * yb);
+        // The thigh from the same triangle: (sin, cos) of hip_pitch is (y, x)/r², of hip_roll
+        // (d_y, −d_z)/ρ; with ρ = 0 (a horizontal leg) the roll is atan2(0, ∓0).
+        let (thigh_x, thigh_z) = (-l2 * y / r2, -l2 * x / r2);
+        let (sr, cr) = if rho > 0.0 {
+            (d.y / rho, -d.z / rho)
+        } else {
+            sincos(atan2(d.y, -d.z))
+        };
+        Ok(LegSolution {
+            knee: Vector3::new(thigh_x, -thigh_z * sr, thigh_z * cr),
+            roll: [d.y, -d.z],
+            cos_knee,
+            pitch: [y, x],
         })
     }
 
@@ -132,6 +175,7 @@ impl Leg {
     /// The pitch joints share the axis +y, so in the leg plane the thigh points at `hip_pitch`
     /// and the shank at `hip_pitch + knee` from straight down; the hip roll then turns the plane
     /// about +x: `R_x(roll)·(−l2·sin a − l1·sin b, 0, −l2·cos a − l1·cos b)`.
+    #[inline]
     pub fn fk(&self, q: &LegAngles) -> LegPoints {
         let (sr, cr) = sincos(q.hip_roll);
         let (sa, ca) = sincos(q.hip_pitch);
@@ -199,9 +243,15 @@ mod tests {
                 r * libm::cos(el) * libm::sin(az),
                 -r * libm::sin(el),
             );
-            let q = LEG.ik(d).unwrap();
+            let solution = LEG.ik(d).unwrap();
+            let q = solution.angles();
             let p = LEG.fk(&q);
             assert!((p.ankle - d).norm() < 1e-9, "d {d:?} fk {:?}", p.ankle);
+            assert!(
+                (p.knee - solution.knee).norm() < 1e-12,
+                "knee {:?}",
+                solution.knee
+            );
             let (ankle, foot) = chain(&LEG, &q);
             assert!((ankle - d).norm() < 1e-9, "chain {ankle:?}");
             assert!(
@@ -214,7 +264,7 @@ mod tests {
 
     #[test]
     fn straight_leg_is_zero() {
-        let q = LEG.ik(Vector3::new(0.0, 0.0, -0.22)).unwrap();
+        let q = LEG.ik(Vector3::new(0.0, 0.0, -0.22)).unwrap().angles();
         for v in q.as_array() {
             assert!(v.abs() < 1e-7, "{q:?}");
         }
@@ -223,7 +273,7 @@ mod tests {
     #[test]
     fn bent_knee_points_forward() {
         // Ankle below the hip, leg shortened: the knee moves forward (+x), knee angle positive.
-        let q = LEG.ik(Vector3::new(0.0, 0.0, -0.18)).unwrap();
+        let q = LEG.ik(Vector3::new(0.0, 0.0, -0.18)).unwrap().angles();
         assert!(q.knee > 0.0);
         assert!(LEG.fk(&q).knee.x > 0.0);
         assert!(q.hip_pitch < 0.0 && q.ankle_pitch < 0.0);

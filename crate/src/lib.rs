@@ -11,8 +11,8 @@
 //! 1. lays out the support phases ([`footsteps`]) and the zigzag ZMP reference ([`zmp_reference`]),
 //! 2. finds a COM path whose model ZMP follows it ([`com`]: the paper's LQ servo, Kajita's preview
 //!    control, or the exact boundary-value solution),
-//! 3. moves the swing foot ([`swing`]) and solves both legs' joint angles in closed form, checked
-//!    by forward kinematics ([`kinematics`]),
+//! 3. moves the swing foot ([`swing`]) and solves both legs' joint angles in closed form, the
+//!    exported rows checked by forward kinematics ([`kinematics`]),
 //! 4. samples the result into a joint table ([`table`]) and writes it out ([`export`]: CSV, JSON,
 //!    and a C header of 16-bit integers for the robot's firmware, [`export::firmware`]),
 //! 5. checks the walk with the legs' masses — multi-mass ZMP, support margins, a verdict and an

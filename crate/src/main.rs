@@ -28,6 +28,10 @@ use zmpwalk::table::JointTable;
 use zmpwalk::verify::Verdict;
 use zmpwalk::{Plan, Walk};
 
+/// mimalloc keeps memory freed by one walk for the next (see Cargo.toml).
+#[global_allocator]
+static ALLOCATOR: mimalloc::MiMalloc = mimalloc::MiMalloc;
+
 #[derive(Parser)]
 #[command(
     name = "zmpwalk",

@@ -3,7 +3,7 @@
 //! phase is `Walk::support`). The page only maps these numbers to pixels.
 //!
 //! The figure is the robot of [`crate::kinematics`]: the pelvis centre (the COM) at height `zc`,
-//! the hip joints `hip_width / 2` to either side, knees and ankles from forward kinematics, and
+//! the hip joints `hip_width / 2` to either side, knees and ankles as the IK places them, and
 //! each flat sole `ankle_height` below its ankle, `foot_length × foot_width` about it.
 
 use crate::walk::Walk;

@@ -26,7 +26,7 @@
 //! ground and the ZMP does not exist.
 //!
 //! Positions are the pelvis on the COM path at height zc and the hip, knee and ankle joints of
-//! both legs from forward kinematics ([`Pose`]). Accelerations are central second differences
+//! both legs as the IK places them ([`Pose`]). Accelerations are central second differences
 //! at `dt`, `r̈_k = (r_{k+1} − 2r_k + r_{k−1})/dt²`. Before the first sample the robot stands
 //! still (`r_{−1} = r_0`: every generator starts at rest); at the last sample the difference of
 //! the sample before is used, so the check covers the table as planned and not the stop when a

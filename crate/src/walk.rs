@@ -1,4 +1,4 @@
-//! The pipeline: plan → timeline → ZMP reference → COM path → swing feet → IK (checked by FK) →
+//! The pipeline: plan → timeline → ZMP reference → COM path → swing feet → IK (table rows checked by FK) →
 //! per-sample poses and metrics → multi-mass ZMP verification (and, as an option, the
 //! multi-body correction). [`plan`] is the one entry point the CLI and the page call.
 
@@ -21,8 +21,9 @@ pub struct Pose {
     /// The ten joint angles in [`ALL_JOINT_NAMES`] order \[rad\].
     pub joints: [f64; 10],
     pub hip: [[f64; 3]; 2],
+    /// Knees as the IK places them ([`crate::kinematics::LegSolution`]).
     pub knee: [[f64; 3]; 2],
-    /// Ankle joints from forward kinematics.
+    /// Ankles at their targets ([`swing::ankle_targets`]).
     pub ankle: [[f64; 3]; 2],
 }
 
@@ -42,7 +43,8 @@ pub struct Metrics {
     pub min_support_margin_t_s: f64,
     /// Largest |joint speed| per joint, in [`ALL_JOINT_NAMES`] order \[rad/s\].
     pub peak_joint_speed_rad_s: [f64; 10],
-    /// Largest distance between the IK target ankle and the FK ankle over all samples \[m\].
+    /// Largest distance between the IK target ankle and the ankle that forward kinematics puts
+    /// at the exported joint angles, over the rows of the joint table \[m\].
     pub fk_max_error_m: f64,
 }
 
@@ -229,7 +231,7 @@ struct Stage<'a> {
 }
 
 impl Stage<'_> {
-    /// Runs the controller on `fed` (`[x, y]` per sample), then the IK (checked by FK) and the
+    /// Runs the controller on `fed` (`[x, y]` per sample), then the IK (table rows checked by FK) and the
     /// model ZMP's support margin at every sample.
     fn track(&self, fed: [&[f64]; 2]) -> Result<Tracked, PlanError> {
         let (com, gains) = com::generate(&self.plan.controller, self.model, fed)?;
@@ -282,10 +284,15 @@ pub(crate) fn min_with_index(values: &[f64]) -> (usize, f64) {
         )
 }
 
-/// Pipeline stage: both legs' joint angles at every sample by closed-form IK, each checked by
-/// FK. The pelvis is at the COM path at height zc, the hips `hip_width_m / 2` to either side,
-/// the ankles at `ankles` (from [`swing::ankle_targets`]). Returns the poses and the largest FK
-/// error \[m\]; a target out of reach or an angle outside its limit is a [`PlanError`].
+/// Pipeline stage: both legs' joint angles at every sample by closed-form IK. The pelvis is at
+/// the COM path at height zc, the hips `hip_width_m / 2` to either side, the ankles at `ankles`
+/// (from [`swing::ankle_targets`]). The rows of the joint table (every `export_stride`-th
+/// sample) are checked by forward kinematics from their angles. Returns the poses and the
+/// largest FK ankle error \[m\]. A target out of reach or an angle outside its limit is a
+/// [`PlanError`]; reach is checked over the whole walk first, then the limits.
+///
+/// Two passes: the leg triangles (and so the hips, knees and ankles) of every sample, then
+/// their angles, so that the inverse trigonometry of consecutive samples overlaps.
 pub fn solve_poses(
     plan: &Plan,
     t_s: &[f64],
@@ -297,28 +304,43 @@ pub fn solve_poses(
         shank_m: robot.shank_m,
         thigh_m: robot.thigh_m,
     };
-    let limits = robot.joint_limits_rad.as_array();
     let half = robot.hip_width_m / 2.0;
-    let mut poses = vec![Pose::default(); t_s.len()];
-    let mut fk_max_error_m: f64 = 0.0;
-    for (k, (pose, targets)) in poses.iter_mut().zip(ankles).enumerate() {
-        let pelvis = Vector3::new(com[0].com[k], com[1].com[k], robot.com_height_m);
-        for (i, (side, ankle)) in [Side::Right, Side::Left]
-            .into_iter()
-            .zip(targets)
-            .enumerate()
-        {
-            let hip =
-                pelvis + Vector3::new(0.0, if side == Side::Left { half } else { -half }, 0.0);
-            let target = Vector3::from(ankle.position);
-            let q = leg.ik(target - hip).map_err(|e| PlanError::Unreachable {
-                footprint: ankle.footprint,
-                side: side.name(),
-                t_s: t_s[k],
-                distance_m: e.distance_m,
-                min_m: e.min_m,
-                max_m: e.max_m,
+    let mut poses = Vec::with_capacity(t_s.len());
+    let mut solutions = Vec::with_capacity(t_s.len());
+    for (k, targets) in ankles.iter().enumerate() {
+        let mut pose = Pose::default();
+        let mut solve = |i: usize, side: Side| {
+            let ankle = &targets[i];
+            let hip = Vector3::new(
+                com[0].com[k],
+                com[1].com[k] + if side == Side::Left { half } else { -half },
+                robot.com_height_m,
+            );
+            let solution = leg.ik(Vector3::from(ankle.position) - hip).map_err(|e| {
+                PlanError::Unreachable {
+                    footprint: ankle.footprint,
+                    side: side.name(),
+                    t_s: t_s[k],
+                    distance_m: e.distance_m,
+                    min_m: e.min_m,
+                    max_m: e.max_m,
+                }
             })?;
+            pose.hip[i] = hip.into();
+            pose.knee[i] = (hip + solution.knee).into();
+            pose.ankle[i] = ankle.position;
+            Ok(solution)
+        };
+        let solved = [solve(0, Side::Right)?, solve(1, Side::Left)?];
+        poses.push(pose);
+        solutions.push(solved);
+    }
+    let limits = robot.joint_limits_rad.as_array();
+    let stride = plan.export_stride();
+    let mut fk_max_error_m: f64 = 0.0;
+    for (k, (pose, solved)) in poses.iter_mut().zip(&solutions).enumerate() {
+        for (i, solution) in solved.iter().enumerate() {
+            let q = solution.angles();
             for (j, (value, [lo, hi])) in q.as_array().into_iter().zip(limits).enumerate() {
                 if !(lo..=hi).contains(&value) {
                     return Err(PlanError::JointLimit {
@@ -331,12 +353,11 @@ pub fn solve_poses(
                 }
                 pose.joints[5 * i + j] = value;
             }
-            let points = leg.fk(&q);
-            let ankle_fk = hip + points.ankle;
-            fk_max_error_m = fk_max_error_m.max((ankle_fk - target).norm());
-            pose.hip[i] = hip.into();
-            pose.knee[i] = (hip + points.knee).into();
-            pose.ankle[i] = ankle_fk.into();
+            if k % stride == 0 {
+                let ankle_fk = Vector3::from(pose.hip[i]) + leg.fk(&q).ankle;
+                fk_max_error_m =
+                    fk_max_error_m.max((ankle_fk - Vector3::from(pose.ankle[i])).norm());
+            }
         }
     }
     Ok((poses, fk_max_error_m))

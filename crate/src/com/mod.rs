@@ -124,8 +124,7 @@ pub fn generate(
         ControllerKind::Preview => {
             let steps = (controller.preview_s / model.dt_s).round() as usize;
             let pc = preview::PreviewControl::new(model, controller.qe, controller.r, steps)?;
-            let axes = reference.map(|r| pc.run(r));
-            Ok((axes, pc.gains()))
+            Ok((pc.run(reference), pc.gains()))
         }
         ControllerKind::Exact => Ok((reference.map(|r| exact::solve(model, r)), Gains::Exact)),
     }

@@ -114,18 +114,26 @@ impl PreviewControl {
     /// `Σ_{j=1}^{N_L} Gp(j)·p_ref(k+j)` for every k, by the backward recursion
     /// `z_k = v·p(k+2) + F·z_{k+1} − F^{N_L−1}v·p(k+1+N_L)` on
     /// `z_k = Σ_{i=0}^{N_L−2} F^i v·p(k+2+i)`, so that the sum is `Gp(1)·p(k+1) + h·z_k`.
-    pub fn preview_sums(&self, reference: &[f64], out: &mut [f64]) {
-        let n = reference.len();
-        let last = reference[n - 1];
-        let p = |i: usize| if i < n { reference[i] } else { last };
+    /// `AXES` references of one length are run side by side (their recursions are independent,
+    /// so the processor overlaps them).
+    pub fn preview_sums<const AXES: usize>(
+        &self,
+        reference: [&[f64]; AXES],
+        out: [&mut [f64]; AXES],
+    ) {
+        let n = reference[0].len();
         let steps = self.gp.len();
-        // Past the end every reference value is `last`: z = (Σ F^i v)·last.
-        let mut z = self.f_sum_v * last;
+        let p = |a: usize, i: usize| reference[a][i.min(n - 1)];
+        // Past the end every reference value is the last: z = (Σ F^i v)·last.
+        let mut z: [Vector4<f64>; AXES] = std::array::from_fn(|a| self.f_sum_v * p(a, n - 1));
         for k in (0..n).rev() {
-            if k + 1 < n {
-                z = self.v * p(k + 2) + self.f * z - self.f_tail_v * p(k + 1 + steps);
+            for a in 0..AXES {
+                if k + 1 < n {
+                    z[a] =
+                        self.v * p(a, k + 2) + self.f * z[a] - self.f_tail_v * p(a, k + 1 + steps);
+                }
+                out[a][k] = self.gp[0] * p(a, k + 1) + self.h.dot(&z[a]);
             }
-            out[k] = self.gp[0] * p(k + 1) + self.h.dot(&z);
         }
     }
 
@@ -142,24 +150,29 @@ impl PreviewControl {
         }
     }
 
-    /// Runs the controller over a reference (one axis), starting at rest on its first value.
-    pub fn run(&self, reference: &[f64]) -> ComAxis {
-        let n = reference.len();
-        let mut out = ComAxis::with_len(n);
+    /// Runs the controller over the references of both axes, each starting at rest on its
+    /// first value (the axes are independent; one loop runs them side by side).
+    pub fn run(&self, reference: [&[f64]; 2]) -> [ComAxis; 2] {
+        let n = reference[0].len();
+        let mut out = [ComAxis::with_len(n), ComAxis::with_len(n)];
         // `comdd` holds the preview sums until sample k overwrites entry k with the acceleration.
-        self.preview_sums(reference, &mut out.comdd);
+        let [x_axis, y_axis] = &mut out;
+        self.preview_sums(reference, [&mut x_axis.comdd, &mut y_axis.comdd]);
         let (a, b) = (self.model.a(), self.model.b());
-        let mut x = Vector3::new(reference[0], 0.0, 0.0);
-        let mut sum_e = 0.0;
-        for (k, &p_ref) in reference.iter().enumerate() {
-            let zmp = self.model.zmp(x[0], x[2]);
-            sum_e += zmp - p_ref;
-            let u = -self.gi * sum_e - (self.gx * x)[0] - out.comdd[k];
-            out.com[k] = x[0];
-            out.comd[k] = x[1];
-            out.comdd[k] = x[2];
-            out.zmp[k] = zmp;
-            x = a * x + b * u;
+        let mut x = reference.map(|r| Vector3::new(r[0], 0.0, 0.0));
+        let mut sum_e = [0.0; 2];
+        for k in 0..n {
+            for (axis, out) in out.iter_mut().enumerate() {
+                let x = &mut x[axis];
+                let zmp = self.model.zmp(x[0], x[2]);
+                sum_e[axis] += zmp - reference[axis][k];
+                let u = -self.gi * sum_e[axis] - (self.gx * *x)[0] - out.comdd[k];
+                out.com[k] = x[0];
+                out.comd[k] = x[1];
+                out.comdd[k] = x[2];
+                out.zmp[k] = zmp;
+                *x = a * *x + b * u;
+            }
         }
         out
     }
@@ -208,12 +221,20 @@ mod tests {
             .collect();
         let mut fast = vec![0.0; reference.len()];
         let mut direct = vec![0.0; reference.len()];
-        pc.preview_sums(&reference, &mut fast);
+        pc.preview_sums([&reference], [&mut fast]);
         pc.preview_sums_direct(&reference, &mut direct);
         let scale = direct.iter().fold(0.0f64, |m, v| m.max(v.abs()));
         for (k, (f, d)) in fast.iter().zip(&direct).enumerate() {
             assert!((f - d).abs() <= 1e-12 * scale, "k {k}: {f} vs {d}");
         }
+        // Two axes side by side give each axis's own sums, to the bit.
+        let other: Vec<f64> = reference.iter().map(|p| 0.5 - p).collect();
+        let (mut first, mut second) = (vec![0.0; reference.len()], vec![0.0; reference.len()]);
+        pc.preview_sums([&reference, &other], [&mut first, &mut second]);
+        let mut alone = vec![0.0; reference.len()];
+        pc.preview_sums([&other], [&mut alone]);
+        assert_eq!(first, fast);
+        assert_eq!(second, alone);
     }
 
     #[test]
@@ -225,7 +246,7 @@ mod tests {
         let pc = PreviewControl::new(model, 1.0, 1e-6, 1).unwrap();
         let reference = vec![0.01; 50];
         let (mut fast, mut direct) = (vec![0.0; 50], vec![0.0; 50]);
-        pc.preview_sums(&reference, &mut fast);
+        pc.preview_sums([&reference], [&mut fast]);
         pc.preview_sums_direct(&reference, &mut direct);
         assert_eq!(fast, direct);
     }
