@@ -161,11 +161,11 @@ impl PreviewControl {
         let (a, b) = (self.model.a(), self.model.b());
         let mut x = reference.map(|r| Vector3::new(r[0], 0.0, 0.0));
         let mut sum_e = [0.0; 2];
-        for k in 0..n {
-            for (axis, out) in out.iter_mut().enumerate() {
+        for (k, p_ref) in reference[0].iter().zip(reference[1]).enumerate() {
+            for (axis, (out, p_ref)) in out.iter_mut().zip([p_ref.0, p_ref.1]).enumerate() {
                 let x = &mut x[axis];
                 let zmp = self.model.zmp(x[0], x[2]);
-                sum_e[axis] += zmp - reference[axis][k];
+                sum_e[axis] += zmp - p_ref;
                 let u = -self.gi * sum_e[axis] - (self.gx * *x)[0] - out.comdd[k];
                 out.com[k] = x[0];
                 out.comd[k] = x[1];
