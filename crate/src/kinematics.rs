@@ -10,6 +10,7 @@
 //! hip_roll    = atan2(d_y, −d_z)                         (rolls the leg plane onto d)
 //! ρ           = √(d_y² + d_z²),  r = |d|
 //! knee        = acos((r² − l1² − l2²) / (2·l1·l2))      ∈ [0, π]   (Eq. 42/48: π − ∠ at the knee)
+//!             = atan2(√((1 − cos)(1 + cos)), cos)
 //! hip_pitch   = atan2(−d_x, ρ) − atan2(l1·sin knee, l2 + l1·cos knee)   (Eq. 44/47, in (−π, π])
 //! ankle_pitch = −(hip_pitch + knee),   ankle_roll = −hip_roll          (foot flat)
 //! ```
@@ -22,9 +23,12 @@
 //! (ρ·sin, ρ·cos) of it, so `knee = R_x(hip_roll)·(−l2·sin hip_pitch, 0, −l2·cos hip_pitch)`.
 //! [`Leg::fk`] computes the chain from the angles alone, to check them.
 //!
-//! All trigonometry goes through `libm` so that native and WebAssembly builds agree to the bit.
+//! All trigonometry goes through `libm` so that native and WebAssembly builds agree to the bit;
+//! square roots are `f64::sqrt` (correctly rounded by IEEE 754 on both, and one instruction on
+//! both, where `libm::sqrt` is a software loop on wasm32). For the same reason the knee is an
+//! `atan2` rather than libm's `acos`, which takes a `libm::sqrt` inside.
 
-use libm::{acos, atan2, sincos, sqrt};
+use libm::{atan2, sincos};
 use nalgebra::Vector3;
 
 /// Joint names of one leg, in chain order.
@@ -85,15 +89,16 @@ pub struct OutOfReach {
 }
 
 /// A leg solved by [`Leg::ik`]: its knee relative to the hip \[m\], and the arguments of the
-/// three inverse trigonometric functions that give its joint angles ([`LegSolution::angles`]).
+/// three arctangents that give its joint angles ([`LegSolution::angles`]).
 /// The trigonometry is kept apart so that a caller solving many legs can run it in a pass of
 /// its own, where consecutive evaluations overlap.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct LegSolution {
     pub knee: Vector3<f64>,
-    /// `hip_roll = atan2(roll[0], roll[1])`, `knee = acos(cos_knee)`,
+    /// `hip_roll = atan2(roll[0], roll[1])`, `knee = atan2(sin_knee, cos_knee)`,
     /// `hip_pitch = atan2(pitch[0], pitch[1])`.
     roll: [f64; 2],
+    sin_knee: f64,
     cos_knee: f64,
     pitch: [f64; 2],
 }
@@ -103,7 +108,7 @@ impl LegSolution {
     #[inline]
     pub fn angles(&self) -> LegAngles {
         let hip_roll = atan2(self.roll[0], self.roll[1]);
-        let knee = acos(self.cos_knee);
+        let knee = atan2(self.sin_knee, self.cos_knee);
         let hip_pitch = atan2(self.pitch[0], self.pitch[1]);
         LegAngles {
             hip_roll,
@@ -145,10 +150,10 @@ impl Leg {
                 max_m,
             });
         }
-        let rho = sqrt(d.y * d.y + d.z * d.z);
+        let rho = (d.y * d.y + d.z * d.z).sqrt();
         // Within reach the cosine is in [−1, 1] up to rounding; clamp only that rounding.
         let cos_knee = ((r2 - l1 * l1 - l2 * l2) / (2.0 * l1 * l2)).clamp(-1.0, 1.0);
-        let sin_knee = sqrt(1.0 - cos_knee * cos_knee);
+        let sin_knee = ((1.0 - cos_knee) * (1.0 + cos_knee)).sqrt();
         // hip_pitch = atan2(−d_x, ρ) − atan2(l1·sin knee, l2 + l1·cos knee), as one atan2 of the
         // difference angle (reported in (−π, π]); both vectors have length r.
         let (ya, xa) = (-d.x, rho);
@@ -165,6 +170,7 @@ impl Leg {
         Ok(LegSolution {
             knee: Vector3::new(thigh_x, -thigh_z * sr, thigh_z * cr),
             roll: [d.y, -d.z],
+            sin_knee,
             cos_knee,
             pitch: [y, x],
         })

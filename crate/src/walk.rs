@@ -306,11 +306,15 @@ pub fn solve_poses(
     };
     let half = robot.hip_width_m / 2.0;
     let mut poses = Vec::with_capacity(t_s.len());
-    let mut solutions = Vec::with_capacity(t_s.len());
+    // Two per sample, right leg first.
+    let mut solutions = Vec::with_capacity(2 * t_s.len());
     for (k, targets) in ankles.iter().enumerate() {
         let mut pose = Pose::default();
-        let mut solve = |i: usize, side: Side| {
-            let ankle = &targets[i];
+        for (i, (side, ankle)) in [Side::Right, Side::Left]
+            .into_iter()
+            .zip(targets)
+            .enumerate()
+        {
             let hip = Vector3::new(
                 com[0].com[k],
                 com[1].com[k] + if side == Side::Left { half } else { -half },
@@ -329,16 +333,14 @@ pub fn solve_poses(
             pose.hip[i] = hip.into();
             pose.knee[i] = (hip + solution.knee).into();
             pose.ankle[i] = ankle.position;
-            Ok(solution)
-        };
-        let solved = [solve(0, Side::Right)?, solve(1, Side::Left)?];
+            solutions.push(solution);
+        }
         poses.push(pose);
-        solutions.push(solved);
     }
     let limits = robot.joint_limits_rad.as_array();
     let stride = plan.export_stride();
     let mut fk_max_error_m: f64 = 0.0;
-    for (k, (pose, solved)) in poses.iter_mut().zip(&solutions).enumerate() {
+    for (k, (pose, solved)) in poses.iter_mut().zip(solutions.chunks_exact(2)).enumerate() {
         for (i, solution) in solved.iter().enumerate() {
             let q = solution.angles();
             for (j, (value, [lo, hi])) in q.as_array().into_iter().zip(limits).enumerate() {
