@@ -28,7 +28,7 @@
 //! both, where `libm::sqrt` is a software loop on wasm32). For the same reason the knee is an
 //! `atan2` rather than libm's `acos`, which takes a `libm::sqrt` inside.
 
-use libm::{atan2, sincos};
+use libm::{atan, atan2, sincos};
 use nalgebra::Vector3;
 
 /// Joint names of one leg, in chain order.
@@ -103,13 +103,22 @@ pub struct LegSolution {
     pitch: [f64; 2],
 }
 
+/// `atan2(y, x)`. For x > 0 (every leg angle but a knee bent past 90°) it is `atan(y/x)`, to the
+/// bit: libm's `atan2` computes exactly that once its special cases (zeros, infinities, NaN,
+/// |y/x| > 2⁶⁴) are ruled out, which a leg's finite, bounded arguments do; skipping them is a
+/// third of the cost of the IK's arctangents.
+#[inline]
+fn angle(y: f64, x: f64) -> f64 {
+    if x > 0.0 { atan(y / x) } else { atan2(y, x) }
+}
+
 impl LegSolution {
     /// The joint angles \[rad\]; the ankle keeps the foot flat.
     #[inline]
     pub fn angles(&self) -> LegAngles {
-        let hip_roll = atan2(self.roll[0], self.roll[1]);
-        let knee = atan2(self.sin_knee, self.cos_knee);
-        let hip_pitch = atan2(self.pitch[0], self.pitch[1]);
+        let hip_roll = angle(self.roll[0], self.roll[1]);
+        let knee = angle(self.sin_knee, self.cos_knee);
+        let hip_pitch = angle(self.pitch[0], self.pitch[1]);
         LegAngles {
             hip_roll,
             hip_pitch,
@@ -152,7 +161,7 @@ impl Leg {
         }
         let rho = (d.y * d.y + d.z * d.z).sqrt();
         // Within reach the cosine is in [−1, 1] up to rounding; clamp only that rounding.
-        let cos_knee = ((r2 - l1 * l1 - l2 * l2) / (2.0 * l1 * l2)).clamp(-1.0, 1.0);
+        let cos_knee = ((r2 - l1 * l1 - l2 * l2) * (0.5 / (l1 * l2))).clamp(-1.0, 1.0);
         let sin_knee = ((1.0 - cos_knee) * (1.0 + cos_knee)).sqrt();
         // hip_pitch = atan2(−d_x, ρ) − atan2(l1·sin knee, l2 + l1·cos knee), as one atan2 of the
         // difference angle (reported in (−π, π]); both vectors have length r.
@@ -161,9 +170,11 @@ impl Leg {
         let (y, x) = (ya * xb - xa * yb, xa * xb + ya * yb);
         // The thigh from the same triangle: (sin, cos) of hip_pitch is (y, x)/r², of hip_roll
         // (d_y, −d_z)/ρ; with ρ = 0 (a horizontal leg) the roll is atan2(0, ∓0).
-        let (thigh_x, thigh_z) = (-l2 * y / r2, -l2 * x / r2);
+        let thigh = -l2 / r2;
+        let (thigh_x, thigh_z) = (thigh * y, thigh * x);
         let (sr, cr) = if rho > 0.0 {
-            (d.y / rho, -d.z / rho)
+            let inv_rho = 1.0 / rho;
+            (d.y * inv_rho, -d.z * inv_rho)
         } else {
             sincos(atan2(d.y, -d.z))
         };
@@ -265,6 +276,33 @@ mod tests {
                 "foot not flat: {foot}"
             );
             assert!((0.0..=std::f64::consts::PI).contains(&q.knee));
+        }
+    }
+
+    #[test]
+    fn angle_is_libm_atan2_to_the_bit() {
+        let mut s = 3;
+        for _ in 0..100_000 {
+            let y = (uniform(&mut s) - 0.5) * 10f64.powf(uniform(&mut s) * 8.0 - 4.0);
+            let x = (uniform(&mut s) - 0.25) * 10f64.powf(uniform(&mut s) * 8.0 - 4.0);
+            assert_eq!(
+                angle(y, x).to_bits(),
+                atan2(y, x).to_bits(),
+                "atan2({y:e}, {x:e})"
+            );
+        }
+        for (y, x) in [
+            (0.0, 1.0),
+            (-0.0, 1.0),
+            (0.0, -1.0),
+            (1.0, 0.0),
+            (-1.0, -0.0),
+        ] {
+            assert_eq!(
+                angle(y, x).to_bits(),
+                atan2(y, x).to_bits(),
+                "atan2({y}, {x})"
+            );
         }
     }
 

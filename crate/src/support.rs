@@ -95,10 +95,11 @@ impl SupportPolygon {
     /// Inside a convex polygon the nearest boundary point lies on the nearest edge line; outside,
     /// it is the nearest point of the nearest edge segment.
     pub fn signed_distance(&self, p: [f64; 2]) -> f64 {
+        // Distances are finite, so a plain comparison (one `minsd`) takes the smallest.
         let inside = self.normals[..self.len]
             .iter()
             .map(|n| n[0] * p[0] + n[1] * p[1] - n[2])
-            .fold(f64::INFINITY, f64::min);
+            .fold(f64::INFINITY, |m, d| if d < m { d } else { m });
         if inside >= 0.0 {
             return inside;
         }

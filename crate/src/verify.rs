@@ -46,8 +46,9 @@ use crate::support::SupportPolygon;
 use crate::walk::{Pose, max_abs_diff, min_with_index};
 use serde::Serialize;
 
-/// Number of point masses: pelvis, two hips, two knees, two ankles.
-const POINTS: usize = 7;
+/// Number of moving points: the pelvis with both hips (see [`MultiBody::new`]), two knees, two
+/// ankles.
+const POINTS: usize = 5;
 
 /// Positions of the point masses at one sample \[m\].
 type Points = [[f64; 3]; POINTS];
@@ -174,13 +175,15 @@ impl MultiBody {
         let dt = plan.timing.dt_s;
         let zc = plan.robot.com_height_m;
         let m = &plan.robot.mass_kg;
-        let mass = [m.pelvis, m.hip, m.hip, m.knee, m.knee, m.ankle, m.ankle];
+        // The hips are fixed to the pelvis (torso upright, no hip yaw) at ±hip_width/2 in y, so
+        // they move with it and their two equal masses act as one at its centre: with r_hip =
+        // r_pelvis ± (0, w/2, 0) and equal accelerations, Σ_hips m(z̈+g)·y = 2m(z̈+g)·y_pelvis, and
+        // likewise for every other term of the sums below.
+        let mass = [m.pelvis + 2.0 * m.hip, m.knee, m.knee, m.ankle, m.ankle];
         let points = |k: usize| -> Points {
             let p = &poses[k];
             [
                 [com[0].com[k], com[1].com[k], zc],
-                p.hip[0],
-                p.hip[1],
                 p.knee[0],
                 p.knee[1],
                 p.ankle[0],

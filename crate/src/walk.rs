@@ -170,14 +170,17 @@ pub fn plan(plan: &Plan) -> Result<Walk, PlanError> {
     let max_zmp_error_m = [0, 1].map(|a| max_abs_diff(&com[a].zmp, &reference.zmp[a]));
     let (min_k, min_support_margin_m) = min_with_index(&support_margin_m);
     // The largest step of each joint, divided by dt once (division is monotonic, so this is
-    // the largest of the per-sample speeds to the bit).
+    // the largest of the per-sample speeds to the bit); finite values, so a plain comparison.
     let mut peak_joint_speed_rad_s = [0.0f64; 10];
     for w in poses.windows(2) {
         for (peak, (a, b)) in peak_joint_speed_rad_s
             .iter_mut()
             .zip(w[0].joints.iter().zip(&w[1].joints))
         {
-            *peak = peak.max((b - a).abs());
+            let step = (b - a).abs();
+            if step > *peak {
+                *peak = step;
+            }
         }
     }
     for peak in &mut peak_joint_speed_rad_s {
@@ -267,9 +270,13 @@ impl Stage<'_> {
     }
 }
 
-/// Largest |a − b| over two series.
+/// Largest |a − b| over two series (of finite values: a plain comparison, not `f64::max`'s NaN
+/// handling).
 pub(crate) fn max_abs_diff(a: &[f64], b: &[f64]) -> f64 {
-    a.iter().zip(b).fold(0.0, |m, (u, v)| m.max((u - v).abs()))
+    a.iter().zip(b).fold(0.0, |m, (u, v)| {
+        let d = (u - v).abs();
+        if d > m { d } else { m }
+    })
 }
 
 /// The smallest value of a series and its index (the first, on ties).

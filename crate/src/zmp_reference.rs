@@ -28,7 +28,11 @@ impl ZmpReference {
         for k in 0..n {
             let t = k as f64 * dt_s;
             here = timeline.phase_index(t, here);
-            ahead = timeline.phase_index(t + lead_s, ahead);
+            ahead = if lead_s == 0.0 {
+                here
+            } else {
+                timeline.phase_index(t + lead_s, ahead)
+            };
             let p = timeline.phases[ahead].zmp_at(t + lead_s);
             out.t_s.push(t);
             out.phase.push(here);
