@@ -564,7 +564,9 @@ function wireFrontier() {
 // ---- animation ------------------------------------------------------------------------------
 
 let dirty = true;
+let plotsPending = false; // the plots' curves wait for a frame without new input
 let lastFrame = null;
+const frameEnd = new MessageChannel(); // see frame()
 
 function frame(now) {
   if (app.playing && app.walk) {
@@ -581,24 +583,33 @@ function frame(now) {
   if (dirty) {
     // While a footprint is dragged the plots' curves, the slowest drawing, wait for a frame
     // without new input: the top view follows the pointer within the frame.
-    const deferPlots = app.input !== null && plots.stale();
-    dirty = deferPlots;
+    plotsPending = app.input !== null && plots.stale();
+    dirty = false;
     editor.draw();
-    if (!deferPlots) plots.draw();
+    if (!plotsPending) plots.draw();
     figure.draw();
     $('scrub').value = String(app.row());
     $('time').value = `${app.t.toFixed(2)} s`;
     if (app.input !== null) {
-      const now = performance.now();
-      for (const [list, since] of [
-        [app.latency_ms, app.input.handled],
-        [app.latency_from_event_ms, app.input.stamp],
-      ]) {
-        list.push(now - since);
-        if (list.length > LATENCY_SAMPLES) list.shift();
-      }
+      const input = app.input;
       app.input = null;
+      // A message posted now is delivered after this frame's style, layout and paint: the end
+      // of the frame that shows the edit.
+      frameEnd.port1.onmessage = () => {
+        const now = performance.now();
+        for (const [list, since] of [
+          [app.latency_ms, input.handled],
+          [app.latency_from_event_ms, input.stamp],
+        ]) {
+          list.push(now - since);
+          if (list.length > LATENCY_SAMPLES) list.shift();
+        }
+      };
+      frameEnd.port2.postMessage(null);
     }
+  } else if (plotsPending && app.input === null) {
+    plotsPending = false;
+    plots.draw();
   }
   requestAnimationFrame(frame);
 }
