@@ -6,6 +6,7 @@
 
 use crate::error::PlanError;
 use crate::footsteps::{self, Direction, Footprint, Side, StepTiming};
+use crate::json_path;
 use serde::{Deserialize, Serialize};
 
 /// The `format` string this version reads and writes.
@@ -198,8 +199,8 @@ pub struct Export {
 pub const MAX_FRAC_BITS: u8 = 14;
 
 /// Number format of the firmware table; in JSON the strings `q15`, `q0` … `q14`, `servo`.
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
-#[serde(try_from = "String", into = "String")]
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize)]
+#[serde(into = "String")]
 pub enum ExportFormat {
     /// `q15`: the angle divided by π as a signed Q15 fraction, 1 LSB = π/32768 rad ≈ 0.0055°.
     Q15,
@@ -243,11 +244,24 @@ impl std::str::FromStr for ExportFormat {
     }
 }
 
-impl TryFrom<String> for ExportFormat {
-    type Error = String;
+/// Read from the string only, refused by the string's visitor, so that an error's position is
+/// the string's (not the end of the enclosing object, where a conversion after reading would
+/// be reported).
+impl<'de> Deserialize<'de> for ExportFormat {
+    fn deserialize<D: serde::Deserializer<'de>>(d: D) -> Result<Self, D::Error> {
+        struct Name;
+        impl serde::de::Visitor<'_> for Name {
+            type Value = ExportFormat;
 
-    fn try_from(s: String) -> Result<Self, String> {
-        s.parse()
+            fn expecting(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+                f.write_str("a string")
+            }
+
+            fn visit_str<E: serde::de::Error>(self, s: &str) -> Result<ExportFormat, E> {
+                s.parse().map_err(E::custom)
+            }
+        }
+        d.deserialize_str(Name)
     }
 }
 
@@ -606,20 +620,18 @@ impl Plan {
     /// Parses and validates a plan. Errors name the JSON path of the offending field.
     pub fn from_json(text: &str) -> Result<Plan, PlanError> {
         let de = &mut serde_json::Deserializer::from_str(text);
-        let plan: Plan = serde_path_to_error::deserialize(de).map_err(|e| {
-            let path = e.path().to_string();
-            let inner = e.into_inner();
-            let full = inner.to_string();
+        let plan = Plan::deserialize(de).map_err(|e| {
+            let full = e.to_string();
             // serde_json appends " at line L column C"; keep the message and the numbers apart.
             let message = match full.rfind(" at line ") {
-                Some(i) => full[..i].to_string(),
-                None => full,
+                Some(i) => &full[..i],
+                None => &full,
             };
             PlanError::Json {
-                path: one_line(&path),
-                message: one_line(&message),
-                line: inner.line(),
-                column: inner.column(),
+                path: one_line(&json_path::error_path(text, &e, message)),
+                message: one_line(message),
+                line: e.line(),
+                column: e.column(),
             }
         })?;
         plan.validate()?;
