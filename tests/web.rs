@@ -177,7 +177,8 @@ fn bad_json_names_the_field_and_no_footprint() {
 #[wasm_bindgen_test]
 fn generator_returns_the_core_footprints() {
     let js = wasm::generate_footprints(4, 0.04, 0.09, "left").unwrap();
-    let got: Vec<Footprint> = serde_wasm_bindgen::from_value(js).unwrap();
+    let json = String::from(js_sys::JSON::stringify(&js).unwrap());
+    let got: Vec<Footprint> = serde_json::from_str(&json).unwrap();
     assert_eq!(got, footsteps::generate(4, 0.04, 0.09, Direction::Left));
     let e = wasm::generate_footprints(4, 0.04, 0.09, "up").unwrap_err();
     assert!(String::from(e.message()).starts_with("direction:"));

@@ -48,11 +48,12 @@ fn plan_error(e: &PlanError) -> js_sys::Error {
     error
 }
 
-/// A plain JS object (maps as objects, `None` as `null`).
+/// A plain JS object (maps as objects, `None` as `null`): serde_json writes the value's JSON,
+/// as for the CLI's files, and the engine's `JSON.parse` builds the object.
 fn to_js<T: Serialize>(value: &T) -> Result<JsValue, js_sys::Error> {
-    value
-        .serialize(&serde_wasm_bindgen::Serializer::json_compatible())
-        .map_err(|e| js_sys::Error::new(&e.to_string()))
+    let json =
+        serde_json::to_string_pretty(value).map_err(|e| js_sys::Error::new(&e.to_string()))?;
+    js_sys::JSON::parse(&json).map_err(JsCast::unchecked_into)
 }
 
 /// The default plan (8 forward steps of 5 cm and a closing step) as pretty JSON.
@@ -70,7 +71,8 @@ pub fn generate_footprints(
     step_width_m: f64,
     direction: &str,
 ) -> Result<JsValue, js_sys::Error> {
-    let direction: Direction = serde_wasm_bindgen::from_value(JsValue::from_str(direction))
+    // Read as the plan JSON reads a name, with its message.
+    let direction: Direction = serde_json::from_value(direction.into())
         .map_err(|e| js_sys::Error::new(&format!("direction: {e}")))?;
     // The initial stance and at most one closing step come on top of the steps.
     let count = steps as usize + 3;
