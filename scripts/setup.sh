@@ -2,12 +2,13 @@
 # Installs what building and testing zmpwalk needs, from the package registries only.
 # Idempotent: each step checks first. Used by .ci/run (all parts) and by scripts/serve.sh.
 #
-#   scripts/setup.sh                      every part
-#   scripts/setup.sh toolchain wasm-bindgen   only these parts (what serving the page needs)
+#   scripts/setup.sh                               every part
+#   scripts/setup.sh toolchain wasm-bindgen node   only these parts (what serving the page needs)
 #
 # Parts: toolchain (Rust components, wasm32 target, C compiler, python3), wasm-bindgen (the CLI
 # of the exact version in Cargo.lock), browser (Debian chromium + chromium-driver), node
-# (node_modules from package-lock.json: playwright-core).
+# (node_modules from package-lock.json: playwright-core for the page's tests, binaryen's
+# wasm-opt for its .wasm).
 set -euo pipefail
 cd "$(dirname "$0")/.."
 
@@ -59,18 +60,21 @@ browser() {
 }
 
 node_modules() {
-    step "node packages (npm ci: playwright-core)"
+    step "node packages (npm ci: playwright-core, binaryen)"
     local missing=()
     command -v node >/dev/null || missing+=(nodejs)
     command -v npm >/dev/null || missing+=(npm)
     if [ ${#missing[@]} -gt 0 ]; then apt_install "${missing[@]}"; fi
-    local want have
-    want=$(node -p 'require("./package.json").devDependencies["playwright-core"]')
-    have=$(node -p 'require("./node_modules/playwright-core/package.json").version' 2>/dev/null || true)
-    if [ "$have" != "$want" ]; then
+    local pkg want have stale=false
+    for pkg in playwright-core binaryen; do
+        want=$(node -p "require('./package.json').devDependencies['$pkg']")
+        have=$(node -p "require('./node_modules/$pkg/package.json').version" 2>/dev/null || true)
+        [ "$have" = "$want" ] || stale=true
+    done
+    if [ "$stale" = true ]; then
         npm ci --no-audit --no-fund
     fi
-    echo "playwright-core $want"
+    node -p "['playwright-core', 'binaryen'].map((p) => p + ' ' + require('./node_modules/' + p + '/package.json').version).join(', ')"
 }
 
 parts=("$@")
