@@ -34,27 +34,6 @@ export function fitCanvas(canvas) {
   return { ctx, w, h };
 }
 
-/**
- * A canvas stacked exactly under (`below`) or over `canvas`, for what changes less often than
- * the canvas's own drawing: the compositor blends the layers, so a frame repaints only the canvas
- * that changed instead of copying every layer into one. The layer takes no pointer events.
- */
-export function layer(canvas, below) {
-  let stack = canvas.parentElement;
-  if (!stack.classList.contains('stack')) {
-    stack = document.createElement('div');
-    stack.className = 'stack';
-    canvas.replaceWith(stack);
-    stack.append(canvas);
-  }
-  const c = document.createElement('canvas');
-  c.className = below ? 'layer below' : 'layer';
-  c.setAttribute('aria-hidden', 'true');
-  if (below) canvas.before(c);
-  else canvas.after(c);
-  return c;
-}
-
 /** Round ticks over [lo, hi]: { min, max, step } from Rust. */
 export function axis(lo, hi, maxTicks) {
   const [min, max, step] = nice_axis(lo, hi, maxTicks);

@@ -5,7 +5,7 @@
 // moveFootprint / select / commit).
 // World frame: x forward to the right of the screen, y left upwards; view = centre + px per metre.
 import { sole_rectangles } from './pkg/zmpwalk.js';
-import { COLORS, axis, ticks, tickLabel, fitCanvas, layer, legend } from './draw.js';
+import { COLORS, axis, ticks, tickLabel, fitCanvas, legend } from './draw.js';
 
 const DRAG_THRESHOLD_PX = 4;
 
@@ -15,11 +15,6 @@ export class Editor {
     this.app = app;
     this.view = { cx: 0.2, cy: 0, scale: 1200 };
     this.gesture = null;
-    // The grid (below) and the legend and scale bar (over) change only with the view: layers of
-    // their own, so that a drag repaints only what moves.
-    this.under = layer(canvas, true);
-    this.over = layer(canvas, false);
-    this.layerKey = null;
     canvas.addEventListener('pointerdown', (e) => this.down(e));
     canvas.addEventListener('pointermove', (e) => this.move(e));
     canvas.addEventListener('pointerup', (e) => this.up(e));
@@ -144,7 +139,10 @@ export class Editor {
   draw() {
     const { ctx, w, h } = fitCanvas(this.canvas);
     ctx.clearRect(0, 0, w, h);
-    this.drawLayers(w, h);
+    // The grid (below) and the legend and scale bar (on top) change only with the view; they are
+    // drawn once into off-screen layers, so that a drag repaints only what moves.
+    const { under, over } = this.layers(w, h);
+    ctx.drawImage(under, 0, 0, w, h);
     const walk = this.app.walk;
     const k = this.app.row();
     this.drawFootprints(ctx);
@@ -152,6 +150,7 @@ export class Editor {
     if (walk) this.drawPaths(ctx, walk, k);
     this.drawLabels(ctx);
     if (walk) this.drawVerdict(ctx, walk, w);
+    ctx.drawImage(over, 0, 0, w, h);
     if (this.app.error && walk) {
       ctx.fillStyle = COLORS.bad;
       ctx.font = '600 12px system-ui, sans-serif';
@@ -161,25 +160,35 @@ export class Editor {
   }
 
   /** The view-dependent layers, redrawn when the canvas size or the view changes. */
-  drawLayers(w, h) {
+  layers(w, h) {
     const key = [this.canvas.width, this.canvas.height, this.view.cx, this.view.cy, this.view.scale].join();
-    if (this.layerKey === key) return;
-    this.layerKey = key;
-    const under = fitCanvas(this.under).ctx;
-    const over = fitCanvas(this.over).ctx;
-    under.clearRect(0, 0, w, h);
-    over.clearRect(0, 0, w, h);
-    const step = this.drawGrid(under, w, h);
-    legend(over, 10, 12, [
-      { color: COLORS.zmpRef, label: 'ZMP reference', dash: [5, 3] },
-      { color: COLORS.zmp, label: 'model ZMP' },
-      { color: COLORS.multibody, label: 'multi-mass ZMP' },
-      { color: COLORS.com, label: 'COM' },
-      { color: COLORS.supportEdge, label: 'support area now' },
-      { color: COLORS.right, label: 'right foot' },
-      { color: COLORS.left, label: 'left foot' },
-    ]);
-    this.drawScaleBar(over, w, h, step);
+    if (this.layerKey !== key) {
+      const dpr = this.canvas.width / w;
+      const layer = () => {
+        const c = document.createElement('canvas');
+        c.width = this.canvas.width;
+        c.height = this.canvas.height;
+        const cx = c.getContext('2d');
+        cx.setTransform(dpr, 0, 0, dpr, 0, 0);
+        return [c, cx];
+      };
+      const [under, u] = layer();
+      const [over, o] = layer();
+      const step = this.drawGrid(u, w, h);
+      legend(o, 10, 12, [
+        { color: COLORS.zmpRef, label: 'ZMP reference', dash: [5, 3] },
+        { color: COLORS.zmp, label: 'model ZMP' },
+        { color: COLORS.multibody, label: 'multi-mass ZMP' },
+        { color: COLORS.com, label: 'COM' },
+        { color: COLORS.supportEdge, label: 'support area now' },
+        { color: COLORS.right, label: 'right foot' },
+        { color: COLORS.left, label: 'left foot' },
+      ]);
+      this.drawScaleBar(o, w, h, step);
+      this.cachedLayers = { under, over };
+      this.layerKey = key;
+    }
+    return this.cachedLayers;
   }
 
   drawGrid(ctx, w, h) {

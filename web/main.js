@@ -152,7 +152,9 @@ function replan() {
   } catch (e) {
     app.error = { message: e.message, footprint: e.footprint ?? null };
   }
-  showPlanState();
+  // While a footprint is dragged the panels wait for a frame without new input (see frame()).
+  if (app.input === null) showPlanState();
+  else panelsPending = true;
   app.setTime(app.t);
 }
 
@@ -239,6 +241,7 @@ function load(planned) {
   editor.fit(app.walk.summary.bounds.ground_m);
   showPlanState();
   showSelection();
+  app.requestDraw();
   app.commit();
 }
 
@@ -325,7 +328,19 @@ function showPlanState() {
   showSummary();
   const scrub = $('scrub');
   scrub.max = String(app.walk ? app.walk.rows - 1 : 0);
-  app.requestDraw();
+}
+
+/** Everything but the top view: the time plots, the stick figure, the time control and, after a
+ * drag, the panels. */
+function drawPanels() {
+  if (panelsPending) {
+    panelsPending = false;
+    showPlanState();
+  }
+  plots.draw();
+  figure.draw();
+  $('scrub').value = String(app.row());
+  $('time').value = `${app.t.toFixed(2)} s`;
 }
 
 function showSummary() {
@@ -564,7 +579,10 @@ function wireFrontier() {
 // ---- animation ------------------------------------------------------------------------------
 
 let dirty = true;
-let plotsPending = false; // the plots' curves wait for a frame without new input
+// While a footprint is dragged each frame repaints only the top view, which follows the pointer
+// within the frame; the rest (drawPanels) waits for a frame without new input.
+let panelsPending = false; // showPlanState() waits
+let drawPending = false; // drawPanels() waits
 let lastFrame = null;
 const frameEnd = new MessageChannel(); // see frame()
 
@@ -581,16 +599,11 @@ function frame(now) {
     lastFrame = null;
   }
   if (dirty) {
-    // While a footprint is dragged the plots' curves, the slowest drawing, wait for a frame
-    // without new input: the top view follows the pointer within the frame.
-    plotsPending = app.input !== null && plots.stale();
     dirty = false;
     editor.draw();
-    if (!plotsPending) plots.draw();
-    figure.draw();
-    $('scrub').value = String(app.row());
-    $('time').value = `${app.t.toFixed(2)} s`;
-    if (app.input !== null) {
+    if (app.input === null) drawPanels();
+    else {
+      drawPending = true;
       const input = app.input;
       app.input = null;
       // A message posted now is delivered after this frame's style, layout and paint: the end
@@ -607,9 +620,9 @@ function frame(now) {
       };
       frameEnd.port2.postMessage(null);
     }
-  } else if (plotsPending && app.input === null) {
-    plotsPending = false;
-    plots.draw();
+  } else if (drawPending) {
+    drawPending = false;
+    drawPanels();
   }
   requestAnimationFrame(frame);
 }

@@ -1,9 +1,9 @@
 // Time plots (the paper's Figs. 4, 5, 12–17): x and y of the ZMP reference, the model ZMP, the
 // multi-mass ZMP and the COM, the ten joint angles, and the support margins of both ZMPs with the
 // required margin, against time, with the time cursor shared with the animation and the first
-// failure of the verdict marked. The curves are drawn once per plan (and size); the cursor has a
-// layer of its own, so that playing the walk repaints only the cursor.
-import { COLORS, Frame, axis, fitCanvas, layer, legend, polyline } from './draw.js';
+// failure of the verdict marked. The curves are drawn once per plan into an off-screen canvas;
+// each frame adds the cursor.
+import { COLORS, Frame, axis, fitCanvas, legend, polyline } from './draw.js';
 
 const JOINT_COLORS = {
   hip_roll: '#1f77b4',
@@ -18,8 +18,7 @@ export class Plots {
   constructor(canvas, app) {
     this.canvas = canvas;
     this.app = app;
-    this.cursor = layer(canvas, false);
-    this.drawn = null; // the walk and canvas size the curves were drawn for
+    this.cache = null;
     this.frames = [];
     const scrub = (e) => {
       const frame = this.frames.find((f) => f.contains(e.offsetX, e.offsetY)) || this.frames[0];
@@ -36,27 +35,31 @@ export class Plots {
 
   /** Forget the drawn curves (new walk). */
   invalidate() {
-    this.drawn = null;
+    this.cache = null;
   }
 
   /** True when the next draw redraws the curves (the slow part). */
   stale() {
-    return this.drawn === null;
+    return this.cache === null;
   }
 
   draw() {
+    const { ctx, w, h } = fitCanvas(this.canvas);
     const walk = this.app.walk;
-    const size = `${this.canvas.clientWidth}x${this.canvas.clientHeight}`;
-    if (this.drawn !== size) {
-      const { ctx, w, h } = fitCanvas(this.canvas);
-      ctx.clearRect(0, 0, w, h);
-      if (walk) this.drawCurves(ctx, w, h, walk);
-      this.drawn = size;
-    }
-    const { ctx, w, h } = fitCanvas(this.cursor);
     ctx.clearRect(0, 0, w, h);
     if (!walk) return;
+    const dpr = window.devicePixelRatio || 1;
+    if (!this.cache || this.cache.width !== this.canvas.width || this.cache.height !== this.canvas.height) {
+      this.cache = document.createElement('canvas');
+      this.cache.width = this.canvas.width;
+      this.cache.height = this.canvas.height;
+      const c = this.cache.getContext('2d');
+      c.setTransform(dpr, 0, 0, dpr, 0, 0);
+      this.drawCurves(c, w, h, walk);
+    }
+    ctx.drawImage(this.cache, 0, 0, w, h);
     const t = this.app.t;
+    ctx.save();
     ctx.strokeStyle = COLORS.cursor;
     ctx.lineWidth = 1;
     for (const f of this.frames) {
@@ -66,6 +69,7 @@ export class Plots {
       ctx.lineTo(x, f.rect.top + f.rect.height);
       ctx.stroke();
     }
+    ctx.restore();
   }
 
   drawCurves(ctx, w, h, walk) {

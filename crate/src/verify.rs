@@ -248,11 +248,7 @@ impl MultiBody {
             max_model_error_m: [0, 1].map(|a| max_abs_diff(&self.zmp_m[a], &com[a].zmp)),
             min_margin_m,
             min_margin_t_s: t_s[min_k],
-            min_normal_force_n: self
-                .normal_force_n
-                .iter()
-                .copied()
-                .fold(f64::INFINITY, f64::min),
+            min_normal_force_n: min_with_index(&self.normal_force_n).1,
         }
     }
 
