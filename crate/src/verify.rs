@@ -43,7 +43,7 @@ use crate::com::{ComAxis, GRAVITY_M_S2};
 use crate::footsteps::{Phase, Side, Support};
 use crate::plan::Plan;
 use crate::support::SupportPolygon;
-use crate::walk::{Pose, max_abs_diff, min_with_index};
+use crate::walk::Pose;
 use serde::Serialize;
 
 /// Number of moving points: the pelvis with both hips (see [`MultiBody::new`]), two knees, two
@@ -242,13 +242,35 @@ impl MultiBody {
 
     /// Summary against the ZMP reference and the model ZMP.
     pub fn summary(&self, t_s: &[f64], zmp_ref: &[Vec<f64>; 2], com: &[ComAxis; 2]) -> ZmpSummary {
-        let (min_k, min_margin_m) = min_with_index(&self.margin_m);
+        // One pass over the samples (finite values: plain comparisons; the first minimum wins).
+        let mut max_zmp_error_m = [0.0f64; 2];
+        let mut max_model_error_m = [0.0f64; 2];
+        let (mut min_k, mut min_margin_m) = (0, f64::INFINITY);
+        let mut min_normal_force_n = f64::INFINITY;
+        for (k, (&margin, &force)) in self.margin_m.iter().zip(&self.normal_force_n).enumerate() {
+            for a in 0..2 {
+                let to_ref = (self.zmp_m[a][k] - zmp_ref[a][k]).abs();
+                let to_model = (self.zmp_m[a][k] - com[a].zmp[k]).abs();
+                if to_ref > max_zmp_error_m[a] {
+                    max_zmp_error_m[a] = to_ref;
+                }
+                if to_model > max_model_error_m[a] {
+                    max_model_error_m[a] = to_model;
+                }
+            }
+            if margin < min_margin_m {
+                (min_k, min_margin_m) = (k, margin);
+            }
+            if force < min_normal_force_n {
+                min_normal_force_n = force;
+            }
+        }
         ZmpSummary {
-            max_zmp_error_m: [0, 1].map(|a| max_abs_diff(&self.zmp_m[a], &zmp_ref[a])),
-            max_model_error_m: [0, 1].map(|a| max_abs_diff(&self.zmp_m[a], &com[a].zmp)),
+            max_zmp_error_m,
+            max_model_error_m,
             min_margin_m,
             min_margin_t_s: t_s[min_k],
-            min_normal_force_n: min_with_index(&self.normal_force_n).1,
+            min_normal_force_n,
         }
     }
 
