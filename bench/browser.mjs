@@ -101,6 +101,13 @@ const stats = (v) => `p50 ${pct(v, 50).toFixed(2)} ms, p95 ${pct(v, 95).toFixed(
 console.log(`\ndrag-to-repaint over ${latency.length} drags (pointer handler → frame drawn): ${stats(latency)}`);
 console.log(`  from the event's timeStamp (adds the browser holding it until the frame): ${stats(fromEvent)}`);
 console.log(`.wasm size: ${wasmBytes} bytes (${(wasmBytes / 1024).toFixed(1)} KiB)`);
+const twenty = pipeline.find((r) => r.name === '20-step walk');
+const goal = (what, value, limit, unit) =>
+  console.log(`goal: ${what} <= ${limit} ${unit}: ${value} ${unit} (${(value / limit).toFixed(2)} of the goal)`);
+console.log('');
+goal('plan_walk for the 20-step walk in Chromium', twenty.plan_us.toFixed(1), 1000, 'µs');
+goal('drag-to-repaint p95 (pointer handler → frame drawn)', pct(latency, 95).toFixed(2), 16, 'ms');
+goal('.wasm size', wasmBytes, 250000, 'bytes');
 if (problems.length) {
   console.error(`page problems: ${problems.join('; ')}`);
   process.exitCode = 1;

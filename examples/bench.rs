@@ -24,7 +24,7 @@ use zmpwalk::{Plan, swing};
 #[global_allocator]
 static ALLOCATOR: mimalloc::MiMalloc = mimalloc::MiMalloc;
 
-/// Microseconds per call of `f`: the fastest of 7 batches of about 30 ms each.
+/// Microseconds per call of `f`: the fastest of 11 batches of about 30 ms each.
 fn time_us(mut f: impl FnMut()) -> f64 {
     f();
     let start = Instant::now();
@@ -34,7 +34,7 @@ fn time_us(mut f: impl FnMut()) -> f64 {
         reps += 1;
     }
     let reps = reps.max(1);
-    (0..7)
+    (0..11)
         .map(|_| {
             let t = Instant::now();
             for _ in 0..reps {
@@ -52,7 +52,8 @@ fn row(stage: &str, us: f64, samples: usize) {
     );
 }
 
-fn bench_walk(name: &str, plan: &Plan) {
+/// Benchmarks one walk; returns the whole pipeline's µs per run.
+fn bench_walk(name: &str, plan: &Plan) -> f64 {
     let walk = zmpwalk::plan(plan).expect("the benchmark walks plan");
     let n = walk.t_s.len();
     println!("\n{name}: {n} samples at dt {} s", plan.timing.dt_s);
@@ -144,17 +145,22 @@ fn bench_walk(name: &str, plan: &Plan) {
         "  preview sums, one axis ({steps} preview samples): recursive {recursive_us:.1} µs, direct {direct_us:.1} µs, direct / recursive = {:.1}",
         direct_us / recursive_us
     );
+    whole_us
 }
 
 fn main() {
-    println!("zmpwalk native benchmark (release build; fastest of 7 batches per number)");
+    println!("zmpwalk native benchmark (release build; fastest of 11 batches per number)");
     let default = Plan::default();
     bench_walk("default walk (8 steps + closing step)", &default);
     let twenty = Plan {
         footprints: footsteps::generate(20, 0.05, 0.08, Direction::Forward),
         ..Plan::default()
     };
-    bench_walk("20-step walk", &twenty);
+    let whole_us = bench_walk("20-step walk", &twenty);
+    println!(
+        "\ngoal: whole pipeline for the 20-step walk <= 500 µs native: {whole_us:.1} µs ({:.2} of the goal)",
+        whole_us / 500.0
+    );
     let wasm = std::path::Path::new("web/pkg/zmpwalk_bg.wasm");
     match std::fs::metadata(wasm) {
         Ok(m) => println!(

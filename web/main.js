@@ -40,9 +40,9 @@ const app = {
   undoStack: [],
   redoStack: [],
   // Drag-to-repaint latency, for the benchmark (bench/browser.mjs): from the oldest drag event
-  // not yet drawn to the end of the frame that draws it, measured from the handler's start
-  // (`latency_ms`) and from the event's timeStamp (`latency_from_event_ms`, which adds the time
-  // the browser held the event until the frame).
+  // not yet drawn to the end of the frame that draws it (its style, layout, paint and commit
+  // included), measured from the handler's start (`latency_ms`) and from the event's timeStamp
+  // (`latency_from_event_ms`, which adds the time the browser held the event until the frame).
   input: null, // { handled, stamp } of that event
   latency_ms: [],
   latency_from_event_ms: [],
