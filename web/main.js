@@ -152,9 +152,8 @@ function replan() {
   } catch (e) {
     app.error = { message: e.message, footprint: e.footprint ?? null };
   }
-  // While a footprint is dragged the panels wait for a frame without new input (see frame()).
+  // While a footprint is dragged the panels wait for a frame without new input (drawPanels()).
   if (app.input === null) showPlanState();
-  else panelsPending = true;
   app.setTime(app.t);
 }
 
@@ -330,11 +329,11 @@ function showPlanState() {
   scrub.max = String(app.walk ? app.walk.rows - 1 : 0);
 }
 
-/** Everything but the top view: the time plots, the stick figure, the time control and, after a
- * drag, the panels. */
+/** Everything but the top view: the time plots, the stick figure, the time control and, after
+ * frames with drag input (whose replan() left them), the panels. */
 function drawPanels() {
-  if (panelsPending) {
-    panelsPending = false;
+  if (drawPending) {
+    drawPending = false;
     showPlanState();
   }
   plots.draw();
@@ -581,8 +580,7 @@ function wireFrontier() {
 let dirty = true;
 // While a footprint is dragged each frame repaints only the top view, which follows the pointer
 // within the frame; the rest (drawPanels) waits for a frame without new input.
-let panelsPending = false; // showPlanState() waits
-let drawPending = false; // drawPanels() waits
+let drawPending = false;
 let lastFrame = null;
 const frameEnd = new MessageChannel(); // see frame()
 
@@ -621,7 +619,6 @@ function frame(now) {
       frameEnd.port2.postMessage(null);
     }
   } else if (drawPending) {
-    drawPending = false;
     drawPanels();
   }
   requestAnimationFrame(frame);

@@ -38,11 +38,6 @@ export class Plots {
     this.cache = null;
   }
 
-  /** True when the next draw redraws the curves (the slow part). */
-  stale() {
-    return this.cache === null;
-  }
-
   draw() {
     const { ctx, w, h } = fitCanvas(this.canvas);
     const walk = this.app.walk;

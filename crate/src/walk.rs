@@ -1,6 +1,6 @@
-//! The pipeline: plan → timeline → ZMP reference → COM path → swing feet → IK (table rows checked by FK) →
-//! per-sample poses and metrics → multi-mass ZMP verification (and, as an option, the
-//! multi-body correction). [`plan`] is the one entry point the CLI and the page call.
+//! The pipeline: plan → timeline → ZMP reference → COM path → swing feet → IK (table rows
+//! checked by FK) → per-sample poses and metrics → multi-mass ZMP verification (and, as an
+//! option, the multi-body correction). [`plan`] is the one entry point the CLI and the page call.
 
 use crate::com::{self, CartTable, ComAxis, Gains};
 use crate::error::PlanError;
@@ -131,7 +131,7 @@ pub fn plan(plan: &Plan) -> Result<Walk, PlanError> {
     };
     let mut tracked = stage.track([&fed.zmp[0], &fed.zmp[1]])?;
     let mut multibody = stage.multibody(&tracked);
-    let correction = if plan.verify.multibody_correction {
+    let before = if plan.verify.multibody_correction {
         let before = multibody.summary(&reference.t_s, &reference.zmp, &tracked.com);
         let before_stable = stage.verdict(&multibody).is_stable();
         for _ in 0..plan.verify.correction_passes {
@@ -144,20 +144,21 @@ pub fn plan(plan: &Plan) -> Result<Walk, PlanError> {
             tracked = stage.track([&corrected[0], &corrected[1]])?;
             multibody = stage.multibody(&tracked);
         }
-        Some(Correction {
-            passes: plan.verify.correction_passes,
-            before,
-            before_stable,
-            after: multibody.summary(&reference.t_s, &reference.zmp, &tracked.com),
-        })
+        Some((before, before_stable))
     } else {
         None
     };
+    let summary = multibody.summary(&reference.t_s, &reference.zmp, &tracked.com);
     let verification = Verification {
         min_margin_m: plan.verify.min_margin_m,
-        multibody: multibody.summary(&reference.t_s, &reference.zmp, &tracked.com),
+        multibody: summary,
         verdict: stage.verdict(&multibody),
-        correction,
+        correction: before.map(|(before, before_stable)| Correction {
+            passes: plan.verify.correction_passes,
+            before,
+            before_stable,
+            after: summary,
+        }),
     };
     let Tracked {
         com,
@@ -234,8 +235,8 @@ struct Stage<'a> {
 }
 
 impl Stage<'_> {
-    /// Runs the controller on `fed` (`[x, y]` per sample), then the IK (table rows checked by FK) and the
-    /// model ZMP's support margin at every sample.
+    /// Runs the controller on `fed` (`[x, y]` per sample), then the IK (table rows checked by FK)
+    /// and the model ZMP's support margin at every sample.
     fn track(&self, fed: [&[f64]; 2]) -> Result<Tracked, PlanError> {
         let (com, gains) = com::generate(&self.plan.controller, self.model, fed)?;
         let (poses, fk_max_error_m) =
