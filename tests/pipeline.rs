@@ -249,7 +249,7 @@ fn exports_carry_the_same_table() {
     }
     let json: serde_json::Value = serde_json::from_str(&result_json(&w, &table)).unwrap();
     assert_eq!(json["format"], "zmpwalk-result/1");
-    let plan: Plan = serde_json::from_value(json["plan"].clone()).unwrap();
+    let plan = Plan::from_json(&json["plan"].to_string()).unwrap();
     assert_eq!(plan, w.plan);
     assert_eq!(json["gains"]["kind"], "preview");
     assert_eq!(json["table"]["rows"].as_array().unwrap().len(), table.len());

@@ -8,7 +8,7 @@
 use wasm_bindgen::{JsCast, JsValue};
 use wasm_bindgen_test::*;
 use zmpwalk::export::{Exports, File};
-use zmpwalk::footsteps::{self, Direction, Footprint};
+use zmpwalk::footsteps::{self, Direction};
 use zmpwalk::frontier::{self, Bracket, Probe, Trial};
 use zmpwalk::plan::{ControllerKind, Masses};
 use zmpwalk::scene::{self, FIGURE_POINTS};
@@ -178,8 +178,12 @@ fn bad_json_names_the_field_and_no_footprint() {
 fn generator_returns_the_core_footprints() {
     let js = wasm::generate_footprints(4, 0.04, 0.09, "left").unwrap();
     let json = String::from(js_sys::JSON::stringify(&js).unwrap());
-    let got: Vec<Footprint> = serde_json::from_str(&json).unwrap();
-    assert_eq!(got, footsteps::generate(4, 0.04, 0.09, Direction::Left));
+    // Read back as the page uses them: in a plan.
+    let plan = Plan::from_json(&format!(r#"{{"footprints": {json}}}"#)).unwrap();
+    assert_eq!(
+        plan.footprints,
+        footsteps::generate(4, 0.04, 0.09, Direction::Left)
+    );
     let e = wasm::generate_footprints(4, 0.04, 0.09, "up").unwrap_err();
     assert!(String::from(e.message()).starts_with("direction:"));
     let e = wasm::generate_footprints(20_000, 0.04, 0.09, "forward").unwrap_err();

@@ -22,6 +22,20 @@ impl fmt::Display for Num {
     }
 }
 
+/// `text` with control characters escaped (`\n` → `\\n`), so that a key or value quoted from
+/// the input keeps an error message on one line.
+pub(crate) fn one_line(text: &str) -> String {
+    let mut out = String::with_capacity(text.len());
+    for c in text.chars() {
+        if c.is_control() {
+            out.extend(c.escape_default());
+        } else {
+            out.push(c);
+        }
+    }
+    out
+}
+
 /// Why a plan was refused. The `Display` text is one line naming the field or footprint and the
 /// value; it is what the CLI prints and what the page shows.
 #[derive(Debug, Clone, PartialEq, Error)]
@@ -35,7 +49,7 @@ pub enum PlanError {
         column: usize,
     },
     /// `format` is not the one this version reads.
-    #[error("format: expected \"{expected}\", found {found:?}")]
+    #[error("format: expected \"{expected}\", found \"{}\"", one_line(.found))]
     Format {
         expected: &'static str,
         found: String,

@@ -10,10 +10,10 @@
 //! stand(0,1) | DS(0,1) SS(1: 0→2) | DS(1,2) SS(2: 1→3) | … | DS(n−2,n−1) | stand(n−2,n−1)
 //! ```
 
-use serde::{Deserialize, Serialize};
+use serde::Serialize;
 
 /// Which foot a footprint belongs to. Left is +y (REP-103: x forward, y left, z up).
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize)]
 #[serde(rename_all = "lowercase")]
 pub enum Side {
     Left,
@@ -21,6 +21,8 @@ pub enum Side {
 }
 
 impl Side {
+    pub const ALL: [Side; 2] = [Side::Left, Side::Right];
+
     /// The other foot.
     pub fn other(self) -> Side {
         match self {
@@ -39,8 +41,7 @@ impl Side {
 }
 
 /// A foot centre on the ground, optionally with its own step timing.
-#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
-#[serde(deny_unknown_fields)]
+#[derive(Debug, Clone, PartialEq, Serialize)]
 pub struct Footprint {
     pub side: Side,
     /// Foot centre, forward \[m\].
@@ -48,10 +49,10 @@ pub struct Footprint {
     /// Foot centre, left \[m\].
     pub y_m: f64,
     /// Single-support time of the step that lands here \[s\]; the plan's timing when absent.
-    #[serde(default, skip_serializing_if = "Option::is_none")]
+    #[serde(skip_serializing_if = "Option::is_none")]
     pub single_support_s: Option<f64>,
     /// Double-support time before the step that lands here \[s\]; the plan's timing when absent.
-    #[serde(default, skip_serializing_if = "Option::is_none")]
+    #[serde(skip_serializing_if = "Option::is_none")]
     pub double_support_s: Option<f64>,
 }
 
@@ -74,8 +75,7 @@ impl Footprint {
 }
 
 /// Walking direction of the footprint generator.
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
-#[serde(rename_all = "lowercase")]
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
 pub enum Direction {
     Forward,
     Backward,
@@ -83,6 +83,25 @@ pub enum Direction {
     Left,
     /// Sideways to the right (−y).
     Right,
+}
+
+impl Direction {
+    pub const ALL: [Direction; 4] = [
+        Direction::Forward,
+        Direction::Backward,
+        Direction::Left,
+        Direction::Right,
+    ];
+
+    /// Lower-case name, as the page passes it.
+    pub fn name(self) -> &'static str {
+        match self {
+            Direction::Forward => "forward",
+            Direction::Backward => "backward",
+            Direction::Left => "left",
+            Direction::Right => "right",
+        }
+    }
 }
 
 /// Footprints for a straight walk from the origin: an initial stance `step_width_m` apart, `steps`

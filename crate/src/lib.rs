@@ -28,7 +28,6 @@ pub mod error;
 pub mod export;
 pub mod footsteps;
 pub mod frontier;
-mod json_path;
 pub mod kinematics;
 pub mod plan;
 pub mod scene;

@@ -6,8 +6,10 @@
 
 use crate::error::PlanError;
 use crate::footsteps::{self, Direction, Footprint, Side, StepTiming};
-use crate::json_path;
-use serde::{Deserialize, Serialize};
+use serde::Serialize;
+
+mod read;
+pub(crate) use read::by_name;
 
 /// The `format` string this version reads and writes.
 pub const FORMAT: &str = "zmpwalk-plan/1";
@@ -33,8 +35,7 @@ pub const MAX_CORRECTION_PASSES: u32 = 10;
 const SAMPLE_EPS: f64 = 1e-9;
 
 /// A walk to plan: robot, timing, controller and footprints.
-#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
-#[serde(deny_unknown_fields, default)]
+#[derive(Debug, Clone, PartialEq, Serialize)]
 pub struct Plan {
     pub format: String,
     pub robot: Robot,
@@ -46,8 +47,7 @@ pub struct Plan {
 }
 
 /// Geometry, masses and joint limits of the 10-DOF biped.
-#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
-#[serde(deny_unknown_fields, default)]
+#[derive(Debug, Clone, PartialEq, Serialize)]
 pub struct Robot {
     /// l1: ankle–knee length \[m\].
     pub shank_m: f64,
@@ -68,8 +68,7 @@ pub struct Robot {
 }
 
 /// Point masses at the pelvis centre and at each hip, knee and ankle joint (per joint, per leg) \[kg\].
-#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
-#[serde(deny_unknown_fields, default)]
+#[derive(Debug, Clone, PartialEq, Serialize)]
 pub struct Masses {
     pub pelvis: f64,
     pub hip: f64,
@@ -78,8 +77,7 @@ pub struct Masses {
 }
 
 /// `[lower, upper]` limits of each joint, the same for both legs \[rad\].
-#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
-#[serde(deny_unknown_fields, default)]
+#[derive(Debug, Clone, PartialEq, Serialize)]
 pub struct JointLimits {
     pub hip_roll: [f64; 2],
     pub hip_pitch: [f64; 2],
@@ -102,8 +100,7 @@ impl JointLimits {
 }
 
 /// Step timing and sampling.
-#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
-#[serde(deny_unknown_fields, default)]
+#[derive(Debug, Clone, PartialEq, Serialize)]
 pub struct Timing {
     /// Planner sample period \[s\].
     pub dt_s: f64,
@@ -122,8 +119,7 @@ pub struct Timing {
 }
 
 /// Which COM generator to run, and its weights.
-#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
-#[serde(deny_unknown_fields, default)]
+#[derive(Debug, Clone, PartialEq, Serialize)]
 pub struct Controller {
     pub kind: ControllerKind,
     /// Weight on the ZMP tracking error.
@@ -137,8 +133,7 @@ pub struct Controller {
 }
 
 /// Stability verification of the planned walk with the legs' masses ([`crate::verify`]).
-#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
-#[serde(deny_unknown_fields, default)]
+#[derive(Debug, Clone, PartialEq, Serialize)]
 pub struct Verify {
     /// Smallest distance the multi-mass ZMP must keep inside the support area for the verdict
     /// "stable" \[m\].
@@ -152,7 +147,7 @@ pub struct Verify {
 }
 
 /// The three COM generators.
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize)]
 #[serde(rename_all = "snake_case")]
 pub enum ControllerKind {
     /// Huy et al. 2013: continuous-time optimal tracking with integral action (no preview).
@@ -182,8 +177,7 @@ impl ControllerKind {
 
 /// The firmware export (`gait.h`, `joints_fixed.csv`, see [`crate::export::firmware`]): how each
 /// joint angle becomes a 16-bit integer, and how much flash the table may take.
-#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
-#[serde(deny_unknown_fields, default)]
+#[derive(Debug, Clone, PartialEq, Serialize)]
 pub struct Export {
     /// Number format of the table.
     pub format: ExportFormat,
@@ -244,27 +238,6 @@ impl std::str::FromStr for ExportFormat {
     }
 }
 
-/// Read from the string only, refused by the string's visitor, so that an error's position is
-/// the string's (not the end of the enclosing object, where a conversion after reading would
-/// be reported).
-impl<'de> Deserialize<'de> for ExportFormat {
-    fn deserialize<D: serde::Deserializer<'de>>(d: D) -> Result<Self, D::Error> {
-        struct Name;
-        impl serde::de::Visitor<'_> for Name {
-            type Value = ExportFormat;
-
-            fn expecting(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
-                f.write_str("a string")
-            }
-
-            fn visit_str<E: serde::de::Error>(self, s: &str) -> Result<ExportFormat, E> {
-                s.parse().map_err(E::custom)
-            }
-        }
-        d.deserialize_str(Name)
-    }
-}
-
 impl From<ExportFormat> for String {
     fn from(format: ExportFormat) -> String {
         format.to_string()
@@ -272,8 +245,7 @@ impl From<ExportFormat> for String {
 }
 
 /// The servos of the `servo` format: a preset for all joints and per-joint changes to it.
-#[derive(Debug, Clone, PartialEq, Default, Serialize, Deserialize)]
-#[serde(deny_unknown_fields, default)]
+#[derive(Debug, Clone, PartialEq, Default, Serialize)]
 pub struct Servo {
     pub preset: ServoPreset,
     /// Per-joint changes to the preset: the zero offsets and sign flips a robot needs after
@@ -282,7 +254,7 @@ pub struct Servo {
 }
 
 /// Common hobby servos, each a [`ServoMap`] (see [`ServoPreset::map`]).
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Default, Serialize, Deserialize)]
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default, Serialize)]
 #[serde(rename_all = "snake_case")]
 pub enum ServoPreset {
     /// RC servo pulse width \[µs\]: 1500 µs centre, 500–2500 µs over 180°.
@@ -337,16 +309,7 @@ impl std::str::FromStr for ServoPreset {
     type Err = String;
 
     fn from_str(s: &str) -> Result<Self, String> {
-        ServoPreset::ALL
-            .into_iter()
-            .find(|p| p.name() == s)
-            .ok_or_else(|| {
-                let names: Vec<&str> = ServoPreset::ALL.iter().map(|p| p.name()).collect();
-                format!(
-                    "unknown servo preset `{s}`, expected one of {}",
-                    names.join(", ")
-                )
-            })
+        by_name(&ServoPreset::ALL, ServoPreset::name, s)
     }
 }
 
@@ -366,18 +329,17 @@ pub struct ServoMap {
 }
 
 /// Changes to the preset for one joint; an absent field keeps the preset's value.
-#[derive(Debug, Clone, PartialEq, Default, Serialize, Deserialize)]
-#[serde(deny_unknown_fields)]
+#[derive(Debug, Clone, PartialEq, Default, Serialize)]
 pub struct ServoOverride {
-    #[serde(default, skip_serializing_if = "Option::is_none")]
+    #[serde(skip_serializing_if = "Option::is_none")]
     pub zero: Option<f64>,
-    #[serde(default, skip_serializing_if = "Option::is_none")]
+    #[serde(skip_serializing_if = "Option::is_none")]
     pub sign: Option<i8>,
-    #[serde(default, skip_serializing_if = "Option::is_none")]
+    #[serde(skip_serializing_if = "Option::is_none")]
     pub units_per_rad: Option<f64>,
-    #[serde(default, skip_serializing_if = "Option::is_none")]
+    #[serde(skip_serializing_if = "Option::is_none")]
     pub min: Option<u16>,
-    #[serde(default, skip_serializing_if = "Option::is_none")]
+    #[serde(skip_serializing_if = "Option::is_none")]
     pub max: Option<u16>,
 }
 
@@ -395,8 +357,7 @@ impl ServoOverride {
 }
 
 /// Per-joint servo overrides, by the names of [`crate::kinematics::ALL_JOINT_NAMES`].
-#[derive(Debug, Clone, PartialEq, Default, Serialize, Deserialize)]
-#[serde(deny_unknown_fields, default)]
+#[derive(Debug, Clone, PartialEq, Default, Serialize)]
 pub struct ServoJoints {
     #[serde(skip_serializing_if = "Option::is_none")]
     pub r_hip_roll: Option<ServoOverride>,
@@ -549,20 +510,6 @@ impl Default for Verify {
     }
 }
 
-/// `text` with control characters escaped (`\n` → `\\n`), so that a key or value quoted from
-/// the input keeps an error message on one line.
-fn one_line(text: &str) -> String {
-    let mut out = String::with_capacity(text.len());
-    for c in text.chars() {
-        if c.is_control() {
-            out.extend(c.escape_default());
-        } else {
-            out.push(c);
-        }
-    }
-    out
-}
-
 // The checks take the field's name as anything displayable, so that a name built with
 // `format_args!` costs nothing unless the check fails.
 
@@ -619,28 +566,17 @@ fn non_negative(field: impl std::fmt::Display, value: f64) -> Result<(), PlanErr
 impl Plan {
     /// Parses and validates a plan. Errors name the JSON path of the offending field.
     pub fn from_json(text: &str) -> Result<Plan, PlanError> {
-        let de = &mut serde_json::Deserializer::from_str(text);
-        let plan = Plan::deserialize(de).map_err(|e| {
-            let full = e.to_string();
-            // serde_json appends " at line L column C"; keep the message and the numbers apart.
-            let message = match full.rfind(" at line ") {
-                Some(i) => &full[..i],
-                None => &full,
-            };
-            PlanError::Json {
-                path: one_line(&json_path::error_path(text, &e, message)),
-                message: one_line(message),
-                line: e.line(),
-                column: e.column(),
-            }
-        })?;
+        let plan = read::plan(text)?;
         plan.validate()?;
         Ok(plan)
     }
 
     /// Pretty JSON of the plan, with every default written out.
     pub fn to_json(&self) -> String {
-        serde_json::to_string_pretty(self).expect("a plan always serialises")
+        // Not `expect`: its message would print the error with `Debug`, whose string escaping
+        // brings Unicode tables into the WebAssembly.
+        serde_json::to_string_pretty(self)
+            .unwrap_or_else(|e| unreachable!("a plan always serialises: {e}"))
     }
 
     /// Checks everything that can be checked before planning: format, numbers, footprints and

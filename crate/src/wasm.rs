@@ -23,7 +23,7 @@ use crate::error::PlanError;
 use crate::export::{Exports, File};
 use crate::footsteps::{self, Direction};
 use crate::frontier::{self, Bracket, Probe};
-use crate::plan::{ControllerKind, MAX_FOOTPRINTS, Plan};
+use crate::plan::{ControllerKind, MAX_FOOTPRINTS, Plan, by_name};
 use crate::scene::{self, Bounds, FIGURE_POINTS};
 use crate::support::sole_corners;
 use crate::table::{COLUMNS, JointTable};
@@ -72,7 +72,7 @@ pub fn generate_footprints(
     direction: &str,
 ) -> Result<JsValue, js_sys::Error> {
     // Read as the plan JSON reads a name, with its message.
-    let direction: Direction = serde_json::from_value(direction.into())
+    let direction = by_name(&Direction::ALL, Direction::name, direction)
         .map_err(|e| js_sys::Error::new(&format!("direction: {e}")))?;
     // The initial stance and at most one closing step come on top of the steps.
     let count = steps as usize + 3;
@@ -237,7 +237,7 @@ pub fn frontier_plan(
     single_support_s: f64,
 ) -> Result<String, js_sys::Error> {
     // Read as the plan JSON reads `controller.kind`, with its message.
-    let kind: ControllerKind = serde_json::from_value(controller.into())
+    let kind = by_name(&ControllerKind::ALL, ControllerKind::name, controller)
         .map_err(|e| js_sys::Error::new(&format!("controller: {e}")))?;
     let plan = Plan::from_json(plan_json).map_err(|e| plan_error(&e))?;
     plan.validate().map_err(|e| plan_error(&e))?;

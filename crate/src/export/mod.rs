@@ -149,7 +149,9 @@ pub fn result_json(walk: &Walk, table: &JointTable) -> String {
             rows: table.rows().collect(),
         },
     };
-    let mut s = serde_json::to_string_pretty(&result).expect("a result always serialises");
+    // Not `expect`, as in `Plan::to_json`.
+    let mut s = serde_json::to_string_pretty(&result)
+        .unwrap_or_else(|e| unreachable!("a result always serialises: {e}"));
     s.push('\n');
     s
 }

@@ -1,14 +1,18 @@
-//! The JSON path of a parse error (`PlanError::Json::path`) is the one `serde_path_to_error`
-//! gives when it wraps the deserializer, which is what the parser used before it named paths
-//! with its own scanner: random edits of plan texts (bytes cut, tokens spliced in, values
-//! replaced by values of another type, keys added and removed) give the same path, message,
-//! line and column from both.
+//! The plan reader against serde_json on random edits of plan texts (bytes cut, tokens spliced
+//! in, values replaced by values of another type, keys added and removed):
+//!
+//! - text that is not JSON: serde_json's syntax error is ours (message, line and column), or
+//!   ours comes earlier because the plan cannot take a value before it;
+//! - JSON: ours is refused with a wrong-value error (type, unknown field, …) whose path names a
+//!   value of the text, or read, and then the plan holds every member of the text, each with
+//!   the text's value.
 
 #![cfg(not(target_arch = "wasm32"))]
 
 use proptest::prelude::*;
 use proptest::test_runner::{Config, RngSeed};
 use serde_json::Value;
+use serde_json::error::Category;
 use zmpwalk::footsteps::{Footprint, Side};
 use zmpwalk::plan::{ServoOverride, ServoPreset};
 use zmpwalk::{Plan, PlanError};
@@ -32,68 +36,154 @@ fn config() -> Config {
     }
 }
 
-/// The path, message, line and column the reference (`serde_path_to_error` over the same
-/// serde_json deserializer) gives, or `None` when the text deserializes.
-fn reference(text: &str) -> Option<(String, String, usize, usize)> {
-    let de = &mut serde_json::Deserializer::from_str(text);
-    let e = serde_path_to_error::deserialize::<_, Plan>(de).err()?;
-    let path = e.path().to_string();
-    let inner = e.into_inner();
-    let full = inner.to_string();
-    let message = full[..full.rfind(" at line ").unwrap()].to_string();
-    Some((path, message, inner.line(), inner.column()))
+/// The messages of syntax errors, as serde_json words them.
+const SYNTAX: [&str; 17] = [
+    "EOF while parsing a value",
+    "EOF while parsing an object",
+    "EOF while parsing a list",
+    "EOF while parsing a string",
+    "expected value",
+    "expected ident",
+    "expected `:`",
+    "expected `,` or `}`",
+    "expected `,` or `]`",
+    "key must be a string",
+    "trailing comma",
+    "trailing characters",
+    "invalid number",
+    "invalid escape",
+    "lone leading surrogate in hex escape",
+    "unexpected end of hex escape",
+    "control character (\\u0000-\\u001F) found while parsing a string",
+];
+
+/// Byte offset of a 1-based line and column (in characters) of `text`.
+fn offset(text: &str, line: usize, column: usize) -> usize {
+    let start: usize = text
+        .split_inclusive('\n')
+        .take(line - 1)
+        .map(str::len)
+        .sum();
+    text[start..]
+        .char_indices()
+        .nth(column - 1)
+        .map_or(text.len(), |(i, _)| start + i)
 }
 
-/// `text` with control characters escaped, as error messages have them.
-fn one_line(text: &str) -> String {
-    text.chars()
-        .map(|c| {
-            if c.is_control() {
-                c.escape_default().to_string()
-            } else {
-                c.to_string()
-            }
-        })
-        .collect()
+/// The value at `path` (`robot.joint_limits_rad.knee[1]`, `.` for the root) of `v`, if any.
+fn lookup<'v>(v: &'v Value, path: &str) -> Option<&'v Value> {
+    if path == "." {
+        return Some(v);
+    }
+    let mut at = v;
+    for part in path.split('.') {
+        let (key, indices) = part.split_once('[').map_or((part, ""), |(k, i)| (k, i));
+        if !key.is_empty() {
+            at = at.get(key)?;
+        }
+        for i in indices.split('[').filter(|i| !i.is_empty()) {
+            at = at.get(i.trim_end_matches(']').parse::<usize>().ok()?)?;
+        }
+    }
+    Some(at)
 }
 
-/// Whether `path` may name an enum field: `side`, `kind` or `preset`, or the first element of
-/// a struct written as an array (the first field of `Footprint`, `Controller` and `Servo` is
-/// their enum).
-fn enum_field(path: &str) -> bool {
-    ["side", "kind", "preset", "[0]"]
-        .iter()
-        .any(|s| path.ends_with(s))
+/// No key of `v` has a `.`, `[` or `]`, so that a path names one value, or a control
+/// character, which a path has escaped.
+fn plain_keys(v: &Value) -> bool {
+    match v {
+        Value::Object(o) => o.iter().all(|(k, v)| {
+            !k.contains(['.', '[', ']']) && !k.contains(char::is_control) && plain_keys(v)
+        }),
+        Value::Array(a) => a.iter().all(plain_keys),
+        _ => true,
+    }
 }
 
-/// Both parsers agree on `text`.
+/// Every member of `given` is in `read` with an equal value (numbers as f64).
+fn contains(read: &Value, given: &Value) -> bool {
+    match (read, given) {
+        (Value::Object(r), Value::Object(g)) => g
+            .iter()
+            .all(|(k, v)| r.get(k).is_some_and(|r| contains(r, v)) || v.is_null()),
+        (Value::Array(r), Value::Array(g)) => {
+            r.len() == g.len() && r.iter().zip(g).all(|(r, g)| contains(r, g))
+        }
+        (Value::Number(r), Value::Number(g)) => r.as_f64() == g.as_f64(),
+        _ => read == given,
+    }
+}
+
+/// Our reader and serde_json agree on `text`.
 fn agree(text: &str) -> Result<(), TestCaseError> {
-    match (reference(text), Plan::from_json(text)) {
-        (Some((path, message, line, column)), Err(e @ PlanError::Json { .. })) => {
-            let mut want = PlanError::Json {
-                path: one_line(&path),
-                message: one_line(&message),
+    let ours = Plan::from_json(text);
+    match serde_json::from_str::<Value>(text) {
+        Err(want) => {
+            prop_assert!(
+                matches!(want.classify(), Category::Syntax | Category::Eof),
+                "{}",
+                want
+            );
+            let Err(PlanError::Json {
+                message,
                 line,
                 column,
+                ..
+            }) = ours
+            else {
+                return Err(TestCaseError::fail(format!(
+                    "{text:?}: {want}, ours {ours:?}"
+                )));
             };
-            // The one known difference: serde_json reads a unit enum also from an object
-            // (`"side": {"left": null}`). Inside such an object, which the scanner cannot tell
-            // from a struct, a key-position error is about `side.?` where the reference has
-            // `side`.
-            if let PlanError::Json { path: ours, .. } = &e
-                && enum_field(&path)
-                && *ours == format!("{}.?", one_line(&path))
-                && let PlanError::Json { path, .. } = &mut want
-            {
-                path.push_str(".?");
+            let full = want.to_string();
+            let want_message = &full[..full.rfind(" at line ").unwrap()];
+            let (at, want_at) = (
+                offset(text, line, column),
+                offset(text, want.line(), want.column().max(1)),
+            );
+            if SYNTAX.contains(&message.as_str()) {
+                // The same error, where serde_json has it or just before: serde_json gives
+                // some errors after the offending bytes (at most a `\uXXXX` escape), and one at
+                // the end of the text at the last byte read; it counts columns in bytes.
+                prop_assert_eq!(&message, want_message, "{:?}", text);
+                if want.classify() == Category::Syntax {
+                    prop_assert!(
+                        at <= want_at && want_at - at <= 6,
+                        "{:?}: {} at {}, serde_json at {}",
+                        text,
+                        message,
+                        at,
+                        want_at
+                    );
+                }
+            } else {
+                prop_assert!(at <= want_at, "{:?}: ours {} after {}", text, message, full);
             }
-            prop_assert_eq!(e, want, "text: {:?}", text);
         }
-        (None, Err(e @ PlanError::Json { .. })) => {
-            prop_assert!(false, "only ours refused {:?}: {}", text, e)
-        }
-        (Some(want), other) => prop_assert!(false, "{:?}: want {:?}, got {:?}", text, want, other),
-        (None, _) => {}
+        Ok(given) => match ours {
+            Err(PlanError::Json { path, message, .. }) => {
+                prop_assert!(
+                    !SYNTAX.contains(&message.as_str()),
+                    "{:?}: {}",
+                    text,
+                    message
+                );
+                // Not checked when a key makes the path ambiguous.
+                prop_assert!(
+                    lookup(&given, &path).is_some() || !plain_keys(&given),
+                    "{:?}: {} names no value: {}",
+                    text,
+                    path,
+                    message
+                );
+            }
+            Ok(plan) => {
+                let read: Value = serde_json::from_str(&plan.to_json()).unwrap();
+                prop_assert!(contains(&read, &given), "{:?} read as {}", text, read);
+            }
+            // Read, then refused by validation.
+            Err(_) => {}
+        },
     }
     Ok(())
 }
@@ -271,7 +361,7 @@ fn apply(v: &mut Value, edit: &Edit) {
 proptest! {
     #![proptest_config(config())]
     #[test]
-    fn spliced_texts_give_the_reference_path(
+    fn spliced_texts_agree_with_serde_json(
         seed in 0usize..6,
         edits in prop::collection::vec((0usize..4, any::<usize>(), 0usize..12, 0..TOKENS.len()), 1..4),
     ) {
@@ -293,7 +383,7 @@ proptest! {
     }
 
     #[test]
-    fn edited_values_give_the_reference_path(
+    fn edited_values_agree_with_serde_json(
         seed in 0usize..6,
         edits in prop::collection::vec(arb_edit(), 1..3),
         pretty in any::<bool>(),
