@@ -8,6 +8,7 @@ use crate::error::PlanError;
 use crate::footsteps::{self, Direction, Footprint, Side, StepTiming};
 use serde::Serialize;
 
+mod decimal;
 mod read;
 pub(crate) use read::by_name;
 

@@ -15,6 +15,7 @@
 //! It takes the place of serde's derived `Deserialize` and serde_json's parser, whose code for
 //! the plan's types weighed on the page's WebAssembly (README, Performance).
 
+use super::decimal;
 use super::{
     Controller, Export, ExportFormat, JointLimits, Masses, Plan, Robot, Servo, ServoJoints,
     ServoOverride, Timing, Verify,
@@ -479,10 +480,11 @@ impl Read for f64 {
     #[inline(never)]
     fn read(r: &mut Reader<'_>) -> Result<f64, PlanError> {
         let (text, _, at) = r.number("a number")?;
-        // The text is a JSON number, which Rust's grammar includes.
-        match text.parse::<f64>() {
-            Ok(v) if v.is_finite() => Ok(v),
-            _ => Err(r.error(at, "number out of range")),
+        let v = decimal::parse(text);
+        if v.is_finite() {
+            Ok(v)
+        } else {
+            Err(r.error(at, "number out of range"))
         }
     }
 }
