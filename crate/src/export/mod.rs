@@ -92,10 +92,10 @@ impl<'a> Exports<'a> {
 fn push_number(out: &mut String, v: f64) {
     let start = out.len();
     write!(out, "{v:.9}").expect("writing to a String cannot fail");
-    if out[start..]
-        .trim_start_matches('-')
-        .bytes()
-        .all(|b| b == b'0' || b == b'.')
+    // Bytes, not a `str` slice (as in the plan reader's `Reader::error`).
+    if out.as_bytes()[start..]
+        .iter()
+        .all(|&b| matches!(b, b'-' | b'0' | b'.'))
     {
         out.truncate(start);
         out.push_str("0.000000000");

@@ -21,21 +21,24 @@ const MAX_DIGITS: usize = 800;
 
 /// The value of a JSON number (`-?(0|[1-9][0-9]*)(\.[0-9]+)?([eE][+-]?[0-9]+)?`, checked by
 /// the caller), rounded to the nearest `f64`; ±infinity beyond `f64::MAX`.
-pub(super) fn parse(text: &str) -> f64 {
-    let (negative, body) = match text.strip_prefix('-') {
-        Some(rest) => (true, rest),
-        None => (false, text),
+pub(super) fn parse(text: &[u8]) -> f64 {
+    let (negative, body) = match text.split_first() {
+        Some((b'-', rest)) => (true, rest),
+        _ => (false, text),
     };
-    let (mantissa, exponent) = match body.find(['e', 'E']) {
+    let (mantissa, exponent) = match body.iter().position(|&b| b == b'e' || b == b'E') {
         Some(i) => (&body[..i], &body[i + 1..]),
-        None => (body, ""),
+        None => (body, &[][..]),
     };
-    let (int, frac) = mantissa.split_once('.').unwrap_or((mantissa, ""));
+    let (int, frac) = match mantissa.iter().position(|&b| b == b'.') {
+        Some(i) => (&mantissa[..i], &mantissa[i + 1..]),
+        None => (mantissa, &[][..]),
+    };
     // The value is digits · 10^e; leading zeros do not count.
     let mut e = exponent_value(exponent) - frac.len() as i64;
     let mut digits: Vec<u8> = Vec::new();
     let mut sticky = false;
-    for b in int.bytes().chain(frac.bytes()) {
+    for &b in int.iter().chain(frac) {
         if digits.is_empty() && b == b'0' {
             continue;
         }
@@ -55,15 +58,15 @@ pub(super) fn parse(text: &str) -> f64 {
 }
 
 /// The exponent after `e` (`[+-]?[0-9]+`), saturated far beyond any `f64`.
-fn exponent_value(text: &str) -> i64 {
-    let (sign, digits) = match text.as_bytes().first() {
-        Some(b'-') => (-1, &text[1..]),
-        Some(b'+') => (1, &text[1..]),
+fn exponent_value(text: &[u8]) -> i64 {
+    let (sign, digits) = match text.split_first() {
+        Some((b'-', digits)) => (-1, digits),
+        Some((b'+', digits)) => (1, digits),
         _ => (1, text),
     };
     let value = digits
-        .bytes()
-        .fold(0i64, |v, d| (v * 10 + i64::from(d - b'0')).min(1_000_000));
+        .iter()
+        .fold(0i64, |v, &d| (v * 10 + i64::from(d - b'0')).min(1_000_000));
     sign * value
 }
 
@@ -255,7 +258,7 @@ mod tests {
     /// Both parsers give the same bits for `text`.
     fn agree(text: &str) -> Result<(), TestCaseError> {
         let want: f64 = text.parse().unwrap();
-        prop_assert_eq!(parse(text).to_bits(), want.to_bits(), "{}", text);
+        prop_assert_eq!(parse(text.as_bytes()).to_bits(), want.to_bits(), "{}", text);
         Ok(())
     }
 
@@ -347,7 +350,7 @@ mod tests {
             "1e-99999999999999999999",
         ] {
             let want: f64 = text.parse().unwrap();
-            assert_eq!(parse(text).to_bits(), want.to_bits(), "{text}");
+            assert_eq!(parse(text.as_bytes()).to_bits(), want.to_bits(), "{text}");
         }
     }
 
@@ -355,10 +358,10 @@ mod tests {
     fn long_digit_strings_keep_a_sticky_digit() {
         // 1 + 2^-53 (halfway between 1 and the next double) then more digits: above halfway.
         let half = "1.00000000000000011102230246251565404236316680908203125";
-        assert_eq!(parse(half), 1.0);
+        assert_eq!(parse(half.as_bytes()), 1.0);
         let above = format!("{half}{}1", "0".repeat(900));
-        assert_eq!(parse(&above), 1.0 + f64::EPSILON);
+        assert_eq!(parse(above.as_bytes()), 1.0 + f64::EPSILON);
         let long = format!("0.{}1e5", "0".repeat(1200));
-        assert_eq!(parse(&long), long.parse::<f64>().unwrap());
+        assert_eq!(parse(long.as_bytes()), long.parse::<f64>().unwrap());
     }
 }

@@ -72,8 +72,13 @@ impl<'a> Reader<'a> {
     #[cold]
     #[inline(never)]
     fn error(&self, at: usize, message: &str) -> PlanError {
-        let before = &self.text[..at];
-        let line_start = before.rfind('\n').map_or(0, |i| i + 1);
+        // Bytes, not `str` slices: a slice's panic message would bring `char`'s `Debug` and
+        // its Unicode tables into the WebAssembly.
+        let before = &self.text.as_bytes()[..at];
+        let line_start = before
+            .iter()
+            .rposition(|&b| b == b'\n')
+            .map_or(0, |i| i + 1);
         let mut path = String::new();
         for segment in &self.path {
             match segment {
@@ -96,8 +101,13 @@ impl<'a> Reader<'a> {
         PlanError::Json {
             path: one_line(&path),
             message: one_line(message),
-            line: before.matches('\n').count() + 1,
-            column: before[line_start..].chars().count() + 1,
+            line: before.iter().filter(|&&b| b == b'\n').count() + 1,
+            // Characters: every byte but UTF-8 continuation bytes.
+            column: before[line_start..]
+                .iter()
+                .filter(|&&b| b & 0xC0 != 0x80)
+                .count()
+                + 1,
         }
     }
 
@@ -127,7 +137,7 @@ impl<'a> Reader<'a> {
     fn found(&mut self) -> Result<String, PlanError> {
         Ok(match self.value_start()? {
             b'"' => format!("string \"{}\"", self.string_literal()?),
-            b'-' | b'0'..=b'9' => format!("number {}", self.number_literal()?.0),
+            b'-' | b'0'..=b'9' => format!("number {}", ascii(self.number_literal()?.0)),
             b't' => self.literal("true")?.to_string(),
             b'f' => self.literal("false")?.to_string(),
             b'n' => self.literal("null")?.to_string(),
@@ -161,7 +171,7 @@ impl<'a> Reader<'a> {
 
     /// A number literal at the current byte, `-?(0|[1-9][0-9]*)(\.[0-9]+)?([eE][+-]?[0-9]+)?`:
     /// its text and whether it is an integer (no fraction, no exponent).
-    fn number_literal(&mut self) -> Result<(&'a str, bool), PlanError> {
+    fn number_literal(&mut self) -> Result<(&'a [u8], bool), PlanError> {
         let start = self.pos;
         let digits = |r: &mut Self| -> Result<(), PlanError> {
             match r.peek() {
@@ -200,12 +210,12 @@ impl<'a> Reader<'a> {
             digits(self)?;
             integer = false;
         }
-        let text: &'a str = self.text;
+        let text: &'a [u8] = self.text.as_bytes();
         Ok((&text[start..self.pos], integer))
     }
 
     /// A number where `expected` is due: its text, whether it is an integer, and where it is.
-    fn number(&mut self, expected: &str) -> Result<(&'a str, bool, usize), PlanError> {
+    fn number(&mut self, expected: &str) -> Result<(&'a [u8], bool, usize), PlanError> {
         match self.value_start()? {
             b'-' | b'0'..=b'9' => {
                 let at = self.pos;
@@ -228,8 +238,10 @@ impl<'a> Reader<'a> {
                 }
                 self.pos += 1;
             }
-            // The run ends at an ASCII byte, so at a character boundary.
-            out.push_str(&self.text[run..self.pos]);
+            // The run ends at an ASCII byte, so at a character boundary (lossy never loses).
+            out.push_str(&String::from_utf8_lossy(
+                &self.text.as_bytes()[run..self.pos],
+            ));
             match self.peek() {
                 Some(b'"') => {
                     self.pos += 1;
@@ -272,9 +284,9 @@ impl<'a> Reader<'a> {
                 let at = self.pos - 2;
                 let first = self.hex4()?;
                 let code = match first {
-                    0xD800..=0xDBFF if !self.text[self.pos..].starts_with("\\u") => {
-                        let rest = &self.text[self.pos..];
-                        return if rest.is_empty() || rest == "\\" {
+                    0xD800..=0xDBFF if !self.text.as_bytes()[self.pos..].starts_with(b"\\u") => {
+                        let rest = &self.text.as_bytes()[self.pos..];
+                        return if rest.is_empty() || rest == b"\\" {
                             Err(self.error(self.text.len(), "EOF while parsing a string"))
                         } else {
                             Err(self.error(at, "unexpected end of hex escape"))
@@ -497,10 +509,10 @@ macro_rules! read_integer {
             fn read(r: &mut Reader<'_>) -> Result<$t, PlanError> {
                 let expected = concat!("an integer (", stringify!($t), ")");
                 let (text, integer, at) = r.number(expected)?;
-                match text.parse::<$t>() {
-                    Ok(v) if integer => Ok(v),
-                    _ if integer => Err(r.error(at, &format!("invalid value: {text}, expected {expected}"))),
-                    _ => Err(r.error(at, &format!("invalid type: number {text}, expected {expected}"))),
+                match integer.then(|| integer_value(text)).flatten().map(<$t>::try_from) {
+                    Some(Ok(v)) => Ok(v),
+                    _ if integer => Err(r.error(at, &format!("invalid value: {}, expected {expected}", ascii(text)))),
+                    _ => Err(r.error(at, &format!("invalid type: number {}, expected {expected}", ascii(text)))),
                 }
             }
         }
@@ -508,6 +520,23 @@ macro_rules! read_integer {
 }
 
 read_integer!(i8, u16, u32, u64);
+
+/// The value of an integer literal (`-?[0-9]+`), `None` beyond `i128`.
+fn integer_value(text: &[u8]) -> Option<i128> {
+    let (negative, digits) = match text.split_first() {
+        Some((b'-', digits)) => (true, digits),
+        _ => (false, text),
+    };
+    let magnitude = digits.iter().try_fold(0i128, |v, &d| {
+        v.checked_mul(10)?.checked_add(i128::from(d - b'0'))
+    })?;
+    Some(if negative { -magnitude } else { magnitude })
+}
+
+/// An ASCII literal as text.
+fn ascii(text: &[u8]) -> String {
+    text.iter().map(|&b| char::from(b)).collect()
+}
 
 impl Read for bool {
     fn read(r: &mut Reader<'_>) -> Result<bool, PlanError> {
