@@ -32,6 +32,11 @@ use crate::walk::{self, Metrics, Walk};
 use serde::Serialize;
 use wasm_bindgen::prelude::*;
 
+/// The module's allocator: talc, which is 7 KB smaller in the `.wasm` than the standard
+/// library's dlmalloc, and as fast for the page's plans (README, Performance).
+#[global_allocator]
+static ALLOCATOR: talc::wasm::WasmDynamicTalc = talc::wasm::new_wasm_dynamic_allocator();
+
 /// Values per row of `support_polygons()`: start, end, vertex count and 8 vertices.
 const POLYGON_STRIDE: usize = 3 + 2 * 8;
 /// Values per row of `multibody()`: multi-mass ZMP x, y and its support margin.
