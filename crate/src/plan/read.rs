@@ -25,23 +25,27 @@ use crate::footsteps::{Footprint, Side};
 use crate::plan::{ControllerKind, ServoPreset};
 
 /// Reads a whole plan: one object and nothing after it but whitespace.
-pub(super) fn plan(text: &str) -> Result<Plan, PlanError> {
+pub(super) fn plan(text: &str) -> std::result::Result<Plan, PlanError> {
     let mut r = Reader {
         text,
         pos: 0,
         path: Vec::new(),
     };
-    let plan = Plan::read(&mut r)?;
+    let plan = Plan::read(&mut r).map_err(|e| *e)?;
     r.skip_whitespace();
     if r.pos < text.len() {
-        return Err(r.error(r.pos, "trailing characters"));
+        return Err(*r.error(r.pos, "trailing characters"));
     }
     Ok(plan)
 }
 
+/// The reader's results: its error is boxed, so that passing it up (`?`) moves a pointer, not
+/// the whole [`PlanError`] (as serde_json's `Error` does).
+type Result<T> = std::result::Result<T, Box<PlanError>>;
+
 /// A value the reader can fill from JSON.
 pub(crate) trait Read: Sized {
-    fn read(r: &mut Reader<'_>) -> Result<Self, PlanError>;
+    fn read(r: &mut Reader<'_>) -> Result<Self>;
 }
 
 /// One step of the path to the value being read.
@@ -71,7 +75,7 @@ impl<'a> Reader<'a> {
     /// A [`PlanError::Json`] at byte `at` about the value at the current path.
     #[cold]
     #[inline(never)]
-    fn error(&self, at: usize, message: &str) -> PlanError {
+    fn error(&self, at: usize, message: &str) -> Box<PlanError> {
         // Bytes, not `str` slices: a slice's panic message would bring `char`'s `Debug` and
         // its Unicode tables into the WebAssembly.
         let before = &self.text.as_bytes()[..at];
@@ -98,7 +102,7 @@ impl<'a> Reader<'a> {
         if path.is_empty() {
             path.push('.');
         }
-        PlanError::Json {
+        Box::new(PlanError::Json {
             path: one_line(&path),
             message: one_line(message),
             line: before.iter().filter(|&&b| b == b'\n').count() + 1,
@@ -108,11 +112,11 @@ impl<'a> Reader<'a> {
                 .filter(|&&b| b & 0xC0 != 0x80)
                 .count()
                 + 1,
-        }
+        })
     }
 
     /// Skips whitespace to the next value; the end of the text is an error.
-    fn value_start(&mut self) -> Result<u8, PlanError> {
+    fn value_start(&mut self) -> Result<u8> {
         self.skip_whitespace();
         match self.peek() {
             Some(b) => Ok(b),
@@ -124,7 +128,7 @@ impl<'a> Reader<'a> {
     /// reading the value.
     #[cold]
     #[inline(never)]
-    fn invalid_type(&mut self, expected: &str) -> PlanError {
+    fn invalid_type(&mut self, expected: &str) -> Box<PlanError> {
         let at = self.pos;
         let found = match self.found() {
             Ok(found) => found,
@@ -134,7 +138,7 @@ impl<'a> Reader<'a> {
     }
 
     /// What the value here is, for [`Reader::invalid_type`].
-    fn found(&mut self) -> Result<String, PlanError> {
+    fn found(&mut self) -> Result<String> {
         Ok(match self.value_start()? {
             b'"' => format!("string \"{}\"", self.string_literal()?),
             b'-' | b'0'..=b'9' => format!("number {}", ascii(self.number_literal()?.0)),
@@ -148,7 +152,7 @@ impl<'a> Reader<'a> {
     }
 
     /// `word` (`true`, `false` or `null`) at the current byte.
-    fn literal(&mut self, word: &'static str) -> Result<&'static str, PlanError> {
+    fn literal(&mut self, word: &'static str) -> Result<&'static str> {
         for &b in word.as_bytes() {
             match self.peek() {
                 Some(c) if c == b => self.pos += 1,
@@ -160,7 +164,7 @@ impl<'a> Reader<'a> {
     }
 
     /// Whether the next value is `null` (then read).
-    fn null(&mut self) -> Result<bool, PlanError> {
+    fn null(&mut self) -> Result<bool> {
         if self.value_start()? == b'n' {
             self.literal("null")?;
             Ok(true)
@@ -171,9 +175,9 @@ impl<'a> Reader<'a> {
 
     /// A number literal at the current byte, `-?(0|[1-9][0-9]*)(\.[0-9]+)?([eE][+-]?[0-9]+)?`:
     /// its text and whether it is an integer (no fraction, no exponent).
-    fn number_literal(&mut self) -> Result<(&'a [u8], bool), PlanError> {
+    fn number_literal(&mut self) -> Result<(&'a [u8], bool)> {
         let start = self.pos;
-        let digits = |r: &mut Self| -> Result<(), PlanError> {
+        let digits = |r: &mut Self| -> Result<()> {
             match r.peek() {
                 Some(b'0'..=b'9') => {}
                 Some(_) => return Err(r.error(r.pos, "invalid number")),
@@ -215,7 +219,7 @@ impl<'a> Reader<'a> {
     }
 
     /// A number where `expected` is due: its text, whether it is an integer, and where it is.
-    fn number(&mut self, expected: &str) -> Result<(&'a [u8], bool, usize), PlanError> {
+    fn number(&mut self, expected: &str) -> Result<(&'a [u8], bool, usize)> {
         match self.value_start()? {
             b'-' | b'0'..=b'9' => {
                 let at = self.pos;
@@ -227,7 +231,7 @@ impl<'a> Reader<'a> {
     }
 
     /// A string literal at the current byte (`"`), its escapes decoded.
-    fn string_literal(&mut self) -> Result<String, PlanError> {
+    fn string_literal(&mut self) -> Result<String> {
         self.pos += 1;
         let mut out = String::new();
         loop {
@@ -264,7 +268,7 @@ impl<'a> Reader<'a> {
     }
 
     /// The character of the escape after a `\`.
-    fn escape(&mut self) -> Result<char, PlanError> {
+    fn escape(&mut self) -> Result<char> {
         let Some(b) = self.peek() else {
             return Err(self.error(self.pos, "EOF while parsing a string"));
         };
@@ -313,7 +317,7 @@ impl<'a> Reader<'a> {
     }
 
     /// Four hex digits of a `\u` escape.
-    fn hex4(&mut self) -> Result<u32, PlanError> {
+    fn hex4(&mut self) -> Result<u32> {
         let Some(digits) = self.text.as_bytes().get(self.pos..self.pos + 4) else {
             return Err(self.error(self.text.len(), "EOF while parsing a string"));
         };
@@ -329,7 +333,7 @@ impl<'a> Reader<'a> {
     }
 
     /// A string where `expected` is due, and where it starts.
-    fn string(&mut self, expected: &str) -> Result<(String, usize), PlanError> {
+    fn string(&mut self, expected: &str) -> Result<(String, usize)> {
         match self.value_start()? {
             b'"' => {
                 let at = self.pos;
@@ -344,8 +348,8 @@ impl<'a> Reader<'a> {
     fn object(
         &mut self,
         fields: &[&'static str],
-        member: &mut dyn FnMut(&mut Self, &'static str) -> Result<(), PlanError>,
-    ) -> Result<(), PlanError> {
+        member: &mut dyn FnMut(&mut Self, &'static str) -> Result<()>,
+    ) -> Result<()> {
         if self.value_start()? != b'{' {
             return Err(self.invalid_type("an object"));
         }
@@ -406,8 +410,8 @@ impl<'a> Reader<'a> {
     fn array(
         &mut self,
         expected: &str,
-        element: &mut dyn FnMut(&mut Self, usize) -> Result<(), PlanError>,
-    ) -> Result<usize, PlanError> {
+        element: &mut dyn FnMut(&mut Self, usize) -> Result<()>,
+    ) -> Result<usize> {
         if self.value_start()? != b'[' {
             return Err(self.invalid_type(expected));
         }
@@ -446,7 +450,7 @@ impl<'a> Reader<'a> {
 
     /// The value of a required member of the object just read, which is missing when `None`
     /// (an error at the object's `}`).
-    fn required<T>(&self, value: Option<T>, field: &str) -> Result<T, PlanError> {
+    fn required<T>(&self, value: Option<T>, field: &str) -> Result<T> {
         match value {
             Some(v) => Ok(v),
             None => Err(self.error(self.pos - 1, &format!("missing field `{field}`"))),
@@ -454,7 +458,7 @@ impl<'a> Reader<'a> {
     }
 
     /// A string naming one of `values` (by `name`).
-    fn name<T: Copy>(&mut self, values: &[T], name: fn(T) -> &'static str) -> Result<T, PlanError> {
+    fn name<T: Copy>(&mut self, values: &[T], name: fn(T) -> &'static str) -> Result<T> {
         let (s, at) = self.string("a string")?;
         by_name(values, name, &s).map_err(|message| self.error(at, &message))
     }
@@ -466,7 +470,7 @@ pub(crate) fn by_name<T: Copy>(
     values: &[T],
     name: fn(T) -> &'static str,
     s: &str,
-) -> Result<T, String> {
+) -> std::result::Result<T, String> {
     match values.iter().find(|v| name(**v) == s) {
         Some(v) => Ok(*v),
         None => {
@@ -490,7 +494,7 @@ fn names(names: &[&str]) -> String {
 
 impl Read for f64 {
     #[inline(never)]
-    fn read(r: &mut Reader<'_>) -> Result<f64, PlanError> {
+    fn read(r: &mut Reader<'_>) -> Result<f64> {
         let (text, _, at) = r.number("a number")?;
         let v = decimal::parse(text);
         if v.is_finite() {
@@ -506,7 +510,7 @@ macro_rules! read_integer {
     ($($t:ty),*) => {$(
         impl Read for $t {
             #[inline(never)]
-            fn read(r: &mut Reader<'_>) -> Result<$t, PlanError> {
+            fn read(r: &mut Reader<'_>) -> Result<$t> {
                 let expected = concat!("an integer (", stringify!($t), ")");
                 let (text, integer, at) = r.number(expected)?;
                 match integer.then(|| integer_value(text)).flatten().map(<$t>::try_from) {
@@ -539,7 +543,7 @@ fn ascii(text: &[u8]) -> String {
 }
 
 impl Read for bool {
-    fn read(r: &mut Reader<'_>) -> Result<bool, PlanError> {
+    fn read(r: &mut Reader<'_>) -> Result<bool> {
         match r.value_start()? {
             b't' => r.literal("true").map(|_| true),
             b'f' => r.literal("false").map(|_| false),
@@ -549,7 +553,7 @@ impl Read for bool {
 }
 
 impl Read for String {
-    fn read(r: &mut Reader<'_>) -> Result<String, PlanError> {
+    fn read(r: &mut Reader<'_>) -> Result<String> {
         r.string("a string").map(|(s, _)| s)
     }
 }
@@ -557,7 +561,7 @@ impl Read for String {
 /// `null` is `None`.
 impl<T: Read> Read for Option<T> {
     #[inline(never)]
-    fn read(r: &mut Reader<'_>) -> Result<Option<T>, PlanError> {
+    fn read(r: &mut Reader<'_>) -> Result<Option<T>> {
         if r.null()? {
             Ok(None)
         } else {
@@ -567,7 +571,7 @@ impl<T: Read> Read for Option<T> {
 }
 
 impl<T: Read> Read for Vec<T> {
-    fn read(r: &mut Reader<'_>) -> Result<Vec<T>, PlanError> {
+    fn read(r: &mut Reader<'_>) -> Result<Vec<T>> {
         let mut out = Vec::new();
         r.array("an array", &mut |r, _| {
             out.push(T::read(r)?);
@@ -580,7 +584,7 @@ impl<T: Read> Read for Vec<T> {
 /// A `[lower, upper]` pair.
 impl Read for [f64; 2] {
     #[inline(never)]
-    fn read(r: &mut Reader<'_>) -> Result<[f64; 2], PlanError> {
+    fn read(r: &mut Reader<'_>) -> Result<[f64; 2]> {
         const EXPECTED: &str = "an array of 2 numbers";
         let mut out = [0.0; 2];
         let count = r.array(EXPECTED, &mut |r, i| match out.get_mut(i) {
@@ -607,7 +611,7 @@ impl Read for [f64; 2] {
 macro_rules! read_name {
     ($($t:ty),*) => {$(
         impl Read for $t {
-            fn read(r: &mut Reader<'_>) -> Result<$t, PlanError> {
+            fn read(r: &mut Reader<'_>) -> Result<$t> {
                 r.name(&<$t>::ALL, <$t>::name)
             }
         }
@@ -618,7 +622,7 @@ read_name!(Side, ControllerKind, ServoPreset);
 
 /// `q15`, `q0` … `q14` or `servo`, with [`ExportFormat`]'s message for another string.
 impl Read for ExportFormat {
-    fn read(r: &mut Reader<'_>) -> Result<ExportFormat, PlanError> {
+    fn read(r: &mut Reader<'_>) -> Result<ExportFormat> {
         let (s, at) = r.string("a string")?;
         s.parse().map_err(|message: String| r.error(at, &message))
     }
@@ -628,7 +632,7 @@ impl Read for ExportFormat {
 macro_rules! read_struct {
     ($($t:ident { $($field:ident),* $(,)? })*) => {$(
         impl Read for $t {
-            fn read(r: &mut Reader<'_>) -> Result<$t, PlanError> {
+            fn read(r: &mut Reader<'_>) -> Result<$t> {
                 let mut value = $t::default();
                 r.object(&[$(stringify!($field)),*], &mut |r, name| {
                     $(if name == stringify!($field) {
@@ -667,7 +671,7 @@ read_struct! {
 
 /// A footprint: `side`, `x_m` and `y_m` are required (a footprint has no default place).
 impl Read for Footprint {
-    fn read(r: &mut Reader<'_>) -> Result<Footprint, PlanError> {
+    fn read(r: &mut Reader<'_>) -> Result<Footprint> {
         let (mut side, mut x_m, mut y_m) = (None, None, None);
         let (mut single_support_s, mut double_support_s) = (None, None);
         r.object(
