@@ -29,6 +29,11 @@ fn number(obj: &JsValue, key: &str) -> f64 {
         .unwrap_or_else(|| panic!("{key} is not a number"))
 }
 
+/// The strings of a JS array of strings.
+fn strings(array: js_sys::Array) -> Vec<String> {
+    array.iter().filter_map(|v| v.as_string()).collect()
+}
+
 fn default_walk() -> PlannedWalk {
     wasm::plan_walk(&wasm::default_plan_json()).unwrap()
 }
@@ -59,7 +64,7 @@ fn table_is_the_core_joint_table_bit_for_bit() {
     let data = planned.table();
     assert_eq!(data.len(), table.len() * WIDTH);
     assert_eq!(data, table.data);
-    assert_eq!(wasm::table_columns(), COLUMNS.map(String::from).to_vec());
+    assert_eq!(strings(wasm::table_columns()), COLUMNS);
     // Row-major: row k starts with t = k · export_period.
     for (k, row) in data.chunks_exact(WIDTH).enumerate().step_by(50) {
         assert!(
@@ -98,10 +103,7 @@ fn figure_margins_phases_and_polygons_have_their_documented_layout() {
     let planned = default_walk();
     let rows = walk.metrics.export_samples;
     let figure = planned.figure();
-    assert_eq!(
-        wasm::figure_points(),
-        FIGURE_POINTS.map(String::from).to_vec()
-    );
+    assert_eq!(strings(wasm::figure_points()), FIGURE_POINTS);
     assert_eq!(figure.len(), rows * 3 * FIGURE_POINTS.len());
     assert_eq!(figure, scene::figure_rows(&walk));
     let indices: Vec<usize> = walk.export_indices().collect();
@@ -135,8 +137,8 @@ fn export_files_are_the_cli_bytes() {
     let table = JointTable::new(&walk);
     let exports = Exports::new(&walk, &table).unwrap();
     let planned = default_walk();
-    let names = wasm::export_file_names();
-    assert_eq!(names.len(), File::ALL.len());
+    let names = strings(wasm::export_file_names());
+    assert_eq!(names, File::ALL.map(File::name));
     for (name, file) in names.iter().zip(File::ALL) {
         assert_eq!(planned.export_file(name).unwrap(), exports.file(file));
     }

@@ -61,6 +61,11 @@ fn to_js<T: Serialize>(value: &T) -> Result<JsValue, js_sys::Error> {
     js_sys::JSON::parse(&json).map_err(JsCast::unchecked_into)
 }
 
+/// A JS array of the names (one conversion for the name lists below).
+fn strings(names: &[&str]) -> js_sys::Array {
+    names.iter().map(|n| JsValue::from_str(n)).collect()
+}
+
 /// The default plan (8 forward steps of 5 cm and a closing step) as pretty JSON.
 #[wasm_bindgen]
 pub fn default_plan_json() -> String {
@@ -99,11 +104,13 @@ pub fn generate_footprints(
 /// per footprint, counter-clockwise from the back right one.
 #[wasm_bindgen]
 pub fn sole_rectangles(centres: &[f64], foot_length_m: f64, foot_width_m: f64) -> Vec<f64> {
-    centres
-        .chunks_exact(2)
-        .flat_map(|c| sole_corners([c[0], c[1]], foot_length_m, foot_width_m))
-        .flatten()
-        .collect()
+    let mut out = Vec::with_capacity(4 * centres.len());
+    for c in centres.chunks_exact(2) {
+        for corner in sole_corners([c[0], c[1]], foot_length_m, foot_width_m) {
+            out.extend(corner);
+        }
+    }
+    out
 }
 
 /// A round axis over `[lo, hi]` with at most `max_ticks` steps: `[min, max, step]`.
@@ -115,20 +122,20 @@ pub fn nice_axis(lo: f64, hi: f64, max_ticks: u32) -> Vec<f64> {
 
 /// Column names of `table()`, as in `joints.csv`.
 #[wasm_bindgen]
-pub fn table_columns() -> Vec<String> {
-    COLUMNS.iter().map(|c| c.to_string()).collect()
+pub fn table_columns() -> js_sys::Array {
+    strings(&COLUMNS)
 }
 
 /// Point names of `figure()`; each point is three values `x, y, z` \[m\].
 #[wasm_bindgen]
-pub fn figure_points() -> Vec<String> {
-    FIGURE_POINTS.iter().map(|c| c.to_string()).collect()
+pub fn figure_points() -> js_sys::Array {
+    strings(&FIGURE_POINTS)
 }
 
 /// Names of the files `export_file` writes, as the CLI writes them.
 #[wasm_bindgen]
-pub fn export_file_names() -> Vec<String> {
-    File::ALL.iter().map(|f| f.name().to_string()).collect()
+pub fn export_file_names() -> js_sys::Array {
+    strings(&File::ALL.map(File::name))
 }
 
 /// Parses, validates and plans a walk from plan JSON (format `zmpwalk-plan/1`).
