@@ -17,7 +17,7 @@
 //! sees no future reference: the ZMP lags the zigzag (the paper's known weakness).
 
 use super::riccati;
-use super::{CartTable, ComAxis, GRAVITY_M_S2, Gains};
+use super::{CartTable, ComAxis, GRAVITY_M_S2, Gains, mul_columns};
 use crate::error::PlanError;
 use nalgebra::{Matrix4, Matrix6, RowVector3, Vector4};
 
@@ -33,9 +33,11 @@ pub struct LqServo {
     pub riccati_residual: f64,
     /// Continuous closed-loop matrix `Acl` (for the stability check).
     pub closed_loop: Matrix4<f64>,
-    phi: Matrix4<f64>,
-    gamma0: Vector4<f64>,
-    gamma1: Vector4<f64>,
+    /// The exact discretisation `z_{k+1} = Φ z_k + Γ₀ (r_k − r₀) + Γ₁ ṙ_k`, Φ by columns (for
+    /// [`mul_columns`]).
+    phi: [[f64; 4]; 4],
+    gamma0: [f64; 4],
+    gamma1: [f64; 4],
 }
 
 impl LqServo {
@@ -82,9 +84,9 @@ impl LqServo {
             k2,
             riccati_residual: sol.residual,
             closed_loop: acl,
-            phi: e.fixed_view::<4, 4>(0, 0).into_owned(),
-            gamma0: e.fixed_view::<4, 1>(0, 4).into_owned(),
-            gamma1: e.fixed_view::<4, 1>(0, 5).into_owned(),
+            phi: e.fixed_view::<4, 4>(0, 0).into_owned().into(),
+            gamma0: e.fixed_view::<4, 1>(0, 4).into_owned().into(),
+            gamma1: e.fixed_view::<4, 1>(0, 5).into_owned().into(),
         })
     }
 
@@ -103,7 +105,8 @@ impl LqServo {
         let mut out = ComAxis::with_len(n);
         let x0 = reference[0];
         let dt = self.model.dt_s;
-        let mut z = Vector4::zeros();
+        let (gamma0, gamma1) = (&self.gamma0, &self.gamma1);
+        let mut z = [0.0; 4];
         for k in 0..n {
             out.com[k] = x0 + z[0];
             out.comd[k] = z[1];
@@ -112,7 +115,9 @@ impl LqServo {
             if k + 1 < n {
                 let r = reference[k] - x0;
                 let slope = (reference[k + 1] - reference[k]) / dt;
-                z = self.phi * z + self.gamma0 * r + self.gamma1 * slope;
+                let phi_z = mul_columns(&self.phi, &z);
+                let next = |i: usize| phi_z[i] + gamma0[i] * r + gamma1[i] * slope;
+                z = [next(0), next(1), next(2), next(3)];
             }
         }
         out

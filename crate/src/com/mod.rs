@@ -63,6 +63,17 @@ impl CartTable {
     }
 }
 
+/// `m·x` for a 4 × 4 matrix given by its columns (nalgebra's storage order, so
+/// `<[[f64; 4]; 4]>::from(matrix)`), summed the way nalgebra's `matrix * x` sums it: column by
+/// column, `((m₀·x₀ + m₁·x₁) + m₂·x₂) + m₃·x₃`, zero entries included. The per-sample loops use
+/// it instead of nalgebra's product, which becomes straight-line code at opt-level 3 only, and
+/// get the same bits.
+#[inline(always)]
+fn mul_columns(m: &[[f64; 4]; 4], x: &[f64; 4]) -> [f64; 4] {
+    let row = |i: usize| m[0][i] * x[0] + m[1][i] * x[1] + m[2][i] * x[2] + m[3][i] * x[3];
+    [row(0), row(1), row(2), row(3)]
+}
+
 /// The COM path of one axis, one entry per sample, and the model ZMP it implies.
 #[derive(Debug, Clone, PartialEq, Default)]
 pub struct ComAxis {

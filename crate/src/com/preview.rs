@@ -17,9 +17,9 @@
 //! the reference holds its last value.
 
 use super::riccati;
-use super::{CartTable, ComAxis, Gains};
+use super::{CartTable, ComAxis, Gains, mul_columns};
 use crate::error::PlanError;
-use nalgebra::{Matrix4, RowVector3, Vector3, Vector4};
+use nalgebra::{Matrix4, Vector4};
 
 /// Preview-control gains for one model, applicable to both axes.
 #[derive(Debug, Clone, PartialEq)]
@@ -28,20 +28,27 @@ pub struct PreviewControl {
     /// Integral gain Gi.
     pub gi: f64,
     /// State gain Gx.
-    pub gx: RowVector3<f64>,
+    pub gx: [f64; 3],
     /// Preview gains Gp(1..=N_L).
     pub gp: Vec<f64>,
     /// Relative residual of the DARE.
     pub riccati_residual: f64,
     /// Closed-loop matrix Ãc (for the stability check).
     pub closed_loop: Matrix4<f64>,
-    /// Recursion data: `h = (R + B̃ᵀPB̃)⁻¹ B̃`, `F = Ãcᵀ`, `v = X₁`.
-    h: Vector4<f64>,
-    f: Matrix4<f64>,
-    v: Vector4<f64>,
+    /// Recursion data: `h = (R + B̃ᵀPB̃)⁻¹ B̃`, `F = Ãcᵀ` (by columns, for [`mul_columns`]),
+    /// `v = X₁`.
+    h: [f64; 4],
+    f: [[f64; 4]; 4],
+    v: [f64; 4],
     /// `F^{N_L−1} v`, the term leaving the window, and `Σ_{i=0}^{N_L−2} F^i v`.
-    f_tail_v: Vector4<f64>,
-    f_sum_v: Vector4<f64>,
+    f_tail_v: [f64; 4],
+    f_sum_v: [f64; 4],
+}
+
+/// `h·z` summed as nalgebra's 4-vector `dot` sums it, `(h₀z₀ + h₂z₂) + (h₁z₁ + h₃z₃)`.
+#[inline(always)]
+fn dot(h: &[f64; 4], z: &[f64; 4]) -> f64 {
+    (h[0] * z[0] + h[2] * z[2]) + (h[1] * z[1] + h[3] * z[3])
 }
 
 impl PreviewControl {
@@ -71,25 +78,27 @@ impl PreviewControl {
         let m = 1.0 / (r + bt.dot(&(p * bt)));
         let k = (p * at).transpose() * bt * m; // Kᵀ = m·ÃᵀPB̃
         let gi = k[0];
-        let gx = RowVector3::new(k[1], k[2], k[3]);
         let closed_loop = at - bt * k.transpose();
         let f = closed_loop.transpose();
-        let v = -f * p * Vector4::new(1.0, 0.0, 0.0, 0.0);
-        let h = bt * m;
+        let v: [f64; 4] = (-f * p * Vector4::new(1.0, 0.0, 0.0, 0.0)).into();
+        let h: [f64; 4] = (bt * m).into();
+        let f: [[f64; 4]; 4] = f.into();
         let mut gp = Vec::with_capacity(steps);
         gp.push(-gi);
         let mut x = v;
-        let mut f_sum_v = Vector4::zeros();
+        let mut f_sum_v = [0.0; 4];
         for _ in 1..steps {
-            gp.push(h.dot(&x));
-            f_sum_v += x;
-            x = f * x;
+            gp.push(dot(&h, &x));
+            for (s, x) in f_sum_v.iter_mut().zip(x) {
+                *s += x;
+            }
+            x = mul_columns(&f, &x);
         }
         // After the loop x = F^{N_L−1} v.
         Ok(PreviewControl {
             model,
             gi,
-            gx,
+            gx: [k[1], k[2], k[3]],
             gp,
             riccati_residual: sol.residual,
             closed_loop,
@@ -105,7 +114,7 @@ impl PreviewControl {
     pub fn gains(&self) -> Gains {
         Gains::Preview {
             gi: self.gi,
-            gx: [self.gx[0], self.gx[1], self.gx[2]],
+            gx: self.gx,
             gp: self.gp.clone(),
             riccati_residual: self.riccati_residual,
         }
@@ -125,14 +134,17 @@ impl PreviewControl {
         let steps = self.gp.len();
         let p = |a: usize, i: usize| reference[a][i.min(n - 1)];
         // Past the end every reference value is the last: z = (Σ F^i v)·last.
-        let mut z: [Vector4<f64>; AXES] = std::array::from_fn(|a| self.f_sum_v * p(a, n - 1));
+        let mut z: [[f64; 4]; AXES] =
+            std::array::from_fn(|a| self.f_sum_v.map(|s| s * p(a, n - 1)));
         for k in (0..n).rev() {
             for a in 0..AXES {
                 if k + 1 < n {
-                    z[a] =
-                        self.v * p(a, k + 2) + self.f * z[a] - self.f_tail_v * p(a, k + 1 + steps);
+                    let (entering, leaving) = (p(a, k + 2), p(a, k + 1 + steps));
+                    let fz = mul_columns(&self.f, &z[a]);
+                    let next = |i: usize| self.v[i] * entering + fz[i] - self.f_tail_v[i] * leaving;
+                    z[a] = [next(0), next(1), next(2), next(3)];
                 }
-                out[a][k] = self.gp[0] * p(a, k + 1) + self.h.dot(&z[a]);
+                out[a][k] = self.gp[0] * p(a, k + 1) + dot(&self.h, &z[a]);
             }
         }
     }
@@ -158,20 +170,26 @@ impl PreviewControl {
         // `comdd` holds the preview sums until sample k overwrites entry k with the acceleration.
         let [x_axis, y_axis] = &mut out;
         self.preview_sums(reference, [&mut x_axis.comdd, &mut y_axis.comdd]);
-        let (a, b) = (self.model.a(), self.model.b());
-        let mut x = reference.map(|r| Vector3::new(r[0], 0.0, 0.0));
+        let a: [[f64; 3]; 3] = self.model.a().into();
+        let b: [f64; 3] = self.model.b().into();
+        let gx = &self.gx;
+        let mut x = reference.map(|r| [r[0], 0.0, 0.0]);
         let mut sum_e = [0.0; 2];
         for (k, p_ref) in reference[0].iter().zip(reference[1]).enumerate() {
             for (axis, (out, p_ref)) in out.iter_mut().zip([p_ref.0, p_ref.1]).enumerate() {
                 let x = &mut x[axis];
                 let zmp = self.model.zmp(x[0], x[2]);
                 sum_e[axis] += zmp - p_ref;
-                let u = -self.gi * sum_e[axis] - (self.gx * *x)[0] - out.comdd[k];
+                // Gx·x, summed as nalgebra's row-by-column product.
+                let gx_x = gx[0] * x[0] + gx[1] * x[1] + gx[2] * x[2];
+                let u = -self.gi * sum_e[axis] - gx_x - out.comdd[k];
                 out.com[k] = x[0];
                 out.comd[k] = x[1];
                 out.comdd[k] = x[2];
                 out.zmp[k] = zmp;
-                *x = a * *x + b * u;
+                // A·x + B·u, summed as nalgebra's `a * x + b * u` (see `mul_columns`).
+                let next = |i: usize| a[0][i] * x[0] + a[1][i] * x[1] + a[2][i] * x[2] + b[i] * u;
+                *x = [next(0), next(1), next(2)];
             }
         }
         out
@@ -192,7 +210,7 @@ mod tests {
         let pc = PreviewControl::new(model, 1.0, 1e-6, 320).unwrap();
         assert!((pc.gi - 618.7).abs() < 0.5, "Gi = {}", pc.gi);
         for (g, want) in pc.gx.iter().zip([72719.0, 21550.0, 177.0]) {
-            assert!((g - want).abs() / want < 1e-3, "Gx = {}", pc.gx);
+            assert!((g - want).abs() / want < 1e-3, "Gx = {:?}", pc.gx);
         }
         assert!(
             pc.riccati_residual < 1e-10,
