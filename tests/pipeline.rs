@@ -160,7 +160,7 @@ fn forward_kinematics_returns_every_ik_target() {
                     ("knee", fk.knee, pose.knee[i]),
                     ("ankle", fk.ankle, pose.ankle[i]),
                 ] {
-                    let e = (hip + fk - Vector3::from(planned)).norm();
+                    let e = (hip + Vector3::from(fk) - Vector3::from(planned)).norm();
                     assert!(e < 1e-9, "{kind:?} sample {k} leg {i} {what}: {e}");
                 }
             }

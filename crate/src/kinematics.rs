@@ -29,7 +29,6 @@
 //! `atan2` rather than libm's `acos`, which takes a `libm::sqrt` inside.
 
 use libm::{atan, atan2, sincos};
-use nalgebra::Vector3;
 
 /// Joint names of one leg, in chain order.
 pub const JOINT_NAMES: [&str; 5] = ["hip_roll", "hip_pitch", "knee", "ankle_pitch", "ankle_roll"];
@@ -94,7 +93,7 @@ pub struct OutOfReach {
 /// its own, where consecutive evaluations overlap.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct LegSolution {
-    pub knee: Vector3<f64>,
+    pub knee: [f64; 3],
     /// `hip_roll = atan2(roll[0], roll[1])`, `knee = atan2(sin_knee, cos_knee)`,
     /// `hip_pitch = atan2(pitch[0], pitch[1])`.
     roll: [f64; 2],
@@ -132,8 +131,8 @@ impl LegSolution {
 /// Joint positions of one leg from forward kinematics, relative to its hip joint \[m\].
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct LegPoints {
-    pub knee: Vector3<f64>,
-    pub ankle: Vector3<f64>,
+    pub knee: [f64; 3],
+    pub ankle: [f64; 3],
 }
 
 impl Leg {
@@ -147,9 +146,10 @@ impl Leg {
 
     /// Inverse kinematics for the hip→ankle vector `d` (pelvis frame, torso upright, foot flat).
     #[inline]
-    pub fn ik(&self, d: Vector3<f64>) -> Result<LegSolution, OutOfReach> {
+    pub fn ik(&self, d: [f64; 3]) -> Result<LegSolution, OutOfReach> {
         let (l1, l2) = (self.shank_m, self.thigh_m);
-        let r2 = d.norm_squared();
+        let [dx, dy, dz] = d;
+        let r2 = dx * dx + dy * dy + dz * dz;
         let r = r2.sqrt();
         let (min_m, max_m) = self.reach_m();
         if !(r >= min_m && r <= max_m && r > 0.0) {
@@ -159,13 +159,13 @@ impl Leg {
                 max_m,
             });
         }
-        let rho = (d.y * d.y + d.z * d.z).sqrt();
+        let rho = (dy * dy + dz * dz).sqrt();
         // Within reach the cosine is in [−1, 1] up to rounding; clamp only that rounding.
         let cos_knee = ((r2 - l1 * l1 - l2 * l2) * (0.5 / (l1 * l2))).clamp(-1.0, 1.0);
         let sin_knee = ((1.0 - cos_knee) * (1.0 + cos_knee)).sqrt();
         // hip_pitch = atan2(−d_x, ρ) − atan2(l1·sin knee, l2 + l1·cos knee), as one atan2 of the
         // difference angle (reported in (−π, π]); both vectors have length r.
-        let (ya, xa) = (-d.x, rho);
+        let (ya, xa) = (-dx, rho);
         let (yb, xb) = (l1 * sin_knee, l2 + l1 * cos_knee);
         let (y, x) = (ya * xb - xa * yb, xa * xb + ya * yb);
         // The thigh from the same triangle: (sin, cos) of hip_pitch is (y, x)/r², of hip_roll
@@ -174,13 +174,13 @@ impl Leg {
         let (thigh_x, thigh_z) = (thigh * y, thigh * x);
         let (sr, cr) = if rho > 0.0 {
             let inv_rho = 1.0 / rho;
-            (d.y * inv_rho, -d.z * inv_rho)
+            (dy * inv_rho, -dz * inv_rho)
         } else {
-            sincos(atan2(d.y, -d.z))
+            sincos(atan2(dy, -dz))
         };
         Ok(LegSolution {
-            knee: Vector3::new(thigh_x, -thigh_z * sr, thigh_z * cr),
-            roll: [d.y, -d.z],
+            knee: [thigh_x, -thigh_z * sr, thigh_z * cr],
+            roll: [dy, -dz],
             sin_knee,
             cos_knee,
             pitch: [y, x],
@@ -197,7 +197,7 @@ impl Leg {
         let (sr, cr) = sincos(q.hip_roll);
         let (sa, ca) = sincos(q.hip_pitch);
         let (sb, cb) = sincos(q.hip_pitch + q.knee);
-        let roll = |x: f64, z: f64| Vector3::new(x, -z * sr, z * cr);
+        let roll = |x: f64, z: f64| [x, -z * sr, z * cr];
         let (kx, kz) = (-self.thigh_m * sa, -self.thigh_m * ca);
         LegPoints {
             knee: roll(kx, kz),
@@ -210,7 +210,7 @@ impl Leg {
 mod tests {
     use super::*;
     use libm::{cos, sin};
-    use nalgebra::Matrix3;
+    use nalgebra::{Matrix3, Vector3};
 
     fn rot_x(a: f64) -> Matrix3<f64> {
         let (s, c) = (sin(a), cos(a));
@@ -260,12 +260,16 @@ mod tests {
                 r * libm::cos(el) * libm::sin(az),
                 -r * libm::sin(el),
             );
-            let solution = LEG.ik(d).unwrap();
+            let solution = LEG.ik(d.into()).unwrap();
             let q = solution.angles();
             let p = LEG.fk(&q);
-            assert!((p.ankle - d).norm() < 1e-9, "d {d:?} fk {:?}", p.ankle);
             assert!(
-                (p.knee - solution.knee).norm() < 1e-12,
+                (Vector3::from(p.ankle) - d).norm() < 1e-9,
+                "d {d:?} fk {:?}",
+                p.ankle
+            );
+            assert!(
+                (Vector3::from(p.knee) - Vector3::from(solution.knee)).norm() < 1e-12,
                 "knee {:?}",
                 solution.knee
             );
@@ -308,7 +312,7 @@ mod tests {
 
     #[test]
     fn straight_leg_is_zero() {
-        let q = LEG.ik(Vector3::new(0.0, 0.0, -0.22)).unwrap().angles();
+        let q = LEG.ik([0.0, 0.0, -0.22]).unwrap().angles();
         for v in q.as_array() {
             assert!(v.abs() < 1e-7, "{q:?}");
         }
@@ -317,18 +321,18 @@ mod tests {
     #[test]
     fn bent_knee_points_forward() {
         // Ankle below the hip, leg shortened: the knee moves forward (+x), knee angle positive.
-        let q = LEG.ik(Vector3::new(0.0, 0.0, -0.18)).unwrap().angles();
+        let q = LEG.ik([0.0, 0.0, -0.18]).unwrap().angles();
         assert!(q.knee > 0.0);
-        assert!(LEG.fk(&q).knee.x > 0.0);
+        assert!(LEG.fk(&q).knee[0] > 0.0);
         assert!(q.hip_pitch < 0.0 && q.ankle_pitch < 0.0);
     }
 
     #[test]
     fn out_of_reach_reports_distance_and_reach() {
-        let e = LEG.ik(Vector3::new(0.0, 0.0, -0.3)).unwrap_err();
+        let e = LEG.ik([0.0, 0.0, -0.3]).unwrap_err();
         assert_eq!(e.max_m, 0.22);
         assert!((e.distance_m - 0.3).abs() < 1e-15);
-        let e = LEG.ik(Vector3::new(0.0, 0.0, -0.01)).unwrap_err();
+        let e = LEG.ik([0.0, 0.0, -0.01]).unwrap_err();
         assert!((e.min_m - 0.02).abs() < 1e-15);
     }
 }

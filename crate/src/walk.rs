@@ -11,7 +11,6 @@ use crate::support::SupportPolygon;
 use crate::swing::{self, Ankle};
 use crate::verify::{Correction, MultiBody, Verdict, Verification};
 use crate::zmp_reference::ZmpReference;
-use nalgebra::Vector3;
 use serde::Serialize;
 
 /// The robot's configuration at one sample, world frame \[m\] / \[rad\]. Per-leg arrays are
@@ -323,12 +322,13 @@ pub fn solve_poses(
             .zip(targets)
             .enumerate()
         {
-            let hip = Vector3::new(
+            let hip = [
                 com[0].com[k],
                 com[1].com[k] + if side == Side::Left { half } else { -half },
                 robot.com_height_m,
-            );
-            let solution = leg.ik(Vector3::from(ankle.position) - hip).map_err(|e| {
+            ];
+            let [x, y, z] = ankle.position;
+            let solution = leg.ik([x - hip[0], y - hip[1], z - hip[2]]).map_err(|e| {
                 PlanError::Unreachable {
                     footprint: ankle.footprint,
                     side: side.name(),
@@ -338,8 +338,9 @@ pub fn solve_poses(
                     max_m: e.max_m,
                 }
             })?;
-            pose.hip[i] = hip.into();
-            pose.knee[i] = (hip + solution.knee).into();
+            let knee = solution.knee;
+            pose.hip[i] = hip;
+            pose.knee[i] = [hip[0] + knee[0], hip[1] + knee[1], hip[2] + knee[2]];
             pose.ankle[i] = ankle.position;
             solutions.push(solution);
         }
@@ -351,7 +352,7 @@ pub fn solve_poses(
     for (k, (pose, solved)) in poses.iter_mut().zip(solutions.chunks_exact(2)).enumerate() {
         for (i, solution) in solved.iter().enumerate() {
             let q = solution.angles();
-            for (j, (value, [lo, hi])) in q.as_array().into_iter().zip(limits).enumerate() {
+            for (j, (&value, &[lo, hi])) in q.as_array().iter().zip(&limits).enumerate() {
                 if !(lo..=hi).contains(&value) {
                     return Err(PlanError::JointLimit {
                         joint: ALL_JOINT_NAMES[5 * i + j],
@@ -364,9 +365,10 @@ pub fn solve_poses(
                 pose.joints[5 * i + j] = value;
             }
             if k % stride == 0 {
-                let ankle_fk = Vector3::from(pose.hip[i]) + leg.fk(&q).ankle;
-                fk_max_error_m =
-                    fk_max_error_m.max((ankle_fk - Vector3::from(pose.ankle[i])).norm());
+                let (hip, fk, target) = (pose.hip[i], leg.fk(&q).ankle, pose.ankle[i]);
+                let e = |j: usize| hip[j] + fk[j] - target[j];
+                let (ex, ey, ez) = (e(0), e(1), e(2));
+                fk_max_error_m = fk_max_error_m.max((ex * ex + ey * ey + ez * ez).sqrt());
             }
         }
     }
