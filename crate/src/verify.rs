@@ -46,13 +46,6 @@ use crate::support::SupportPolygon;
 use crate::walk::Pose;
 use serde::Serialize;
 
-/// Number of moving points: the pelvis with both hips (see [`MultiBody::new`]), two knees, two
-/// ankles.
-const POINTS: usize = 5;
-
-/// Positions of the point masses at one sample \[m\].
-type Points = [[f64; 3]; POINTS];
-
 /// The multi-mass ZMP of a walk, per sample.
 #[derive(Debug, Clone, PartialEq)]
 pub struct MultiBody {
@@ -179,51 +172,25 @@ impl MultiBody {
         // they move with it and their two equal masses act as one at its centre: with r_hip =
         // r_pelvis ± (0, w/2, 0) and equal accelerations, Σ_hips m(z̈+g)·y = 2m(z̈+g)·y_pelvis, and
         // likewise for every other term of the sums below.
-        let mass = [m.pelvis + 2.0 * m.hip, m.knee, m.knee, m.ankle, m.ankle];
-        let points = |k: usize| -> Points {
-            let p = &poses[k];
-            [
-                [com[0].com[k], com[1].com[k], zc],
-                p.knee[0],
-                p.knee[1],
-                p.ankle[0],
-                p.ankle[1],
-            ]
-        };
+        let pelvis = m.pelvis + 2.0 * m.hip;
+        // The sums of every sample, one moving point at a time: the pelvis with both hips, the
+        // knees, the ankles (every sample adds them in this order; one point's window of three
+        // samples fits in registers, where all five's do not).
+        let inv_dt2 = 1.0 / (dt * dt);
+        let mut sums = vec![[0.0; 3]; n];
+        add_point(&mut sums, pelvis, inv_dt2, |k| {
+            [com[0].com[k], com[1].com[k], zc]
+        });
+        add_point(&mut sums, m.knee, inv_dt2, |k| poses[k].knee[0]);
+        add_point(&mut sums, m.knee, inv_dt2, |k| poses[k].knee[1]);
+        add_point(&mut sums, m.ankle, inv_dt2, |k| poses[k].ankle[0]);
+        add_point(&mut sums, m.ankle, inv_dt2, |k| poses[k].ankle[1]);
         let mut out = MultiBody {
             zmp_m: [Vec::with_capacity(n), Vec::with_capacity(n)],
             normal_force_n: Vec::with_capacity(n),
             margin_m: Vec::with_capacity(n),
         };
-        // Accelerations by central second differences over a sliding window of three samples,
-        // with the robot at rest before the first sample (`prev` = `here` at k = 0); at the last
-        // sample the difference centred one sample earlier (n ≥ 2).
-        let inv_dt2 = 1.0 / (dt * dt);
-        let difference = |prev: &Points, here: &Points, next: &Points| {
-            let mut a = [[0.0; 3]; POINTS];
-            for i in 0..POINTS {
-                for j in 0..3 {
-                    a[i][j] = (next[i][j] - 2.0 * here[i][j] + prev[i][j]) * inv_dt2;
-                }
-            }
-            a
-        };
-        let mut prev = points(0);
-        let mut here = prev;
-        let mut next = if n > 1 { points(1) } else { here };
-        let mut a = [[0.0; 3]; POINTS];
-        for k in 0..n {
-            if k + 1 < n || n < 2 {
-                a = difference(&prev, &here, &next);
-            }
-            let r = here;
-            let (mut num_x, mut num_y, mut force) = (0.0, 0.0, 0.0);
-            for i in 0..POINTS {
-                let fz = mass[i] * (a[i][2] + GRAVITY_M_S2);
-                num_x += fz * r[i][0] - mass[i] * a[i][0] * r[i][2];
-                num_y += fz * r[i][1] - mass[i] * a[i][1] * r[i][2];
-                force += fz;
-            }
+        for (k, [num_x, num_y, force]) in sums.into_iter().enumerate() {
             let zmp = if force > 0.0 {
                 [num_x / force, num_y / force]
             } else {
@@ -233,9 +200,6 @@ impl MultiBody {
             out.zmp_m[1].push(zmp[1]);
             out.normal_force_n.push(force);
             out.margin_m.push(polygons[phase[k]].signed_distance(zmp));
-            prev = here;
-            here = next;
-            next = if k + 2 < n { points(k + 2) } else { here };
         }
         out
     }
@@ -312,5 +276,31 @@ impl MultiBody {
             zmp_m: zmp,
             normal_force_n,
         })
+    }
+}
+
+/// Adds one point mass's terms to the sums `[Σ mᵢ((z̈ᵢ + g)·xᵢ − ẍᵢ·zᵢ), Σ mᵢ((z̈ᵢ + g)·yᵢ − ÿᵢ·zᵢ),
+/// Σ mᵢ(z̈ᵢ + g)]` of every sample, for a point of `mass` \[kg\] at `position(k)` \[m\].
+/// Accelerations are central second differences, `inv_dt2` = 1/dt², over a sliding window of
+/// three samples, with the point at rest before the first sample (`before` = `here` at k = 0);
+/// at the last sample the difference centred one sample earlier (n ≥ 2).
+fn add_point(sums: &mut [[f64; 3]], mass: f64, inv_dt2: f64, position: impl Fn(usize) -> [f64; 3]) {
+    let n = sums.len();
+    let mut before = position(0);
+    let mut here = before;
+    let mut after = if n > 1 { position(1) } else { here };
+    let mut a = [0.0; 3];
+    for (k, [num_x, num_y, force]) in sums.iter_mut().enumerate() {
+        if k + 1 < n || n < 2 {
+            let difference = |j: usize| (after[j] - 2.0 * here[j] + before[j]) * inv_dt2;
+            a = [difference(0), difference(1), difference(2)];
+        }
+        let fz = mass * (a[2] + GRAVITY_M_S2);
+        *num_x += fz * here[0] - mass * a[0] * here[2];
+        *num_y += fz * here[1] - mass * a[1] * here[2];
+        *force += fz;
+        before = here;
+        here = after;
+        after = if k + 2 < n { position(k + 2) } else { here };
     }
 }
