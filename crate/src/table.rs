@@ -48,23 +48,44 @@ impl JointTable {
     /// Decimates the walk's samples to the export period.
     pub fn new(walk: &Walk) -> JointTable {
         let zc = walk.plan.robot.com_height_m;
-        let rows = walk.metrics.export_samples;
-        let mut data = Vec::with_capacity(rows * WIDTH);
-        for k in walk.export_indices() {
-            let pose = &walk.poses[k];
-            data.push(walk.t_s[k]);
-            data.extend_from_slice(&pose.joints);
-            data.extend_from_slice(&[walk.com[0].com[k], walk.com[1].com[k], zc]);
-            data.extend_from_slice(&pose.ankle[0]);
-            data.extend_from_slice(&pose.ankle[1]);
-            data.extend_from_slice(&[
-                walk.zmp_ref[0][k],
-                walk.zmp_ref[1][k],
-                walk.com[0].zmp[k],
-                walk.com[1].zmp[k],
-            ]);
+        // One row in `COLUMNS` order per export sample.
+        let rows: Vec<[f64; WIDTH]> = walk
+            .export_indices()
+            .map(|k| {
+                let pose = &walk.poses[k];
+                let j = &pose.joints;
+                let [[rx, ry, rz], [lx, ly, lz]] = pose.ankle;
+                [
+                    walk.t_s[k],
+                    j[0],
+                    j[1],
+                    j[2],
+                    j[3],
+                    j[4],
+                    j[5],
+                    j[6],
+                    j[7],
+                    j[8],
+                    j[9],
+                    walk.com[0].com[k],
+                    walk.com[1].com[k],
+                    zc,
+                    rx,
+                    ry,
+                    rz,
+                    lx,
+                    ly,
+                    lz,
+                    walk.zmp_ref[0][k],
+                    walk.zmp_ref[1][k],
+                    walk.com[0].zmp[k],
+                    walk.com[1].zmp[k],
+                ]
+            })
+            .collect();
+        JointTable {
+            data: rows.into_flattened(),
         }
-        JointTable { data }
     }
 
     /// Rows of `WIDTH` values.
