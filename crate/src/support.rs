@@ -94,6 +94,7 @@ impl SupportPolygon {
     ///
     /// Inside a convex polygon the nearest boundary point lies on the nearest edge line; outside,
     /// it is the nearest point of the nearest edge segment.
+    #[inline]
     pub fn signed_distance(&self, p: [f64; 2]) -> f64 {
         // Distances are finite, so a plain comparison (one `minsd`) takes the smallest.
         let inside = self.normals[..self.len]

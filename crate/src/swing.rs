@@ -60,6 +60,7 @@ pub fn ankle_targets(
 }
 
 /// Both ankles at time `t_s` within `phase`, as `[right, left]`.
+#[inline]
 pub fn ankles(
     phase: &Phase,
     t_s: f64,
