@@ -211,17 +211,23 @@ impl MultiBody {
         let mut max_model_error_m = [0.0f64; 2];
         let (mut min_k, mut min_margin_m) = (0, f64::INFINITY);
         let mut min_normal_force_n = f64::INFINITY;
-        for (k, (&margin, &force)) in self.margin_m.iter().zip(&self.normal_force_n).enumerate() {
-            for a in 0..2 {
-                let to_ref = (self.zmp_m[a][k] - zmp_ref[a][k]).abs();
-                let to_model = (self.zmp_m[a][k] - com[a].zmp[k]).abs();
-                if to_ref > max_zmp_error_m[a] {
-                    max_zmp_error_m[a] = to_ref;
-                }
-                if to_model > max_model_error_m[a] {
-                    max_model_error_m[a] = to_model;
-                }
+        // Both axes written out and every series walked by an iterator (at opt-level "s" a loop
+        // over the axes is not unrolled, and indexing checks bounds).
+        let zmp = self.zmp_m[0].iter().zip(&self.zmp_m[1]);
+        let reference = zmp_ref[0].iter().zip(&zmp_ref[1]);
+        let model = com[0].zmp.iter().zip(&com[1].zmp);
+        let support = self.margin_m.iter().zip(&self.normal_force_n);
+        let samples = zmp.zip(reference).zip(model).zip(support);
+        let larger = |max: &mut f64, d: f64| {
+            if d > *max {
+                *max = d;
             }
+        };
+        for (k, (((zmp, reference), model), (&margin, &force))) in samples.enumerate() {
+            larger(&mut max_zmp_error_m[0], (zmp.0 - reference.0).abs());
+            larger(&mut max_zmp_error_m[1], (zmp.1 - reference.1).abs());
+            larger(&mut max_model_error_m[0], (zmp.0 - model.0).abs());
+            larger(&mut max_model_error_m[1], (zmp.1 - model.1).abs());
             if margin < min_margin_m {
                 (min_k, min_margin_m) = (k, margin);
             }
