@@ -298,8 +298,11 @@ fn add_point(sums: &mut [[f64; 3]], mass: f64, inv_dt2: f64, position: impl Fn(u
     let mut a = [0.0; 3];
     for (k, [num_x, num_y, force]) in sums.iter_mut().enumerate() {
         if k + 1 < n || n < 2 {
-            let difference = |j: usize| (after[j] - 2.0 * here[j] + before[j]) * inv_dt2;
-            a = [difference(0), difference(1), difference(2)];
+            a = [
+                (after[0] - 2.0 * here[0] + before[0]) * inv_dt2,
+                (after[1] - 2.0 * here[1] + before[1]) * inv_dt2,
+                (after[2] - 2.0 * here[2] + before[2]) * inv_dt2,
+            ];
         }
         let fz = mass * (a[2] + GRAVITY_M_S2);
         *num_x += fz * here[0] - mass * a[0] * here[2];

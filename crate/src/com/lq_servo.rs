@@ -105,7 +105,6 @@ impl LqServo {
         let mut out = ComAxis::with_len(n);
         let x0 = reference[0];
         let dt = self.model.dt_s;
-        let (gamma0, gamma1) = (&self.gamma0, &self.gamma1);
         let mut z = [0.0; 4];
         for k in 0..n {
             out.com[k] = x0 + z[0];
@@ -115,9 +114,13 @@ impl LqServo {
             if k + 1 < n {
                 let r = reference[k] - x0;
                 let slope = (reference[k + 1] - reference[k]) / dt;
-                let phi_z = mul_columns(&self.phi, &z);
-                let next = |i: usize| phi_z[i] + gamma0[i] * r + gamma1[i] * slope;
-                z = [next(0), next(1), next(2), next(3)];
+                let (phi_z, g0, g1) = (mul_columns(&self.phi, &z), &self.gamma0, &self.gamma1);
+                z = [
+                    phi_z[0] + g0[0] * r + g1[0] * slope,
+                    phi_z[1] + g0[1] * r + g1[1] * slope,
+                    phi_z[2] + g0[2] * r + g1[2] * slope,
+                    phi_z[3] + g0[3] * r + g1[3] * slope,
+                ];
             }
         }
         out

@@ -70,8 +70,14 @@ impl CartTable {
 /// get the same bits.
 #[inline(always)]
 fn mul_columns(m: &[[f64; 4]; 4], x: &[f64; 4]) -> [f64; 4] {
-    let row = |i: usize| m[0][i] * x[0] + m[1][i] * x[1] + m[2][i] * x[2] + m[3][i] * x[3];
-    [row(0), row(1), row(2), row(3)]
+    let [c0, c1, c2, c3] = m;
+    let [x0, x1, x2, x3] = *x;
+    [
+        c0[0] * x0 + c1[0] * x1 + c2[0] * x2 + c3[0] * x3,
+        c0[1] * x0 + c1[1] * x1 + c2[1] * x2 + c3[1] * x3,
+        c0[2] * x0 + c1[2] * x1 + c2[2] * x2 + c3[2] * x3,
+        c0[3] * x0 + c1[3] * x1 + c2[3] * x2 + c3[3] * x3,
+    ]
 }
 
 /// The COM path of one axis, one entry per sample, and the model ZMP it implies.

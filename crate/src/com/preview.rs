@@ -45,6 +45,12 @@ pub struct PreviewControl {
     f_sum_v: [f64; 4],
 }
 
+/// `reference[i]`, or past the end the last value (which the reference holds).
+#[inline(always)]
+fn held(reference: &[f64], i: usize) -> f64 {
+    reference[i.min(reference.len() - 1)]
+}
+
 /// `h·z` summed as nalgebra's 4-vector `dot` sums it, `(h₀z₀ + h₂z₂) + (h₁z₁ + h₃z₃)`.
 #[inline(always)]
 fn dot(h: &[f64; 4], z: &[f64; 4]) -> f64 {
@@ -132,19 +138,24 @@ impl PreviewControl {
     ) {
         let n = reference[0].len();
         let steps = self.gp.len();
-        let p = |a: usize, i: usize| reference[a][i.min(n - 1)];
+        let (v, tail) = (&self.v, &self.f_tail_v);
         // Past the end every reference value is the last: z = (Σ F^i v)·last.
         let mut z: [[f64; 4]; AXES] =
-            std::array::from_fn(|a| self.f_sum_v.map(|s| s * p(a, n - 1)));
+            std::array::from_fn(|a| self.f_sum_v.map(|s| s * reference[a][n - 1]));
         for k in (0..n).rev() {
             for a in 0..AXES {
+                let r = reference[a];
                 if k + 1 < n {
-                    let (entering, leaving) = (p(a, k + 2), p(a, k + 1 + steps));
+                    let (entering, leaving) = (held(r, k + 2), held(r, k + 1 + steps));
                     let fz = mul_columns(&self.f, &z[a]);
-                    let next = |i: usize| self.v[i] * entering + fz[i] - self.f_tail_v[i] * leaving;
-                    z[a] = [next(0), next(1), next(2), next(3)];
+                    z[a] = [
+                        v[0] * entering + fz[0] - tail[0] * leaving,
+                        v[1] * entering + fz[1] - tail[1] * leaving,
+                        v[2] * entering + fz[2] - tail[2] * leaving,
+                        v[3] * entering + fz[3] - tail[3] * leaving,
+                    ];
                 }
-                out[a][k] = self.gp[0] * p(a, k + 1) + dot(&self.h, &z[a]);
+                out[a][k] = self.gp[0] * held(r, k + 1) + dot(&self.h, &z[a]);
             }
         }
     }
@@ -188,8 +199,12 @@ impl PreviewControl {
                 out.comdd[k] = x[2];
                 out.zmp[k] = zmp;
                 // A·x + B·u, summed as nalgebra's `a * x + b * u` (see `mul_columns`).
-                let next = |i: usize| a[0][i] * x[0] + a[1][i] * x[1] + a[2][i] * x[2] + b[i] * u;
-                *x = [next(0), next(1), next(2)];
+                let [x0, x1, x2] = *x;
+                *x = [
+                    a[0][0] * x0 + a[1][0] * x1 + a[2][0] * x2 + b[0] * u,
+                    a[0][1] * x0 + a[1][1] * x1 + a[2][1] * x2 + b[1] * u,
+                    a[0][2] * x0 + a[1][2] * x1 + a[2][2] * x2 + b[2] * u,
+                ];
             }
         }
         out
