@@ -63,6 +63,23 @@ impl CartTable {
     }
 }
 
+/// `m·x` for a 4 × 4 matrix given by its columns (nalgebra's storage order, so
+/// `<[[f64; 4]; 4]>::from(matrix)`), summed the way nalgebra's `matrix * x` sums it: column by
+/// column, `((m₀·x₀ + m₁·x₁) + m₂·x₂) + m₃·x₃`, zero entries included. The per-sample loops use
+/// it instead of nalgebra's product, which becomes straight-line code at opt-level 3 only, and
+/// get the same bits.
+#[inline(always)]
+fn mul_columns(m: &[[f64; 4]; 4], x: &[f64; 4]) -> [f64; 4] {
+    let [c0, c1, c2, c3] = m;
+    let [x0, x1, x2, x3] = *x;
+    [
+        c0[0] * x0 + c1[0] * x1 + c2[0] * x2 + c3[0] * x3,
+        c0[1] * x0 + c1[1] * x1 + c2[1] * x2 + c3[1] * x3,
+        c0[2] * x0 + c1[2] * x1 + c2[2] * x2 + c3[2] * x3,
+        c0[3] * x0 + c1[3] * x1 + c2[3] * x2 + c3[3] * x3,
+    ]
+}
+
 /// The COM path of one axis, one entry per sample, and the model ZMP it implies.
 #[derive(Debug, Clone, PartialEq, Default)]
 pub struct ComAxis {
