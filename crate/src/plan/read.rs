@@ -5,9 +5,9 @@
 //! - JSON as in RFC 8259, strictly: no comments, no trailing commas, nothing after the plan.
 //! - An object fills a struct: a missing member keeps its default (except a footprint's
 //!   `side`, `x_m` and `y_m`); an unknown or repeated member is an error.
-//! - A number is read by the standard library's correctly rounded parser, so every float that
-//!   [`crate::Plan::to_json`] writes reads back to the same bits; an integer field takes an
-//!   integer literal within its type's range.
+//! - A number is read to the nearest `f64` ([`super::decimal`], exact as the standard
+//!   library's parser), so every float that [`crate::Plan::to_json`] writes reads back to the
+//!   same bits; an integer field takes an integer literal within its type's range.
 //! - Messages use serde's words for a wrong value (`invalid type: string "fast", expected a
 //!   number`, `unknown field`) and serde_json's for bad syntax (`EOF while parsing an object`).
 //!   The line and column (1-based, in characters) are those of the offending value or byte.
@@ -141,7 +141,12 @@ impl<'a> Reader<'a> {
     fn found(&mut self) -> Result<String> {
         Ok(match self.value_start()? {
             b'"' => format!("string \"{}\"", self.string_literal()?),
-            b'-' | b'0'..=b'9' => format!("number {}", ascii(self.number_literal()?.0)),
+            b'-' | b'0'..=b'9' => {
+                format!(
+                    "number {}",
+                    String::from_utf8_lossy(self.number_literal()?.0)
+                )
+            }
             b't' => self.literal("true")?.to_string(),
             b'f' => self.literal("false")?.to_string(),
             b'n' => self.literal("null")?.to_string(),
@@ -513,10 +518,14 @@ macro_rules! read_integer {
             fn read(r: &mut Reader<'_>) -> Result<$t> {
                 let expected = concat!("an integer (", stringify!($t), ")");
                 let (text, integer, at) = r.number(expected)?;
-                match integer.then(|| integer_value(text)).flatten().map(<$t>::try_from) {
-                    Some(Ok(v)) => Ok(v),
-                    _ if integer => Err(r.error(at, &format!("invalid value: {}, expected {expected}", ascii(text)))),
-                    _ => Err(r.error(at, &format!("invalid type: number {}, expected {expected}", ascii(text)))),
+                let shown = || String::from_utf8_lossy(text);
+                if !integer {
+                    let message = format!("invalid type: number {}, expected {expected}", shown());
+                    return Err(r.error(at, &message));
+                }
+                match integer_value(text).and_then(|v| <$t>::try_from(v).ok()) {
+                    Some(v) => Ok(v),
+                    None => Err(r.error(at, &format!("invalid value: {}, expected {expected}", shown()))),
                 }
             }
         }
@@ -535,11 +544,6 @@ fn integer_value(text: &[u8]) -> Option<i128> {
         v.checked_mul(10)?.checked_add(i128::from(d - b'0'))
     })?;
     Some(if negative { -magnitude } else { magnitude })
-}
-
-/// An ASCII literal as text.
-fn ascii(text: &[u8]) -> String {
-    text.iter().map(|&b| char::from(b)).collect()
 }
 
 impl Read for bool {
