@@ -1,7 +1,7 @@
 //! The command-line tool end to end: the example plan, bad input, the verification lines and the
 //! `frontier` subcommand.
 
-use std::path::PathBuf;
+use std::path::{Path, PathBuf};
 use std::process::{Command, Output};
 use zmpwalk::Plan;
 use zmpwalk::export::firmware::Firmware;
@@ -13,6 +13,13 @@ fn zmpwalk(args: &[&str]) -> Output {
         .args(args)
         .output()
         .expect("the binary runs")
+}
+
+/// `zmpwalk plan --example --out OUT`, then `flags`.
+fn plan_example(out: &Path, flags: &[&str]) -> Output {
+    let mut args = vec!["plan", "--example", "--out", out.to_str().unwrap()];
+    args.extend_from_slice(flags);
+    zmpwalk(&args)
 }
 
 /// A fresh, empty scratch folder for one test.
@@ -36,7 +43,7 @@ fn example_prints_the_default_plan() {
 fn example_walk_writes_table_result_and_summary() {
     let dir = scratch("example");
     let out_dir = dir.join("out");
-    let out = zmpwalk(&["plan", "--example", "--out", out_dir.to_str().unwrap()]);
+    let out = plan_example(&out_dir, &[]);
     assert!(
         out.status.success(),
         "{}",
@@ -157,7 +164,7 @@ fn stdout(o: &Output) -> String {
 
 #[test]
 fn plan_summary_has_the_verdict() {
-    let o = zmpwalk(&["plan", "--example", "--out", env!("CARGO_TARGET_TMPDIR")]);
+    let o = plan_example(Path::new(env!("CARGO_TARGET_TMPDIR")), &[]);
     assert!(o.status.success());
     let text = stdout(&o);
     for line in [
@@ -237,16 +244,10 @@ fn frontier_with_an_empty_bracket_is_one_error_line() {
 fn cli_writes_the_same_bytes_as_the_core_with_its_flags() {
     let dir = scratch("firmware-flags");
     let out = dir.join("out");
-    let run = zmpwalk(&[
-        "plan",
-        "--example",
-        "--out",
-        out.to_str().unwrap(),
-        "--servo-preset",
-        "kondo_ics",
-        "--flash-budget",
-        "20000",
-    ]);
+    let run = plan_example(
+        &out,
+        &["--servo-preset", "kondo_ics", "--flash-budget", "20000"],
+    );
     let stdout = String::from_utf8_lossy(&run.stdout);
     assert!(
         run.status.success(),
@@ -281,14 +282,7 @@ fn cli_writes_the_same_bytes_as_the_core_with_its_flags() {
 fn cli_export_error_writes_nothing() {
     let dir = scratch("firmware-error");
     let out = dir.join("out");
-    let run = zmpwalk(&[
-        "plan",
-        "--example",
-        "--out",
-        out.to_str().unwrap(),
-        "--flash-budget",
-        "1000",
-    ]);
+    let run = plan_example(&out, &["--flash-budget", "1000"]);
     assert_eq!(run.status.code(), Some(1));
     let stderr = String::from_utf8_lossy(&run.stderr);
     assert!(
