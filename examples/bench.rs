@@ -116,7 +116,8 @@ fn bench_walk(name: &str, plan: &Plan) -> f64 {
     });
     row("multi-mass ZMP", multibody_us, n);
     let contacts = contacts(plan, &walk.timeline, &walk.phase);
-    let servos = plan.robot.servo.params();
+    let joints = plan.robot.joints();
+    let servos = plan.robot.servo.params(joints);
     let rotor_inertia_kg_m2 = servos.map(|p| p.rotor_inertia_kg_m2);
     let pelvis_m: Vec<[f64; 3]> = (0..n)
         .map(|k| {
@@ -133,11 +134,13 @@ fn bench_walk(name: &str, plan: &Plan) -> f64 {
         pelvis_m: &pelvis_m,
         poses: &walk.poses,
         contacts: &contacts,
+        joints,
         rotor_inertia_kg_m2: &rotor_inertia_kg_m2,
     };
     let loads_us = time_us(|| {
         let loads = joint_loads(black_box(&body));
         black_box(servo::check(
+            joints,
             &servos,
             plan.verify.torque_fraction,
             &loads.torque_nm,

@@ -6,7 +6,7 @@ use std::process::{Command, Output};
 use zmpwalk::Plan;
 use zmpwalk::export::firmware::Firmware;
 use zmpwalk::plan::{ExportFormat, ServoPreset};
-use zmpwalk::table::{COLUMNS, JointTable};
+use zmpwalk::table::JointTable;
 
 fn zmpwalk(args: &[&str]) -> Output {
     Command::new(env!("CARGO_BIN_EXE_zmpwalk"))
@@ -58,17 +58,18 @@ fn example_walk_writes_table_result_and_summary() {
     ] {
         assert!(summary.contains(needle), "missing {needle:?} in\n{summary}");
     }
-    for joint in zmpwalk::kinematics::ALL_JOINT_NAMES {
+    let joints = Plan::default().robot.joints();
+    for joint in joints.names() {
         assert!(summary.contains(joint), "{joint}");
     }
     let csv = std::fs::read_to_string(out_dir.join("joints.csv")).unwrap();
     let mut lines = csv.lines();
     assert_eq!(
         lines.next().unwrap().split(',').collect::<Vec<_>>(),
-        COLUMNS
+        zmpwalk::table::columns(joints)
     );
     assert_eq!(lines.clone().count(), 751);
-    assert!(lines.all(|l| l.split(',').count() == COLUMNS.len()));
+    assert!(lines.all(|l| l.split(',').count() == zmpwalk::table::columns(joints).len()));
     let result: serde_json::Value =
         serde_json::from_str(&std::fs::read_to_string(out_dir.join("result.json")).unwrap())
             .unwrap();

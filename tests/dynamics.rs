@@ -4,11 +4,14 @@
 use zmpwalk::com::GRAVITY_M_S2;
 use zmpwalk::dynamics::{Body, joint_loads};
 use zmpwalk::footsteps::Support;
-use zmpwalk::kinematics::Leg;
+use zmpwalk::kinematics::{Joints, Leg, PerJoint};
 use zmpwalk::plan::Masses;
 use zmpwalk::pose::Pose;
 use zmpwalk::servo::Preset;
 use zmpwalk::{Plan, Walk};
+
+/// The robot without hip yaw.
+const TEN: Joints = Joints { hip_yaw: false };
 
 fn cross(a: [f64; 3], b: [f64; 3]) -> [f64; 3] {
     [
@@ -24,7 +27,7 @@ fn sub(a: [f64; 3], b: [f64; 3]) -> [f64; 3] {
 
 /// A pose with the pelvis at `pelvis` and the ankles at `ankles`, legs solved by the IK.
 fn pose(leg: &Leg, pelvis: [f64; 3], half_width_m: f64, ankles: [[f64; 3]; 2]) -> Pose {
-    let mut p = Pose::default();
+    let mut p = Pose::new(TEN);
     for (i, ankle) in ankles.into_iter().enumerate() {
         let hip = [
             pelvis[0],
@@ -84,7 +87,8 @@ fn static_single_support_matches_the_hand_calculation() {
         pelvis_m: &[pelvis; 3],
         poses: &[p; 3],
         contacts: &[[Some([0.0, -0.04]), None]; 3],
-        rotor_inertia_kg_m2: &[0.05; 10],
+        joints: TEN,
+        rotor_inertia_kg_m2: &PerJoint::splat(TEN, 0.05),
     });
     let g = GRAVITY_M_S2;
     let cos_r = libm::cos(libm::atan2(0.04, 0.17));
@@ -113,7 +117,7 @@ fn static_single_support_matches_the_hand_calculation() {
             );
             assert_eq!(tau[5 + j], 0.0, "swing leg joint {j}");
         }
-        assert_eq!(loads.speed_rad_s[k], [0.0; 10]);
+        assert_eq!(*loads.speed_rad_s[k], [0.0; 10]);
     }
     assert!((hand[3] - 0.190984).abs() < 1e-6 && (hand[0] + 0.3924).abs() < 1e-12);
 }
@@ -172,7 +176,8 @@ fn static_poses_with_leg_masses_match_the_weights_above_each_joint() {
             pelvis_m: &[pelvis; 3],
             poses: &[p; 3],
             contacts: &[contacts; 3],
-            rotor_inertia_kg_m2: &[0.0; 10],
+            joints: TEN,
+            rotor_inertia_kg_m2: &PerJoint::splat(TEN, 0.0),
         });
         for i in 0..2 {
             for (j, (axis, at)) in axes(&p, i).into_iter().enumerate() {
@@ -213,7 +218,11 @@ fn energy_terms(walk: &Walk) -> (Vec<f64>, Vec<f64>) {
     let dt = plan.timing.dt_s;
     let m = &plan.robot.mass_kg;
     let zc = plan.robot.com_height_m;
-    let inertia = plan.robot.servo.params().map(|p| p.rotor_inertia_kg_m2);
+    let inertia = plan
+        .robot
+        .servo
+        .params(plan.robot.joints())
+        .map(|p| p.rotor_inertia_kg_m2);
     let n = walk.poses.len();
     let at = |k: usize| -> Vec<([f64; 3], f64)> {
         let p = &walk.poses[k];
@@ -245,11 +254,15 @@ fn energy_terms(walk: &Walk) -> (Vec<f64>, Vec<f64>) {
                 0.5 * mass * (v[0] * v[0] + v[1] * v[1] + v[2] * v[2]) + mass * GRAVITY_M_S2 * r[2];
         }
         let q = &walk.loads.speed_rad_s[k];
-        for j in 0..10 {
+        for j in 0..q.len() {
             e += 0.5 * inertia[j] * q[j] * q[j];
         }
         energy.push(e);
-        power.push((0..10).map(|j| walk.loads.torque_nm[k][j] * q[j]).sum());
+        power.push(
+            (0..q.len())
+                .map(|j| walk.loads.torque_nm[k][j] * q[j])
+                .sum(),
+        );
     }
     (energy, power)
 }

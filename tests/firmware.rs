@@ -15,7 +15,7 @@ use zmpwalk::export::firmware::{Firmware, Quantizer};
 use zmpwalk::export::joints_csv;
 use zmpwalk::kinematics::ALL_JOINT_NAMES;
 use zmpwalk::plan::{ExportFormat, ServoOverride, ServoPreset};
-use zmpwalk::table::{FIRST_JOINT, JointTable, WIDTH};
+use zmpwalk::table::{FIRST_JOINT, JointTable};
 use zmpwalk::{Plan, PlanError};
 
 mod edit;
@@ -106,7 +106,12 @@ fn random_angles_round_trip_within_half_an_lsb_and_the_range_edges_hold() {
     });
     let mut quantizers: Vec<(String, Quantizer)> = formats()
         .into_iter()
-        .map(|(name, plan)| (name, Quantizer::for_export(&plan.export)[0]))
+        .map(|(name, plan)| {
+            (
+                name,
+                Quantizer::for_export(&plan.export, plan.robot.joints())[0],
+            )
+        })
         .collect();
     // A joint mounted the other way, with an assembly offset.
     let mut flipped = Plan::default();
@@ -120,7 +125,7 @@ fn random_angles_round_trip_within_half_an_lsb_and_the_range_edges_hold() {
     flipped.validate().unwrap();
     quantizers.push((
         "servo flipped".into(),
-        Quantizer::for_export(&flipped.export)[7],
+        Quantizer::for_export(&flipped.export, flipped.robot.joints())[7],
     ));
     for (name, q) in quantizers {
         let (a, b) = (q.decode(q.min), q.decode(q.max));
@@ -152,7 +157,7 @@ fn random_angles_round_trip_within_half_an_lsb_and_the_range_edges_hold() {
 
 #[test]
 fn q15_is_angle_over_pi_rounded_to_nearest() {
-    let q = Quantizer::for_export(&Plan::default().export)[0];
+    let q = Quantizer::for_export(&Plan::default().export, Plan::default().robot.joints())[0];
     let pi = std::f64::consts::PI;
     assert_eq!(q.encode(pi / 2.0), Some(16384));
     assert_eq!(q.encode(-pi), Some(-32768));
@@ -167,7 +172,8 @@ fn q15_is_angle_over_pi_rounded_to_nearest() {
 /// The default walk's table with one joint angle replaced.
 fn table_with(plan: &Plan, row: usize, joint: usize, angle_rad: f64) -> JointTable {
     let mut t = table(plan);
-    t.data[row * WIDTH + FIRST_JOINT + joint] = angle_rad;
+    let width = t.width();
+    t.data[row * width + FIRST_JOINT + joint] = angle_rad;
     t
 }
 
@@ -278,6 +284,7 @@ fn table_over_the_flash_budget() {
         PlanError::Export(ExportError::FlashBudget {
             bytes: 15_020,
             samples: 751,
+            joints: 10,
             budget_bytes: 15_019
         })
     );
@@ -610,10 +617,10 @@ fn joints_fixed_csv_holds_the_same_integers_with_units_in_the_header() {
     let csv = fw.joints_fixed_csv();
     let mut lines = csv.lines();
     let header: Vec<&str> = lines.next().unwrap().split(',').collect();
-    assert_eq!(header.len(), WIDTH);
+    assert_eq!(header.len(), fw.width());
     assert_eq!(&header[..3], ["t_us", "r_hip_roll_q12", "r_hip_pitch_q12"]);
     assert_eq!(header[11], "pelvis_x_um");
-    assert_eq!(header[WIDTH - 1], "zmp_y_um");
+    assert_eq!(header[fw.width() - 1], "zmp_y_um");
     let mut n = 0;
     for ((line, fixed), row) in lines.zip(fw.rows()).zip(table.rows()) {
         let values: Vec<i64> = line.split(',').map(|v| v.parse().unwrap()).collect();

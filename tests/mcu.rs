@@ -335,7 +335,7 @@ impl Trace {
 
 /// The ten codes of row `k`.
 fn codes(fw: &Firmware, k: usize) -> &[i64] {
-    &fw.data[k * zmpwalk::table::WIDTH + FIRST_JOINT..][..10]
+    &fw.data[k * fw.width() + FIRST_JOINT..][..10]
 }
 
 /// The dump: a header, then "row k v0 ... v9" for every row equal to `joints_fixed.csv`, then

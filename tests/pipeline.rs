@@ -6,7 +6,7 @@ use zmpwalk::export::{joints_csv, result_json};
 use zmpwalk::footsteps::Support;
 use zmpwalk::kinematics::{Leg, LegAngles};
 use zmpwalk::plan::ControllerKind;
-use zmpwalk::table::{COLUMNS, FIRST_JOINT, JointTable};
+use zmpwalk::table::{FIRST_JOINT, JointTable};
 use zmpwalk::{Plan, Walk};
 
 fn walk_with(kind: ControllerKind) -> Walk {
@@ -220,7 +220,7 @@ fn table_rows_keep_feet_flat_torso_upright_and_pelvis_at_zc() {
     let table = JointTable::new(&w);
     assert_eq!(table.len(), w.metrics.export_samples);
     assert_eq!(table.len(), 751);
-    let col = |name: &str| COLUMNS.iter().position(|c| *c == name).unwrap();
+    let col = |name: &str| table.columns().iter().position(|c| *c == name).unwrap();
     for (i, row) in table.rows().enumerate() {
         assert!((row[0] - i as f64 * 0.01).abs() < 1e-12);
         for leg in 0..2 {
@@ -240,7 +240,7 @@ fn exports_carry_the_same_table() {
     let table = JointTable::new(&w);
     let csv = joints_csv(&table);
     let mut lines = csv.lines();
-    assert_eq!(lines.next().unwrap(), COLUMNS.join(","));
+    assert_eq!(lines.next().unwrap(), table.columns().join(","));
     for (line, row) in lines.zip(table.rows()) {
         for (text, v) in line.split(',').zip(row) {
             let parsed: f64 = text.parse().unwrap();

@@ -115,7 +115,7 @@ fn ideal_servos_keep_todays_verdict() {
     p.robot.mass_kg.pelvis = 30.0;
     let w = zmpwalk::plan(&p).unwrap();
     assert_eq!(w.verification.verdict, Verdict::Stable);
-    assert_eq!(w.verification.servo.usable_torque_nm, [None; 10]);
+    assert_eq!(*w.verification.servo.usable_torque_nm, [None; 10]);
     let json = zmpwalk::export::result_json(&w, &zmpwalk::table::JointTable::new(&w));
     assert!(
         json.contains("\"usable_torque_nm\": [\n        null,"),
@@ -230,8 +230,9 @@ fn at_the_same_sample_the_zmp_failure_is_reported() {
         ankle: 0.4,
     };
     let w = zmpwalk::plan(&p).unwrap();
-    let params = p.robot.servo.params();
+    let params = p.robot.servo.params(p.robot.joints());
     let (_, overload) = zmpwalk::servo::check(
+        p.robot.joints(),
         &params,
         p.verify.torque_fraction,
         &w.loads.torque_nm,

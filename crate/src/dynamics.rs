@@ -35,14 +35,30 @@
 //! the torque the joint's servo applies to the link on the foot side, about the joint's REP-103
 //! axis: `τ_j·q̇_j` is the servo's mechanical power. Beyond the hip joints lie the knee and ankle
 //! masses, beyond the knee the ankle mass, beyond the ankle joints only the foot (the hip mass
-//! rides with the pelvis). Axes (torso upright, feet flat, [`crate::kinematics`]): the rolls turn
-//! about world +x, the pitches and the knee about `R_x(hip_roll)·ŷ = (0, cos r, sin r)`.
+//! rides with the pelvis). The hip joints' axes meet at the hip joint, the ankle's at the ankle
+//! joint ([`crate::kinematics`]).
+//!
+//! Axes without hip yaw (torso upright, feet flat): the rolls turn about world +x, the pitches
+//! and the knee about `R_x(hip_roll)·ŷ = (0, cos r, sin r)`. With hip yaw, for the pelvis at
+//! heading ψ and the leg's angles (yaw y, roll r, pitch p, knee k, ankle pitch a), with
+//! `φ = ψ + y` and `β = p + k + a`:
+//!
+//! ```text
+//! hip yaw                       the pelvis's z = world +z (the pelvis is upright)
+//! hip roll                      R_z(φ)·x̂ = (cos φ, sin φ, 0)
+//! hip pitch, knee, ankle pitch  R_z(φ)·R_x(r)·ŷ = (−sin φ·cos r, cos φ·cos r, sin r)
+//! ankle roll                    R_z(φ)·R_x(r)·R_y(β)·x̂           (the sole's x for a flat foot)
+//! ```
+//!
+//! The pelvis's turning adds no torque of its own: the masses are points, and the hips' two
+//! move with it ([`crate::pose`]).
 //!
 //! **Speeds.** `q̇_k = (q_{k+1} − q_{k−1})/(2·dt)` and `q̈_k` the second difference, with the
 //! same ends as the accelerations: at rest before the first sample, and the last sample takes
 //! the differences of the one before.
 
 use crate::com::GRAVITY_M_S2;
+use crate::kinematics::{Joints, PerJoint};
 use crate::plan::Masses;
 use crate::pose::Pose;
 
@@ -59,19 +75,20 @@ pub struct Body<'a> {
     /// `[right, left]`: the ground point (footprint centre, z = 0) of each foot on the ground,
     /// `None` for a swinging foot \[m\].
     pub contacts: &'a [[Option<[f64; 2]>; 2]],
-    /// J of each joint's servo at the output shaft, [`crate::kinematics::ALL_JOINT_NAMES`] order
-    /// \[kg·m²\].
-    pub rotor_inertia_kg_m2: &'a [f64; 10],
+    /// The robot's joints (with or without hip yaw).
+    pub joints: Joints,
+    /// J of each joint's servo at the output shaft, [`Joints::names`] order \[kg·m²\].
+    pub rotor_inertia_kg_m2: &'a PerJoint<f64>,
 }
 
-/// Torque and speed of every joint per sample, in [`crate::kinematics::ALL_JOINT_NAMES`] order.
+/// Torque and speed of every joint per sample, in [`Joints::names`] order.
 #[derive(Debug, Clone, PartialEq, Default)]
 pub struct Loads {
     /// τ: the torque the servo applies to the link on the foot side, about the joint's REP-103
     /// axis \[N·m\].
-    pub torque_nm: Vec<[f64; 10]>,
+    pub torque_nm: Vec<PerJoint<f64>>,
     /// q̇ \[rad/s\].
-    pub speed_rad_s: Vec<[f64; 10]>,
+    pub speed_rad_s: Vec<PerJoint<f64>>,
 }
 
 /// The three samples of the difference stencil at sample `k` of `n`: `[k−1, k, k+1]`, the
@@ -188,8 +205,9 @@ pub fn joint_loads(body: &Body) -> Loads {
         let q_prev = &pa.joints;
         let q_here = &pb.joints;
         let q_next = &pn.joints;
-        let mut torque = [0.0; 10];
-        let mut speed = [0.0; 10];
+        let mut torque = PerJoint::splat(body.joints, 0.0);
+        let mut speed = PerJoint::splat(body.joints, 0.0);
+        let per_leg = body.joints.per_leg();
         for i in 0..2 {
             let (foot_force, foot_moment) = feet[i];
             let [(hip_p, _), (knee_p, knee_f), (ankle_p, ankle_f)] = legs[i];
@@ -201,22 +219,42 @@ pub fn joint_loads(body: &Body) -> Loads {
                 }
                 mo
             };
-            let roll = pc.joints[5 * i];
-            let (s, co) = libm::sincos(roll);
-            let x_axis = [1.0, 0.0, 0.0];
-            let y_axis = [0.0, co, s];
             let at_hip = joint_moment(hip_p, &[(knee_p, knee_f), (ankle_p, ankle_f)]);
             let at_knee = joint_moment(knee_p, &[(ankle_p, ankle_f)]);
             let at_ankle = joint_moment(ankle_p, &[]);
-            let link = [
-                dot(x_axis, at_hip),
-                dot(y_axis, at_hip),
-                dot(y_axis, at_knee),
-                dot(y_axis, at_ankle),
-                dot(x_axis, at_ankle),
-            ];
-            for (j, tau) in link.into_iter().enumerate() {
-                let jj = 5 * i + j;
+            let leg = &pc.joints[per_leg * i..per_leg * (i + 1)];
+            let mut link = [0.0; 6];
+            if body.joints.hip_yaw {
+                let (sf, cf) = libm::sincos(pc.pelvis_yaw_rad + leg[0]);
+                let (sr, cr) = libm::sincos(leg[1]);
+                let (sb, cb) = libm::sincos(leg[2] + leg[3] + leg[4]);
+                let roll_axis = [cf, sf, 0.0];
+                let pitch_axis = [-sf * cr, cf * cr, sr];
+                // R_x(r)·R_y(β)·x̂, then turned by φ.
+                let (vx, vy, vz) = (cb, sr * sb, -cr * sb);
+                let ankle_roll_axis = [cf * vx - sf * vy, sf * vx + cf * vy, vz];
+                link = [
+                    at_hip[2],
+                    dot(roll_axis, at_hip),
+                    dot(pitch_axis, at_hip),
+                    dot(pitch_axis, at_knee),
+                    dot(pitch_axis, at_ankle),
+                    dot(ankle_roll_axis, at_ankle),
+                ];
+            } else {
+                let (s, co) = libm::sincos(leg[0]);
+                let x_axis = [1.0, 0.0, 0.0];
+                let y_axis = [0.0, co, s];
+                link[..5].copy_from_slice(&[
+                    dot(x_axis, at_hip),
+                    dot(y_axis, at_hip),
+                    dot(y_axis, at_knee),
+                    dot(y_axis, at_ankle),
+                    dot(x_axis, at_ankle),
+                ]);
+            }
+            for (j, &tau) in link[..per_leg].iter().enumerate() {
+                let jj = per_leg * i + j;
                 let qdd = (q_next[jj] - 2.0 * q_here[jj] + q_prev[jj]) * inv_dt2;
                 torque[jj] = tau + body.rotor_inertia_kg_m2[jj] * qdd;
                 speed[jj] = (q_next[jj] - q_prev[jj]) * inv_2dt;

@@ -348,6 +348,41 @@ pub enum InputError {
     /// A servo map's `sign` is neither 1 nor −1.
     #[error("{field}: must be 1 or -1, got {value}")]
     ServoSign { field: FieldPath, value: i8 },
+    /// A footprint is turned (`yaw_rad` not 0) on a robot without hip yaw joints.
+    #[error("footprints[{footprint}].yaw_rad: {} rad turns the sole, which needs hip yaw joints; robot.hip_yaw is false (the 10-DOF robot cannot turn its feet)", Num(*.yaw_rad))]
+    YawWithoutHipYaw { footprint: usize, yaw_rad: f64 },
+    /// A per-joint servo setting names a joint the robot does not have (a hip yaw, with
+    /// `robot.hip_yaw` false).
+    #[error("{field}: the robot has no joint {joint} (robot.hip_yaw is false)")]
+    AbsentJoint {
+        field: FieldPath,
+        joint: &'static str,
+    },
+    /// The two soles of a stance (consecutive footprints) overlap.
+    #[error(
+        "footprints[{a}] and footprints[{b}] (a stance): the soles overlap by {depth_m:.4} m; move or turn them apart"
+    )]
+    SolesOverlap { a: usize, b: usize, depth_m: f64 },
+    /// The swinging sole passes through the sole of the stance foot it steps past.
+    #[error("footprints[{from}] -> footprints[{to}]: the swinging sole passes through the sole on footprints[{stance}] (overlap {depth_m:.4} m at {:.0} % of the step); move or turn them apart", 100.0 * .progress)]
+    SwingCollision {
+        from: usize,
+        to: usize,
+        stance: usize,
+        /// The deepest overlap along the path \[m\], and where: the step's progress in [0, 1].
+        depth_m: f64,
+        progress: f64,
+    },
+    /// In a stance the soles' headings differ so much that the hip yaw (half the difference:
+    /// the pelvis turns to the mean heading) leaves its limit.
+    #[error("footprints[{footprint}]: its heading differs from footprints[{previous}]'s by {relative_rad:.4} rad, which turns the hip yaws by ±{:.4} rad, outside their limit [{}, {}] rad", .relative_rad.abs() / 2.0, Num(*.min_rad), Num(*.max_rad))]
+    HipYawLimit {
+        footprint: usize,
+        previous: usize,
+        relative_rad: f64,
+        min_rad: f64,
+        max_rad: f64,
+    },
 }
 
 /// The plan is valid but the robot cannot walk it: found while planning ([`crate::walk::plan`]).
@@ -424,11 +459,12 @@ pub enum ExportError {
     },
     /// The firmware table is larger than `export.flash_budget_bytes`.
     #[error(
-        "gait.h: the table takes {bytes} bytes of flash ({samples} rows x 10 joints x 2 bytes), more than export.flash_budget_bytes {budget_bytes}"
+        "gait.h: the table takes {bytes} bytes of flash ({samples} rows x {joints} joints x 2 bytes), more than export.flash_budget_bytes {budget_bytes}"
     )]
     FlashBudget {
         bytes: u64,
         samples: usize,
+        joints: usize,
         budget_bytes: u64,
     },
 }
@@ -501,7 +537,16 @@ impl InputError {
             | InputError::Negative { field, .. }
             | InputError::OutOfRange { field, .. }
             | InputError::EmptyRange { field, .. }
-            | InputError::ServoSign { field, .. } => Some(field.clone()),
+            | InputError::ServoSign { field, .. }
+            | InputError::AbsentJoint { field, .. } => Some(field.clone()),
+            InputError::YawWithoutHipYaw { footprint, .. }
+            | InputError::HipYawLimit { footprint, .. } => {
+                Some(FieldPath::footprint(*footprint, "yaw_rad"))
+            }
+            InputError::SolesOverlap { b: footprint, .. }
+            | InputError::SwingCollision { to: footprint, .. } => {
+                Some(FieldPath::footprint(*footprint, "x_m"))
+            }
             InputError::Format { .. } => Some(FieldPath::new("format")),
             InputError::ComBelowAnkle { .. } => Some(FieldPath::new("robot.com_height_m")),
             InputError::ExportPeriod { .. } => Some(FieldPath::new("timing.export_period_s")),

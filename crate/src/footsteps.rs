@@ -10,7 +10,11 @@
 //! stand(0,1) | DS(0,1) SS(1: 0→2) | DS(1,2) SS(2: 1→3) | … | DS(n−2,n−1) | stand(n−2,n−1)
 //! ```
 
+use crate::error::{FieldPath, InputError};
+use crate::plan::{Robot, check_footprints, schema};
+use crate::support::{sole_corners, sole_overlap_m};
 use serde::{Deserialize, Serialize};
+use std::f64::consts::TAU;
 
 /// Which foot a footprint belongs to. Left is +y (REP-103: x forward, y left, z up).
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
@@ -40,7 +44,7 @@ impl Side {
     }
 }
 
-/// A foot centre on the ground, optionally with its own step timing.
+/// A foot centre on the ground and the sole's heading, optionally with its own step timing.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields)]
 pub struct Footprint {
@@ -49,6 +53,11 @@ pub struct Footprint {
     pub x_m: f64,
     /// Foot centre, left \[m\].
     pub y_m: f64,
+    /// The sole's heading: its rotation about +z from +x, counter-clockwise seen from above
+    /// \[rad\]; not 0 only on a robot with hip yaw. Written only when not 0 (see
+    /// [`crate::Plan::to_json`]).
+    #[serde(default, skip_serializing_if = "is_zero")]
+    pub yaw_rad: f64,
     /// Single-support time of the step that lands here \[s\]; the plan's timing when absent.
     #[serde(skip_serializing_if = "Option::is_none")]
     pub single_support_s: Option<f64>,
@@ -64,6 +73,7 @@ impl Footprint {
             side,
             x_m,
             y_m,
+            yaw_rad: 0.0,
             single_support_s: None,
             double_support_s: None,
         }
@@ -73,6 +83,10 @@ impl Footprint {
     pub fn xy(&self) -> [f64; 2] {
         [self.x_m, self.y_m]
     }
+}
+
+fn is_zero(v: &f64) -> bool {
+    *v == 0.0
 }
 
 /// Walking direction of the footprint generator.
@@ -172,6 +186,239 @@ pub fn generate(
         out.push(Footprint::new(side, moving[0], moving[1]));
     }
     out
+}
+
+/// `a` wrapped into \[−π, π\] \[rad\].
+pub fn wrap_angle(a: f64) -> f64 {
+    a - TAU * libm::round(a / TAU)
+}
+
+/// Each footprint's heading \[rad\], unwrapped: each differs from the one before it (the other
+/// foot's, with which it makes a stance) by at most π, so that the headings run on
+/// continuously over the walk (past ±π when the walk turns far) and a stance never turns the
+/// long way round. The swing foot turns from one of its headings here to the next
+/// ([`crate::swing`]).
+pub fn headings(footprints: &[Footprint]) -> Vec<f64> {
+    let mut out: Vec<f64> = Vec::with_capacity(footprints.len());
+    for f in footprints {
+        let heading = match out.last() {
+            Some(&before) => before + wrap_angle(f.yaw_rad - before),
+            None => f.yaw_rad,
+        };
+        out.push(heading);
+    }
+    out
+}
+
+/// Farthest a sole's corner moves between two of the poses at which [`check_soles`] tests a
+/// swing path \[m\]: an overlap thinner than about this can pass unseen.
+pub const SWING_CHECK_STEP_M: f64 = 1e-3;
+/// Most poses tested along one swing path: a longer path (a step the leg cannot reach anyway)
+/// is tested more coarsely.
+const SWING_CHECK_MAX_POSES: usize = 1000;
+
+/// The soles of a robot with hip yaw, as the plan turns them: each stance's (two consecutive
+/// footprints') soles apart, and its hip yaws within their limit (the pelvis turns to the mean
+/// of the two headings, so each hip yaw is half their difference, [`crate::pose`]); and each
+/// swing sole's path clear of the stance sole it passes. The path is the planner's
+/// ([`crate::swing`]: the sole's centre and heading blended from one footprint to the next by
+/// the same `s` from 0 to 1), tested at poses between which no corner moves more than
+/// [`SWING_CHECK_STEP_M`].
+pub fn check_soles(f: &[Footprint], robot: &Robot) -> Result<(), InputError> {
+    let (length, width) = (robot.foot_length_m, robot.foot_width_m);
+    let heading = headings(f);
+    let sole = |i: usize| sole_corners(f[i].xy(), f[i].yaw_rad, length, width);
+    let [min_rad, max_rad] = robot.joint_limits_rad.hip_yaw;
+    for i in 1..f.len() {
+        let depth_m = sole_overlap_m(&sole(i - 1), &sole(i));
+        if depth_m > 0.0 {
+            return Err(InputError::SolesOverlap {
+                a: i - 1,
+                b: i,
+                depth_m,
+            });
+        }
+        let relative_rad = heading[i] - heading[i - 1];
+        let half = relative_rad.abs() / 2.0;
+        if -half < min_rad || half > max_rad {
+            return Err(InputError::HipYawLimit {
+                footprint: i,
+                previous: i - 1,
+                relative_rad,
+                min_rad,
+                max_rad,
+            });
+        }
+    }
+    // Every point of a sole is within half its diagonal of its centre.
+    let reach = (length * length + width * width).sqrt() / 2.0;
+    for to in 2..f.len() {
+        let (from, stance) = (to - 2, to - 1);
+        let [ax, ay] = f[from].xy();
+        let [dx, dy] = [f[to].x_m - ax, f[to].y_m - ay];
+        // Nearest point of the centre's path to the stance sole's centre: farther than two
+        // half-diagonals, the soles cannot meet.
+        let [sx, sy] = [f[stance].x_m - ax, f[stance].y_m - ay];
+        let len2 = dx * dx + dy * dy;
+        let t = if len2 > 0.0 {
+            ((sx * dx + sy * dy) / len2).clamp(0.0, 1.0)
+        } else {
+            0.0
+        };
+        let (ex, ey) = (sx - t * dx, sy - t * dy);
+        if ex * ex + ey * ey > 4.0 * reach * reach {
+            continue;
+        }
+        let turn = heading[to] - heading[from];
+        let travel = len2.sqrt() + reach * turn.abs();
+        let poses = ((travel / SWING_CHECK_STEP_M).ceil() as usize).clamp(1, SWING_CHECK_MAX_POSES);
+        let stance_sole = sole(stance);
+        let mut deepest: Option<(f64, f64)> = None;
+        for p in 1..poses {
+            let s = p as f64 / poses as f64;
+            let swing = sole_corners(
+                [ax + dx * s, ay + dy * s],
+                heading[from] + turn * s,
+                length,
+                width,
+            );
+            let depth = sole_overlap_m(&swing, &stance_sole);
+            if depth > deepest.map_or(0.0, |(d, _)| d) {
+                deepest = Some((depth, s));
+            }
+        }
+        if let Some((depth_m, progress)) = deepest {
+            return Err(InputError::SwingCollision {
+                from,
+                to,
+                stance,
+                depth_m,
+                progress,
+            });
+        }
+    }
+    Ok(())
+}
+
+/// Which way a turn or an arc goes, seen from above: left is counter-clockwise (+yaw, REP-103).
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Turn {
+    Left,
+    Right,
+}
+
+impl Turn {
+    pub const ALL: [Turn; 2] = [Turn::Left, Turn::Right];
+
+    /// Lower-case name, as the page passes it.
+    pub fn name(self) -> &'static str {
+        match self {
+            Turn::Left => "left",
+            Turn::Right => "right",
+        }
+    }
+
+    /// +1 for left, −1 for right: the sign of the yaw.
+    fn sign(self) -> f64 {
+        match self {
+            Turn::Left => 1.0,
+            Turn::Right => -1.0,
+        }
+    }
+}
+
+/// Most turning steps [`turn_in_place`] tries.
+pub const MAX_TURN_STEPS: usize = 64;
+
+/// Footprints that turn the robot in place by `angle_rad` toward `turn`, about the midpoint of
+/// its initial stance (feet `step_width_m` apart, heading +x). Every footprint lies on the circle
+/// of diameter `step_width_m` about that point, its sole at the heading it turns to. The foot on
+/// the side of the turn leads; every step turns the swinging foot past the other by the same
+/// yaw, so that the stances alternate toes apart and toes together; a closing step brings the
+/// feet side by side at the final heading. Of `n` turning steps of `angle_rad / n` and the
+/// closing one, `n` is the fewest (up to [`MAX_TURN_STEPS`]) whose footprints pass the plan's
+/// checks for `robot` ([`check_footprints`]: soles apart in each stance and along each swing,
+/// hip yaws within their limit). Errors: an angle outside (0, 2π], a step width not above 0,
+/// or the checks' error at the most steps.
+pub fn turn_in_place(
+    angle_rad: f64,
+    turn: Turn,
+    step_width_m: f64,
+    robot: &Robot,
+) -> Result<Vec<Footprint>, InputError> {
+    TURN_ANGLE.check(&|| FieldPath::new("generator.angle_rad"), angle_rad)?;
+    schema::POSITIVE.check(&|| FieldPath::new("generator.step_width_m"), step_width_m)?;
+    let half = step_width_m / 2.0;
+    let place = |side: Side, yaw: f64| {
+        let offset = if side == Side::Left { half } else { -half };
+        let (s, c) = libm::sincos(yaw);
+        Footprint {
+            yaw_rad: wrap_angle(yaw),
+            ..Footprint::new(side, -offset * s, offset * c)
+        }
+    };
+    let lead = match turn {
+        Turn::Left => Side::Left,
+        Turn::Right => Side::Right,
+    };
+    let total = turn.sign() * angle_rad;
+    let mut refused = None;
+    for n in 1..=MAX_TURN_STEPS {
+        let mut out = vec![place(lead, 0.0), place(lead.other(), 0.0)];
+        let mut side = lead;
+        for k in 1..=n {
+            out.push(place(side, total * k as f64 / n as f64));
+            side = side.other();
+        }
+        out.push(place(side, total));
+        match check_footprints(&out, robot) {
+            Ok(()) => return Ok(out),
+            Err(e) => refused = Some(e),
+        }
+    }
+    Err(refused.unwrap_or_else(|| unreachable!("MAX_TURN_STEPS > 0")))
+}
+
+/// A turn's angle: (0, 2π].
+const TURN_ANGLE: schema::Range = schema::Range {
+    min: Some(0.0),
+    min_exclusive: true,
+    max: Some(TAU),
+};
+
+/// Footprints of a walk along an arc: the straight walk of [`generate`] (`steps` steps of
+/// `stride_m` forward, feet `step_width_m` apart) bent onto the circle of `radius_m` toward
+/// `turn`, the path of the midpoint between the feet. Each footprint keeps its distance along
+/// the path and from it (the inner foot's steps are shorter), its heading the path's there.
+/// Checked as [`turn_in_place`]'s: an error names the step that turns too far for the hip yaw's
+/// limit or brings the soles together (a shorter stride or a larger radius turns less a step).
+pub fn arc(
+    steps: usize,
+    stride_m: f64,
+    radius_m: f64,
+    turn: Turn,
+    step_width_m: f64,
+    robot: &Robot,
+) -> Result<Vec<Footprint>, InputError> {
+    schema::POSITIVE.check(&|| FieldPath::new("generator.radius_m"), radius_m)?;
+    // Signed: the circle's centre is at (0, r).
+    let r = turn.sign() * radius_m;
+    let out: Vec<Footprint> = generate(steps, stride_m, step_width_m, Direction::Forward)
+        .into_iter()
+        .map(|f| {
+            let yaw = f.x_m / r;
+            let (s, c) = libm::sincos(yaw);
+            let d = r - f.y_m;
+            Footprint {
+                x_m: d * s,
+                y_m: r - d * c,
+                yaw_rad: wrap_angle(yaw),
+                ..f
+            }
+        })
+        .collect();
+    check_footprints(&out, robot)?;
+    Ok(out)
 }
 
 /// What the feet do during a phase.

@@ -1,10 +1,12 @@
-//! Leg kinematics of the 10-DOF biped: closed-form inverse kinematics by the law of cosines
-//! (Huy et al. 2013, Eqs. 42–48) and forward kinematics to check it (Eqs. 1–9, in correct form).
+//! Leg kinematics: closed-form inverse kinematics and forward kinematics to check it, for the
+//! paper's 10-DOF leg and for the 12-DOF leg with a hip yaw.
 //!
-//! Each leg is the chain pelvis → hip roll (about +x) → hip pitch (+y) → knee (+y) → ankle pitch
-//! (+y) → ankle roll (+x) → foot, with REP-103 right-hand signs and zero = straight leg, foot flat.
-//! The thigh (knee–hip) has length l2, the shank (ankle–knee) l1. With the torso upright and the
-//! foot flat (the paper's assumptions), the leg is fixed by the vector `d` from hip to ankle:
+//! **The 10-DOF leg** (Huy et al. 2013, Eqs. 42–48 by the law of cosines; Eqs. 1–9, in correct
+//! form, for FK) is the chain pelvis → hip roll (about +x) → hip pitch (+y) → knee (+y) → ankle
+//! pitch (+y) → ankle roll (+x) → foot, with REP-103 right-hand signs and zero = straight leg,
+//! foot flat. The thigh (knee–hip) has length l2, the shank (ankle–knee) l1. With the torso
+//! upright and the foot flat (the paper's assumptions), the leg is fixed by the vector `d` from
+//! hip to ankle:
 //!
 //! ```text
 //! hip_roll    = atan2(d_y, −d_z)                         (rolls the leg plane onto d)
@@ -23,18 +25,73 @@
 //! (ρ·sin, ρ·cos) of it, so `knee = R_x(hip_roll)·(−l2·sin hip_pitch, 0, −l2·cos hip_pitch)`.
 //! [`Leg::fk`] computes the chain from the angles alone, to check them.
 //!
+//! **The 12-DOF leg** (`robot.hip_yaw`) has a hip yaw (about +z) first: pelvis → hip yaw → hip
+//! roll → hip pitch → knee → ankle pitch → ankle roll, the three hip axes meeting at the hip
+//! joint and the two ankle axes at the ankle joint. For a foot at any position and orientation
+//! the six angles have Kajita's analytic solution (Kajita, Hirukawa, Harada & Yokoi,
+//! *Introduction to Humanoid Robotics*, Springer 2014, Sec. 2.5, "Analytical solution of the
+//! inverse kinematics", for a yaw–roll–pitch hip). With the hip at `p₁` and orientation `R₁`
+//! (here the pelvis frame: `R₁ = I`), the ankle at `p₇` and the sole's orientation `R₇`, thigh
+//! A = l2 and shank B = l1:
+//!
+//! ```text
+//! r           = R₇ᵀ (p₁ − p₇)                     (the hip seen from the ankle, in the foot frame)
+//! C           = |r|,   cos knee = (C² − A² − B²) / (2AB),   knee ∈ [0, π]
+//! ankle_roll  = atan2(r_y, r_z), folded into [−π/2, π/2]
+//! ankle_pitch = −atan2(r_x, sign(r_z)·√(r_y² + r_z²)) − atan2(A·sin knee, B + A·cos knee)
+//! R           = R₁ᵀ R₇ R_x(−ankle_roll) R_y(−ankle_pitch − knee)  = R_z(yaw) R_x(roll) R_y(pitch)
+//! hip_yaw     = atan2(−R₁₂, R₂₂)
+//! hip_roll    = atan2(R₃₂, −R₁₂·sin hip_yaw + R₂₂·cos hip_yaw)
+//! hip_pitch   = atan2(−R₃₁, R₃₃)
+//! ```
+//!
+//! (the angle at the ankle as an `atan2` of the triangle's sides, which is Kajita's
+//! `asin((A/C)·sin(π − knee))` without its loss of precision near 90°). For a flat sole and an
+//! upright pelvis, `R₁ᵀR₇ = R_z(ψ_foot − ψ_pelvis)` and the hip yaw is exactly the sole's heading
+//! relative to the pelvis (`R_x·R_y` has no `R₁₂`). [`Leg::fk_6dof`] computes the chain as the
+//! product of the six rotations, to check it.
+//!
 //! All trigonometry goes through `libm` so that native and WebAssembly builds agree to the bit;
 //! square roots are `f64::sqrt` (correctly rounded by IEEE 754 on both, and one instruction on
 //! both, where `libm::sqrt` is a software loop on wasm32). For the same reason the knee is an
 //! `atan2` rather than libm's `acos`, which takes a `libm::sqrt` inside.
 
 use libm::{atan, atan2, sincos};
+use std::f64::consts::{FRAC_PI_2, PI};
 
-/// Joint names of one leg, in chain order.
-pub const JOINT_NAMES: [&str; 5] = ["hip_roll", "hip_pitch", "knee", "ankle_pitch", "ankle_roll"];
+/// Joint names of one leg, in chain order: the hip yaw first, absent on the 10-DOF leg
+/// ([`Joints::leg_names`]).
+pub const LEG_JOINT_NAMES: [&str; 6] = [
+    "hip_yaw",
+    "hip_roll",
+    "hip_pitch",
+    "knee",
+    "ankle_pitch",
+    "ankle_roll",
+];
 
-/// The ten joint names, right leg first, as in `joints.csv`.
-pub const ALL_JOINT_NAMES: [&str; 10] = [
+/// Most joints a robot has: two legs of six.
+pub const MAX_JOINTS: usize = 12;
+
+/// Every joint name a robot may have, right leg first, each leg in chain order: the `joints.csv`
+/// order of the 12-DOF robot ([`Joints::names`] of a robot without hip yaw leaves the yaws out).
+pub const ALL_JOINT_NAMES: [&str; MAX_JOINTS] = [
+    "r_hip_yaw",
+    "r_hip_roll",
+    "r_hip_pitch",
+    "r_knee",
+    "r_ankle_pitch",
+    "r_ankle_roll",
+    "l_hip_yaw",
+    "l_hip_roll",
+    "l_hip_pitch",
+    "l_knee",
+    "l_ankle_pitch",
+    "l_ankle_roll",
+];
+
+/// The ten joints of the robot without hip yaw, in `joints.csv` order.
+const TEN_JOINT_NAMES: [&str; 10] = [
     "r_hip_roll",
     "r_hip_pitch",
     "r_knee",
@@ -47,6 +104,132 @@ pub const ALL_JOINT_NAMES: [&str; 10] = [
     "l_ankle_roll",
 ];
 
+/// Which joints the robot has: the paper's five per leg, or six with the hip yaw first
+/// (`robot.hip_yaw`). A joint the robot does not have is absent (not a joint held at zero): it
+/// has no column, no servo and no load.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub struct Joints {
+    pub hip_yaw: bool,
+}
+
+impl Joints {
+    /// Joints per leg: 5 or 6.
+    pub const fn per_leg(self) -> usize {
+        if self.hip_yaw { 6 } else { 5 }
+    }
+
+    /// Joints of the robot: 10 or 12.
+    pub const fn count(self) -> usize {
+        2 * self.per_leg()
+    }
+
+    /// How many of [`LEG_JOINT_NAMES`] a leg lacks at its start: 1 (the hip yaw) or 0.
+    pub const fn absent(self) -> usize {
+        6 - self.per_leg()
+    }
+
+    /// The joint names, right leg first, each leg in chain order (`joints.csv`'s order).
+    pub fn names(self) -> &'static [&'static str] {
+        if self.hip_yaw {
+            &ALL_JOINT_NAMES
+        } else {
+            &TEN_JOINT_NAMES
+        }
+    }
+
+    /// One leg's joint names without the side (`hip_roll`, …), in chain order.
+    pub fn leg_names(self) -> &'static [&'static str] {
+        &LEG_JOINT_NAMES[self.absent()..]
+    }
+
+    /// The index of joint `name` (one of [`ALL_JOINT_NAMES`]) in [`Joints::names`], `None` for a
+    /// joint the robot does not have.
+    pub fn index(self, name: &str) -> Option<usize> {
+        self.names().iter().position(|n| *n == name)
+    }
+
+    /// The robot's joints' values of `all`, given for every joint of [`ALL_JOINT_NAMES`].
+    pub fn select<T: Copy>(self, all: [T; MAX_JOINTS]) -> PerJoint<T> {
+        let per_leg = self.per_leg();
+        // Joint j is the (j mod per_leg)-th of its leg, after the joints its leg lacks.
+        PerJoint::from_fn(self, |j| {
+            all[6 * (j / per_leg) + self.absent() + j % per_leg]
+        })
+    }
+}
+
+/// One value per joint of a robot, in [`Joints::names`] order: the first [`Joints::count`] of a
+/// fixed array, so that a pose stays `Copy` and needs no allocation. It reads and serialises as
+/// the slice of the robot's joints.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct PerJoint<T> {
+    values: [T; MAX_JOINTS],
+    len: usize,
+}
+
+impl<T: Copy> PerJoint<T> {
+    /// `value` for every joint of `joints`.
+    pub fn splat(joints: Joints, value: T) -> Self {
+        PerJoint {
+            values: [value; MAX_JOINTS],
+            len: joints.count(),
+        }
+    }
+
+    /// `f(j)` for every joint index `j` of `joints`.
+    pub fn from_fn(joints: Joints, mut f: impl FnMut(usize) -> T) -> Self {
+        let len = joints.count();
+        let first = f(0);
+        let mut values = [first; MAX_JOINTS];
+        for (j, v) in values.iter_mut().enumerate().take(len).skip(1) {
+            *v = f(j);
+        }
+        PerJoint { values, len }
+    }
+
+    /// `f` of every value, for the same joints.
+    pub fn map<U: Copy>(&self, mut f: impl FnMut(T) -> U) -> PerJoint<U> {
+        let first = f(self.values[0]);
+        let mut values = [first; MAX_JOINTS];
+        for (u, &t) in values.iter_mut().zip(&self.values[..self.len]).skip(1) {
+            *u = f(t);
+        }
+        PerJoint {
+            values,
+            len: self.len,
+        }
+    }
+}
+
+impl<T> std::ops::Deref for PerJoint<T> {
+    type Target = [T];
+
+    fn deref(&self) -> &[T] {
+        &self.values[..self.len]
+    }
+}
+
+impl<T> std::ops::DerefMut for PerJoint<T> {
+    fn deref_mut(&mut self) -> &mut [T] {
+        &mut self.values[..self.len]
+    }
+}
+
+impl<'a, T> IntoIterator for &'a PerJoint<T> {
+    type Item = &'a T;
+    type IntoIter = std::slice::Iter<'a, T>;
+
+    fn into_iter(self) -> Self::IntoIter {
+        self.iter()
+    }
+}
+
+impl<T: serde::Serialize> serde::Serialize for PerJoint<T> {
+    fn serialize<S: serde::Serializer>(&self, s: S) -> Result<S::Ok, S::Error> {
+        s.collect_seq(self.iter())
+    }
+}
+
 /// Link lengths of a leg.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct Leg {
@@ -56,7 +239,7 @@ pub struct Leg {
     pub thigh_m: f64,
 }
 
-/// Joint angles of one leg \[rad\].
+/// Joint angles of one 10-DOF leg \[rad\].
 #[derive(Debug, Clone, Copy, PartialEq, Default)]
 pub struct LegAngles {
     pub hip_roll: f64,
@@ -67,7 +250,7 @@ pub struct LegAngles {
 }
 
 impl LegAngles {
-    /// Angles in [`JOINT_NAMES`] order.
+    /// Angles in [`Joints::leg_names`] order for the leg without hip yaw.
     pub fn as_array(&self) -> [f64; 5] {
         [
             self.hip_roll,
@@ -204,6 +387,121 @@ impl Leg {
             ankle: roll(kx - self.shank_m * sb, kz - self.shank_m * cb),
         }
     }
+
+    /// Kajita's analytic IK of the 12-DOF leg (module doc): the six angles, in
+    /// [`LEG_JOINT_NAMES`] order, that put the ankle at `d` from the hip and the sole at the
+    /// orientation `foot`, both in the pelvis frame; and the knee relative to the hip.
+    pub fn ik_6dof(&self, d: [f64; 3], foot: &Rotation) -> Result<Solution6, OutOfReach> {
+        let (a, b) = (self.thigh_m, self.shank_m);
+        // The hip seen from the ankle, in the foot frame: r = R₇ᵀ(p₁ − p₇) = −R₇ᵀ·d.
+        let r = transpose_apply(foot, [-d[0], -d[1], -d[2]]);
+        let c2 = r[0] * r[0] + r[1] * r[1] + r[2] * r[2];
+        let c = c2.sqrt();
+        let (min_m, max_m) = self.reach_m();
+        if !(c >= min_m && c <= max_m && c > 0.0) {
+            return Err(OutOfReach {
+                distance_m: c,
+                min_m,
+                max_m,
+            });
+        }
+        // Within reach the cosine is in [−1, 1] up to rounding; clamp only that rounding.
+        let cos_knee = ((c2 - a * a - b * b) * (0.5 / (a * b))).clamp(-1.0, 1.0);
+        let sin_knee = ((1.0 - cos_knee) * (1.0 + cos_knee)).sqrt();
+        let knee = atan2(sin_knee, cos_knee);
+        let mut ankle_roll = atan2(r[1], r[2]);
+        if ankle_roll > FRAC_PI_2 {
+            ankle_roll -= PI;
+        } else if ankle_roll < -FRAC_PI_2 {
+            ankle_roll += PI;
+        }
+        let sign_z = if r[2] < 0.0 { -1.0 } else { 1.0 };
+        let ankle_pitch = -atan2(r[0], sign_z * (r[1] * r[1] + r[2] * r[2]).sqrt())
+            - atan2(a * sin_knee, b + a * cos_knee);
+        // R = R₇·R_x(−ankle_roll)·R_y(−ankle_pitch − knee) = R_z(yaw)·R_x(roll)·R_y(pitch).
+        let m = mul(&mul(foot, &rot_x(-ankle_roll)), &rot_y(-ankle_pitch - knee));
+        let hip_yaw = atan2(-m[0][1], m[1][1]);
+        let (sz, cz) = sincos(hip_yaw);
+        let hip_roll = atan2(m[2][1], -m[0][1] * sz + m[1][1] * cz);
+        let hip_pitch = atan2(-m[2][0], m[2][2]);
+        Ok(Solution6 {
+            angles: [hip_yaw, hip_roll, hip_pitch, knee, ankle_pitch, ankle_roll],
+            // The thigh points along −z of R_z(yaw)·R_x(roll)·R_y(pitch) = m.
+            knee: [-a * m[0][2], -a * m[1][2], -a * m[2][2]],
+        })
+    }
+
+    /// Forward kinematics of the 12-DOF leg: the product of the six joint rotations (angles in
+    /// [`LEG_JOINT_NAMES`] order) along the thigh and the shank. Knee and ankle relative to the
+    /// hip, and the sole's orientation, in the pelvis frame.
+    pub fn fk_6dof(&self, q: &[f64; 6]) -> Chain6 {
+        let hip = mul(&mul(&rot_z(q[0]), &rot_x(q[1])), &rot_y(q[2]));
+        let shank = mul(&hip, &rot_y(q[3]));
+        let down =
+            |m: &Rotation, length: f64| [-length * m[0][2], -length * m[1][2], -length * m[2][2]];
+        let knee = down(&hip, self.thigh_m);
+        let to_ankle = down(&shank, self.shank_m);
+        Chain6 {
+            knee,
+            ankle: [
+                knee[0] + to_ankle[0],
+                knee[1] + to_ankle[1],
+                knee[2] + to_ankle[2],
+            ],
+            foot: mul(&mul(&shank, &rot_y(q[4])), &rot_x(q[5])),
+        }
+    }
+}
+
+/// A rotation matrix, row by row: `m[i][j]` is R₍ᵢ₊₁₎₍ⱼ₊₁₎.
+pub type Rotation = [[f64; 3]; 3];
+
+/// The rotation about +z by `a` \[rad\].
+pub fn rot_z(a: f64) -> Rotation {
+    let (s, c) = sincos(a);
+    [[c, -s, 0.0], [s, c, 0.0], [0.0, 0.0, 1.0]]
+}
+
+/// The rotation about +x by `a` \[rad\].
+pub fn rot_x(a: f64) -> Rotation {
+    let (s, c) = sincos(a);
+    [[1.0, 0.0, 0.0], [0.0, c, -s], [0.0, s, c]]
+}
+
+/// The rotation about +y by `a` \[rad\].
+pub fn rot_y(a: f64) -> Rotation {
+    let (s, c) = sincos(a);
+    [[c, 0.0, s], [0.0, 1.0, 0.0], [-s, 0.0, c]]
+}
+
+/// The product `a·b`.
+pub fn mul(a: &Rotation, b: &Rotation) -> Rotation {
+    std::array::from_fn(|i| {
+        std::array::from_fn(|j| a[i][0] * b[0][j] + a[i][1] * b[1][j] + a[i][2] * b[2][j])
+    })
+}
+
+/// `mᵀ·v`.
+fn transpose_apply(m: &Rotation, v: [f64; 3]) -> [f64; 3] {
+    std::array::from_fn(|j| m[0][j] * v[0] + m[1][j] * v[1] + m[2][j] * v[2])
+}
+
+/// A 12-DOF leg solved by [`Leg::ik_6dof`].
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Solution6 {
+    /// The six joint angles in [`LEG_JOINT_NAMES`] order \[rad\].
+    pub angles: [f64; 6],
+    /// The knee relative to the hip, pelvis frame \[m\].
+    pub knee: [f64; 3],
+}
+
+/// The 12-DOF leg's chain from [`Leg::fk_6dof`]: knee and ankle relative to the hip \[m\] and
+/// the sole's orientation, in the pelvis frame.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Chain6 {
+    pub knee: [f64; 3],
+    pub ankle: [f64; 3],
+    pub foot: Rotation,
 }
 
 // Native only: proptest does not build for wasm32.
@@ -213,6 +511,7 @@ mod tests {
     use libm::{cos, sin};
     use nalgebra::{Matrix3, Vector3};
     use proptest::prelude::*;
+    use std::f64::consts::PI;
 
     fn rot_x(a: f64) -> Matrix3<f64> {
         let (s, c) = (sin(a), cos(a));
@@ -277,6 +576,94 @@ mod tests {
                 foot
             );
             prop_assert!((0.0..=std::f64::consts::PI).contains(&q.knee));
+        }
+    }
+
+    /// A random ankle position in a box around the hip (some beyond the leg's reach, some
+    /// nearer than its folded length) and a random sole orientation R_z·R_x·R_y of angles in
+    /// (−π, π): where the IK solves the pose, FK of its six angles puts the ankle back within
+    /// 1e-9 m and the sole at the same orientation within 1e-12 (each entry of R); where it
+    /// refuses, the ankle is out of reach. 8 345 of the 20 000 poses are within reach with this
+    /// seed; about half of that (4 000) is asserted, and some refused, so an IK that refused (or
+    /// accepted) every pose fails.
+    #[test]
+    fn fk_of_ik_6dof_returns_the_foot_pose() {
+        const CASES: u32 = 20_000;
+        let mut runner = proptest::test_runner::TestRunner::new(crate::seeded(CASES, 11));
+        let reachable = std::cell::Cell::new(0u32);
+        let poses = (
+            -0.25..0.25f64,
+            -0.25..0.25f64,
+            -0.25..0.1f64,
+            -PI..PI,
+            -PI..PI,
+            -PI..PI,
+        );
+        runner
+            .run(&poses, |(x, y, z, yaw, roll, pitch)| {
+                let d = [x, y, z];
+                let foot = mul(&mul(&rot_z(yaw), &super::rot_x(roll)), &super::rot_y(pitch));
+                let solution = match LEG.ik_6dof(d, &foot) {
+                    Err(e) => {
+                        let r = (x * x + y * y + z * z).sqrt();
+                        prop_assert!(
+                            r < e.min_m || r > e.max_m,
+                            "{} in [{}, {}]",
+                            r,
+                            e.min_m,
+                            e.max_m
+                        );
+                        return Ok(());
+                    }
+                    Ok(solution) => solution,
+                };
+                reachable.set(reachable.get() + 1);
+                let chain = LEG.fk_6dof(&solution.angles);
+                let distance = |a: [f64; 3], b: [f64; 3]| {
+                    (0..3).map(|i| (a[i] - b[i]).powi(2)).sum::<f64>().sqrt()
+                };
+                prop_assert!(
+                    distance(chain.ankle, d) < 1e-9,
+                    "ankle {:?} vs {:?}",
+                    chain.ankle,
+                    d
+                );
+                for (i, row) in chain.foot.iter().enumerate() {
+                    for (j, v) in row.iter().enumerate() {
+                        prop_assert!(
+                            (v - foot[i][j]).abs() < 1e-12,
+                            "sole R[{}][{}]: {} vs {}",
+                            i,
+                            j,
+                            v,
+                            foot[i][j]
+                        );
+                    }
+                }
+                prop_assert!(distance(chain.knee, solution.knee) < 1e-12, "knee");
+                prop_assert!(
+                    (0.0..=PI).contains(&solution.angles[3]),
+                    "knee {}",
+                    solution.angles[3]
+                );
+                Ok(())
+            })
+            .unwrap();
+        let reachable = reachable.get();
+        println!("6-DOF IK: {reachable} of {CASES} random poses within reach");
+        assert!((4_000..CASES).contains(&reachable), "{reachable}");
+    }
+
+    #[test]
+    fn the_six_dof_leg_with_the_sole_flat_is_the_five_dof_leg() {
+        // Flat sole, no turn: hip yaw 0 and the other five the 10-DOF solution's.
+        for d in [[0.0, 0.0, -0.2], [0.03, -0.02, -0.18], [-0.05, 0.04, -0.15]] {
+            let five = LEG.ik(d).unwrap().angles().as_array();
+            let six = LEG.ik_6dof(d, &rot_z(0.0)).unwrap().angles;
+            assert!(six[0].abs() < 1e-15, "{six:?}");
+            for (a, b) in five.iter().zip(&six[1..]) {
+                assert!((a - b).abs() < 1e-12, "{five:?} vs {six:?}");
+            }
         }
     }
 

@@ -24,7 +24,6 @@ use zmpwalk::export::board;
 use zmpwalk::export::firmware::Firmware;
 use zmpwalk::export::{Exports, File};
 use zmpwalk::frontier::{self, Bracket, Trial};
-use zmpwalk::kinematics::ALL_JOINT_NAMES;
 use zmpwalk::plan::{ExportFormat, ServoPreset};
 use zmpwalk::servo::Overload;
 use zmpwalk::table::JointTable;
@@ -39,7 +38,7 @@ static ALLOCATOR: mimalloc::MiMalloc = mimalloc::MiMalloc;
 #[command(
     name = "zmpwalk",
     version,
-    about = "Walking patterns for a 10-DOF biped (ZMP tracking, closed-form IK)"
+    about = "Walking patterns for a 10- or 12-DOF biped (ZMP tracking, closed-form IK)"
 )]
 struct Cli {
     #[command(subcommand)]
@@ -310,10 +309,11 @@ fn print_servos(walk: &Walk) {
         Some(_) => "inf".to_string(),
         None => "-".to_string(),
     };
+    let names = walk.plan.robot.joints().names();
     for j in s.worst_first() {
         println!(
             "  {:<14} {:>9.3} {:>9} {:>6}  {:>10.3} {:>9} {:>6}",
-            ALL_JOINT_NAMES[j],
+            names[j],
             s.peak_torque_nm[j],
             shown(s.usable_torque_nm[j]),
             ratio(s.torque_ratio(j)),
@@ -416,15 +416,16 @@ fn print_summary(walk: &Walk, firmware: &Firmware, out: Option<&Path>, files: &[
         _ => String::new(),
     };
     println!(
-        "export            {}{preset}: {} rows x 10 joints, {} bytes of flash (budget {} bytes)",
+        "export            {}{preset}: {} rows x {} joints, {} bytes of flash (budget {} bytes)",
         export.format,
         firmware.len(),
+        firmware.joints.count(),
         firmware.flash_bytes(),
         export.flash_budget_bytes
     );
     for (i, (b, fit)) in board::BOARDS
         .iter()
-        .zip(board::fits(firmware.len()))
+        .zip(board::fits(firmware.len(), firmware.joints))
         .enumerate()
     {
         let verdict = if fit.fits { "fits" } else { "does NOT fit" };

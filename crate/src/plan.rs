@@ -6,6 +6,7 @@
 
 use crate::error::{FieldPath, InputError, PlanError, Segment};
 use crate::footsteps::{self, Direction, Footprint, Side, StepTiming};
+use crate::kinematics::{ALL_JOINT_NAMES, Joints, MAX_JOINTS, PerJoint};
 use crate::servo::Servos;
 use serde::de::{self, DeserializeSeed, Deserializer, MapAccess, SeqAccess, Visitor};
 use serde::{Deserialize, Serialize};
@@ -50,7 +51,8 @@ pub struct Plan {
     pub verify: Verify,
 }
 
-/// Geometry, masses and joint limits of the 10-DOF biped.
+/// Geometry, masses and joint limits of the biped: the paper's 10-DOF legs, or 12-DOF legs with
+/// a hip yaw (`hip_yaw`).
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 #[serde(default, deny_unknown_fields)]
 pub struct Robot {
@@ -68,6 +70,11 @@ pub struct Robot {
     pub foot_width_m: f64,
     /// zc: height of the pelvis centre (the COM, by the paper's assumption) above the ground \[m\].
     pub com_height_m: f64,
+    /// A hip yaw joint (about +z) first in each leg, `r_hip_yaw` and `l_hip_yaw`: the 12-DOF legs
+    /// of most hobby kits, which turn their feet ([`crate::kinematics`]). Written only when true
+    /// (see [`Plan::to_json`]).
+    #[serde(skip_serializing_if = "std::ops::Not::not")]
+    pub hip_yaw: bool,
     pub mass_kg: Masses,
     pub joint_limits_rad: JointLimits,
     /// The servo of every joint ([`crate::servo`]).
@@ -84,10 +91,23 @@ pub struct Masses {
     pub ankle: f64,
 }
 
+impl Robot {
+    /// The robot's joints: five per leg, or six with the hip yaw.
+    pub fn joints(&self) -> Joints {
+        Joints {
+            hip_yaw: self.hip_yaw,
+        }
+    }
+}
+
 /// `[lower, upper]` limits of each joint, the same for both legs \[rad\].
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 #[serde(default, deny_unknown_fields)]
 pub struct JointLimits {
+    /// The hip yaw's (used with `robot.hip_yaw`). Written only when it is not the default (see
+    /// [`Plan::to_json`]).
+    #[serde(skip_serializing_if = "JointLimits::is_default_hip_yaw")]
+    pub hip_yaw: [f64; 2],
     pub hip_roll: [f64; 2],
     pub hip_pitch: [f64; 2],
     pub knee: [f64; 2],
@@ -95,16 +115,25 @@ pub struct JointLimits {
     pub ankle_roll: [f64; 2],
 }
 
+/// The default limits of the hip yaw \[rad\] (±57°).
+pub const HIP_YAW_LIMITS_RAD: [f64; 2] = [-1.0, 1.0];
+
 impl JointLimits {
-    /// Limits in the order of [`crate::kinematics::LegAngles::as_array`].
-    pub fn as_array(&self) -> [[f64; 2]; 5] {
+    /// Limits in [`crate::kinematics::LEG_JOINT_NAMES`] order (the hip yaw first); a robot's
+    /// own are the last [`Joints::per_leg`].
+    pub fn as_array(&self) -> [[f64; 2]; 6] {
         [
+            self.hip_yaw,
             self.hip_roll,
             self.hip_pitch,
             self.knee,
             self.ankle_pitch,
             self.ankle_roll,
         ]
+    }
+
+    fn is_default_hip_yaw(limits: &[f64; 2]) -> bool {
+        *limits == HIP_YAW_LIMITS_RAD
     }
 }
 
@@ -382,10 +411,13 @@ impl ServoOverride {
     }
 }
 
-/// Per-joint servo overrides, by the names of [`crate::kinematics::ALL_JOINT_NAMES`].
+/// Per-joint servo overrides, by the names of [`crate::kinematics::ALL_JOINT_NAMES`] (a hip
+/// yaw's only on a robot that has one).
 #[derive(Debug, Clone, PartialEq, Default, Serialize, Deserialize)]
 #[serde(default, deny_unknown_fields)]
 pub struct ServoJoints {
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub r_hip_yaw: Option<ServoOverride>,
     #[serde(skip_serializing_if = "Option::is_none")]
     pub r_hip_roll: Option<ServoOverride>,
     #[serde(skip_serializing_if = "Option::is_none")]
@@ -396,6 +428,8 @@ pub struct ServoJoints {
     pub r_ankle_pitch: Option<ServoOverride>,
     #[serde(skip_serializing_if = "Option::is_none")]
     pub r_ankle_roll: Option<ServoOverride>,
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub l_hip_yaw: Option<ServoOverride>,
     #[serde(skip_serializing_if = "Option::is_none")]
     pub l_hip_roll: Option<ServoOverride>,
     #[serde(skip_serializing_if = "Option::is_none")]
@@ -410,13 +444,15 @@ pub struct ServoJoints {
 
 impl ServoJoints {
     /// Overrides in [`crate::kinematics::ALL_JOINT_NAMES`] order.
-    pub fn as_array(&self) -> [Option<&ServoOverride>; 10] {
+    pub fn as_array(&self) -> [Option<&ServoOverride>; MAX_JOINTS] {
         [
+            self.r_hip_yaw.as_ref(),
             self.r_hip_roll.as_ref(),
             self.r_hip_pitch.as_ref(),
             self.r_knee.as_ref(),
             self.r_ankle_pitch.as_ref(),
             self.r_ankle_roll.as_ref(),
+            self.l_hip_yaw.as_ref(),
             self.l_hip_roll.as_ref(),
             self.l_hip_pitch.as_ref(),
             self.l_knee.as_ref(),
@@ -427,13 +463,15 @@ impl ServoJoints {
 }
 
 impl Servo {
-    /// The map of each joint (preset, then its override), in
-    /// [`crate::kinematics::ALL_JOINT_NAMES`] order.
-    pub fn maps(&self) -> [ServoMap; 10] {
+    /// The map of each of the robot's joints (preset, then its override), in
+    /// [`Joints::names`] order.
+    pub fn maps(&self, joints: Joints) -> PerJoint<ServoMap> {
         let base = self.preset.map();
-        self.joints
-            .as_array()
-            .map(|o| o.map_or(base, |o| o.apply(base)))
+        joints.select(
+            self.joints
+                .as_array()
+                .map(|o| o.map_or(base, |o| o.apply(base))),
+        )
     }
 }
 
@@ -472,6 +510,7 @@ impl Default for Robot {
             foot_length_m: 0.09,
             foot_width_m: 0.05,
             com_height_m: 0.20,
+            hip_yaw: false,
             mass_kg: Masses::default(),
             joint_limits_rad: JointLimits::default(),
             servo: Servos::default(),
@@ -493,6 +532,7 @@ impl Default for Masses {
 impl Default for JointLimits {
     fn default() -> Self {
         JointLimits {
+            hip_yaw: HIP_YAW_LIMITS_RAD,
             hip_roll: [-0.6, 0.6],
             hip_pitch: [-1.6, 1.6],
             knee: [0.0, 2.4],
@@ -719,6 +759,81 @@ const COORDINATE: schema::Range = schema::Range {
     max: Some(MAX_COORDINATE_M),
 };
 
+/// A footprint's heading: within ±π.
+const HEADING: schema::Range = schema::Range {
+    min: Some(-std::f64::consts::PI),
+    min_exclusive: false,
+    max: Some(std::f64::consts::PI),
+};
+
+/// The checks of a plan's footprints for `robot`: how many, their numbers, sides alternating,
+/// and soles that do not collide. Without hip yaw no footprint may be turned, and in each
+/// stance the left sole must be left of the right one by at least the foot width (which keeps
+/// the soles, and the swing paths between them, apart). With hip yaw the turned soles are
+/// checked as they are ([`footsteps::check_soles`]: each stance's soles apart and its hip yaws
+/// within their limit, each swing sole's path clear of the stance sole). The footprint
+/// generators run these checks too.
+pub fn check_footprints(f: &[Footprint], robot: &Robot) -> Result<(), InputError> {
+    if f.len() < 2 {
+        return Err(InputError::TooFewFootprints { count: f.len() });
+    }
+    if f.len() > MAX_FOOTPRINTS {
+        return Err(InputError::TooManyFootprints {
+            count: f.len(),
+            limit: MAX_FOOTPRINTS,
+        });
+    }
+    for (i, fp) in f.iter().enumerate() {
+        for (axis, v) in [("x_m", fp.x_m), ("y_m", fp.y_m)] {
+            COORDINATE.check(&|| FieldPath::footprint(i, axis), v)?;
+        }
+        HEADING.check(&|| FieldPath::footprint(i, "yaw_rad"), fp.yaw_rad)?;
+        if !robot.hip_yaw && fp.yaw_rad != 0.0 {
+            return Err(InputError::YawWithoutHipYaw {
+                footprint: i,
+                yaw_rad: fp.yaw_rad,
+            });
+        }
+        if let Some(v) = fp.single_support_s {
+            schema::POSITIVE.check(&|| FieldPath::footprint(i, "single_support_s"), v)?;
+        }
+        if let Some(v) = fp.double_support_s {
+            schema::POSITIVE.check(&|| FieldPath::footprint(i, "double_support_s"), v)?;
+        }
+    }
+    for i in 1..f.len() {
+        if f[i].side == f[i - 1].side {
+            return Err(InputError::SidesNotAlternating {
+                index: i,
+                previous: i - 1,
+                side: f[i].side.name(),
+            });
+        }
+        if robot.hip_yaw {
+            continue;
+        }
+        let (left, right) = if f[i].side == Side::Left {
+            (i, i - 1)
+        } else {
+            (i - 1, i)
+        };
+        let min_gap_m = robot.foot_width_m;
+        if f[left].y_m - f[right].y_m < min_gap_m {
+            return Err(InputError::FeetCrossed {
+                left,
+                right,
+                left_y_m: f[left].y_m,
+                right_y_m: f[right].y_m,
+                min_gap_m,
+            });
+        }
+    }
+    if robot.hip_yaw {
+        footsteps::check_soles(f, robot)?;
+    }
+    Ok(())
+}
+
 impl Plan {
     /// Parses and validates a plan. Errors name the JSON path of the offending field.
     pub fn from_json(text: &str) -> Result<Plan, PlanError> {
@@ -727,7 +842,10 @@ impl Plan {
         Ok(plan)
     }
 
-    /// Pretty JSON of the plan, with every default written out.
+    /// Pretty JSON of the plan, with every default written out, except the hip yaw's settings:
+    /// `robot.hip_yaw`, its limits and a footprint's `yaw_rad` are written when they are not
+    /// their defaults (false, [`HIP_YAW_LIMITS_RAD`], 0), so that the plan of a robot without
+    /// hip yaw, and every file that holds it or its digest, reads as it did before them.
     pub fn to_json(&self) -> String {
         // Not `expect`: its message would print the error with `Debug`, whose string escaping
         // brings Unicode tables into the WebAssembly.
@@ -767,17 +885,16 @@ impl Plan {
 
     fn validate_robot(&self) -> Result<(), InputError> {
         let r = &self.robot;
-        r.servo.validate()?;
+        r.servo.validate(r.joints())?;
         if r.com_height_m <= r.ankle_height_m {
             return Err(InputError::ComBelowAnkle {
                 com_height_m: r.com_height_m,
                 ankle_height_m: r.ankle_height_m,
             });
         }
-        for (name, [lo, hi]) in crate::kinematics::JOINT_NAMES
-            .iter()
-            .zip(r.joint_limits_rad.as_array())
-        {
+        let joints = r.joints();
+        let limits = r.joint_limits_rad.as_array();
+        for (name, &[lo, hi]) in joints.leg_names().iter().zip(&limits[joints.absent()..]) {
             if lo >= hi {
                 return Err(InputError::EmptyRange {
                     field: FieldPath::new("robot.joint_limits_rad").key(*name),
@@ -816,16 +933,19 @@ impl Plan {
 
     fn validate_export(&self) -> Result<(), InputError> {
         let e = &self.export;
-        for ((name, map), given) in crate::kinematics::ALL_JOINT_NAMES
-            .iter()
-            .zip(e.servo.maps())
-            .zip(e.servo.joints.as_array())
-        {
+        let joints = self.robot.joints();
+        let base = e.servo.preset.map();
+        for (name, given) in ALL_JOINT_NAMES.iter().zip(e.servo.joints.as_array()) {
             // The presets are valid, so only an override can make a map bad.
-            if given.is_none() {
-                continue;
-            }
+            let Some(given) = given else { continue };
             let field = || FieldPath::new("export.servo.joints").key(*name);
+            if joints.index(name).is_none() {
+                return Err(InputError::AbsentJoint {
+                    field: field(),
+                    joint: name,
+                });
+            }
+            let map = given.apply(base);
             schema::ANY.check(&|| field().key("zero"), map.zero)?;
             schema::POSITIVE.check(&|| field().key("units_per_rad"), map.units_per_rad)?;
             if map.sign != 1 && map.sign != -1 {
@@ -846,52 +966,7 @@ impl Plan {
     }
 
     fn validate_footprints(&self) -> Result<(), InputError> {
-        let f = &self.footprints;
-        if f.len() < 2 {
-            return Err(InputError::TooFewFootprints { count: f.len() });
-        }
-        if f.len() > MAX_FOOTPRINTS {
-            return Err(InputError::TooManyFootprints {
-                count: f.len(),
-                limit: MAX_FOOTPRINTS,
-            });
-        }
-        for (i, fp) in f.iter().enumerate() {
-            for (axis, v) in [("x_m", fp.x_m), ("y_m", fp.y_m)] {
-                COORDINATE.check(&|| FieldPath::footprint(i, axis), v)?;
-            }
-            if let Some(v) = fp.single_support_s {
-                schema::POSITIVE.check(&|| FieldPath::footprint(i, "single_support_s"), v)?;
-            }
-            if let Some(v) = fp.double_support_s {
-                schema::POSITIVE.check(&|| FieldPath::footprint(i, "double_support_s"), v)?;
-            }
-        }
-        for i in 1..f.len() {
-            if f[i].side == f[i - 1].side {
-                return Err(InputError::SidesNotAlternating {
-                    index: i,
-                    previous: i - 1,
-                    side: f[i].side.name(),
-                });
-            }
-            let (left, right) = if f[i].side == Side::Left {
-                (i, i - 1)
-            } else {
-                (i - 1, i)
-            };
-            let min_gap_m = self.robot.foot_width_m;
-            if f[left].y_m - f[right].y_m < min_gap_m {
-                return Err(InputError::FeetCrossed {
-                    left,
-                    right,
-                    left_y_m: f[left].y_m,
-                    right_y_m: f[right].y_m,
-                    min_gap_m,
-                });
-            }
-        }
-        Ok(())
+        check_footprints(&self.footprints, &self.robot)
     }
 
     fn validate_verify(&self) -> Result<(), InputError> {

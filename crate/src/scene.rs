@@ -3,14 +3,16 @@
 //! phase is `Walk::support`). The page only maps these numbers to pixels.
 //!
 //! The figure is the robot of [`crate::kinematics`]: the pelvis centre (the COM) at height `zc`,
-//! the hip joints `hip_width / 2` to either side, knees and ankles as the IK places them, and
-//! each flat sole `ankle_height` below its ankle, `foot_length × foot_width` about it.
+//! the hip joints `hip_width / 2` to either side (turned with the pelvis's heading, with hip
+//! yaw), knees and ankles as the IK places them, and each flat sole `ankle_height` below its
+//! ankle, `foot_length × foot_width` about it at the sole's heading.
 
 use crate::walk::Walk;
 use serde::Serialize;
 
 /// The stick figure's points, each `[x, y, z]` \[m\] in the world frame; per foot the back,
-/// front, right and left edge midpoints of the sole; last the model ZMP on the ground.
+/// front, right and left edge midpoints of the sole (turned with it); last the model ZMP on the
+/// ground.
 pub const FIGURE_POINTS: [&str; 16] = [
     "pelvis",
     "r_hip",
@@ -40,14 +42,16 @@ pub fn figure(walk: &Walk, k: usize) -> [[f64; 3]; 16] {
     for leg in 0..2 {
         let [x, y, z] = pose.ankle[leg];
         let sole_z = z - robot.ankle_height_m;
+        // The sole's forward (c, s) and left (−s, c) directions: (1, 0) and (0, 1) at heading 0.
+        let (s, c) = libm::sincos(pose.foot_yaw_rad[leg]);
         points[1 + 7 * leg..8 + 7 * leg].copy_from_slice(&[
             pose.hip[leg],
             pose.knee[leg],
             pose.ankle[leg],
-            [x - hl, y, sole_z],
-            [x + hl, y, sole_z],
-            [x, y - hw, sole_z],
-            [x, y + hw, sole_z],
+            [x - hl * c, y - hl * s, sole_z],
+            [x + hl * c, y + hl * s, sole_z],
+            [x + hw * s, y - hw * c, sole_z],
+            [x - hw * s, y + hw * c, sole_z],
         ]);
     }
     points[15] = [walk.com[0].zmp[k], walk.com[1].zmp[k], 0.0];
@@ -75,7 +79,7 @@ pub struct Bounds {
     /// Support margins of the model and the multi-mass ZMP, with zero and the required margin
     /// `verify.min_margin_m` \[m\].
     pub margin_m: [f64; 2],
-    /// The ten joint angles \[rad\].
+    /// The joint angles \[rad\].
     pub joints_rad: [f64; 2],
     /// Highest point of the figure \[m\].
     pub height_m: f64,
@@ -94,9 +98,12 @@ impl Bounds {
         let mut margin = [0.0, walk.plan.verify.min_margin_m];
         let robot = &walk.plan.robot;
         for f in &walk.plan.footprints {
-            for [cx, cy] in
-                crate::support::sole_corners(f.xy(), robot.foot_length_m, robot.foot_width_m)
-            {
+            for [cx, cy] in crate::support::sole_corners(
+                f.xy(),
+                f.yaw_rad,
+                robot.foot_length_m,
+                robot.foot_width_m,
+            ) {
                 widen(&mut gx, cx);
                 widen(&mut gy, cy);
             }
@@ -169,7 +176,7 @@ pub fn nice_axis(lo: f64, hi: f64, max_ticks: usize) -> Axis {
 mod tests {
     use super::*;
     use crate::Plan;
-    use crate::table::{self, JointTable};
+    use crate::table::JointTable;
 
     #[test]
     fn figure_joins_the_pose_and_the_table() {
@@ -178,7 +185,7 @@ mod tests {
         let rows = figure_rows(&walk);
         let width = 3 * FIGURE_POINTS.len();
         assert_eq!(rows.len(), table.len() * width);
-        let column = |name: &str| table::COLUMNS.iter().position(|c| *c == name).unwrap();
+        let column = |name: &str| table.columns().iter().position(|c| *c == name).unwrap();
         let point = |name: &str| 3 * FIGURE_POINTS.iter().position(|c| *c == name).unwrap();
         for (fig, row) in rows.chunks_exact(width).zip(table.rows()) {
             for (p, c) in [

@@ -46,7 +46,7 @@
 //! back EMF's damping of a motor driven at constant voltage).
 
 use crate::error::{FieldPath, InputError};
-use crate::kinematics::ALL_JOINT_NAMES;
+use crate::kinematics::{ALL_JOINT_NAMES, Joints, MAX_JOINTS, PerJoint};
 use crate::plan::schema;
 use serde::{Deserialize, Serialize};
 
@@ -235,10 +235,12 @@ impl Overrides {
 }
 
 /// Per-joint overrides, by the names of [`ALL_JOINT_NAMES`] (the form of
-/// `export.servo.joints`).
+/// `export.servo.joints`; a hip yaw's only on a robot that has one).
 #[derive(Debug, Clone, Copy, PartialEq, Default, Serialize, Deserialize)]
 #[serde(default, deny_unknown_fields)]
-pub struct Joints {
+pub struct JointOverrides {
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub r_hip_yaw: Option<Overrides>,
     #[serde(skip_serializing_if = "Option::is_none")]
     pub r_hip_roll: Option<Overrides>,
     #[serde(skip_serializing_if = "Option::is_none")]
@@ -249,6 +251,8 @@ pub struct Joints {
     pub r_ankle_pitch: Option<Overrides>,
     #[serde(skip_serializing_if = "Option::is_none")]
     pub r_ankle_roll: Option<Overrides>,
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub l_hip_yaw: Option<Overrides>,
     #[serde(skip_serializing_if = "Option::is_none")]
     pub l_hip_roll: Option<Overrides>,
     #[serde(skip_serializing_if = "Option::is_none")]
@@ -261,15 +265,17 @@ pub struct Joints {
     pub l_ankle_roll: Option<Overrides>,
 }
 
-impl Joints {
+impl JointOverrides {
     /// Overrides in [`ALL_JOINT_NAMES`] order.
-    pub fn as_array(&self) -> [Option<Overrides>; 10] {
+    pub fn as_array(&self) -> [Option<Overrides>; MAX_JOINTS] {
         [
+            self.r_hip_yaw,
             self.r_hip_roll,
             self.r_hip_pitch,
             self.r_knee,
             self.r_ankle_pitch,
             self.r_ankle_roll,
+            self.l_hip_yaw,
             self.l_hip_roll,
             self.l_hip_pitch,
             self.l_knee,
@@ -300,7 +306,7 @@ pub struct Servos {
     pub damping_nm_s_per_rad: Option<f64>,
     #[serde(skip_serializing_if = "Option::is_none")]
     pub backlash_rad: Option<f64>,
-    pub joints: Joints,
+    pub joints: JointOverrides,
 }
 
 /// Largest stall torque \[N·m\], speed \[rad/s\], stiffness and damping a plan may give: far
@@ -320,19 +326,22 @@ impl Servos {
         }
     }
 
-    /// Each joint's numbers (preset, the fields for all joints, the joint's own), in
-    /// [`ALL_JOINT_NAMES`] order.
-    pub fn params(&self) -> [Params; 10] {
+    /// The numbers of each of the robot's joints (preset, the fields for all joints, the
+    /// joint's own), in [`Joints::names`] order.
+    pub fn params(&self, joints: Joints) -> PerJoint<Params> {
         let base = self.overrides().apply(self.preset.params());
-        self.joints
-            .as_array()
-            .map(|o| o.map_or(base, |o| o.apply(base)))
+        joints.select(
+            self.joints
+                .as_array()
+                .map(|o| o.map_or(base, |o| o.apply(base))),
+        )
     }
 
     /// Every given field finite and in the range of its row in the plan's schema
     /// ([`crate::plan::schema`]: the torque, speed and stiffness > 0, the inertia, damping and
-    /// backlash ≥ 0, none above [`MAX_SERVO_VALUE`], backlash at most π).
-    pub fn validate(&self) -> Result<(), InputError> {
+    /// backlash ≥ 0, none above [`MAX_SERVO_VALUE`], backlash at most π), each naming a joint
+    /// of `joints`.
+    pub fn validate(&self, joints: Joints) -> Result<(), InputError> {
         let check = |path: &FieldPath, o: Overrides| -> Result<(), InputError> {
             for (name, value) in o.given() {
                 let Some(value) = value else { continue };
@@ -348,7 +357,11 @@ impl Servos {
         check(&FieldPath::new("robot.servo"), self.overrides())?;
         for (name, o) in ALL_JOINT_NAMES.iter().zip(self.joints.as_array()) {
             if let Some(o) = o {
-                check(&FieldPath::new("robot.servo.joints").key(*name), o)?;
+                let field = FieldPath::new("robot.servo.joints").key(*name);
+                if joints.index(name).is_none() {
+                    return Err(InputError::AbsentJoint { field, joint: name });
+                }
+                check(&field, o)?;
             }
         }
         Ok(())
@@ -379,20 +392,20 @@ pub struct Overload {
     pub speed_limit_rad_s: Option<f64>,
 }
 
-/// `verification.servo` in `result.json`: per joint, in [`ALL_JOINT_NAMES`] order. A limit is
+/// `verification.servo` in `result.json`: per joint, in [`Joints::names`] order. A limit is
 /// `null` where the servo has none (`ideal`).
 #[derive(Debug, Clone, Copy, PartialEq, Serialize)]
 pub struct ServoSummary {
     /// The fraction of stall torque judged usable (`verify.torque_fraction`).
     pub torque_fraction: f64,
     /// Largest |τ| \[N·m\] and its root mean square over the walk.
-    pub peak_torque_nm: [f64; 10],
-    pub rms_torque_nm: [f64; 10],
+    pub peak_torque_nm: PerJoint<f64>,
+    pub rms_torque_nm: PerJoint<f64>,
     /// `torque_fraction` × stall torque \[N·m\].
-    pub usable_torque_nm: [Option<f64>; 10],
+    pub usable_torque_nm: PerJoint<Option<f64>>,
     /// Largest |q̇| \[rad/s\], and the torque–speed line at the torque of that sample.
-    pub peak_speed_rad_s: [f64; 10],
-    pub speed_limit_rad_s: [Option<f64>; 10],
+    pub peak_speed_rad_s: PerJoint<f64>,
+    pub speed_limit_rad_s: PerJoint<Option<f64>>,
 }
 
 impl ServoSummary {
@@ -410,11 +423,13 @@ impl ServoSummary {
 
     /// Per joint the larger of peak torque / usable torque and peak speed / its limit (0 where
     /// there is no limit).
-    pub fn load_ratios(&self) -> [f64; 10] {
-        std::array::from_fn(|j| {
-            let or_zero = |r: Option<f64>| r.unwrap_or(0.0);
-            or_zero(self.torque_ratio(j)).max(or_zero(self.speed_ratio(j)))
-        })
+    pub fn load_ratios(&self) -> Vec<f64> {
+        (0..self.peak_torque_nm.len())
+            .map(|j| {
+                let or_zero = |r: Option<f64>| r.unwrap_or(0.0);
+                or_zero(self.torque_ratio(j)).max(or_zero(self.speed_ratio(j)))
+            })
+            .collect()
     }
 
     /// The largest peak torque / usable torque over the joints; `None` when no joint has a
@@ -422,16 +437,16 @@ impl ServoSummary {
     pub fn worst_torque_ratio(&self) -> Option<f64> {
         self.peak_torque_nm
             .iter()
-            .zip(&self.usable_torque_nm)
+            .zip(self.usable_torque_nm.iter())
             .filter_map(|(&peak, usable)| usable.map(|u| peak / u))
             .reduce(f64::max)
     }
 
     /// Joint indices, the most loaded first (by [`ServoSummary::load_ratios`], then by peak
     /// torque).
-    pub fn worst_first(&self) -> [usize; 10] {
+    pub fn worst_first(&self) -> Vec<usize> {
         let ratios = self.load_ratios();
-        let mut order: [usize; 10] = std::array::from_fn(|j| j);
+        let mut order: Vec<usize> = (0..ratios.len()).collect();
         order.sort_by(|&a, &b| {
             ratios[b]
                 .total_cmp(&ratios[a])
@@ -455,26 +470,28 @@ fn finite(v: f64) -> Option<f64> {
     v.is_finite().then_some(v)
 }
 
-/// Pipeline stage: every joint's torque and speed (per sample, [`ALL_JOINT_NAMES`] order)
-/// against its servo. Returns the summary and the first overload (the earliest sample; in one
-/// sample the torque check before the speed check, joints in order).
+/// Pipeline stage: every joint's torque and speed (per sample, [`Joints::names`] order) against
+/// its servo. Returns the summary and the first overload (the earliest sample; in one sample the
+/// torque check before the speed check, joints in order).
 pub fn check(
-    params: &[Params; 10],
+    joints: Joints,
+    params: &PerJoint<Params>,
     torque_fraction: f64,
-    torque_nm: &[[f64; 10]],
-    speed_rad_s: &[[f64; 10]],
+    torque_nm: &[PerJoint<f64>],
+    speed_rad_s: &[PerJoint<f64>],
 ) -> (ServoSummary, Option<Overload>) {
-    let usable: [f64; 10] = params.map(|p| torque_fraction * p.stall_torque_nm);
-    let mut peak_torque_nm = [0.0f64; 10];
-    let mut sum_sq = [0.0f64; 10];
-    let mut peak_speed_rad_s = [0.0f64; 10];
-    let mut torque_at_peak_speed = [0.0f64; 10];
+    let n = joints.count();
+    let usable = params.map(|p| torque_fraction * p.stall_torque_nm);
+    let mut peak_torque_nm = PerJoint::splat(joints, 0.0f64);
+    let mut sum_sq = PerJoint::splat(joints, 0.0f64);
+    let mut peak_speed_rad_s = PerJoint::splat(joints, 0.0f64);
+    let mut torque_at_peak_speed = PerJoint::splat(joints, 0.0f64);
     let mut first: Option<Overload> = None;
-    // The torque–speed line's numbers as arrays, for the branch-free test of every sample below.
-    let stall: [f64; 10] = params.map(|p| p.stall_torque_nm);
-    let no_load: [f64; 10] = params.map(|p| p.no_load_speed_rad_s);
+    // The torque–speed line's numbers per joint, for the branch-free test of every sample below.
+    let stall = params.map(|p| p.stall_torque_nm);
+    let no_load = params.map(|p| p.no_load_speed_rad_s);
     for (k, (tau, speed)) in torque_nm.iter().zip(speed_rad_s).enumerate() {
-        for j in 0..10 {
+        for j in 0..n {
             let (t, s) = (tau[j].abs(), speed[j].abs());
             if t > peak_torque_nm[j] {
                 peak_torque_nm[j] = t;
@@ -486,11 +503,11 @@ pub fn check(
             }
         }
         if first.is_none() {
-            // Whether any joint is over a limit, without branches (so the ten joints run in vector
+            // Whether any joint is over a limit, without branches (so the joints run in vector
             // registers): the same comparisons as `Params::speed_limit_rad_s`, whose infinite
             // no-load speed times the positive `1 − load` is the same ∞. Only a sample that fails
             // looks for the joint.
-            let over_any = (0..10).fold(false, |any, j| {
+            let over_any = (0..n).fold(false, |any, j| {
                 let (t, s) = (tau[j].abs(), speed[j].abs());
                 let load = t / stall[j];
                 let line = if load >= 1.0 {
@@ -502,18 +519,18 @@ pub fn check(
             });
             if over_any {
                 let line = |j: usize| params[j].speed_limit_rad_s(tau[j]);
-                let over = (0..10)
+                let over = (0..n)
                     .find(|&j| tau[j].abs() > usable[j])
                     .map(|j| (j, Limit::Torque))
                     .or_else(|| {
-                        (0..10)
+                        (0..n)
                             .find(|&j| speed[j].abs() > line(j))
                             .map(|j| (j, Limit::Speed))
                     });
                 first = over.map(|(j, limit)| Overload {
                     sample: k,
                     limit,
-                    joint: ALL_JOINT_NAMES[j],
+                    joint: joints.names()[j],
                     torque_nm: tau[j],
                     usable_torque_nm: finite(usable[j]),
                     speed_rad_s: speed[j],
@@ -522,14 +539,14 @@ pub fn check(
             }
         }
     }
-    let n = torque_nm.len().max(1) as f64;
+    let samples = torque_nm.len().max(1) as f64;
     let summary = ServoSummary {
         torque_fraction,
         peak_torque_nm,
-        rms_torque_nm: sum_sq.map(|s| (s / n).sqrt()),
+        rms_torque_nm: sum_sq.map(|s| (s / samples).sqrt()),
         usable_torque_nm: usable.map(finite),
         peak_speed_rad_s,
-        speed_limit_rad_s: std::array::from_fn(|j| {
+        speed_limit_rad_s: PerJoint::from_fn(joints, |j| {
             finite(params[j].speed_limit_rad_s(torque_at_peak_speed[j]))
         }),
     };
@@ -539,6 +556,8 @@ pub fn check(
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    const TEN: Joints = Joints { hip_yaw: false };
 
     #[test]
     fn presets_match_their_datasheets() {
@@ -580,16 +599,16 @@ mod tests {
         let servos = Servos {
             preset: Preset::DynamixelAx12a,
             stall_torque_nm: Some(2.0),
-            joints: Joints {
+            joints: JointOverrides {
                 l_knee: Some(Overrides {
                     no_load_speed_rad_s: Some(3.0),
                     ..Overrides::default()
                 }),
-                ..Joints::default()
+                ..JointOverrides::default()
             },
             ..Servos::default()
         };
-        let p = servos.params();
+        let p = servos.params(TEN);
         assert_eq!(p[0].stall_torque_nm, 2.0);
         assert_eq!(
             p[0].no_load_speed_rad_s,
@@ -607,7 +626,7 @@ mod tests {
             ..Overrides::default()
         });
         assert_eq!(
-            servos.validate().unwrap_err().to_string(),
+            servos.validate(TEN).unwrap_err().to_string(),
             "robot.servo.joints.r_knee.stall_torque_nm: value must be more than 0 N·m, got 0"
         );
         let servos = Servos {
@@ -615,7 +634,7 @@ mod tests {
             ..Servos::default()
         };
         assert!(matches!(
-            servos.validate(),
+            servos.validate(TEN),
             Err(InputError::OutOfRange { ref field, .. }) if field == "robot.servo.backlash_rad"
         ));
         let servos = Servos {
@@ -623,7 +642,7 @@ mod tests {
             ..Servos::default()
         };
         assert!(matches!(
-            servos.validate(),
+            servos.validate(TEN),
             Err(InputError::Negative { .. })
         ));
         let servos = Servos {
@@ -631,21 +650,37 @@ mod tests {
             ..Servos::default()
         };
         assert!(matches!(
-            servos.validate(),
+            servos.validate(TEN),
             Err(InputError::NotFinite { .. })
         ));
     }
 
     #[test]
+    fn a_hip_yaw_override_needs_the_hip_yaw() {
+        let servos = Servos {
+            joints: JointOverrides {
+                r_hip_yaw: Some(Overrides::default()),
+                ..JointOverrides::default()
+            },
+            ..Servos::default()
+        };
+        assert_eq!(
+            servos.validate(TEN).unwrap_err().to_string(),
+            "robot.servo.joints.r_hip_yaw: the robot has no joint r_hip_yaw (robot.hip_yaw is false)"
+        );
+        assert_eq!(servos.validate(Joints { hip_yaw: true }), Ok(()));
+    }
+
+    #[test]
     fn check_finds_the_first_overload_torque_before_speed() {
-        let params = [Preset::DynamixelAx12a.params(); 10];
+        let params = PerJoint::splat(TEN, Preset::DynamixelAx12a.params());
         let usable = 0.2 * 1.5;
-        let mut torque = vec![[0.0; 10]; 4];
-        let mut speed = vec![[0.0; 10]; 4];
+        let mut torque = vec![PerJoint::splat(TEN, 0.0); 4];
+        let mut speed = vec![PerJoint::splat(TEN, 0.0); 4];
         // Sample 1: joint 3 too fast at no load; sample 2: joint 5 over the usable torque.
         speed[1][3] = 6.5;
         torque[2][5] = -(usable + 0.01);
-        let (summary, first) = check(&params, 0.2, &torque, &speed);
+        let (summary, first) = check(TEN, &params, 0.2, &torque, &speed);
         let first = first.unwrap();
         assert_eq!(
             (first.sample, first.limit, first.joint),
@@ -658,7 +693,7 @@ mod tests {
         // Both at one sample: the torque is reported.
         speed[2][0] = 7.0;
         speed[1][3] = 0.0;
-        let (_, first) = check(&params, 0.2, &torque, &speed);
+        let (_, first) = check(TEN, &params, 0.2, &torque, &speed);
         let first = first.unwrap();
         assert_eq!(
             (first.sample, first.limit, first.joint),
@@ -669,11 +704,12 @@ mod tests {
 
     #[test]
     fn ideal_servos_never_overload_and_have_no_limits() {
-        let params = [Preset::Ideal.params(); 10];
-        let (summary, first) = check(&params, 0.2, &[[1e6; 10]], &[[1e6; 10]]);
+        let params = PerJoint::splat(TEN, Preset::Ideal.params());
+        let big = [PerJoint::splat(TEN, 1e6)];
+        let (summary, first) = check(TEN, &params, 0.2, &big, &big);
         assert_eq!(first, None);
-        assert_eq!(summary.usable_torque_nm, [None; 10]);
-        assert_eq!(summary.speed_limit_rad_s, [None; 10]);
+        assert_eq!(*summary.usable_torque_nm, [None; 10]);
+        assert_eq!(*summary.speed_limit_rad_s, [None; 10]);
         assert_eq!(summary.load_ratios(), [0.0; 10]);
     }
 }

@@ -1,12 +1,16 @@
 //! The joint table: one row per export sample (every `export_period_s`, the paper's Tc), with
-//! time, the ten joint angles, the pelvis, both ankle joints (height above the ground), the ZMP
-//! reference and the model ZMP. The column order is [`COLUMNS`]; `joints.csv`, `result.json`,
-//! the firmware header and the page's typed array all use it.
+//! time, the joint angles, the pelvis, both ankle joints (height above the ground), the ZMP
+//! reference and the model ZMP. A robot with hip yaw has its two yaw joints first in each leg,
+//! the pelvis's heading after the pelvis and the soles' headings after the ankles; a robot
+//! without has neither (its table is the paper's ten joints). The column order is
+//! [`columns`]; `joints.csv`, `result.json`, the firmware header and the page's typed array all
+//! use it.
 
+use crate::kinematics::Joints;
 use crate::walk::Walk;
 
-/// Column names, units in the suffix.
-pub const COLUMNS: [&str; WIDTH] = [
+/// Column names of the robot without hip yaw, units in the suffix.
+const COLUMNS_10: [&str; 24] = [
     "t_s",
     "r_hip_roll_rad",
     "r_hip_pitch_rad",
@@ -33,14 +37,56 @@ pub const COLUMNS: [&str; WIDTH] = [
     "zmp_y_m",
 ];
 
-/// Number of columns.
-pub const WIDTH: usize = 24;
-/// Index of the first joint-angle column; the ten angles follow in `ALL_JOINT_NAMES` order.
+/// Column names of the robot with hip yaw, units in the suffix.
+const COLUMNS_12: [&str; 29] = [
+    "t_s",
+    "r_hip_yaw_rad",
+    "r_hip_roll_rad",
+    "r_hip_pitch_rad",
+    "r_knee_rad",
+    "r_ankle_pitch_rad",
+    "r_ankle_roll_rad",
+    "l_hip_yaw_rad",
+    "l_hip_roll_rad",
+    "l_hip_pitch_rad",
+    "l_knee_rad",
+    "l_ankle_pitch_rad",
+    "l_ankle_roll_rad",
+    "pelvis_x_m",
+    "pelvis_y_m",
+    "pelvis_z_m",
+    "pelvis_yaw_rad",
+    "r_ankle_x_m",
+    "r_ankle_y_m",
+    "r_ankle_z_m",
+    "l_ankle_x_m",
+    "l_ankle_y_m",
+    "l_ankle_z_m",
+    "r_foot_yaw_rad",
+    "l_foot_yaw_rad",
+    "zmp_ref_x_m",
+    "zmp_ref_y_m",
+    "zmp_x_m",
+    "zmp_y_m",
+];
+
+/// The columns of a robot's table, units in the suffix. The headings (`pelvis_yaw_rad`,
+/// `*_foot_yaw_rad`) run on continuously over the walk (past ±π for a walk that turns far).
+pub fn columns(joints: Joints) -> &'static [&'static str] {
+    if joints.hip_yaw {
+        &COLUMNS_12
+    } else {
+        &COLUMNS_10
+    }
+}
+
+/// Index of the first joint-angle column; the angles follow in [`Joints::names`] order.
 pub const FIRST_JOINT: usize = 1;
 
-/// The exported rows, flat and row-major (`WIDTH` values per row).
+/// The exported rows, flat and row-major ([`JointTable::width`] values per row).
 #[derive(Debug, Clone, PartialEq)]
 pub struct JointTable {
+    pub joints: Joints,
     pub data: Vec<f64>,
 }
 
@@ -48,54 +94,52 @@ impl JointTable {
     /// Decimates the walk's samples to the export period.
     pub fn new(walk: &Walk) -> JointTable {
         let zc = walk.plan.robot.com_height_m;
-        // One row in `COLUMNS` order per export sample.
-        let rows: Vec<[f64; WIDTH]> = walk
-            .export_indices()
-            .map(|k| {
-                let pose = &walk.poses[k];
-                let j = &pose.joints;
-                let [[rx, ry, rz], [lx, ly, lz]] = pose.ankle;
-                [
-                    walk.t_s[k],
-                    j[0],
-                    j[1],
-                    j[2],
-                    j[3],
-                    j[4],
-                    j[5],
-                    j[6],
-                    j[7],
-                    j[8],
-                    j[9],
-                    walk.com[0].com[k],
-                    walk.com[1].com[k],
-                    zc,
-                    rx,
-                    ry,
-                    rz,
-                    lx,
-                    ly,
-                    lz,
-                    walk.zmp_ref[0][k],
-                    walk.zmp_ref[1][k],
-                    walk.com[0].zmp[k],
-                    walk.com[1].zmp[k],
-                ]
-            })
-            .collect();
-        JointTable {
-            data: rows.into_flattened(),
+        let joints = walk.plan.robot.joints();
+        let width = columns(joints).len();
+        let mut data = Vec::with_capacity(walk.metrics.export_samples * width);
+        // One row in `columns` order per export sample.
+        for k in walk.export_indices() {
+            let pose = &walk.poses[k];
+            let [right, left] = pose.ankle;
+            data.push(walk.t_s[k]);
+            data.extend_from_slice(&pose.joints);
+            data.extend([walk.com[0].com[k], walk.com[1].com[k], zc]);
+            if joints.hip_yaw {
+                data.push(pose.pelvis_yaw_rad);
+            }
+            data.extend(right);
+            data.extend(left);
+            if joints.hip_yaw {
+                data.extend(pose.foot_yaw_rad);
+            }
+            data.extend([
+                walk.zmp_ref[0][k],
+                walk.zmp_ref[1][k],
+                walk.com[0].zmp[k],
+                walk.com[1].zmp[k],
+            ]);
         }
+        JointTable { joints, data }
     }
 
-    /// Rows of `WIDTH` values.
+    /// The column names ([`columns`] of the robot).
+    pub fn columns(&self) -> &'static [&'static str] {
+        columns(self.joints)
+    }
+
+    /// Values per row.
+    pub fn width(&self) -> usize {
+        self.columns().len()
+    }
+
+    /// Rows of [`JointTable::width`] values.
     pub fn rows(&self) -> std::slice::ChunksExact<'_, f64> {
-        self.data.chunks_exact(WIDTH)
+        self.data.chunks_exact(self.width())
     }
 
     /// Number of rows.
     pub fn len(&self) -> usize {
-        self.data.len() / WIDTH
+        self.data.len() / self.width()
     }
 
     /// True when there are no rows.

@@ -6,6 +6,7 @@ use crate::com::{self, CartTable, ComAxis, Gains};
 use crate::dynamics::{self, Body, Loads};
 use crate::error::PlanError;
 use crate::footsteps::{Side, Support, Timeline};
+use crate::kinematics::PerJoint;
 use crate::plan::{ControllerKind, Plan};
 use crate::pose::{Pose, solve_poses};
 use crate::servo::{self, Overload, ServoSummary};
@@ -29,11 +30,16 @@ pub struct Metrics {
     /// outside) \[m\], and when it occurs \[s\].
     pub min_support_margin_m: f64,
     pub min_support_margin_t_s: f64,
-    /// Largest |joint speed| per joint, in [`crate::kinematics::ALL_JOINT_NAMES`] order \[rad/s\].
-    pub peak_joint_speed_rad_s: [f64; 10],
+    /// Largest |joint speed| per joint, in [`crate::kinematics::Joints::names`] order \[rad/s\].
+    pub peak_joint_speed_rad_s: PerJoint<f64>,
     /// Largest distance between the IK target ankle and the ankle that forward kinematics puts
     /// at the exported joint angles, over the rows of the joint table \[m\].
     pub fk_max_error_m: f64,
+    /// With hip yaw: the largest angle between the target sole orientation and the one forward
+    /// kinematics gives over those rows \[rad\] (absent without hip yaw, whose IK keeps the foot
+    /// flat by construction).
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub fk_max_sole_error_rad: Option<f64>,
 }
 
 /// A planned walk: everything the exports and the page draw from.
@@ -119,7 +125,7 @@ pub fn plan(plan: &Plan) -> Result<Walk, PlanError> {
         support: &support,
         ankles: &ankles,
         contacts: &contacts,
-        servos: plan.robot.servo.params(),
+        servos: plan.robot.servo.params(plan.robot.joints()),
         model: CartTable { dt_s: dt, zc_m: zc },
     };
     let mut tracked = stage.track([&fed.zmp[0], &fed.zmp[1]])?;
@@ -166,13 +172,14 @@ pub fn plan(plan: &Plan) -> Result<Walk, PlanError> {
         poses,
         support_margin_m,
         fk_max_error_m,
+        fk_max_sole_error_rad,
     } = tracked;
 
     let max_zmp_error_m = [0, 1].map(|a| max_abs_diff(&com[a].zmp, &reference.zmp[a]));
     let (min_k, min_support_margin_m) = min_with_index(&support_margin_m);
     // The largest step of each joint, divided by dt once (division is monotonic, so this is
     // the largest of the per-sample speeds to the bit); finite values, so a plain comparison.
-    let mut peak_joint_speed_rad_s = [0.0f64; 10];
+    let mut peak_joint_speed_rad_s = PerJoint::splat(robot.joints(), 0.0f64);
     for w in poses.windows(2) {
         for (peak, (a, b)) in peak_joint_speed_rad_s
             .iter_mut()
@@ -184,7 +191,7 @@ pub fn plan(plan: &Plan) -> Result<Walk, PlanError> {
             }
         }
     }
-    for peak in &mut peak_joint_speed_rad_s {
+    for peak in peak_joint_speed_rad_s.iter_mut() {
         *peak /= dt;
     }
     let stride = plan.export_stride();
@@ -197,6 +204,7 @@ pub fn plan(plan: &Plan) -> Result<Walk, PlanError> {
         min_support_margin_t_s: reference.t_s[min_k],
         peak_joint_speed_rad_s,
         fk_max_error_m,
+        fk_max_sole_error_rad,
     };
     Ok(Walk {
         plan: plan.clone(),
@@ -245,6 +253,7 @@ struct Tracked {
     poses: Vec<Pose>,
     support_margin_m: Vec<f64>,
     fk_max_error_m: f64,
+    fk_max_sole_error_rad: Option<f64>,
 }
 
 /// What every pass of [`plan`] shares.
@@ -256,7 +265,7 @@ struct Stage<'a> {
     ankles: &'a [[Ankle; 2]],
     contacts: &'a [[Option<[f64; 2]>; 2]],
     /// Each joint's servo.
-    servos: [servo::Params; 10],
+    servos: PerJoint<servo::Params>,
     model: CartTable,
 }
 
@@ -265,15 +274,15 @@ impl Stage<'_> {
     /// and the model ZMP's support margin at every sample.
     fn track(&self, fed: [&[f64]; 2]) -> Result<Tracked, PlanError> {
         let (com, gains) = com::generate(&self.plan.controller, self.model, fed)?;
-        let (poses, fk_max_error_m) =
-            solve_poses(self.plan, &self.reference.t_s, &com, self.ankles)?;
+        let solved = solve_poses(self.plan, &self.reference.t_s, &com, self.ankles)?;
         let support_margin_m = support_margins(self.support, &self.reference.phase, &com);
         Ok(Tracked {
             com,
             gains,
-            poses,
+            poses: solved.poses,
             support_margin_m,
-            fk_max_error_m,
+            fk_max_error_m: solved.fk_max_error_m,
+            fk_max_sole_error_rad: solved.fk_max_sole_error_rad,
         })
     }
 
@@ -303,9 +312,11 @@ impl Stage<'_> {
             pelvis_m: &pelvis_m,
             poses: &tracked.poses,
             contacts: self.contacts,
+            joints: self.plan.robot.joints(),
             rotor_inertia_kg_m2: &self.servos.map(|p| p.rotor_inertia_kg_m2),
         });
         let (summary, overload) = servo::check(
+            self.plan.robot.joints(),
             &self.servos,
             self.plan.verify.torque_fraction,
             &loads.torque_nm,

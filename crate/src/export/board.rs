@@ -17,6 +17,7 @@
 //! program of `examples/firmware/` (tests/mcu.rs builds both and checks it holds).
 
 use super::firmware::table_bytes;
+use crate::kinematics::Joints;
 use serde::Serialize;
 
 /// Flash kept for the playback program on the Arduino boards \[bytes\]: the larger of
@@ -99,9 +100,9 @@ impl Board {
     }
 }
 
-/// How the table of `rows` rows of ten joints fits each of [`BOARDS`].
-pub fn fits(rows: usize) -> [Fit; BOARDS.len()] {
-    let entries = table_bytes(rows) / 2;
+/// How the table of `rows` rows of `joints` fits each of [`BOARDS`].
+pub fn fits(rows: usize, joints: Joints) -> [Fit; BOARDS.len()] {
+    let entries = table_bytes(rows, joints) / 2;
     BOARDS.map(|b| b.fit(entries))
 }
 
@@ -112,8 +113,9 @@ mod tests {
     #[test]
     fn the_default_walk_fits_every_board_and_a_77_kb_walk_only_the_mega() {
         // 751 rows: 15 020 bytes; 3 851 rows: 77 020 bytes.
-        assert!(fits(751).iter().all(|f| f.fits));
-        let big = fits(3_851);
+        let ten = Joints { hip_yaw: false };
+        assert!(fits(751, ten).iter().all(|f| f.fits));
+        let big = fits(3_851, ten);
         assert_eq!(
             big.map(|f| (f.board, f.table_flash_bytes, f.fits)),
             [

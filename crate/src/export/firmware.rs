@@ -21,14 +21,12 @@
 //! A code outside the range is a [`ExportError::Range`], never clamped or wrapped.
 
 use crate::error::{ExportError, Num, PlanError};
-use crate::kinematics::ALL_JOINT_NAMES;
+use crate::kinematics::{Joints, PerJoint};
 use crate::plan::{Export, ExportFormat, Plan, ServoPreset};
-use crate::table::{COLUMNS, FIRST_JOINT, JointTable, WIDTH};
+use crate::table::{FIRST_JOINT, JointTable};
 use sha2::{Digest, Sha256};
 use std::fmt::Write;
 
-/// Number of joints in a table row.
-const JOINTS: usize = ALL_JOINT_NAMES.len();
 /// Bytes per table entry (16-bit integers).
 const ENTRY_BYTES: u64 = 2;
 /// Largest object the dsPIC's program-space-visibility window shows at once \[bytes\]; a larger
@@ -36,14 +34,19 @@ const ENTRY_BYTES: u64 = 2;
 const PSV_PAGE_BYTES: u64 = 32_768;
 /// Largest object avr-gcc accepts \[bytes\] (its `size_t` is 16 bits: "size of array is too
 /// large" above `PTRDIFF_MAX` = 32 767). A larger table is split for AVR into parts of
-/// [`AVR_PART_ROWS`] rows, placed after the program and read with far reads.
+/// [`avr_part_rows`] rows, placed after the program and read with far reads.
 pub const AVR_OBJECT_MAX_BYTES: u64 = 32_767;
-/// Rows of one AVR part: the most whole rows under [`AVR_OBJECT_MAX_BYTES`] (32 760 bytes).
-pub const AVR_PART_ROWS: usize = (AVR_OBJECT_MAX_BYTES / (JOINTS as u64 * ENTRY_BYTES)) as usize;
 
-/// Bytes of a `gait.h` table of `rows` rows: ten 16-bit entries a row.
-pub fn table_bytes(rows: usize) -> u64 {
-    rows as u64 * JOINTS as u64 * ENTRY_BYTES
+/// Rows of one AVR part: the most whole rows of `joints` entries under
+/// [`AVR_OBJECT_MAX_BYTES`] (1638 rows, 32 760 bytes, of ten joints; 1365 rows, 32 760 bytes, of
+/// twelve).
+pub fn avr_part_rows(joints: Joints) -> usize {
+    (AVR_OBJECT_MAX_BYTES / (joints.count() as u64 * ENTRY_BYTES)) as usize
+}
+
+/// Bytes of a `gait.h` table of `rows` rows: one 16-bit entry per joint a row.
+pub fn table_bytes(rows: usize, joints: Joints) -> u64 {
+    rows as u64 * joints.count() as u64 * ENTRY_BYTES
 }
 
 /// How one joint's angle becomes an integer code (see the module docs).
@@ -59,8 +62,8 @@ pub struct Quantizer {
 }
 
 impl Quantizer {
-    /// The map of every joint for an export section, in [`ALL_JOINT_NAMES`] order.
-    pub fn for_export(export: &Export) -> [Quantizer; JOINTS] {
+    /// The map of every joint of `joints` for an export section, in [`Joints::names`] order.
+    pub fn for_export(export: &Export, joints: Joints) -> PerJoint<Quantizer> {
         let signed = |units_per_rad: f64| Quantizer {
             zero: 0.0,
             units_per_rad,
@@ -68,9 +71,11 @@ impl Quantizer {
             max: i16::MAX.into(),
         };
         match export.format {
-            ExportFormat::Q15 => [signed(32768.0 / std::f64::consts::PI); JOINTS],
-            ExportFormat::Radians { frac_bits } => [signed(f64::from(1u32 << frac_bits)); JOINTS],
-            ExportFormat::Servo => export.servo.maps().map(|m| Quantizer {
+            ExportFormat::Q15 => PerJoint::splat(joints, signed(32768.0 / std::f64::consts::PI)),
+            ExportFormat::Radians { frac_bits } => {
+                PerJoint::splat(joints, signed(f64::from(1u32 << frac_bits)))
+            }
+            ExportFormat::Servo => export.servo.maps(joints).map(|m| Quantizer {
                 zero: m.zero,
                 units_per_rad: f64::from(m.sign) * m.units_per_rad,
                 min: m.min.into(),
@@ -108,12 +113,15 @@ pub struct Firmware {
     pub plan: Plan,
     /// SHA-256 of [`Plan::to_json`] of the plan, lower-case hex.
     pub plan_sha256: String,
-    /// Per joint, in [`ALL_JOINT_NAMES`] order.
-    pub quantizers: [Quantizer; JOINTS],
+    /// The robot's joints.
+    pub joints: Joints,
+    /// Per joint, in [`Joints::names`] order.
+    pub quantizers: PerJoint<Quantizer>,
     /// Time between rows \[µs\].
     pub period_us: u64,
-    /// Rows of `WIDTH` integers in [`COLUMNS`] order: the time \[µs\], the ten joint codes and
-    /// the positions of the pelvis, the ankles and the ZMP \[µm\]. `gait.h` holds the joint codes.
+    /// Rows of integers in the table's column order ([`crate::table::columns`]): the time
+    /// \[µs\], the joint codes, the positions of the pelvis, the ankles and the ZMP \[µm\] and
+    /// (with hip yaw) the headings \[µrad\]. `gait.h` holds the joint codes.
     pub data: Vec<i64>,
 }
 
@@ -129,15 +137,18 @@ impl Firmware {
                 export_period_s,
             }));
         }
-        let bytes = table_bytes(table.len());
+        let joints = table.joints;
+        let bytes = table_bytes(table.len(), joints);
         if bytes > plan.export.flash_budget_bytes {
             return Err(PlanError::Export(ExportError::FlashBudget {
                 bytes,
                 samples: table.len(),
+                joints: joints.count(),
                 budget_bytes: plan.export.flash_budget_bytes,
             }));
         }
-        let quantizers = Quantizer::for_export(&plan.export);
+        let quantizers = Quantizer::for_export(&plan.export, joints);
+        let names = joints.names();
         let micro = |v: f64| (v * 1e6).round() as i64;
         let mut data = Vec::with_capacity(table.data.len());
         for row in table.rows() {
@@ -147,7 +158,7 @@ impl Firmware {
                 let code = q.encode(angle).ok_or_else(|| {
                     PlanError::Export(ExportError::Range {
                         format: plan.export.format.to_string(),
-                        joint: ALL_JOINT_NAMES[j],
+                        joint: names[j],
                         t_s: row[0],
                         value_rad: angle,
                         code: q.scaled(angle),
@@ -157,7 +168,11 @@ impl Firmware {
                 })?;
                 data.push(code);
             }
-            data.extend(row[FIRST_JOINT + JOINTS..].iter().map(|&v| micro(v)));
+            data.extend(
+                row[FIRST_JOINT + joints.count()..]
+                    .iter()
+                    .map(|&v| micro(v)),
+            );
         }
         let mut plan_sha256 = String::with_capacity(64);
         for b in Sha256::digest(plan.to_json().as_bytes()) {
@@ -166,20 +181,26 @@ impl Firmware {
         Ok(Firmware {
             plan: plan.clone(),
             plan_sha256,
+            joints,
             quantizers,
             period_us: period_us as u64,
             data,
         })
     }
 
-    /// Rows of `WIDTH` integers.
+    /// Integers per row: the table's columns.
+    pub fn width(&self) -> usize {
+        crate::table::columns(self.joints).len()
+    }
+
+    /// Rows of [`Firmware::width`] integers.
     pub fn rows(&self) -> std::slice::ChunksExact<'_, i64> {
-        self.data.chunks_exact(WIDTH)
+        self.data.chunks_exact(self.width())
     }
 
     /// Number of rows.
     pub fn len(&self) -> usize {
-        self.data.len() / WIDTH
+        self.data.len() / self.width()
     }
 
     /// True when there are no rows.
@@ -187,16 +208,16 @@ impl Firmware {
         self.data.is_empty()
     }
 
-    /// The ten codes of a row.
-    fn codes(row: &[i64]) -> &[i64] {
-        &row[FIRST_JOINT..FIRST_JOINT + JOINTS]
+    /// The joint codes of a row.
+    fn codes<'r>(&self, row: &'r [i64]) -> &'r [i64] {
+        &row[FIRST_JOINT..FIRST_JOINT + self.joints.count()]
     }
 
-    /// The joint angles back from the codes, row-major, ten per row \[rad\].
+    /// The joint angles back from the codes, row-major, one per joint a row \[rad\].
     pub fn decode(&self) -> Vec<f64> {
         self.rows()
             .flat_map(|row| {
-                Firmware::codes(row)
+                self.codes(row)
                     .iter()
                     .zip(&self.quantizers)
                     .map(|(&c, q)| q.decode(c))
@@ -206,7 +227,7 @@ impl Firmware {
 
     /// Flash taken by the table in `gait.h` \[bytes\].
     pub fn flash_bytes(&self) -> u64 {
-        table_bytes(self.len())
+        table_bytes(self.len(), self.joints)
     }
 
     /// The C type of a table entry.
@@ -217,15 +238,22 @@ impl Firmware {
         }
     }
 
-    /// `joints_fixed.csv`: the columns of `joints.csv` in integers, `t_us`, the ten joints as
-    /// codes (suffix the format, e.g. `r_knee_q15`) and the positions in micrometres (`_um`).
+    /// `joints_fixed.csv`: the columns of `joints.csv` in integers, `t_us`, the joints as
+    /// codes (suffix the format, e.g. `r_knee_q15`), the positions in micrometres (`_um`) and
+    /// (with hip yaw) the headings in microradians (`_urad`).
     pub fn joints_fixed_csv(&self) -> String {
         let tag = format!("_{}", self.plan.export.format);
-        let header: Vec<String> = COLUMNS
+        let joint_columns = FIRST_JOINT..FIRST_JOINT + self.joints.count();
+        let header: Vec<String> = crate::table::columns(self.joints)
             .iter()
-            .map(|c| {
+            .enumerate()
+            .map(|(i, c)| {
                 if let Some(base) = c.strip_suffix("_rad") {
-                    format!("{base}{tag}")
+                    if joint_columns.contains(&i) {
+                        format!("{base}{tag}")
+                    } else {
+                        format!("{base}_urad")
+                    }
                 } else if let Some(base) = c.strip_suffix("_s") {
                     format!("{base}_us")
                 } else if let Some(base) = c.strip_suffix("_m") {
@@ -235,7 +263,7 @@ impl Firmware {
                 }
             })
             .collect();
-        let mut out = String::with_capacity((self.len() + 1) * WIDTH * 8);
+        let mut out = String::with_capacity((self.len() + 1) * self.width() * 8);
         out.push_str(&header.join(","));
         out.push('\n');
         for row in self.rows() {
@@ -253,7 +281,7 @@ impl Firmware {
     /// `gait.h`: a self-contained C99 header (only `<stdint.h>`, and `<avr/pgmspace.h>` on AVR)
     /// with the plan's settings and digest, the units, the `#define`s and the table.
     pub fn gait_h(&self) -> String {
-        let mut h = String::with_capacity(self.len() * JOINTS * 8 + 8192);
+        let mut h = String::with_capacity(self.len() * self.joints.count() * 8 + 8192);
         self.write_comment(&mut h);
         self.write_defines(&mut h);
         self.write_table(&mut h);
@@ -268,9 +296,11 @@ impl Firmware {
             .iter()
             .filter(|f| f.single_support_s.is_some() || f.double_support_s.is_some())
             .count();
+        let joint_count = self.joints.count();
         let mut lines = vec![
-            "gait.h: a walking gait for a 10-DOF biped, planned by zmpwalk. Generated; do not edit."
-                .to_string(),
+            format!(
+                "gait.h: a walking gait for a {joint_count}-DOF biped, planned by zmpwalk. Generated; do not edit."
+            ),
             String::new(),
             format!("Plan     sha256 {}", self.plan_sha256),
             "         of the plan JSON as used, every default filled in (zmpwalk prints it)."
@@ -317,7 +347,7 @@ impl Firmware {
                 Num(t.dt_s)
             ),
             format!(
-                "Table    {} rows every {} us x 10 joints x 2 bytes = {} bytes of flash",
+                "Table    {} rows every {} us x {joint_count} joints x 2 bytes = {} bytes of flash",
                 self.len(),
                 self.period_us,
                 self.flash_bytes()
@@ -355,7 +385,7 @@ impl Firmware {
                     "           joint          zero       sign  units_per_rad        min    max"
                         .to_string(),
                 ]);
-                for (name, m) in ALL_JOINT_NAMES.iter().zip(p.export.servo.maps()) {
+                for (name, m) in self.joints.names().iter().zip(&p.export.servo.maps(self.joints)) {
                     lines.push(format!(
                         "           {name:<14} {:<10} {:<+5} {:<20} {:<6} {}",
                         Num(m.zero).to_string(),
@@ -367,11 +397,25 @@ impl Firmware {
                 }
             }
         }
+        if self.joints.hip_yaw {
+            lines.push(
+                "Joints   REP-103 signs: hip yaws about +z (up), rolls about +x (forward), pitches and"
+                    .to_string(),
+            );
+            lines.push(
+                "         knees about +y (left); zero is the straight leg with the foot flat, facing"
+                    .to_string(),
+            );
+            lines.push("         the pelvis's way. Columns in ZMPWALK_J_* order.".to_string());
+        } else {
+            lines.extend([
+                "Joints   REP-103 signs: rolls about +x (forward), pitches and knees about +y (left);"
+                    .to_string(),
+                "         zero is the straight leg with the foot flat. Columns in ZMPWALK_J_* order."
+                    .to_string(),
+            ]);
+        }
         lines.extend([
-            "Joints   REP-103 signs: rolls about +x (forward), pitches and knees about +y (left);"
-                .to_string(),
-            "         zero is the straight leg with the foot flat. Columns in ZMPWALK_J_* order."
-                .to_string(),
             String::new(),
             "Use: include this file in one .c file only. Every ZMPWALK_PERIOD_US microseconds"
                 .to_string(),
@@ -409,7 +453,7 @@ impl Firmware {
             ),
             (
                 "JOINT_COUNT",
-                JOINTS.to_string(),
+                self.joints.count().to_string(),
                 "columns of ZMPWALK_JOINTS",
             ),
             (
@@ -426,7 +470,7 @@ impl Firmware {
             define(h, &format!("ZMPWALK_{name}"), value, note);
         }
         h.push_str("\n/* Column of each joint in a row. */\n");
-        for (j, name) in ALL_JOINT_NAMES.iter().enumerate() {
+        for (j, name) in self.joints.names().iter().enumerate() {
             define(
                 h,
                 &format!("ZMPWALK_J_{}", name.to_ascii_uppercase()),
@@ -487,9 +531,9 @@ impl Firmware {
                     ("ZMPWALK_SERVO_RAD_PER_UNIT", |q| 1.0 / q.units_per_rad),
                 ] {
                     h.push_str(&format!("#define {name} {{ \\\n"));
-                    for (j, (joint, q)) in ALL_JOINT_NAMES.iter().zip(&self.quantizers).enumerate()
-                    {
-                        let sep = if j + 1 < JOINTS { "," } else { "" };
+                    let names = self.joints.names();
+                    for (j, (joint, q)) in names.iter().zip(&self.quantizers).enumerate() {
+                        let sep = if j + 1 < names.len() { "," } else { "" };
                         let value = format!("{:?}{sep}", f(q));
                         h.push_str(&format!("    {value:<24} /* {joint} */ \\\n"));
                     }
@@ -518,10 +562,11 @@ impl Firmware {
                  #error \"gait.h: the table takes {bytes} bytes of flash, more than this AVR holds: far reads of a table over 32 KB need an AVR with more than 64 KB of flash, such as the ATmega2560 (Arduino Mega, 256 KB). An ATmega328P (Arduino Uno) has 32 KB with its bootloader: export a shorter walk or a longer export period.\"\n\
                  #endif\n\
                  #define ZMPWALK_AVR_PARTS {parts}\n\
-                 #define ZMPWALK_AVR_PART_ROWS {AVR_PART_ROWS}\n\
+                 #define ZMPWALK_AVR_PART_ROWS {part_rows}\n\
                  #define ZMPWALK_ROM __attribute__((__section__(\".text.zmpwalk\")))\n\
                  #define ZMPWALK_READ(k, j) (({ty})pgm_read_word_far(zmpwalk_far((k), (j))))\n",
                 parts = self.avr_parts(),
+                part_rows = avr_part_rows(self.joints),
                 last = bytes - 1,
             )
         };
@@ -544,13 +589,13 @@ impl Firmware {
         .expect("writing to a String cannot fail");
     }
 
-    /// Arrays the table is split into for AVR: 1, or one per [`AVR_PART_ROWS`] rows when the
+    /// Arrays the table is split into for AVR: 1, or one per [`avr_part_rows`] rows when the
     /// table is over [`AVR_OBJECT_MAX_BYTES`].
     pub fn avr_parts(&self) -> usize {
         if self.flash_bytes() <= AVR_OBJECT_MAX_BYTES {
             1
         } else {
-            self.len().div_ceil(AVR_PART_ROWS)
+            self.len().div_ceil(avr_part_rows(self.joints))
         }
     }
 
@@ -558,12 +603,14 @@ impl Firmware {
     /// boundaries between `#if defined(ZMPWALK_AVR_PARTS)` lines, then `zmpwalk_far`.
     fn write_table(&self, h: &mut String) {
         let ty = self.c_type();
+        let part_rows = avr_part_rows(self.joints);
+        let joint_count = self.joints.count();
         let whole = format!(
             "static const ZMPWALK_ROM {ty} ZMPWALK_JOINTS[ZMPWALK_SAMPLES][ZMPWALK_JOINT_COUNT] = {{\n"
         );
         let parts = self.avr_parts();
         let part = |p: usize| {
-            let rows = AVR_PART_ROWS.min(self.len() - p * AVR_PART_ROWS);
+            let rows = part_rows.min(self.len() - p * part_rows);
             format!(
                 "static const ZMPWALK_ROM {ty} ZMPWALK_JOINTS_{p}[{rows}][ZMPWALK_JOINT_COUNT] = {{\n"
             )
@@ -579,17 +626,17 @@ impl Firmware {
             .expect("writing to a String cannot fail");
         }
         for (k, row) in self.rows().enumerate() {
-            if parts > 1 && k > 0 && k % AVR_PART_ROWS == 0 {
+            if parts > 1 && k > 0 && k % part_rows == 0 {
                 write!(
                     h,
                     "#if defined(ZMPWALK_AVR_PARTS)\n}};\n{}#endif\n",
-                    part(k / AVR_PART_ROWS)
+                    part(k / part_rows)
                 )
                 .expect("writing to a String cannot fail");
             }
             h.push_str("    {");
-            for (j, code) in Firmware::codes(row).iter().enumerate() {
-                let sep = if j + 1 < JOINTS { "," } else { "" };
+            for (j, code) in self.codes(row).iter().enumerate() {
+                let sep = if j + 1 < joint_count { "," } else { "" };
                 write!(h, " {code:>6}{sep}").expect("writing to a String cannot fail");
             }
             h.push_str(if k + 1 < self.len() { " },\n" } else { " }\n" });
@@ -602,7 +649,7 @@ impl Firmware {
                  static inline uint_farptr_t zmpwalk_far(uint16_t k, uint8_t j)\n{\n",
             );
             for p in (1..parts).rev() {
-                let first = p * AVR_PART_ROWS;
+                let first = p * part_rows;
                 writeln!(
                     h,
                     "    if (k >= {first}u) {{\n        return pgm_get_far_address(ZMPWALK_JOINTS_{p}) + 2ul * ((uint32_t)(k - {first}u) * ZMPWALK_JOINT_COUNT + j);\n    }}"

@@ -8,9 +8,8 @@ pub mod firmware;
 
 use crate::com::Gains;
 use crate::error::PlanError;
-use crate::kinematics::ALL_JOINT_NAMES;
 use crate::plan::Plan;
-use crate::table::{COLUMNS, JointTable};
+use crate::table::JointTable;
 use crate::verify::Verification;
 use crate::walk::{Metrics, Walk};
 use firmware::Firmware;
@@ -109,10 +108,11 @@ fn push_number(out: &mut String, v: f64) {
     }
 }
 
-/// `joints.csv`: a header row of [`COLUMNS`] and one row per export sample.
+/// `joints.csv`: a header row of the table's columns ([`crate::table::columns`]) and one row
+/// per export sample.
 pub fn joints_csv(table: &JointTable) -> String {
-    let mut out = String::with_capacity((table.len() + 1) * COLUMNS.len() * 13);
-    out.push_str(&COLUMNS.join(","));
+    let mut out = String::with_capacity((table.len() + 1) * table.width() * 13);
+    out.push_str(&table.columns().join(","));
     out.push('\n');
     for row in table.rows() {
         for (i, &v) in row.iter().enumerate() {
@@ -126,14 +126,15 @@ pub fn joints_csv(table: &JointTable) -> String {
     out
 }
 
-/// `loads.csv`: per export sample `t_s`, the ten joints' torques `{joint}_torque_nm` and then
+/// `loads.csv`: per export sample `t_s`, the joints' torques `{joint}_torque_nm` and then
 /// their speeds `{joint}_speed_rad_s` ([`crate::dynamics`]), joints in `joints.csv` order.
 pub fn loads_csv(walk: &Walk) -> String {
     let rows = walk.metrics.export_samples;
-    let mut out = String::with_capacity((rows + 1) * 21 * 13);
+    let names = walk.plan.robot.joints().names();
+    let mut out = String::with_capacity((rows + 1) * (2 * names.len() + 1) * 13);
     out.push_str("t_s");
     for suffix in ["torque_nm", "speed_rad_s"] {
-        for name in ALL_JOINT_NAMES {
+        for name in names {
             write!(out, ",{name}_{suffix}").expect("writing to a String cannot fail");
         }
     }
@@ -178,7 +179,7 @@ pub fn result_json(walk: &Walk, table: &JointTable) -> String {
         metrics: &walk.metrics,
         verification: &walk.verification,
         table: TableJson {
-            columns: &COLUMNS,
+            columns: table.columns(),
             rows: table.rows().collect(),
         },
     };

@@ -374,9 +374,12 @@ macro_rules! joint_limit {
 
 const LQ_OR_PREVIEW: &[Value] = &[Value::Name("lq_servo"), Value::Name("preview")];
 
+const HIP_YAW: &[Value] = &[Value::Bool(true)];
+
 /// Every setting of the plan, in the page's order.
 pub const FIELDS: &[Field] = &{
     use Group::*;
+    let [hy0, hy1] = joint_limit!(hip_yaw, "hip yaw");
     let [hr0, hr1] = joint_limit!(hip_roll, "hip roll");
     let [hp0, hp1] = joint_limit!(hip_pitch, "hip pitch");
     let [k0, k1] = joint_limit!(knee, "knee");
@@ -452,6 +455,15 @@ pub const FIELDS: &[Field] = &{
             0.005,
             "zc, height of the pelvis centre (the COM, by the paper's assumption); above the ankle joint",
             |p| p.robot.com_height_m,
+        ),
+        choice(
+            "robot.hip_yaw",
+            Geometry,
+            "hip yaw joints",
+            Kind::Boolean,
+            &[],
+            "a hip yaw joint first in each leg (12-DOF legs): the feet can turn, footprints take yaw_rad",
+            |p| Value::Bool(p.robot.hip_yaw),
         ),
         number(
             "robot.mass_kg.pelvis",
@@ -760,6 +772,8 @@ pub const FIELDS: &[Field] = &{
             "largest table gait.h may hold (131072: about what a dsPIC30F6014 has free)",
             |p| p.export.flash_budget_bytes as f64,
         )),
+        applies(hy0, "robot.hip_yaw", HIP_YAW),
+        applies(hy1, "robot.hip_yaw", HIP_YAW),
         hr0,
         hr1,
         hp0,
@@ -952,11 +966,20 @@ mod tests {
         }
     }
 
+    /// The default plan with hip yaw and yaw limits other than the default: its JSON has every
+    /// field (the hip yaw's are written only when not their defaults).
+    fn every_field_written() -> Plan {
+        let mut plan = Plan::default();
+        plan.robot.hip_yaw = true;
+        plan.robot.joint_limits_rad.hip_yaw = [-0.5, 0.5];
+        plan
+    }
+
     #[test]
     fn fields_are_the_leaves_of_the_plan() {
-        let defaults = serde_json::to_value(Plan::default()).unwrap();
+        let all = serde_json::to_value(every_field_written()).unwrap();
         let mut want = Vec::new();
-        leaves(&defaults, "", &mut want);
+        leaves(&all, "", &mut want);
         // The format string, the footprint list and the per-joint overrides are not settings.
         want.retain(|p| p != "format" && !p.starts_with("footprints."));
         let mut have: Vec<String> = FIELDS
@@ -972,7 +995,7 @@ mod tests {
     #[test]
     fn numbers_read_the_field_at_their_path() {
         // A plan whose every number differs, so that a getter reading another field shows.
-        let mut plan = Plan::default();
+        let mut plan = every_field_written();
         let mut v = serde_json::to_value(&plan).unwrap();
         for (i, f) in FIELDS.iter().enumerate() {
             if f.value.is_some() {
@@ -997,7 +1020,15 @@ mod tests {
 
     #[test]
     fn defaults_are_the_default_plans_values() {
-        let defaults = serde_json::to_value(Plan::default()).unwrap();
+        // The default plan's JSON, with the fields it leaves out at their defaults put in.
+        let mut defaults = serde_json::to_value(Plan::default()).unwrap();
+        defaults["robot"]["hip_yaw"] = false.into();
+        defaults["robot"]["joint_limits_rad"]["hip_yaw"] =
+            serde_json::to_value(crate::plan::HIP_YAW_LIMITS_RAD).unwrap();
+        assert_eq!(
+            serde_json::from_value::<Plan>(defaults.clone()).unwrap(),
+            Plan::default()
+        );
         for f in FIELDS.iter().filter(|f| !f.optional) {
             let at = f.path.split('.').fold(&defaults, |v, k| match v {
                 serde_json::Value::Array(a) => &a[k.parse::<usize>().unwrap()],
@@ -1006,6 +1037,22 @@ mod tests {
             let default = serde_json::to_value(f.value_in(&Plan::default())).unwrap();
             assert_eq!(&default, at, "{}", f.path);
         }
+    }
+
+    #[test]
+    fn the_hip_yaw_fields_are_written_only_when_not_their_defaults() {
+        let text = Plan::default().to_json();
+        assert!(
+            !text.contains("hip_yaw") && !text.contains("yaw_rad"),
+            "{text}"
+        );
+        let mut plan = Plan::default();
+        plan.robot.hip_yaw = true;
+        let text = plan.to_json();
+        assert!(text.contains("\"hip_yaw\": true"), "{text}");
+        assert_eq!(Plan::from_json(&text).unwrap(), plan);
+        let plan = every_field_written();
+        assert_eq!(Plan::from_json(&plan.to_json()).unwrap(), plan);
     }
 
     #[test]
