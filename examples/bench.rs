@@ -2,7 +2,8 @@
 //!
 //! Times each stage (ZMP reference, each COM generator, swing, IK + FK check, support margins,
 //! multi-mass ZMP, servo loads: the joints' torques and speeds and their servo checks, exports)
-//! and the whole pipeline for the default walk and a 20-step walk at dt = 5 ms, and the O(N)
+//! and the whole pipeline for the default walk, a 20-step walk and a 12-DOF half turn in place
+//! (hip yaw, issue 15) at dt = 5 ms, and the O(N)
 //! preview recursion against the direct N × N_L sum. Each number is the fastest of several
 //! batches (the least disturbed by the rest of the machine). It prints numbers and ratios
 //! measured in this one run; nothing is asserted about time.
@@ -198,6 +199,22 @@ fn main() {
         ..Plan::default()
     };
     let whole_us = bench_walk("20-step walk", &twenty);
+    let robot = zmpwalk::plan::Robot {
+        hip_yaw: true,
+        ..zmpwalk::plan::Robot::default()
+    };
+    let turn = Plan {
+        footprints: footsteps::turn_in_place(
+            std::f64::consts::PI,
+            footsteps::Turn::Left,
+            0.08,
+            &robot,
+        )
+        .expect("the half turn is within the default robot's limits"),
+        robot,
+        ..Plan::default()
+    };
+    bench_walk("12-DOF half turn in place (hip yaw)", &turn);
     println!(
         "\ngoal: whole pipeline for the 20-step walk <= 500 µs native: {whole_us:.1} µs ({:.2} of the goal)",
         whole_us / 500.0

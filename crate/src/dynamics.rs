@@ -58,7 +58,7 @@
 //! the differences of the one before.
 
 use crate::com::GRAVITY_M_S2;
-use crate::kinematics::{Joints, PerJoint};
+use crate::kinematics::{Joints, MAX_JOINTS, PerJoint};
 use crate::plan::Masses;
 use crate::pose::Pose;
 
@@ -202,12 +202,10 @@ pub fn joint_loads(body: &Body) -> Loads {
             [None, Some(_)] => [([0.0; 3], [0.0; 3]), (total_force, zmp_moment)],
             [None, None] => [([0.0; 3], [0.0; 3]); 2],
         };
-        let q_prev = &pa.joints;
-        let q_here = &pb.joints;
-        let q_next = &pn.joints;
-        let mut torque = PerJoint::splat(body.joints, 0.0);
-        let mut speed = PerJoint::splat(body.joints, 0.0);
+        // The legs' torques from the moments, `per_leg` a leg, then the rotors' and the speeds
+        // over the whole fixed arrays (the values past the joints stand for none).
         let per_leg = body.joints.per_leg();
+        let mut link = [0.0; MAX_JOINTS];
         for i in 0..2 {
             let (foot_force, foot_moment) = feet[i];
             let [(hip_p, _), (knee_p, knee_f), (ankle_p, ankle_f)] = legs[i];
@@ -222,30 +220,30 @@ pub fn joint_loads(body: &Body) -> Loads {
             let at_hip = joint_moment(hip_p, &[(knee_p, knee_f), (ankle_p, ankle_f)]);
             let at_knee = joint_moment(knee_p, &[(ankle_p, ankle_f)]);
             let at_ankle = joint_moment(ankle_p, &[]);
-            let leg = &pc.joints[per_leg * i..per_leg * (i + 1)];
-            let mut link = [0.0; 6];
+            let q = &pc.joints.padded()[per_leg * i..];
+            let leg = &mut link[per_leg * i..];
             if body.joints.hip_yaw {
-                let (sf, cf) = libm::sincos(pc.pelvis_yaw_rad + leg[0]);
-                let (sr, cr) = libm::sincos(leg[1]);
-                let (sb, cb) = libm::sincos(leg[2] + leg[3] + leg[4]);
+                let (sf, cf) = libm::sincos(pc.pelvis_yaw_rad + q[0]);
+                let (sr, cr) = libm::sincos(q[1]);
+                let (sb, cb) = libm::sincos(q[2] + q[3] + q[4]);
                 let roll_axis = [cf, sf, 0.0];
                 let pitch_axis = [-sf * cr, cf * cr, sr];
                 // R_x(r)·R_y(β)·x̂, then turned by φ.
                 let (vx, vy, vz) = (cb, sr * sb, -cr * sb);
                 let ankle_roll_axis = [cf * vx - sf * vy, sf * vx + cf * vy, vz];
-                link = [
+                leg[..6].copy_from_slice(&[
                     at_hip[2],
                     dot(roll_axis, at_hip),
                     dot(pitch_axis, at_hip),
                     dot(pitch_axis, at_knee),
                     dot(pitch_axis, at_ankle),
                     dot(ankle_roll_axis, at_ankle),
-                ];
+                ]);
             } else {
-                let (s, co) = libm::sincos(leg[0]);
+                let (s, co) = libm::sincos(q[0]);
                 let x_axis = [1.0, 0.0, 0.0];
                 let y_axis = [0.0, co, s];
-                link[..5].copy_from_slice(&[
+                leg[..5].copy_from_slice(&[
                     dot(x_axis, at_hip),
                     dot(y_axis, at_hip),
                     dot(y_axis, at_knee),
@@ -253,13 +251,20 @@ pub fn joint_loads(body: &Body) -> Loads {
                     dot(x_axis, at_ankle),
                 ]);
             }
-            for (j, &tau) in link[..per_leg].iter().enumerate() {
-                let jj = per_leg * i + j;
-                let qdd = (q_next[jj] - 2.0 * q_here[jj] + q_prev[jj]) * inv_dt2;
-                torque[jj] = tau + body.rotor_inertia_kg_m2[jj] * qdd;
-                speed[jj] = (q_next[jj] - q_prev[jj]) * inv_2dt;
-            }
         }
+        let (q_prev, q_here, q_next) = (pa.joints.padded(), pb.joints.padded(), pn.joints.padded());
+        let inertia = body.rotor_inertia_kg_m2.padded();
+        let mut torque = [0.0; MAX_JOINTS];
+        let mut speed = [0.0; MAX_JOINTS];
+        for j in 0..MAX_JOINTS {
+            let qdd = (q_next[j] - 2.0 * q_here[j] + q_prev[j]) * inv_dt2;
+            torque[j] = link[j] + inertia[j] * qdd;
+            speed[j] = (q_next[j] - q_prev[j]) * inv_2dt;
+        }
+        let (torque, speed) = (
+            PerJoint::from_padded(body.joints, torque),
+            PerJoint::from_padded(body.joints, speed),
+        );
         loads.torque_nm.push(torque);
         loads.speed_rad_s.push(speed);
     }

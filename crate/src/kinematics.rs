@@ -187,6 +187,22 @@ impl<T: Copy> PerJoint<T> {
         PerJoint { values, len }
     }
 
+    /// The values of a whole fixed array: the first [`Joints::count`] are the joints'.
+    pub fn from_padded(joints: Joints, values: [T; MAX_JOINTS]) -> Self {
+        PerJoint {
+            values,
+            len: joints.count(),
+        }
+    }
+
+    /// The whole fixed array: the joints' values, then values that stand for no joint (copies
+    /// of the joints' or zeros: finite where the joints' are). For loops of a fixed length,
+    /// which the compiler unrolls and vectorises where a loop over the joints' slice it does not
+    /// (the servo loads stage took a third longer with slices, `examples/bench.rs`).
+    pub fn padded(&self) -> &[T; MAX_JOINTS] {
+        &self.values
+    }
+
     /// `f` of every value, for the same joints.
     pub fn map<U: Copy>(&self, mut f: impl FnMut(T) -> U) -> PerJoint<U> {
         let first = f(self.values[0]);

@@ -119,18 +119,15 @@ fn reach_error(
     })
 }
 
-/// A joint angle outside its limit is an error naming it.
-fn within(joint: &'static str, t_s: f64, value: f64, [lo, hi]: [f64; 2]) -> Result<(), PlanError> {
-    if (lo..=hi).contains(&value) {
-        return Ok(());
-    }
-    Err(PlanError::Walk(WalkError::JointLimit {
+/// The error of a joint angle outside its limit `[lo, hi]`.
+fn joint_limit(joint: &'static str, t_s: f64, value_rad: f64, [lo, hi]: [f64; 2]) -> PlanError {
+    PlanError::Walk(WalkError::JointLimit {
         joint,
         t_s,
-        value_rad: value,
+        value_rad,
         min_rad: lo,
         max_rad: hi,
-    }))
+    })
 }
 
 /// The 10-DOF legs, in two passes: the leg triangles (and so the hips, knees and ankles) of
@@ -181,8 +178,10 @@ fn solve_poses_5dof(
     for (k, (pose, solved)) in poses.iter_mut().zip(solutions.chunks_exact(2)).enumerate() {
         for (i, solution) in solved.iter().enumerate() {
             let q = solution.angles();
-            for (j, (&value, &limit)) in q.as_array().iter().zip(limits).enumerate() {
-                within(names[5 * i + j], t_s[k], value, limit)?;
+            for (j, (&value, &[lo, hi])) in q.as_array().iter().zip(limits).enumerate() {
+                if !(lo..=hi).contains(&value) {
+                    return Err(joint_limit(names[5 * i + j], t_s[k], value, [lo, hi]));
+                }
                 pose.joints[5 * i + j] = value;
             }
             if k % stride == 0 {
@@ -243,8 +242,10 @@ fn solve_poses_6dof(
             let solution = leg
                 .ik_6dof(d, &foot)
                 .map_err(|e| reach_error(robot, e, k, t_s[k], -dz, side, ankle))?;
-            for (j, &value) in solution.angles.iter().enumerate() {
-                within(names[6 * i + j], t_s[k], value, limits[j])?;
+            for (j, (&value, &[lo, hi])) in solution.angles.iter().zip(&limits).enumerate() {
+                if !(lo..=hi).contains(&value) {
+                    return Err(joint_limit(names[6 * i + j], t_s[k], value, [lo, hi]));
+                }
                 pose.joints[6 * i + j] = value;
             }
             let [kx, ky, kz] = solution.knee;

@@ -482,17 +482,26 @@ pub fn check(
 ) -> (ServoSummary, Option<Overload>) {
     let n = joints.count();
     let usable = params.map(|p| torque_fraction * p.stall_torque_nm);
-    let mut peak_torque_nm = PerJoint::splat(joints, 0.0f64);
-    let mut sum_sq = PerJoint::splat(joints, 0.0f64);
-    let mut peak_speed_rad_s = PerJoint::splat(joints, 0.0f64);
-    let mut torque_at_peak_speed = PerJoint::splat(joints, 0.0f64);
+    // Per joint over the whole fixed arrays ([`PerJoint::padded`]); a slot past the joints has
+    // an ideal servo (infinite usable torque, stall and speed), so that its finite values never
+    // fail a check, and its peaks are dropped at the end.
+    let padded = |v: &PerJoint<f64>| {
+        let mut out = [f64::INFINITY; MAX_JOINTS];
+        out[..n].copy_from_slice(v);
+        out
+    };
+    let usable_padded = padded(&usable);
+    let stall = padded(&params.map(|p| p.stall_torque_nm));
+    let no_load = padded(&params.map(|p| p.no_load_speed_rad_s));
+    let mut peak_torque_nm = [0.0f64; MAX_JOINTS];
+    let mut sum_sq = [0.0f64; MAX_JOINTS];
+    let mut peak_speed_rad_s = [0.0f64; MAX_JOINTS];
+    let mut torque_at_peak_speed = [0.0f64; MAX_JOINTS];
     let mut first: Option<Overload> = None;
-    // The torque–speed line's numbers per joint, for the branch-free test of every sample below.
-    let stall = params.map(|p| p.stall_torque_nm);
-    let no_load = params.map(|p| p.no_load_speed_rad_s);
     for (k, (tau, speed)) in torque_nm.iter().zip(speed_rad_s).enumerate() {
-        for j in 0..n {
-            let (t, s) = (tau[j].abs(), speed[j].abs());
+        let (tau_all, speed_all) = (tau.padded(), speed.padded());
+        for j in 0..MAX_JOINTS {
+            let (t, s) = (tau_all[j].abs(), speed_all[j].abs());
             if t > peak_torque_nm[j] {
                 peak_torque_nm[j] = t;
             }
@@ -507,15 +516,15 @@ pub fn check(
             // registers): the same comparisons as `Params::speed_limit_rad_s`, whose infinite
             // no-load speed times the positive `1 − load` is the same ∞. Only a sample that fails
             // looks for the joint.
-            let over_any = (0..n).fold(false, |any, j| {
-                let (t, s) = (tau[j].abs(), speed[j].abs());
+            let over_any = (0..MAX_JOINTS).fold(false, |any, j| {
+                let (t, s) = (tau_all[j].abs(), speed_all[j].abs());
                 let load = t / stall[j];
                 let line = if load >= 1.0 {
                     0.0
                 } else {
                     no_load[j] * (1.0 - load)
                 };
-                any | (t > usable[j]) | (s > line)
+                any | (t > usable_padded[j]) | (s > line)
             });
             if over_any {
                 let line = |j: usize| params[j].speed_limit_rad_s(tau[j]);
@@ -539,6 +548,9 @@ pub fn check(
             }
         }
     }
+    let peak_torque_nm = PerJoint::from_padded(joints, peak_torque_nm);
+    let peak_speed_rad_s = PerJoint::from_padded(joints, peak_speed_rad_s);
+    let sum_sq = PerJoint::from_padded(joints, sum_sq);
     let samples = torque_nm.len().max(1) as f64;
     let summary = ServoSummary {
         torque_fraction,

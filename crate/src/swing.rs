@@ -41,7 +41,19 @@ pub fn swing_path(
     step_height_m: f64,
     ankle_height_m: f64,
 ) -> [f64; 3] {
-    let s = blend(tau);
+    path_at(from, to, tau, blend(tau), step_height_m, ankle_height_m)
+}
+
+/// [`swing_path`] with the blend `s` = [`blend`]`(tau)` given.
+#[inline]
+fn path_at(
+    from: [f64; 2],
+    to: [f64; 2],
+    tau: f64,
+    s: f64,
+    step_height_m: f64,
+    ankle_height_m: f64,
+) -> [f64; 3] {
     let b = tau * (1.0 - tau);
     [
         from[0] + (to[0] - from[0]) * s,
@@ -94,16 +106,18 @@ pub fn ankles(
         Support::Double { a, b } => (standing(a), standing(b)),
         Support::Single { stance, from, to } => {
             let tau = phase.progress(t_s);
+            let s = blend(tau);
             let (yaw_from, yaw_to) = (headings[from], headings[to]);
             let swing = Ankle {
-                position: swing_path(
+                position: path_at(
                     footprints[from].xy(),
                     footprints[to].xy(),
                     tau,
+                    s,
                     step_height_m,
                     ankle_height_m,
                 ),
-                yaw_rad: yaw_from + (yaw_to - yaw_from) * blend(tau),
+                yaw_rad: yaw_from + (yaw_to - yaw_from) * s,
                 footprint: to,
             };
             (standing(stance), swing)

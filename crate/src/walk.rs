@@ -6,7 +6,7 @@ use crate::com::{self, CartTable, ComAxis, Gains};
 use crate::dynamics::{self, Body, Loads};
 use crate::error::PlanError;
 use crate::footsteps::{Side, Support, Timeline};
-use crate::kinematics::PerJoint;
+use crate::kinematics::{MAX_JOINTS, PerJoint};
 use crate::plan::{ControllerKind, Plan};
 use crate::pose::{Pose, solve_poses};
 use crate::servo::{self, Overload, ServoSummary};
@@ -179,21 +179,17 @@ pub fn plan(plan: &Plan) -> Result<Walk, PlanError> {
     let (min_k, min_support_margin_m) = min_with_index(&support_margin_m);
     // The largest step of each joint, divided by dt once (division is monotonic, so this is
     // the largest of the per-sample speeds to the bit); finite values, so a plain comparison.
-    let mut peak_joint_speed_rad_s = PerJoint::splat(robot.joints(), 0.0f64);
+    let mut peak = [0.0f64; MAX_JOINTS];
     for w in poses.windows(2) {
-        for (peak, (a, b)) in peak_joint_speed_rad_s
-            .iter_mut()
-            .zip(w[0].joints.iter().zip(&w[1].joints))
-        {
-            let step = (b - a).abs();
-            if step > *peak {
-                *peak = step;
+        let (a, b) = (w[0].joints.padded(), w[1].joints.padded());
+        for j in 0..MAX_JOINTS {
+            let step = (b[j] - a[j]).abs();
+            if step > peak[j] {
+                peak[j] = step;
             }
         }
     }
-    for peak in peak_joint_speed_rad_s.iter_mut() {
-        *peak /= dt;
-    }
+    let peak_joint_speed_rad_s = PerJoint::from_padded(robot.joints(), peak.map(|p| p / dt));
     let stride = plan.export_stride();
     let metrics = Metrics {
         duration_s: timeline.duration_s(),
