@@ -23,6 +23,7 @@
 //! web types; the command-line tool (`main.rs`) and the WebAssembly binding (`wasm.rs`, built for
 //! `wasm32` only) wrap it.
 
+pub mod body;
 pub mod com;
 pub mod compare;
 pub mod dynamics;

@@ -1,0 +1,226 @@
+//! The robot as rigid bodies: the one description that the physics replay and the robot-model
+//! exports (MJCF, URDF) are built from, so that both simulators see the same robot.
+//!
+//! **Tree.** A free-floating pelvis, then per leg five revolute joints, each moving one link:
+//!
+//! ```text
+//! joint          axis  parent    origin in the parent's frame   link it moves
+//! r_hip_roll     +x    pelvis    (0, −l3/2, 0)                  r_hip
+//! r_hip_pitch    +y    r_hip     (0, 0, 0)                      r_thigh
+//! r_knee         +y    r_thigh   (0, 0, −l2)                    r_shank
+//! r_ankle_pitch  +y    r_shank   (0, 0, −l1)                    r_ankle
+//! r_ankle_roll   +x    r_ankle   (0, 0, 0)                      r_foot
+//! ```
+//!
+//! and the same for the left leg at `(0, +l3/2, 0)` (REP-103: x forward, y left, z up; the axes
+//! and signs of [`crate::kinematics`]). Every link frame sits at its joint and is parallel to the
+//! world's when all angles are zero (straight legs, torso upright, feet flat), so a link's pose
+//! is the product of its joints' rotations along the chain.
+//!
+//! **Masses.** The planner's point masses ([`crate::plan::Masses`]), where the planner puts them:
+//! the pelvis mass at the pelvis centre (on `pelvis`), each hip mass at its hip joint (on
+//! `r_hip`), each knee mass at its knee (on `r_thigh`, at its far end) and each ankle mass at its
+//! ankle joint (on `r_shank`, at its far end): the links between and the feet carry none of them.
+//! A simulator needs a positive mass and inertia in every moving link, so each link that holds no
+//! point mass (by default `r_ankle` and `r_foot`, and `r_hip` when `mass_kg.hip` is 0) gets
+//! [`EMPTY_LINK_MASS_FRACTION`] of the plan's total mass. Each point mass is a solid sphere of
+//! radius [`POINT_MASS_RADIUS_M`] about its point: inertia `2/5·m·r²` about every axis.
+//!
+//! **Soles.** A box `foot_length_m × foot_width_m × ankle_height_m` on `r_foot`, its top face at
+//! the ankle joint and its bottom face the sole, centred under the ankle (the footprint's centre,
+//! [`crate::swing`]).
+//!
+//! **Servos.** Every joint keeps its servo's numbers ([`crate::servo::Params`]) and its limits
+//! (`robot.joint_limits_rad`); what a simulator makes of them (a position motor, its torque
+//! limit, the armature) is the simulator's and the exporter's to say.
+
+use crate::kinematics::{ALL_JOINT_NAMES, JOINT_NAMES};
+use crate::plan::Plan;
+use crate::servo::Params;
+
+/// Each link that holds none of the plan's point masses gets this fraction of the plan's total
+/// mass (0.5 %: 7 g on the default 1.4 kg robot, about a servo horn and bracket).
+pub const EMPTY_LINK_MASS_FRACTION: f64 = 0.005;
+
+/// Radius of the solid sphere each point mass is taken to be \[m\] (a servo-sized lump).
+pub const POINT_MASS_RADIUS_M: f64 = 0.02;
+
+/// Link names of one leg, in chain order: the link each of [`JOINT_NAMES`] moves.
+pub const LINK_NAMES: [&str; 5] = ["hip", "thigh", "shank", "ankle", "foot"];
+
+/// The pelvis link's name.
+pub const PELVIS: &str = "pelvis";
+
+/// A link's mass and inertia, in the link's frame.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Inertial {
+    /// \[kg\].
+    pub mass_kg: f64,
+    /// Centre of mass in the link's frame \[m\].
+    pub com_m: [f64; 3],
+    /// Principal moments about the centre of mass, along the link frame's x, y, z \[kg·m²\].
+    pub inertia_kg_m2: [f64; 3],
+}
+
+impl Inertial {
+    /// A solid sphere of [`POINT_MASS_RADIUS_M`] and mass `mass_kg` at `com_m`.
+    fn sphere(mass_kg: f64, com_m: [f64; 3]) -> Inertial {
+        let i = 0.4 * mass_kg * POINT_MASS_RADIUS_M * POINT_MASS_RADIUS_M;
+        Inertial {
+            mass_kg,
+            com_m,
+            inertia_kg_m2: [i; 3],
+        }
+    }
+}
+
+/// A revolute joint and the link it moves.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Joint {
+    /// The `joints.csv` name without `_rad` (`r_hip_roll`, …, [`ALL_JOINT_NAMES`]).
+    pub name: &'static str,
+    /// The name of the link it moves (`r_hip`, …).
+    pub link: String,
+    /// The parent link's name.
+    pub parent: String,
+    /// The joint's position in the parent's frame \[m\].
+    pub origin_m: [f64; 3],
+    /// Unit axis, the same in the parent's and the child's frame (they are parallel at zero).
+    pub axis: [f64; 3],
+    /// `[lower, upper]` \[rad\].
+    pub limit_rad: [f64; 2],
+    pub servo: Params,
+    /// The moved link's mass and inertia.
+    pub inertial: Inertial,
+}
+
+/// The rigid-body robot of a plan.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Robot {
+    pub pelvis: Inertial,
+    /// The ten joints in [`ALL_JOINT_NAMES`] order: right leg then left, each from the hip down.
+    pub joints: Vec<Joint>,
+    /// Half extents of each sole box along x, y, z \[m\].
+    pub sole_half_extents_m: [f64; 3],
+    /// Centre of the sole box in the foot link's frame \[m\]: `(0, 0, −ankle_height_m / 2)`.
+    pub sole_center_m: [f64; 3],
+}
+
+impl Robot {
+    /// The robot of `plan` (a validated plan: positive lengths, non-negative masses).
+    pub fn new(plan: &Plan) -> Robot {
+        let r = &plan.robot;
+        let m = &r.mass_kg;
+        let total_kg = m.pelvis + 2.0 * (m.hip + m.knee + m.ankle);
+        let empty_kg = EMPTY_LINK_MASS_FRACTION * total_kg;
+        let point = |mass_kg: f64, com_m: [f64; 3]| {
+            Inertial::sphere(if mass_kg > 0.0 { mass_kg } else { empty_kg }, com_m)
+        };
+        let limits = r.joint_limits_rad.as_array();
+        let servos = r.servo.params();
+        let mut joints = Vec::with_capacity(ALL_JOINT_NAMES.len());
+        for (side, (prefix, y_m)) in [("r", -0.5), ("l", 0.5)].into_iter().enumerate() {
+            let link = |j: usize| {
+                if j == 0 {
+                    PELVIS.to_string()
+                } else {
+                    format!("{prefix}_{}", LINK_NAMES[j - 1])
+                }
+            };
+            // Per joint (JOINT_NAMES order): origin in the parent, axis, the moved link's mass.
+            let chain = [
+                (
+                    [0.0, y_m * r.hip_width_m, 0.0],
+                    [1.0, 0.0, 0.0],
+                    point(m.hip, [0.0; 3]),
+                ),
+                (
+                    [0.0; 3],
+                    [0.0, 1.0, 0.0],
+                    point(m.knee, [0.0, 0.0, -r.thigh_m]),
+                ),
+                (
+                    [0.0, 0.0, -r.thigh_m],
+                    [0.0, 1.0, 0.0],
+                    point(m.ankle, [0.0, 0.0, -r.shank_m]),
+                ),
+                (
+                    [0.0, 0.0, -r.shank_m],
+                    [0.0, 1.0, 0.0],
+                    point(0.0, [0.0; 3]),
+                ),
+                ([0.0; 3], [1.0, 0.0, 0.0], point(0.0, [0.0; 3])),
+            ];
+            for (j, (origin_m, axis, inertial)) in chain.into_iter().enumerate() {
+                joints.push(Joint {
+                    name: ALL_JOINT_NAMES[JOINT_NAMES.len() * side + j],
+                    link: link(j + 1),
+                    parent: link(j),
+                    origin_m,
+                    axis,
+                    limit_rad: limits[j],
+                    servo: servos[JOINT_NAMES.len() * side + j],
+                    inertial,
+                });
+            }
+        }
+        Robot {
+            pelvis: point(m.pelvis, [0.0; 3]),
+            joints,
+            sole_half_extents_m: [
+                r.foot_length_m / 2.0,
+                r.foot_width_m / 2.0,
+                r.ankle_height_m / 2.0,
+            ],
+            sole_center_m: [0.0, 0.0, -r.ankle_height_m / 2.0],
+        }
+    }
+
+    /// The total mass of the links \[kg\].
+    pub fn mass_kg(&self) -> f64 {
+        self.pelvis.mass_kg + self.joints.iter().map(|j| j.inertial.mass_kg).sum::<f64>()
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn the_default_robot_keeps_the_plans_masses_where_the_planner_puts_them() {
+        let plan = Plan::default();
+        let m = &plan.robot.mass_kg;
+        let robot = Robot::new(&plan);
+        assert_eq!(robot.joints.len(), 10);
+        let names: Vec<_> = robot.joints.iter().map(|j| j.name).collect();
+        assert_eq!(names, ALL_JOINT_NAMES);
+        // The default plan has no hip mass: r_hip, r_ankle, r_foot (and the left ones) are
+        // the empty links.
+        assert_eq!(m.hip, 0.0);
+        let total = m.pelvis + 2.0 * (m.knee + m.ankle);
+        let empty = EMPTY_LINK_MASS_FRACTION * total;
+        assert!((robot.mass_kg() - (total + 6.0 * empty)).abs() < 1e-12);
+        let shank = &robot.joints[2];
+        assert_eq!((shank.name, shank.link.as_str()), ("r_knee", "r_shank"));
+        assert_eq!(shank.parent, "r_thigh");
+        assert_eq!(shank.inertial.mass_kg, m.ankle);
+        assert_eq!(shank.inertial.com_m, [0.0, 0.0, -plan.robot.shank_m]);
+        assert_eq!(robot.joints[5].origin_m[1], plan.robot.hip_width_m / 2.0);
+        assert_eq!(robot.joints[5].parent, PELVIS);
+    }
+
+    #[test]
+    fn the_legs_reach_the_ground_at_zero_angles_through_the_sole_box() {
+        // Straight legs: the sole's bottom lies l2 + l1 + ankle_height below the hip.
+        let plan = Plan::default();
+        let robot = Robot::new(&plan);
+        let depth_m: f64 = robot.joints[..5]
+            .iter()
+            .map(|j| -j.origin_m[2])
+            .sum::<f64>()
+            - robot.sole_center_m[2]
+            + robot.sole_half_extents_m[2];
+        let r = &plan.robot;
+        assert!((depth_m - (r.thigh_m + r.shank_m + r.ankle_height_m)).abs() < 1e-15);
+    }
+}
