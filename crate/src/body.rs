@@ -31,8 +31,11 @@
 //! [`crate::swing`]).
 //!
 //! **Servos.** Every joint keeps its servo's numbers ([`crate::servo::Params`]) and its limits
-//! (`robot.joint_limits_rad`); what a simulator makes of them (a position motor, its torque
-//! limit, the armature) is the simulator's and the exporter's to say.
+//! (`robot.joint_limits_rad`). A simulator drives it as a position servo
+//! ([`Joint::position_servo`]): a spring–damper towards the commanded angle, its torque limited
+//! to the stall torque, and the rotor inertia as armature. The `ideal` preset's infinite numbers
+//! have no simulated counterpart; its stand-in is a loop ten times as stiff as the default
+//! servo's ([`IDEAL_STIFFNESS_NM_PER_RAD`], [`IDEAL_DAMPING_NM_S_PER_RAD`]) with no torque limit.
 
 use crate::kinematics::{ALL_JOINT_NAMES, JOINT_NAMES};
 use crate::plan::Plan;
@@ -44,6 +47,14 @@ pub const EMPTY_LINK_MASS_FRACTION: f64 = 0.005;
 
 /// Radius of the solid sphere each point mass is taken to be \[m\] (a servo-sized lump).
 pub const POINT_MASS_RADIUS_M: f64 = 0.02;
+
+/// The `ideal` servo's stiffness in a simulator \[N·m/rad\]: ten times the default
+/// XM430-W350's (4.1 N·m over 12.4°, 18.9 N·m/rad), rounded.
+pub const IDEAL_STIFFNESS_NM_PER_RAD: f64 = 200.0;
+
+/// The `ideal` servo's damping in a simulator \[N·m·s/rad\] (the default servo's 0.85, ×2.4,
+/// for the same damping ratio at ten times the stiffness, rounded).
+pub const IDEAL_DAMPING_NM_S_PER_RAD: f64 = 2.0;
 
 /// Link names of one leg, in chain order: the link each of [`JOINT_NAMES`] moves.
 pub const LINK_NAMES: [&str; 5] = ["hip", "thigh", "shank", "ankle", "foot"];
@@ -92,6 +103,43 @@ pub struct Joint {
     pub servo: Params,
     /// The moved link's mass and inertia.
     pub inertial: Inertial,
+}
+
+/// A joint's servo as a simulator's position actuator.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct PositionServo {
+    /// kp \[N·m/rad\].
+    pub stiffness_nm_per_rad: f64,
+    /// kv \[N·m·s/rad\].
+    pub damping_nm_s_per_rad: f64,
+    /// The stall torque; `None` for no limit \[N·m\].
+    pub max_torque_nm: Option<f64>,
+    /// The fastest the commanded angle may move at zero load (the torque–speed line's ω₀);
+    /// `None` for no limit \[rad/s\].
+    pub no_load_speed_rad_s: Option<f64>,
+    /// Rotor inertia at the output shaft \[kg·m²\].
+    pub armature_kg_m2: f64,
+}
+
+impl Joint {
+    /// The joint's servo as a position actuator: its own numbers where they are finite, the
+    /// `ideal` stand-in ([`IDEAL_STIFFNESS_NM_PER_RAD`]) where the stiffness is infinite.
+    pub fn position_servo(&self) -> PositionServo {
+        let s = &self.servo;
+        let finite = |v: f64| v.is_finite().then_some(v);
+        let (stiffness_nm_per_rad, damping_nm_s_per_rad) = if s.stiffness_nm_per_rad.is_finite() {
+            (s.stiffness_nm_per_rad, s.damping_nm_s_per_rad)
+        } else {
+            (IDEAL_STIFFNESS_NM_PER_RAD, IDEAL_DAMPING_NM_S_PER_RAD)
+        };
+        PositionServo {
+            stiffness_nm_per_rad,
+            damping_nm_s_per_rad,
+            max_torque_nm: finite(s.stall_torque_nm),
+            no_load_speed_rad_s: finite(s.no_load_speed_rad_s),
+            armature_kg_m2: s.rotor_inertia_kg_m2,
+        }
+    }
 }
 
 /// The rigid-body robot of a plan.
@@ -207,6 +255,30 @@ mod tests {
         assert_eq!(shank.inertial.com_m, [0.0, 0.0, -plan.robot.shank_m]);
         assert_eq!(robot.joints[5].origin_m[1], plan.robot.hip_width_m / 2.0);
         assert_eq!(robot.joints[5].parent, PELVIS);
+    }
+
+    #[test]
+    fn a_position_servo_takes_the_servos_numbers_and_the_ideal_one_the_stand_in() {
+        let mut plan = Plan::default();
+        let xm430 = Robot::new(&plan).joints[2].position_servo();
+        let p = crate::servo::Preset::DynamixelXm430W350.params();
+        assert_eq!(xm430.stiffness_nm_per_rad, p.stiffness_nm_per_rad);
+        assert_eq!(xm430.damping_nm_s_per_rad, p.damping_nm_s_per_rad);
+        assert_eq!(xm430.max_torque_nm, Some(p.stall_torque_nm));
+        assert_eq!(xm430.no_load_speed_rad_s, Some(p.no_load_speed_rad_s));
+        assert_eq!(xm430.armature_kg_m2, p.rotor_inertia_kg_m2);
+        plan.robot.servo.preset = crate::servo::Preset::Ideal;
+        let ideal = Robot::new(&plan).joints[2].position_servo();
+        assert_eq!(
+            ideal,
+            PositionServo {
+                stiffness_nm_per_rad: IDEAL_STIFFNESS_NM_PER_RAD,
+                damping_nm_s_per_rad: IDEAL_DAMPING_NM_S_PER_RAD,
+                max_torque_nm: None,
+                no_load_speed_rad_s: None,
+                armature_kg_m2: 0.0,
+            }
+        );
     }
 
     #[test]

@@ -17,7 +17,9 @@
 //!    and a C header of 16-bit integers for the robot's firmware, [`export::firmware`]),
 //! 5. checks the walk with the legs' masses — multi-mass ZMP, support margins, a verdict and an
 //!    optional multi-body correction ([`verify`]) — and finds the fastest stable gait per
-//!    controller ([`frontier`]); [`scene`] holds the geometry the browser page draws.
+//!    controller ([`frontier`]); [`scene`] holds the geometry the browser page draws;
+//! 6. describes the robot as rigid bodies ([`body`]) for the robot-model exports and the
+//!    physics replay.
 //!
 //! [`walk::plan`] runs the whole pipeline. The core is pure computation: no I/O, no clocks, no
 //! web types; the command-line tool (`main.rs`) and the WebAssembly binding (`wasm.rs`, built for
