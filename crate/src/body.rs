@@ -1,19 +1,22 @@
 //! The robot as rigid bodies: the one description that the physics replay and the robot-model
 //! exports (MJCF, URDF) are built from, so that both simulators see the same robot.
 //!
-//! **Tree.** A free-floating pelvis, then per leg five revolute joints, each moving one link:
+//! **Tree.** A free-floating pelvis, then per leg five revolute joints (six with
+//! `robot.hip_yaw`), each moving one link:
 //!
 //! ```text
-//! joint          axis  parent    origin in the parent's frame   link it moves
-//! r_hip_roll     +x    pelvis    (0, −l3/2, 0)                  r_hip
-//! r_hip_pitch    +y    r_hip     (0, 0, 0)                      r_thigh
-//! r_knee         +y    r_thigh   (0, 0, −l2)                    r_shank
-//! r_ankle_pitch  +y    r_shank   (0, 0, −l1)                    r_ankle
-//! r_ankle_roll   +x    r_ankle   (0, 0, 0)                      r_foot
+//! joint          axis  parent         origin in the parent's frame   link it moves
+//! r_hip_yaw      +z    pelvis         (0, −l3/2, 0)                  r_hip_bracket   (hip yaw only)
+//! r_hip_roll     +x    pelvis         (0, −l3/2, 0)                  r_hip
+//!                      r_hip_bracket  (0, 0, 0)                                      (with hip yaw)
+//! r_hip_pitch    +y    r_hip          (0, 0, 0)                      r_thigh
+//! r_knee         +y    r_thigh        (0, 0, −l2)                    r_shank
+//! r_ankle_pitch  +y    r_shank        (0, 0, −l1)                    r_ankle
+//! r_ankle_roll   +x    r_ankle        (0, 0, 0)                      r_foot
 //! ```
 //!
 //! and the same for the left leg at `(0, +l3/2, 0)` (REP-103: x forward, y left, z up; the axes
-//! and signs of [`crate::kinematics`]). Every link frame sits at its joint and is parallel to the
+//! and signs of [`crate::kinematics`]: the three hip axes meet at the hip joint). Every link frame sits at its joint and is parallel to the
 //! world's when all angles are zero (straight legs, torso upright, feet flat), so a link's pose
 //! is the product of its joints' rotations along the chain.
 //!
@@ -22,7 +25,8 @@
 //! `r_hip`), each knee mass at its knee (on `r_thigh`, at its far end) and each ankle mass at its
 //! ankle joint (on `r_shank`, at its far end): the links between and the feet carry none of them.
 //! A simulator needs a positive mass and inertia in every moving link, so each link that holds no
-//! point mass (by default `r_ankle` and `r_foot`, and `r_hip` when `mass_kg.hip` is 0) gets
+//! point mass (by default `r_ankle` and `r_foot`, `r_hip` when `mass_kg.hip` is 0, and
+//! `r_hip_bracket` with hip yaw) gets
 //! [`EMPTY_LINK_MASS_FRACTION`] of the plan's total mass. Each point mass is a solid sphere of
 //! radius [`POINT_MASS_RADIUS_M`] about its point: inertia `2/5·m·r²` about every axis.
 //!
@@ -37,7 +41,6 @@
 //! have no simulated counterpart; its stand-in is a loop ten times as stiff as the default
 //! servo's ([`IDEAL_STIFFNESS_NM_PER_RAD`], [`IDEAL_DAMPING_NM_S_PER_RAD`]) with no torque limit.
 
-use crate::kinematics::{ALL_JOINT_NAMES, JOINT_NAMES};
 use crate::plan::Plan;
 use crate::servo::Params;
 
@@ -56,8 +59,9 @@ pub const IDEAL_STIFFNESS_NM_PER_RAD: f64 = 200.0;
 /// for the same damping ratio at ten times the stiffness, rounded).
 pub const IDEAL_DAMPING_NM_S_PER_RAD: f64 = 2.0;
 
-/// Link names of one leg, in chain order: the link each of [`JOINT_NAMES`] moves.
-pub const LINK_NAMES: [&str; 5] = ["hip", "thigh", "shank", "ankle", "foot"];
+/// Link names of one leg, in chain order: the link each of
+/// [`crate::kinematics::LEG_JOINT_NAMES`] moves (the first only with hip yaw).
+pub const LINK_NAMES: [&str; 6] = ["hip_bracket", "hip", "thigh", "shank", "ankle", "foot"];
 
 /// The pelvis link's name.
 pub const PELVIS: &str = "pelvis";
@@ -88,7 +92,8 @@ impl Inertial {
 /// A revolute joint and the link it moves.
 #[derive(Debug, Clone, PartialEq)]
 pub struct Joint {
-    /// The `joints.csv` name without `_rad` (`r_hip_roll`, …, [`ALL_JOINT_NAMES`]).
+    /// The `joints.csv` name without `_rad` (`r_hip_roll`, …,
+    /// [`crate::kinematics::Joints::names`]).
     pub name: &'static str,
     /// The name of the link it moves (`r_hip`, …).
     pub link: String,
@@ -146,7 +151,8 @@ impl Joint {
 #[derive(Debug, Clone, PartialEq)]
 pub struct Robot {
     pub pelvis: Inertial,
-    /// The ten joints in [`ALL_JOINT_NAMES`] order: right leg then left, each from the hip down.
+    /// The joints in [`crate::kinematics::Joints::names`] order: right leg then left, each from
+    /// the hip down.
     pub joints: Vec<Joint>,
     /// Half extents of each sole box along x, y, z \[m\].
     pub sole_half_extents_m: [f64; 3],
@@ -164,21 +170,20 @@ impl Robot {
         let point = |mass_kg: f64, com_m: [f64; 3]| {
             Inertial::sphere(if mass_kg > 0.0 { mass_kg } else { empty_kg }, com_m)
         };
+        let kinds = r.joints();
+        let (absent, per_leg) = (kinds.absent(), kinds.per_leg());
         let limits = r.joint_limits_rad.as_array();
-        let servos = r.servo.params();
-        let mut joints = Vec::with_capacity(ALL_JOINT_NAMES.len());
+        let servos = r.servo.params(kinds);
+        let mut joints = Vec::with_capacity(kinds.count());
         for (side, (prefix, y_m)) in [("r", -0.5), ("l", 0.5)].into_iter().enumerate() {
-            let link = |j: usize| {
-                if j == 0 {
-                    PELVIS.to_string()
-                } else {
-                    format!("{prefix}_{}", LINK_NAMES[j - 1])
-                }
-            };
-            // Per joint (JOINT_NAMES order): origin in the parent, axis, the moved link's mass.
+            let link = |j: usize| format!("{prefix}_{}", LINK_NAMES[j]);
+            let hip = [0.0, y_m * r.hip_width_m, 0.0];
+            // Per joint (LEG_JOINT_NAMES order): origin in the parent, axis, the moved link's
+            // mass. The leg's first joint sits at the hip, in the pelvis.
             let chain = [
+                (hip, [0.0, 0.0, 1.0], point(0.0, [0.0; 3])),
                 (
-                    [0.0, y_m * r.hip_width_m, 0.0],
+                    if absent == 0 { [0.0; 3] } else { hip },
                     [1.0, 0.0, 0.0],
                     point(m.hip, [0.0; 3]),
                 ),
@@ -199,15 +204,20 @@ impl Robot {
                 ),
                 ([0.0; 3], [1.0, 0.0, 0.0], point(0.0, [0.0; 3])),
             ];
-            for (j, (origin_m, axis, inertial)) in chain.into_iter().enumerate() {
+            for (j, (origin_m, axis, inertial)) in chain.into_iter().enumerate().skip(absent) {
+                let k = per_leg * side + j - absent;
                 joints.push(Joint {
-                    name: ALL_JOINT_NAMES[JOINT_NAMES.len() * side + j],
-                    link: link(j + 1),
-                    parent: link(j),
+                    name: kinds.names()[k],
+                    link: link(j),
+                    parent: if j == absent {
+                        PELVIS.to_string()
+                    } else {
+                        link(j - 1)
+                    },
                     origin_m,
                     axis,
                     limit_rad: limits[j],
-                    servo: servos[JOINT_NAMES.len() * side + j],
+                    servo: servos[k],
                     inertial,
                 });
             }
@@ -241,7 +251,7 @@ mod tests {
         let robot = Robot::new(&plan);
         assert_eq!(robot.joints.len(), 10);
         let names: Vec<_> = robot.joints.iter().map(|j| j.name).collect();
-        assert_eq!(names, ALL_JOINT_NAMES);
+        assert_eq!(names, plan.robot.joints().names());
         // The default plan has no hip mass: r_hip, r_ankle, r_foot (and the left ones) are
         // the empty links.
         assert_eq!(m.hip, 0.0);
@@ -279,6 +289,30 @@ mod tests {
                 armature_kg_m2: 0.0,
             }
         );
+    }
+
+    #[test]
+    fn with_hip_yaw_each_leg_starts_with_a_yaw_joint_at_the_hip() {
+        let mut plan = Plan::default();
+        plan.robot.hip_yaw = true;
+        let robot = Robot::new(&plan);
+        let names: Vec<_> = robot.joints.iter().map(|j| j.name).collect();
+        assert_eq!(names, crate::kinematics::ALL_JOINT_NAMES);
+        for (yaw, roll) in [(0, 1), (6, 7)] {
+            let (yaw, roll) = (&robot.joints[yaw], &robot.joints[roll]);
+            assert_eq!(yaw.axis, [0.0, 0.0, 1.0]);
+            assert_eq!(yaw.parent, PELVIS);
+            assert_eq!(yaw.limit_rad, crate::plan::HIP_YAW_LIMITS_RAD);
+            assert_eq!(roll.parent, yaw.link);
+            assert_eq!(roll.origin_m, [0.0; 3]);
+            assert_eq!(yaw.origin_m[1].abs(), plan.robot.hip_width_m / 2.0);
+        }
+        assert_eq!(robot.joints[1].link, "r_hip");
+        // Two more empty links than the robot without hip yaw.
+        let ten = Robot::new(&Plan::default());
+        let m = &plan.robot.mass_kg;
+        let empty = EMPTY_LINK_MASS_FRACTION * (m.pelvis + 2.0 * (m.hip + m.knee + m.ankle));
+        assert!((robot.mass_kg() - ten.mass_kg() - 2.0 * empty).abs() < 1e-12);
     }
 
     #[test]
