@@ -12,12 +12,12 @@ use wasm_bindgen::{JsCast, JsValue};
 use wasm_bindgen_test::*;
 use zmpwalk::error::WalkError;
 use zmpwalk::export::{Exports, File};
-use zmpwalk::footsteps::{self, Direction};
+use zmpwalk::footsteps::{self, Direction, Turn};
 use zmpwalk::frontier::{self, Bracket, Probe, Trial};
 use zmpwalk::plan::{ControllerKind, Masses};
 use zmpwalk::scene::{self, FIGURE_POINTS};
 use zmpwalk::servo::Preset;
-use zmpwalk::table::{COLUMNS, JointTable, WIDTH};
+use zmpwalk::table::JointTable;
 use zmpwalk::verify::Verdict;
 use zmpwalk::wasm::{self, PlannedWalk};
 use zmpwalk::{Plan, PlanError};
@@ -67,11 +67,12 @@ fn table_is_the_core_joint_table_bit_for_bit() {
     let table = JointTable::new(&walk);
     let planned = default_walk();
     let data = planned.table();
-    assert_eq!(data.len(), table.len() * WIDTH);
+    let width = table.width();
+    assert_eq!(data.len(), table.len() * width);
     assert_eq!(data, table.data);
-    assert_eq!(strings(wasm::table_columns()), COLUMNS);
+    assert_eq!(strings(planned.table_columns()), table.columns());
     // Row-major: row k starts with t = k · export_period.
-    for (k, row) in data.chunks_exact(WIDTH).enumerate().step_by(50) {
+    for (k, row) in data.chunks_exact(width).enumerate().step_by(50) {
         assert!(
             (row[0] - k as f64 * 0.01).abs() < 1e-9,
             "row {k}: t {}",
@@ -264,6 +265,64 @@ fn generator_returns_the_core_footprints() {
     assert!(String::from(e.message()).contains("limit is 10000"));
 }
 
+/// The default plan with hip yaw, turning 90° left in place.
+fn turn_in_place() -> Plan {
+    let mut p = Plan::default();
+    p.robot.hip_yaw = true;
+    p.footprints =
+        footsteps::turn_in_place(std::f64::consts::FRAC_PI_2, Turn::Left, 0.08, &p.robot).unwrap();
+    p
+}
+
+#[wasm_bindgen_test]
+fn turn_and_arc_generators_return_the_core_footprints_for_the_plans_robot() {
+    let robot_plan = turn_in_place();
+    let text = robot_plan.to_json();
+    let read = |js: JsValue| {
+        let json = String::from(js_sys::JSON::stringify(&js).unwrap());
+        Plan::from_json(&format!(
+            r#"{{"robot": {{"hip_yaw": true}}, "footprints": {json}}}"#
+        ))
+        .unwrap()
+        .footprints
+    };
+    let js = wasm::turn_footprints(&text, std::f64::consts::FRAC_PI_2, "left", 0.08).unwrap();
+    assert_eq!(read(js), robot_plan.footprints);
+    let js = wasm::arc_footprints(&text, 10, 0.04, 0.3, "right", 0.08).unwrap();
+    assert_eq!(
+        read(js),
+        footsteps::arc(10, 0.04, 0.3, Turn::Right, 0.08, &robot_plan.robot).unwrap()
+    );
+    // Bad input: a direction, an angle, a robot without hip yaw (its turned footprints are
+    // refused, and the error names the footprint).
+    let e = wasm::turn_footprints(&text, 1.0, "up", 0.08).unwrap_err();
+    assert!(String::from(e.message()).starts_with("turn:"));
+    let e = wasm::turn_footprints(&text, -1.0, "left", 0.08).unwrap_err();
+    assert!(String::from(e.message()).contains("generator.angle_rad"));
+    let e = wasm::turn_footprints(&Plan::default().to_json(), 1.0, "left", 0.08).unwrap_err();
+    assert_eq!(get(&e, "name").as_string().unwrap(), "PlanError");
+    assert_eq!(number(&e, "footprint"), 2.0);
+    assert!(String::from(e.message()).contains("robot.hip_yaw is false"));
+}
+
+#[wasm_bindgen_test]
+fn a_turn_is_planned_with_twelve_joints() {
+    let plan = turn_in_place();
+    let planned = wasm::plan_walk(&plan.to_json()).unwrap();
+    let columns = strings(planned.table_columns());
+    assert_eq!(columns.len(), 29);
+    assert_eq!(columns[1], "r_hip_yaw_rad");
+    let walk = zmpwalk::plan(&plan).unwrap();
+    assert_eq!(planned.table(), JointTable::new(&walk).data);
+    let s = planned.summary().unwrap();
+    let speeds = js_sys::Array::from(&get(&s, "peak_joint_speed_rad_s"));
+    assert_eq!(speeds.length(), 12);
+    assert_eq!(
+        number(&s, "fk_max_sole_error_rad"),
+        walk.metrics.fk_max_sole_error_rad.unwrap()
+    );
+}
+
 #[wasm_bindgen_test]
 fn comparison_has_one_row_per_controller() {
     let plan = Plan::default();
@@ -293,13 +352,18 @@ fn comparison_has_one_row_per_controller() {
 
 #[wasm_bindgen_test]
 fn sole_rectangles_and_axes_come_from_the_core() {
-    let soles = wasm::sole_rectangles(&[0.0, -0.04, 0.05, 0.04], 0.09, 0.05);
+    let soles = wasm::sole_rectangles(&[0.0, -0.04, 0.0, 0.05, 0.04, 0.3], 0.09, 0.05);
     assert_eq!(soles.len(), 16);
-    let first: Vec<f64> = zmpwalk::support::sole_corners([0.0, -0.04], 0.09, 0.05)
+    for (i, (centre, yaw)) in [([0.0, -0.04], 0.0), ([0.05, 0.04], 0.3)]
         .into_iter()
-        .flatten()
-        .collect();
-    assert_eq!(soles[..8], first[..]);
+        .enumerate()
+    {
+        let corners: Vec<f64> = zmpwalk::support::sole_corners(centre, yaw, 0.09, 0.05)
+            .into_iter()
+            .flatten()
+            .collect();
+        assert_eq!(soles[8 * i..8 * i + 8], corners[..]);
+    }
     let axis = wasm::nice_axis(0.0, 7.5, 8);
     let a = scene::nice_axis(0.0, 7.5, 8);
     assert_eq!(axis, vec![a.min, a.max, a.step]);
@@ -646,32 +710,33 @@ fn overloaded_servos() -> Plan {
 fn loads_are_loads_csv_with_the_speed_line() {
     let mut ideal = Plan::default();
     ideal.robot.servo.preset = Preset::Ideal;
-    for plan in [Plan::default(), overloaded_servos(), ideal] {
+    for plan in [Plan::default(), overloaded_servos(), ideal, turn_in_place()] {
         let walk = zmpwalk::plan(&plan).unwrap();
         let planned = wasm::plan_walk(&plan.to_json()).unwrap();
         let loads = planned.loads();
-        assert_eq!(loads.len(), walk.metrics.export_samples * 30);
-        // The first 20 values of a row are loads.csv's columns after t_s, to the printed digit.
+        let n = plan.robot.joints().count();
+        assert_eq!(loads.len(), walk.metrics.export_samples * 3 * n);
+        // The first 2n values of a row are loads.csv's columns after t_s, to the printed digit.
         let csv = planned.export_file("loads.csv").unwrap();
-        let params = plan.robot.servo.params();
+        let params = plan.robot.servo.params(plan.robot.joints());
         for ((row, k), line) in loads
-            .chunks_exact(30)
+            .chunks_exact(3 * n)
             .zip(walk.export_indices())
             .zip(csv.lines().skip(1))
         {
-            assert_eq!(row[..10], walk.loads.torque_nm[k]);
-            assert_eq!(row[10..20], walk.loads.speed_rad_s[k]);
+            assert_eq!(row[..n], walk.loads.torque_nm[k][..]);
+            assert_eq!(row[n..2 * n], walk.loads.speed_rad_s[k][..]);
             let printed: Vec<f64> = line
                 .split(',')
                 .skip(1)
                 .map(|v| v.parse().unwrap())
                 .collect();
-            for (a, b) in row[..20].iter().zip(&printed) {
+            for (a, b) in row[..2 * n].iter().zip(&printed) {
                 assert!((a - b).abs() <= 1e-9 * a.abs().max(1.0), "{a} vs {b}");
             }
-            for j in 0..10 {
+            for j in 0..n {
                 let limit = params[j].speed_limit_rad_s(row[j]);
-                assert_eq!(row[20 + j], limit);
+                assert_eq!(row[2 * n + j], limit);
                 assert_eq!(
                     limit.is_infinite(),
                     plan.robot.servo.preset == Preset::Ideal
@@ -708,7 +773,7 @@ fn a_servo_failure_names_its_joint_and_the_joints_come_worst_first() {
     for (row, j) in rows.iter().zip(s.worst_first()) {
         assert_eq!(
             get(&row, "joint").as_string().unwrap(),
-            zmpwalk::kinematics::ALL_JOINT_NAMES[j]
+            plan.robot.joints().names()[j]
         );
         assert_eq!(number(&row, "peak_torque_nm"), s.peak_torque_nm[j]);
         assert_eq!(number(&row, "rms_torque_nm"), s.rms_torque_nm[j]);

@@ -1,8 +1,9 @@
 // The one module that knows the layouts of the typed arrays the binding returns
-// (crate/src/wasm.rs, the table in its module doc): the joint table's columns, the stick figure's
-// points, the support-polygon rows, the multi-mass rows, the joints' loads. Every other module
-// reads a walk through the named accessors of `Walk` below and never indexes a raw array.
-import { figure_points, frontier_bracket, nice_axis, sole_rectangles, table_columns } from './pkg/zmpwalk.js';
+// (crate/src/wasm.rs, the table in its module doc): the joint table's columns (the walk's own: 10
+// joints, or 12 and the headings with hip yaw), the stick figure's points, the support-polygon
+// rows, the multi-mass rows, the joints' loads. Every other module reads a walk through the named
+// accessors of `Walk` below and never indexes a raw array.
+import { all_joint_names, figure_points, frontier_bracket, nice_axis, sole_rectangles } from './pkg/zmpwalk.js';
 
 /** Values per row of `support_polygons()`: start_s, end_s, n, then POLYGON_VERTICES × (x, y). */
 const POLYGON_VERTICES = 8;
@@ -14,8 +15,9 @@ const MULTIBODY_ROW = 3;
 const LOADS = ['torque_nm', 'speed_rad_s', 'speed_limit_rad_s'];
 /** Values per point of `figure()`: x, y, z [m]. */
 const POINT = 3;
-/** Corners per footprint of `sole_rectangles()`, each x, y [m]. */
+/** Corners per footprint of `sole_rectangles()`, each x, y [m]; a footprint goes in as x, y, yaw. */
 const SOLE_CORNERS = 4;
+const POSE = 3;
 
 /** The ground tracks the page draws, by name: the series of their x and y. */
 const TRACKS = {
@@ -27,23 +29,19 @@ const TRACKS = {
 /** The entries of a `multibody()` row. */
 const MULTIBODY = { multibody_x_m: 0, multibody_y_m: 1, multibody_margin_m: 2 };
 
-let columns = null; // name → index in a table row
-let width = 0;
 let points = null; // name → offset in a figure row
-let joints = null; // the joint-angle columns, in the table's order
+let allJoints = null;
 
 /** Reads the layouts from the binding once, after the module is initialised. */
 export function readLayouts() {
-  const names = table_columns();
-  width = names.length;
-  columns = new Map(names.map((c, i) => [c, i]));
-  joints = names.filter((c) => c.endsWith('_rad')).map((c) => c.slice(0, -'_rad'.length));
   points = new Map(figure_points().map((p, i) => [p, POINT * i]));
+  allJoints = all_joint_names();
 }
 
-/** The ten joints (`r_hip_roll`, …), in the table's (and `peak_joint_speed_rad_s`'s) order. */
-export function jointNames() {
-  return joints;
+/** Every joint a robot may have (`r_hip_yaw`, `r_hip_roll`, …): one without hip yaw has them
+ * without the yaws. */
+export function allJointNames() {
+  return allJoints;
 }
 
 /** The joint's name in words: `r_knee` → `right knee`. */
@@ -68,33 +66,27 @@ export function frontierBracket() {
   return { min_s, max_s };
 }
 
-/** The sole of each footprint at the robot's foot size: per footprint its 4 corners [[x, y], …]
- * counter-clockwise from the back right one [m]. */
+/** The sole of each footprint at the robot's foot size, turned by its `yaw_rad` (absent: 0): per
+ * footprint its 4 corners [[x, y], …] counter-clockwise from the back right one [m]. */
 export function soles(footprints, foot_length_m, foot_width_m) {
-  const centres = new Float64Array(2 * footprints.length);
+  const poses = new Float64Array(POSE * footprints.length);
   footprints.forEach((f, i) => {
-    centres[2 * i] = f.x_m;
-    centres[2 * i + 1] = f.y_m;
+    poses.set([f.x_m, f.y_m, f.yaw_rad ?? 0], POSE * i);
   });
-  const s = sole_rectangles(centres, foot_length_m, foot_width_m);
+  const s = sole_rectangles(poses, foot_length_m, foot_width_m);
   return footprints.map((_, i) =>
     Array.from({ length: SOLE_CORNERS }, (_, c) => [s[2 * (SOLE_CORNERS * i + c)], s[2 * (SOLE_CORNERS * i + c) + 1]]),
   );
 }
 
-/** The offset of a joint's load series (`r_knee_torque_nm`, …) in a `loads()` row, or null. */
-function loadColumn(name) {
+/** The offset of a joint's load series (`r_knee_torque_nm`, …) in a `loads()` row of the walk's
+ * `joints`, or null. */
+function loadColumn(joints, name) {
   for (const [k, suffix] of LOADS.entries()) {
     const j = name.endsWith(`_${suffix}`) ? joints.indexOf(name.slice(0, -suffix.length - 1)) : -1;
     if (j >= 0) return k * joints.length + j;
   }
   return null;
-}
-
-function column(name) {
-  const c = columns.get(name);
-  if (c === undefined) throw new Error(`the joint table has no column ${name}`);
-  return c;
 }
 
 /** What the page shows of a planned walk: the numbers copied out of a `PlannedWalk` (which it
@@ -109,10 +101,18 @@ export class Walk {
   #mb;
   #loads;
   #figureRow;
+  #columns; // name → index in a table row
+  #width;
   #cache = new Map(); // series by name
 
   constructor(planned) {
     this.planned = planned;
+    const names = planned.table_columns();
+    this.#width = names.length;
+    this.#columns = new Map(names.map((c, i) => [c, i]));
+    /** The walk's joints (`r_hip_roll`, …; `r_hip_yaw` first with hip yaw), in the table's (and
+     * `peak_joint_speed_rad_s`'s) order. */
+    this.joints = names.map((c) => c.replace(/_rad$/, '')).filter((n) => allJoints.includes(n));
     this.summary = planned.summary();
     this.verification = planned.verification();
     this.rows = this.summary.export_samples;
@@ -149,11 +149,22 @@ export class Walk {
     if (name === 'margin_m') return this.#margins;
     const [data, stride, offset] =
       name in MULTIBODY ? [this.#mb, MULTIBODY_ROW, MULTIBODY[name]]
-      : loadColumn(name) !== null ? [this.#loads, LOADS.length * joints.length, loadColumn(name)]
-      : [this.#table, width, column(name)];
+      : loadColumn(this.joints, name) !== null ? [this.#loads, LOADS.length * this.joints.length, loadColumn(this.joints, name)]
+      : [this.#table, this.#width, this.#column(name)];
     const out = new Float64Array(this.rows);
     for (let i = 0; i < out.length; i++) out[i] = data[i * stride + offset];
     return out;
+  }
+
+  #column(name) {
+    const c = this.#columns.get(name);
+    if (c === undefined) throw new Error(`the joint table has no column ${name}`);
+    return c;
+  }
+
+  /** Whether the joint table has the column `name` (`pelvis_yaw_rad` only with hip yaw). */
+  has(name) {
+    return this.#columns.has(name);
   }
 
   /** The x and y series of a ground track: `zmp_ref`, `zmp`, `com` or `multibody`. */

@@ -1,6 +1,6 @@
 // The page's controls outside the drawings and the panels: the downloads, import (file picker,
 // drop, a plan in the link), the keyboard, the footprint generator and the player.
-import { export_file_names, generate_footprints } from './pkg/zmpwalk.js';
+import { arc_footprints, export_file_names, generate_footprints, turn_footprints } from './pkg/zmpwalk.js';
 import { showStatus } from './panels.js';
 import { readNumber } from './state.js';
 
@@ -113,14 +113,43 @@ export function showUndo(app) {
   $('redo').disabled = app.redoStack.length === 0;
 }
 
+/** The generator's fields that the direction uses: a turn in place its angle (not the steps or
+ * the stride), an arc its radius; the others are disabled. */
+function showGenerator() {
+  const value = $('gen-direction').value;
+  const kind = value.includes('-') ? value.split('-')[0] : null;
+  $('gen-angle').disabled = kind !== 'turn';
+  $('gen-radius').disabled = kind !== 'arc';
+  $('gen-steps').disabled = kind === 'turn';
+  $('gen-stride').disabled = kind === 'turn';
+}
+
 export function wireGenerator(app, editor) {
+  $('gen-direction').addEventListener('change', showGenerator);
+  showGenerator();
   $('generator').addEventListener('submit', (e) => {
     e.preventDefault();
     let footprints;
     try {
       const [stride, width] = [readNumber($('gen-stride').value), readNumber($('gen-width').value)];
       if (!Number.isFinite(stride) || !Number.isFinite(width)) throw new Error('stride and step width must be numbers (a decimal point or comma)');
-      footprints = generate_footprints(Number($('gen-steps').value), stride, width, $('gen-direction').value);
+      const steps = Number($('gen-steps').value);
+      const direction = $('gen-direction').value;
+      const [kind, turn] = direction.split('-');
+      // The robot of the plan (the generators check its soles and hip yaw limits), without the
+      // footprints being replaced: they may be the reason the plan is refused.
+      const robot = JSON.stringify({ ...app.plan, footprints: undefined });
+      if (kind === 'turn') {
+        const angle = readNumber($('gen-angle').value);
+        if (!Number.isFinite(angle)) throw new Error('the turn must be a number of degrees');
+        footprints = turn_footprints(robot, (angle * Math.PI) / 180, turn, width);
+      } else if (kind === 'arc') {
+        const radius = readNumber($('gen-radius').value);
+        if (!Number.isFinite(radius)) throw new Error('the radius must be a number (a decimal point or comma)');
+        footprints = arc_footprints(robot, steps, stride, radius, turn, width);
+      } else {
+        footprints = generate_footprints(steps, stride, width, direction);
+      }
     } catch (err) {
       showStatus(`Generator: ${err.message}`, true);
       return;

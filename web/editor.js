@@ -1,16 +1,24 @@
-// The top-view footprint editor: draws the footprints (sole rectangles from Rust), the ZMP
-// reference, the model ZMP, the multi-mass ZMP, the COM path, the support area of the current
+// The top-view footprint editor: draws the footprints (sole rectangles from Rust, turned by
+// their yaw) with a heading arrow each, the ZMP reference, the model ZMP, the multi-mass ZMP, the
+// COM path, the robot's hips and heading at the current time, the support area of the current
 // phase and the verdict with its first failure (where the multi-mass ZMP fails, on the support
 // area it fails), and turns mouse gestures into edits of the plan (app.addFootprint /
-// moveFootprint / select / commit). A click never changes the plan: on a foot it selects it, on
-// the ground it deselects. Adding a footprint is a gesture of its own, a double-click on the
-// ground: it works with a mouse, a touchpad and a touch screen alike (no key to hold), and a
-// stray click cannot add a footprint the plan then refuses.
+// moveFootprint / rotateFootprint / select / commit). A click never changes the plan: on a foot
+// it selects it, on the ground it deselects. Adding a footprint is a gesture of its own, a
+// double-click on the ground: it works with a mouse, a touchpad and a touch screen alike (no key
+// to hold), and a stray click cannot add a footprint the plan then refuses. With hip yaw joints
+// (robot.hip_yaw) each footprint has a rotate handle at its arrow's tip: dragging it turns the
+// footprint to face the pointer.
 // World frame: x forward to the right of the screen, y left upwards; view = centre + px per metre.
 import { soles } from './adapter.js';
 import { COLORS, axis, ticks, tickLabel, fitCanvas, legend } from './draw.js';
 
 const DRAG_THRESHOLD_PX = 4;
+/** A heading arrow's length, of the foot length; the rotate handle sits at its tip. */
+const ARROW = 0.75;
+/** The rotate handle's radius and the distance a press may miss it by [px]. */
+const HANDLE_PX = 5;
+const HANDLE_HIT_PX = 9;
 
 export class Editor {
   constructor(canvas, app) {
@@ -52,13 +60,36 @@ export class Editor {
     return soles(footprints, robot.foot_length_m, robot.foot_width_m);
   }
 
-  /** Index of the topmost footprint whose sole contains the world point, or null. */
+  /** Index of the topmost footprint whose sole contains the world point, or null. A sole's
+   * corners go counter-clockwise: the point is inside when it is left of every edge. */
   hit(x, y) {
     const s = this.soles();
+    const left = (a, b) => (b[0] - a[0]) * (y - a[1]) - (b[1] - a[1]) * (x - a[0]) >= 0;
     for (let i = s.length - 1; i >= 0; i--) {
-      const xs = s[i].map((c) => c[0]);
-      const ys = s[i].map((c) => c[1]);
-      if (x >= Math.min(...xs) && x <= Math.max(...xs) && y >= Math.min(...ys) && y <= Math.max(...ys)) return i;
+      if (s[i].every((c, k) => left(c, s[i][(k + 1) % s[i].length]))) return i;
+    }
+    return null;
+  }
+
+  /** Whether the footprints can turn: the robot has hip yaw joints. */
+  turnable() {
+    return this.app.plan.robot.hip_yaw === true;
+  }
+
+  /** A footprint's heading arrow: its tip in world coordinates (the rotate handle's centre). */
+  arrowTip(f) {
+    const yaw = f.yaw_rad ?? 0;
+    const len = ARROW * this.app.plan.robot.foot_length_m;
+    return [f.x_m + len * Math.cos(yaw), f.y_m + len * Math.sin(yaw)];
+  }
+
+  /** Index of the topmost footprint whose rotate handle is at the screen point, or null. */
+  hitHandle(px, py) {
+    if (!this.turnable()) return null;
+    const { footprints } = this.app.plan;
+    for (let i = footprints.length - 1; i >= 0; i--) {
+      const [hx, hy] = this.toScreen(...this.arrowTip(footprints[i]));
+      if (Math.hypot(hx - px, hy - py) <= HANDLE_HIT_PX) return i;
     }
     return null;
   }
@@ -68,13 +99,15 @@ export class Editor {
     this.canvas.focus();
     this.canvas.setPointerCapture(e.pointerId);
     const [x, y] = this.toWorld(e.offsetX, e.offsetY);
-    const index = this.hit(x, y);
+    const handle = this.hitHandle(e.offsetX, e.offsetY);
+    const index = handle ?? this.hit(x, y);
     const f = index === null ? null : this.app.plan.footprints[index];
     this.gesture = {
       start: [e.offsetX, e.offsetY],
       moved: false,
       editing: false,
       index,
+      rotating: handle !== null,
       grab: f ? [x - f.x_m, y - f.y_m] : null,
       view: { ...this.view },
     };
@@ -85,7 +118,8 @@ export class Editor {
     const g = this.gesture;
     if (!g) {
       const [x, y] = this.toWorld(e.offsetX, e.offsetY);
-      this.canvas.style.cursor = this.hit(x, y) === null ? '' : 'grab';
+      const cursor = this.hitHandle(e.offsetX, e.offsetY) !== null ? 'alias' : this.hit(x, y) === null ? '' : 'grab';
+      this.canvas.style.cursor = cursor;
       return;
     }
     const dx = e.offsetX - g.start[0];
@@ -95,7 +129,12 @@ export class Editor {
     if (g.index !== null) {
       this.canvas.classList.add('dragging');
       const [x, y] = this.toWorld(e.offsetX, e.offsetY);
-      this.app.moveFootprint(g.index, x - g.grab[0], y - g.grab[1], !g.editing);
+      if (g.rotating) {
+        const f = this.app.plan.footprints[g.index];
+        this.app.rotateFootprint(g.index, Math.atan2(y - f.y_m, x - f.x_m), !g.editing);
+      } else {
+        this.app.moveFootprint(g.index, x - g.grab[0], y - g.grab[1], !g.editing);
+      }
       g.editing = true;
     } else {
       this.view.cx = g.view.cx - dx / this.view.scale;
@@ -154,6 +193,8 @@ export class Editor {
     this.drawFootprints(ctx);
     if (walk) this.drawSupport(ctx, walk, k);
     if (walk) this.drawPaths(ctx, walk, k);
+    if (walk) this.drawRobot(ctx, walk, k);
+    this.drawHeadings(ctx);
     this.drawLabels(ctx);
     if (walk) this.drawVerdict(ctx, walk, w);
     ctx.drawImage(over, 0, 0, w, h);
@@ -187,6 +228,7 @@ export class Editor {
         { color: COLORS.multibody, label: 'multi-mass ZMP' },
         { color: COLORS.com, label: 'COM' },
         { color: COLORS.supportEdge, label: 'support area now' },
+        { color: COLORS.text, label: 'hips and heading now' },
         { color: COLORS.right, label: 'right foot' },
         { color: COLORS.left, label: 'left foot' },
       ]);
@@ -302,6 +344,57 @@ export class Editor {
       ctx.stroke();
       ctx.setLineDash([]);
     });
+    ctx.restore();
+  }
+
+  /** Each footprint's heading arrow, and with hip yaw its rotate handle at the tip. */
+  drawHeadings(ctx) {
+    const turnable = this.turnable();
+    ctx.save();
+    ctx.lineWidth = 1.5;
+    this.app.plan.footprints.forEach((f, i) => {
+      const color = f.side === 'left' ? COLORS.left : COLORS.right;
+      const yaw = f.yaw_rad ?? 0;
+      const [cx, cy] = this.toScreen(f.x_m, f.y_m);
+      const [tx, ty] = this.toScreen(...this.arrowTip(f));
+      // Screen y points down: the arrow's screen angle is −yaw.
+      const head = (a) => [tx - 6 * Math.cos(-yaw + a), ty - 6 * Math.sin(-yaw + a)];
+      ctx.strokeStyle = color;
+      ctx.beginPath();
+      ctx.moveTo(cx, cy);
+      ctx.lineTo(tx, ty);
+      ctx.moveTo(...head(0.5));
+      ctx.lineTo(tx, ty);
+      ctx.lineTo(...head(-0.5));
+      ctx.stroke();
+      if (turnable) {
+        ctx.beginPath();
+        ctx.arc(tx, ty, HANDLE_PX, 0, 2 * Math.PI);
+        ctx.fillStyle = i === this.app.selected ? color : '#fff';
+        ctx.fill();
+        ctx.stroke();
+      }
+    });
+    ctx.restore();
+  }
+
+  /** The robot at the current time: the line between its hips and the pelvis's heading. */
+  drawRobot(ctx, walk, k) {
+    const [rh, lh, pelvis] = ['r_hip', 'l_hip', 'pelvis'].map((p) => walk.point(p, k));
+    const yaw = walk.has('pelvis_yaw_rad') ? walk.series('pelvis_yaw_rad')[k] : 0;
+    const len = ARROW * this.app.plan.robot.foot_length_m;
+    const [ax, ay] = this.toScreen(pelvis[0], pelvis[1]);
+    const [bx, by] = this.toScreen(pelvis[0] + len * Math.cos(yaw), pelvis[1] + len * Math.sin(yaw));
+    ctx.save();
+    ctx.strokeStyle = COLORS.text;
+    ctx.lineWidth = 3;
+    ctx.lineCap = 'round';
+    ctx.beginPath();
+    ctx.moveTo(...this.toScreen(rh[0], rh[1]));
+    ctx.lineTo(...this.toScreen(lh[0], lh[1]));
+    ctx.moveTo(ax, ay);
+    ctx.lineTo(bx, by);
+    ctx.stroke();
     ctx.restore();
   }
 

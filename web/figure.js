@@ -1,8 +1,9 @@
 // The stick figure: side (x–z, seen from the robot's right) and front (y–z, seen from ahead)
 // views of the pelvis, hips, knees, ankles and soles as the IK solves them, and the model ZMP
 // on the ground, at the current time. Each view follows the pelvis; both share one scale. The
-// joint whose servo fails first is ringed in red.
-import { COLORS, axis, fitCanvas, ticks, tickLabel } from './draw.js';
+// joint whose servo fails first is ringed in red. The views are the world's axes: a robot with
+// hip yaw that turns shows its hips and soles turning in them, and its heading in words.
+import { COLORS, axis, degrees, fitCanvas, ticks, tickLabel } from './draw.js';
 import { jointPoint, jointWords } from './adapter.js';
 
 export class Figure {
@@ -116,6 +117,13 @@ export class Figure {
     ctx.font = '11px system-ui, sans-serif';
     ctx.textAlign = 'right';
     ctx.fillText('▲ model ZMP  ● COM', w - 6, 12);
+    if (walk.has('pelvis_yaw_rad')) {
+      const yaw = walk.series('pelvis_yaw_rad')[k];
+      ctx.fillStyle = COLORS.text;
+      ctx.textAlign = 'left';
+      ctx.fillText(`pelvis heading ${degrees(yaw)}`, 6, 26);
+      ctx.textAlign = 'right';
+    }
     if (failing) {
       ctx.fillStyle = COLORS.bad;
       ctx.font = '600 11px system-ui, sans-serif';

@@ -3,7 +3,7 @@
 // the frontier search run in a Web Worker (jobs.js): the page stays responsive and shows their
 // progress; a result is shown only for the plan it was computed for.
 import { frontier_plan, plan_schema } from './pkg/zmpwalk.js';
-import { frontierBracket, jointNames, jointWords } from './adapter.js';
+import { frontierBracket, jointWords } from './adapter.js';
 import { Cancelled } from './jobs.js';
 import { degrees } from './draw.js';
 import { fieldMessage, readNumber } from './state.js';
@@ -75,7 +75,7 @@ export function showSummary(app) {
     ['margin', 'support margin', `${mm(s.min_support_margin_m)} at t = ${s.min_support_margin_t_s.toFixed(3)} s (${inside ? 'inside' : 'OUTSIDE'} the support area)`, !inside],
     ...verificationRows(walk.verification, app.error),
     ['com-end', 'COM at the end', `x ${comX.toFixed(4)} m, y ${comY.toFixed(4)} m`],
-    ['peak-speed', 'peak joint speed', `${peak.v.toFixed(3)} rad/s = ${degrees(peak.v)}/s (${jointNames()[peak.i]})`],
+    ['peak-speed', 'peak joint speed', `${peak.v.toFixed(3)} rad/s = ${degrees(peak.v)}/s (${walk.joints[peak.i]})`],
     servoRow(app.plan.robot.servo.preset, walk.verification),
     ['fk', 'Table rows checked by FK', `max ankle error ${s.fk_max_error_m.toExponential(1)} m`],
     flashRow(s),
@@ -188,7 +188,10 @@ function verificationRows(v, refused) {
 
 // ---- the selected footprint ----
 
-const SELECTION_FIELDS = { 'sel-x': 'x_m', 'sel-y': 'y_m', 'sel-ss': 'single_support_s', 'sel-ds': 'double_support_s' };
+const SELECTION_FIELDS = { 'sel-x': 'x_m', 'sel-y': 'y_m', 'sel-ss': 'single_support_s', 'sel-ds': 'double_support_s', 'sel-yaw': 'yaw_rad' };
+/** The yaw is typed in degrees (the plan holds radians); an absent one is 0. */
+const DEGREES = 180 / Math.PI;
+const shownValue = (key, v) => (key === 'yaw_rad' ? Number(((v ?? 0) * DEGREES).toFixed(3)) : v);
 
 /** The selected footprint's fields (disabled while none is selected: the row is always there,
  * so selecting moves nothing), and the line under them: the refused plan's message when it is
@@ -198,8 +201,9 @@ export function showSelection(app, typo = null) {
   $('selection-title').textContent = f ? `footprint ${app.selected} (${f.side})` : 'no footprint selected';
   for (const [id, key] of Object.entries(SELECTION_FIELDS)) {
     const input = $(id);
-    input.disabled = !f;
-    const v = f?.[key];
+    // A footprint turns only on a robot with hip yaw joints.
+    input.disabled = !f || (key === 'yaw_rad' && app.plan.robot.hip_yaw !== true);
+    const v = f ? shownValue(key, f[key]) : undefined;
     if (document.activeElement !== input) input.value = v === undefined || v === null || Number.isNaN(v) ? '' : String(v);
   }
   $('sel-delete').disabled = !f;
@@ -224,7 +228,8 @@ export function wireSelection(app) {
       const i = app.selected;
       if (i === null) return;
       const optional = key.endsWith('support_s');
-      const value = readNumber(input.value);
+      const typed = readNumber(input.value);
+      const value = key === 'yaw_rad' && typed !== null ? typed / DEGREES : typed;
       if (value === null) {
         showSelection(app, `“${input.value}” is not a number: type digits, with a decimal point or comma`);
         return;
@@ -241,7 +246,8 @@ export function wireSelection(app) {
     input.addEventListener('change', () => {
       editing = false;
       app.commit();
-      const v = app.selected === null ? undefined : app.plan.footprints[app.selected]?.[key];
+      const f = app.selected === null ? undefined : app.plan.footprints[app.selected];
+      const v = f ? shownValue(key, f[key]) : undefined;
       if (Number.isFinite(v)) input.value = String(v); // "0,05" shows as 0.05 once typed
       showSelection(app);
     });

@@ -1,5 +1,5 @@
 // Time plots (the paper's Figs. 4, 5, 12–17): x and y of the ZMP reference, the model ZMP, the
-// multi-mass ZMP and the COM, the ten joint angles (degrees beside radians), the joints' torques
+// multi-mass ZMP and the COM, the joint angles (degrees beside radians), the joints' torques
 // with the servos' usable torque and their speeds with the torque–speed line of the most loaded
 // joint (the failing one when a servo fails), and the support margins of both ZMPs with the
 // required margin, against time, with the time cursor shared with the animation and the first
@@ -9,6 +9,7 @@ import { COLORS, Frame, axis, curve, degrees, fitCanvas, legend, ticks } from '.
 import { jointWords } from './adapter.js';
 
 const JOINT_COLORS = {
+  hip_yaw: '#e377c2', // only with hip yaw joints
   hip_roll: '#1f77b4',
   hip_pitch: '#ff7f0e',
   knee: '#2ca02c',
@@ -16,6 +17,9 @@ const JOINT_COLORS = {
   ankle_roll: '#8c564b',
 };
 const LEFT_DASH = [5, 3];
+
+/** The colours of the walk's joints (one leg's, without the side). */
+const jointColors = (walk) => Object.entries(JOINT_COLORS).filter(([joint]) => walk.joints.includes(`r_${joint}`));
 const LIMIT_DASH = [4, 3];
 
 
@@ -171,7 +175,7 @@ export class Plots {
           limit(speedLimit);
         }
         for (const side of ['r', 'l']) {
-          for (const [joint, color] of Object.entries(JOINT_COLORS)) {
+          for (const [joint, color] of jointColors(walk)) {
             const name = `${side}_${joint}`;
             const lw = p.load !== 'rad' && name === failure?.joint ? 2.6 : 1.3;
             series(walk.series(`${name}_${p.load}`), color, lw, side === 'l' ? LEFT_DASH : []);
@@ -216,7 +220,7 @@ export class Plots {
         ]);
       } else if (p.load === 'rad') {
         legend(ctx, left, ly, [
-          ...Object.entries(JOINT_COLORS).map(([joint, color]) => ({ color, label: joint.replace('_', ' ') })),
+          ...jointColors(walk).map(([joint, color]) => ({ color, label: joint.replace('_', ' ') })),
           { color: COLORS.axis, label: 'right leg' },
           { color: COLORS.axis, label: 'left leg', dash: LEFT_DASH },
         ]);

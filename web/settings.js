@@ -9,7 +9,7 @@
 // value it then takes as its placeholder. The servo group adds a table of per-joint overrides
 // (robot.servo.joints.NAME.FIELD) of the fields in JOINT_FIELDS.
 import { plan_schema, servo_preset } from './pkg/zmpwalk.js';
-import { jointNames, jointWords } from './adapter.js';
+import { allJointNames, jointWords } from './adapter.js';
 import { fieldMessage, readNumber } from './state.js';
 import { degrees } from './draw.js';
 
@@ -154,8 +154,9 @@ export class Settings {
     this.fields.push(entry);
   }
 
-  /** The per-joint overrides: a row per joint (the table's joint order), a column per field of
-   * JOINT_FIELDS, each cell the optional field `robot.servo.joints.NAME.FIELD`. */
+  /** The per-joint overrides: a row per joint a robot may have (the table's joint order), a
+   * column per field of JOINT_FIELDS, each cell the optional field
+   * `robot.servo.joints.NAME.FIELD`; a hip yaw's only while the robot has hip yaw joints. */
   jointTable(group) {
     const table = document.createElement('table');
     table.id = 'servo-joints';
@@ -172,12 +173,17 @@ export class Settings {
     th(head, 'joint').scope = 'col';
     for (const f of columns) th(head, `${f.label} [${f.unit}]`).scope = 'col';
     const body = table.createTBody();
-    for (const joint of jointNames()) {
+    const hipYaw = { path: 'robot.hip_yaw', values: [true] };
+    for (const joint of allJointNames()) {
       const row = body.insertRow();
       row.dataset.joint = joint;
       th(row, jointWords(joint)).scope = 'row';
       for (const template of columns) {
-        const field = { ...template, path: `${SERVO}.joints.${joint}.${template.path.split('.').at(-1)}` };
+        const field = {
+          ...template,
+          path: `${SERVO}.joints.${joint}.${template.path.split('.').at(-1)}`,
+          applies: joint.endsWith('_hip_yaw') ? hipYaw : template.applies,
+        };
         const el = input(field);
         el.id = `set-${field.path.replaceAll('.', '-')}`;
         el.dataset.path = field.path;
@@ -220,7 +226,8 @@ export class Settings {
     const bad = error?.field?.replace(/\[(\d+)\]/g, '.$1') ?? null;
     for (const entry of this.fields) {
       const { field, input, msg } = entry;
-      const v = get(plan, field.path);
+      // A field the plan leaves out is at its default (the hip yaw's are written only when not).
+      const v = get(plan, field.path) ?? field.default;
       if (field.kind === 'boolean') input.checked = v === true;
       else if (document.activeElement !== input) {
         input.value = v === null || v === undefined || Number.isNaN(v) ? '' : String(v);

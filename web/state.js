@@ -41,6 +41,11 @@ function snap(v) {
   return Math.round(v * 1000) / 1000;
 }
 
+/** And turned to the milliradian, toward 0 (a heading stays within ±π). */
+function snapYaw(v) {
+  return Math.trunc(v * 1000) / 1000;
+}
+
 /** A refused plan's error as the page keeps it: the message and what it names. */
 function refusal(e) {
   return { message: e.message, footprint: e.footprint ?? null, field: e.field ?? null };
@@ -101,11 +106,21 @@ export class State {
     this.requestDraw();
   }
 
+  /** Adds a footprint at (x, y), of the other side than the last and at its heading. */
   addFootprint(x, y) {
     const last = this.plan.footprints.at(-1);
     const side = last?.side === 'left' ? 'right' : 'left';
-    this.change((plan) => plan.footprints.push({ side, x_m: snap(x), y_m: snap(y) }));
+    const f = { side, x_m: snap(x), y_m: snap(y) };
+    if (last?.yaw_rad) f.yaw_rad = last.yaw_rad;
+    this.change((plan) => plan.footprints.push(f));
     this.select(this.plan.footprints.length - 1);
+  }
+
+  /** Turns a footprint to `yaw` [rad] while its handle is dragged; `first` opens the drag's undo
+   * step. */
+  rotateFootprint(index, yaw, first) {
+    this.dragPending = true;
+    this.change((plan) => (plan.footprints[index].yaw_rad = snapYaw(yaw)), { undo: first, persist: false });
   }
 
   /** Moves a footprint while it is dragged; `first` opens the drag's undo step. */

@@ -204,7 +204,8 @@ impl Robot {
                 ),
                 ([0.0; 3], [1.0, 0.0, 0.0], point(0.0, [0.0; 3])),
             ];
-            for (j, (origin_m, axis, inertial)) in chain.into_iter().enumerate().skip(absent) {
+            for j in absent..chain.len() {
+                let (origin_m, axis, inertial) = chain[j];
                 let k = per_leg * side + j - absent;
                 joints.push(Joint {
                     name: kinds.names()[k],

@@ -403,20 +403,13 @@ pub fn arc(
     schema::POSITIVE.check(&|| FieldPath::new("generator.radius_m"), radius_m)?;
     // Signed: the circle's centre is at (0, r).
     let r = turn.sign() * radius_m;
-    let out: Vec<Footprint> = generate(steps, stride_m, step_width_m, Direction::Forward)
-        .into_iter()
-        .map(|f| {
-            let yaw = f.x_m / r;
-            let (s, c) = libm::sincos(yaw);
-            let d = r - f.y_m;
-            Footprint {
-                x_m: d * s,
-                y_m: r - d * c,
-                yaw_rad: wrap_angle(yaw),
-                ..f
-            }
-        })
-        .collect();
+    let mut out = generate(steps, stride_m, step_width_m, Direction::Forward);
+    for f in &mut out {
+        let yaw = f.x_m / r;
+        let (s, c) = libm::sincos(yaw);
+        let d = r - f.y_m;
+        (f.x_m, f.y_m, f.yaw_rad) = (d * s, r - d * c, wrap_angle(yaw));
+    }
     check_footprints(&out, robot)?;
     Ok(out)
 }

@@ -176,15 +176,13 @@ impl<T: Copy> PerJoint<T> {
         }
     }
 
-    /// `f(j)` for every joint index `j` of `joints`.
+    /// `f(j)` for every joint index `j` of `joints` (the slots past them: the last joint's).
     pub fn from_fn(joints: Joints, mut f: impl FnMut(usize) -> T) -> Self {
         let len = joints.count();
-        let first = f(0);
-        let mut values = [first; MAX_JOINTS];
-        for (j, v) in values.iter_mut().enumerate().take(len).skip(1) {
-            *v = f(j);
+        PerJoint {
+            values: std::array::from_fn(|j| f(j.min(len - 1))),
+            len,
         }
-        PerJoint { values, len }
     }
 
     /// The values of a whole fixed array: the first [`Joints::count`] are the joints'.
@@ -203,15 +201,11 @@ impl<T: Copy> PerJoint<T> {
         &self.values
     }
 
-    /// `f` of every value, for the same joints.
-    pub fn map<U: Copy>(&self, mut f: impl FnMut(T) -> U) -> PerJoint<U> {
-        let first = f(self.values[0]);
-        let mut values = [first; MAX_JOINTS];
-        for (u, &t) in values.iter_mut().zip(&self.values[..self.len]).skip(1) {
-            *u = f(t);
-        }
+    /// `f` of every value, for the same joints (`f` runs on the whole fixed array: it must
+    /// have no effects).
+    pub fn map<U: Copy>(&self, f: impl FnMut(T) -> U) -> PerJoint<U> {
         PerJoint {
-            values,
+            values: self.values.map(f),
             len: self.len,
         }
     }

@@ -446,12 +446,23 @@ impl ServoSummary {
     /// torque).
     pub fn worst_first(&self) -> Vec<usize> {
         let ratios = self.load_ratios();
+        let before = |a: usize, b: usize| {
+            ratios[a]
+                .total_cmp(&ratios[b])
+                .then(self.peak_torque_nm[a].total_cmp(&self.peak_torque_nm[b]))
+                .is_gt()
+        };
+        // An insertion sort of a dozen joints, stable as `sort_by` is: the standard library's
+        // sort of a slice of unknown length brought its whole driftsort, 4 KB of the page's
+        // module.
         let mut order: Vec<usize> = (0..ratios.len()).collect();
-        order.sort_by(|&a, &b| {
-            ratios[b]
-                .total_cmp(&ratios[a])
-                .then(self.peak_torque_nm[b].total_cmp(&self.peak_torque_nm[a]))
-        });
+        for i in 1..order.len() {
+            let mut j = i;
+            while j > 0 && before(order[j], order[j - 1]) {
+                order.swap(j, j - 1);
+                j -= 1;
+            }
+        }
         order
     }
 }

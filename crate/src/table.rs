@@ -103,16 +103,16 @@ impl JointTable {
             let [right, left] = pose.ankle;
             data.push(walk.t_s[k]);
             data.extend_from_slice(&pose.joints);
-            data.extend([walk.com[0].com[k], walk.com[1].com[k], zc]);
+            data.extend_from_slice(&[walk.com[0].com[k], walk.com[1].com[k], zc]);
             if joints.hip_yaw {
                 data.push(pose.pelvis_yaw_rad);
             }
-            data.extend(right);
-            data.extend(left);
+            data.extend_from_slice(&right);
+            data.extend_from_slice(&left);
             if joints.hip_yaw {
-                data.extend(pose.foot_yaw_rad);
+                data.extend_from_slice(&pose.foot_yaw_rad);
             }
-            data.extend([
+            data.extend_from_slice(&[
                 walk.zmp_ref[0][k],
                 walk.zmp_ref[1][k],
                 walk.com[0].zmp[k],

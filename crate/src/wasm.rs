@@ -8,13 +8,13 @@
 //!
 //! | method | rows | columns |
 //! |---|---|---|
-//! | `table()` | export samples | [`table_columns`] (= `joints.csv`) |
+//! | `table()` | export samples | `table_columns()` (= `joints.csv`) |
 //! | `figure()` | export samples | [`figure_points`] × `[x, y, z]` |
 //! | `margins()` | export samples | support margin of the model ZMP \[m\] |
 //! | `phases()` (`Uint32Array`) | export samples | phase index into `support_polygons()` |
 //! | `support_polygons()` | phases | `start_s, end_s, n`, then 8 vertices `x, y` (first `n` used) |
 //! | `multibody()` | export samples | multi-mass ZMP `x, y` \[m\], its support margin \[m\] |
-//! | `loads()` | export samples | per joint (joints.csv order) torque \[N·m\] × 10, speed \[rad/s\] × 10 (= `loads.csv`), then the torque–speed line at that torque \[rad/s\] × 10 (`Infinity`: ideal) |
+//! | `loads()` | export samples | per joint (joints.csv order, 10 or 12) torque \[N·m\], speed \[rad/s\] (= `loads.csv`), then the torque–speed line at that torque \[rad/s\] (`Infinity`: ideal) |
 //!
 //! The verification ([`PlannedWalk::verification`]) and the fastest stable gait ([`frontier`],
 //! [`frontier_plan`]) come back as small plain objects, from the same core functions as the
@@ -24,14 +24,14 @@ use crate::compare;
 use crate::error::{InputError, PlanError};
 use crate::export::firmware::table_bytes;
 use crate::export::{Exports, File, board};
-use crate::footsteps::{self, Direction};
+use crate::footsteps::{self, Direction, Turn};
 use crate::frontier::{self, Bracket, Probe};
-use crate::kinematics::ALL_JOINT_NAMES;
+use crate::kinematics::{ALL_JOINT_NAMES, Joints};
 use crate::plan::{ControllerKind, MAX_FOOTPRINTS, Plan, by_name, schema};
 use crate::scene::{self, Bounds, FIGURE_POINTS};
 use crate::servo::{Preset, ServoSummary};
 use crate::support::sole_corners;
-use crate::table::{COLUMNS, JointTable};
+use crate::table::JointTable;
 use crate::verify::{Verdict, Verification};
 use crate::walk::{self, Metrics, Walk};
 use serde::Serialize;
@@ -46,8 +46,6 @@ static ALLOCATOR: talc::wasm::WasmDynamicTalc = talc::wasm::new_wasm_dynamic_all
 const POLYGON_STRIDE: usize = 3 + 2 * 8;
 /// Values per row of `multibody()`: multi-mass ZMP x, y and its support margin.
 const MULTIBODY_STRIDE: usize = 3;
-/// Values per row of `loads()`: torque, speed and speed limit of the ten joints.
-const LOADS_STRIDE: usize = 3 * 10;
 
 /// A JS `Error` named `PlanError` with the error's text, the dotted path of the plan field it is
 /// about in `field` (when there is one) and its footprint index in `footprint`.
@@ -106,7 +104,58 @@ pub fn generate_footprints(
     // Read as the plan JSON reads a name, with its message.
     let direction = by_name(&Direction::ALL, Direction::name, direction)
         .map_err(|e| js_sys::Error::new(&format!("direction: {e}")))?;
-    // The initial stance comes on top of the steps (the closing step is one of them).
+    let steps = step_count(steps)?;
+    to_js(&footsteps::generate(
+        steps,
+        stride_m,
+        step_width_m,
+        direction,
+    ))
+}
+
+/// Footprints that turn in place (see `footsteps::turn_in_place`) by `angle_rad` toward `turn`
+/// (`left` or `right`), checked for the plan's robot, as an array of `{ side, x_m, y_m,
+/// yaw_rad }`; throws a `PlanError` when no number of steps keeps them within the checks.
+#[wasm_bindgen]
+pub fn turn_footprints(
+    plan_json: &str,
+    angle_rad: f64,
+    turn: &str,
+    step_width_m: f64,
+) -> Result<JsValue, js_sys::Error> {
+    let (plan, turn) = generator_input(plan_json, turn)?;
+    let footprints = footsteps::turn_in_place(angle_rad, turn, step_width_m, &plan.robot)
+        .map_err(|e| plan_error(&e.into()))?;
+    to_js(&footprints)
+}
+
+/// Footprints along an arc of `radius_m` toward `turn` (see `footsteps::arc`), checked for the
+/// plan's robot, as an array of `{ side, x_m, y_m, yaw_rad }`.
+#[wasm_bindgen]
+pub fn arc_footprints(
+    plan_json: &str,
+    steps: u32,
+    stride_m: f64,
+    radius_m: f64,
+    turn: &str,
+    step_width_m: f64,
+) -> Result<JsValue, js_sys::Error> {
+    let (plan, turn) = generator_input(plan_json, turn)?;
+    let footprints = footsteps::arc(
+        step_count(steps)?,
+        stride_m,
+        radius_m,
+        turn,
+        step_width_m,
+        &plan.robot,
+    )
+    .map_err(|e| plan_error(&e.into()))?;
+    to_js(&footprints)
+}
+
+/// A generator's steps, refused when they make more footprints than a plan may list (the
+/// initial stance comes on top of the steps, the closing step is one of them).
+fn step_count(steps: u32) -> Result<usize, js_sys::Error> {
     let count = steps as usize + 2;
     if count > MAX_FOOTPRINTS {
         return Err(plan_error(&PlanError::Input(
@@ -116,21 +165,24 @@ pub fn generate_footprints(
             },
         )));
     }
-    to_js(&footsteps::generate(
-        steps as usize,
-        stride_m,
-        step_width_m,
-        direction,
-    ))
+    Ok(steps as usize)
 }
 
-/// Sole rectangles of footprints centred at `centres` (`x, y` pairs \[m\]): 4 corners `x, y`
-/// per footprint, counter-clockwise from the back right one.
+/// The plan (for its robot) and the turn's direction of a generator call.
+fn generator_input(plan_json: &str, turn: &str) -> Result<(Plan, Turn), js_sys::Error> {
+    let plan = Plan::from_json(plan_json).map_err(|e| plan_error(&e))?;
+    let turn = by_name(&Turn::ALL, Turn::name, turn)
+        .map_err(|e| js_sys::Error::new(&format!("turn: {e}")))?;
+    Ok((plan, turn))
+}
+
+/// Sole rectangles of footprints at `poses` (`x, y, yaw` triples \[m\], \[rad\]): 4 corners
+/// `x, y` per footprint, counter-clockwise from the back right one.
 #[wasm_bindgen]
-pub fn sole_rectangles(centres: &[f64], foot_length_m: f64, foot_width_m: f64) -> Vec<f64> {
-    let mut out = Vec::with_capacity(4 * centres.len());
-    for c in centres.chunks_exact(2) {
-        for corner in sole_corners([c[0], c[1]], foot_length_m, foot_width_m) {
+pub fn sole_rectangles(poses: &[f64], foot_length_m: f64, foot_width_m: f64) -> Vec<f64> {
+    let mut out = Vec::with_capacity(8 * poses.len() / 3);
+    for p in poses.chunks_exact(3) {
+        for corner in sole_corners([p[0], p[1]], p[2], foot_length_m, foot_width_m) {
             out.extend(corner);
         }
     }
@@ -144,10 +196,11 @@ pub fn nice_axis(lo: f64, hi: f64, max_ticks: u32) -> Vec<f64> {
     vec![a.min, a.max, a.step]
 }
 
-/// Column names of `table()`, as in `joints.csv`.
+/// Every joint a robot may have, in `joints.csv` order (`r_hip_yaw`, …): a robot without hip
+/// yaw (`robot.hip_yaw` false) has them without the two yaws.
 #[wasm_bindgen]
-pub fn table_columns() -> js_sys::Array {
-    strings(&COLUMNS)
+pub fn all_joint_names() -> js_sys::Array {
+    strings(&ALL_JOINT_NAMES)
 }
 
 /// Point names of `figure()`; each point is three values `x, y, z` \[m\].
@@ -207,7 +260,7 @@ struct ComparisonRow {
     /// Largest |model ZMP − reference| per axis `[x, y]` \[m\].
     max_zmp_error_m: Option<[f64; 2]>,
     min_support_margin_m: Option<f64>,
-    /// The largest of the ten joints' peak speeds \[rad/s\].
+    /// The largest of the joints' peak speeds \[rad/s\].
     peak_joint_speed_rad_s: Option<f64>,
     /// Smallest margin of the multi-mass ZMP \[m\] and whether the verdict is stable.
     multibody_margin_m: Option<f64>,
@@ -416,11 +469,11 @@ struct ServoRow {
 }
 
 impl ServoRow {
-    fn worst_first(s: &ServoSummary) -> Vec<ServoRow> {
+    fn worst_first(s: &ServoSummary, joints: Joints) -> Vec<ServoRow> {
         s.worst_first()
             .into_iter()
             .map(|j| ServoRow {
-                joint: ALL_JOINT_NAMES[j],
+                joint: joints.names()[j],
                 peak_torque_nm: s.peak_torque_nm[j],
                 rms_torque_nm: s.rms_torque_nm[j],
                 usable_torque_nm: s.usable_torque_nm[j],
@@ -448,8 +501,8 @@ impl PlannedWalk {
             export_period_s: plan.timing.export_period_s,
             metrics: &self.walk.metrics,
             bounds: Bounds::new(&self.walk),
-            table_bytes: table_bytes(self.walk.metrics.export_samples),
-            flash: board::fits(self.walk.metrics.export_samples),
+            table_bytes: table_bytes(self.walk.metrics.export_samples, self.table.joints),
+            flash: board::fits(self.walk.metrics.export_samples, self.table.joints),
         })
     }
 
@@ -458,7 +511,13 @@ impl PlannedWalk {
         self.walk.plan.to_json()
     }
 
-    /// The joint table, row-major in [`table_columns`] order.
+    /// Column names of `table()`, as in `joints.csv`: the robot's joints (10, or 12 with hip
+    /// yaw) and, with hip yaw, the pelvis's and the soles' headings.
+    pub fn table_columns(&self) -> js_sys::Array {
+        strings(self.table.columns())
+    }
+
+    /// The joint table, row-major in `table_columns()` order.
     pub fn table(&self) -> Vec<f64> {
         self.table.data.clone()
     }
@@ -514,7 +573,7 @@ impl PlannedWalk {
     /// normal_force_n, and for `torque_limit` / `speed_limit`: joint, torque_nm,
     /// usable_torque_nm, speed_rad_s, speed_limit_rad_s } (unstable only), servo: {
     /// torque_fraction, peak_torque_nm, rms_torque_nm, usable_torque_nm, peak_speed_rad_s,
-    /// speed_limit_rad_s } (arrays of 10), correction: { passes, before, before_stable, after } |
+    /// speed_limit_rad_s } (arrays of one per joint), correction: { passes, before, before_stable, after } |
     /// null, servo_worst_first: [{ joint, peak_torque_nm, rms_torque_nm, usable_torque_nm,
     /// torque_ratio, peak_speed_rad_s, speed_limit_rad_s, speed_ratio }] }` (a limit or ratio
     /// `null` for an ideal servo), and for an unstable walk `cause_text` (the cause in the CLI's
@@ -529,23 +588,24 @@ impl PlannedWalk {
             verification: v,
             cause_text: failure.map(|f| f.cause.description()),
             failure_phase: failure.map(|f| self.walk.phase[f.sample]),
-            servo_worst_first: ServoRow::worst_first(&v.servo),
+            servo_worst_first: ServoRow::worst_first(&v.servo, self.walk.plan.robot.joints()),
         })
     }
 
-    /// The joints' loads per exported sample, row-major, 30 values: the ten torques \[N·m\]
-    /// and the ten speeds \[rad/s\] of `loads.csv`, then each joint's torque–speed line at
+    /// The joints' loads per exported sample, row-major, three values per joint: the torques
+    /// \[N·m\] and the speeds \[rad/s\] of `loads.csv`, then each joint's torque–speed line at
     /// that sample's torque \[rad/s\] (`Infinity` for an ideal servo), joints in
-    /// [`table_columns`] order.
+    /// `table_columns()` order.
     pub fn loads(&self) -> Vec<f64> {
         let walk = &self.walk;
-        let params = walk.plan.robot.servo.params();
-        let mut out = Vec::with_capacity(walk.metrics.export_samples * LOADS_STRIDE);
+        let joints = walk.plan.robot.joints();
+        let params = walk.plan.robot.servo.params(joints);
+        let mut out = Vec::with_capacity(walk.metrics.export_samples * 3 * joints.count());
         for k in walk.export_indices() {
             let torque = &walk.loads.torque_nm[k];
             out.extend_from_slice(torque);
             out.extend_from_slice(&walk.loads.speed_rad_s[k]);
-            out.extend((0..10).map(|j| params[j].speed_limit_rad_s(torque[j])));
+            out.extend((0..joints.count()).map(|j| params[j].speed_limit_rad_s(torque[j])));
         }
         out
     }

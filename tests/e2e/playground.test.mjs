@@ -937,10 +937,14 @@ test('the Servo settings: a field re-plans, empty is the preset; a per-joint ove
   assert.equal('stall_torque_nm' in (await servoPlan(p)), false);
   assert.equal(await summary(p, 'verdict'), 'STABLE');
 
-  // The per-joint table: a row per joint of the joint table, in its order.
+  // The per-joint table: a row per joint a robot may have, in the joint table's order; the hip
+  // yaws' cells are off while the robot has none.
   const joints = await p.$$eval('#servo-joints tbody tr', (rows) => rows.map((r) => r.dataset.joint));
-  const columns = await p.evaluate(async () => (await import('./pkg/zmpwalk.js')).table_columns());
-  assert.deepEqual(joints, columns.filter((c) => c.endsWith('_rad')).map((c) => c.slice(0, -4)));
+  const all = await p.evaluate(async () => (await import('./pkg/zmpwalk.js')).all_joint_names());
+  assert.deepEqual(joints, all);
+  const walkJoints = await p.evaluate(() => window.playground.app.walk.joints);
+  assert.deepEqual(walkJoints, all.filter((j) => !j.endsWith('_hip_yaw')));
+  assert.equal(await p.isDisabled('#set-robot-servo-joints-r_hip_yaw-stall_torque_nm'), true);
   // A joint's cell shows the value for all joints, then the override goes into the plan JSON.
   const cell = `#set-robot-servo-joints-${worst}-stall_torque_nm`;
   await p.fill('#set-robot-servo-no_load_speed_rad_s', '5');
@@ -1067,5 +1071,71 @@ test('the default walk and the overloaded robot at 390, 1280 and 1440 px: nothin
       await ctx.close();
     }
   }
+  assertNoProblems();
+});
+
+test('turning: hip yaw joints, a turn in place from the generator, a rotate handle, a typed yaw', async () => {
+  const ctx = await browser.newContext({ viewport: { width: 1280, height: 800 } });
+  const p = await watchedPage(ctx);
+  await open(p);
+  // Without hip yaw the yaw field is off and a turn is refused with the core's words.
+  await p.click('#editor', { position: { x: 5, y: 5 } });
+  await p.selectOption('#gen-direction', 'turn-left');
+  assert.equal(await p.isDisabled('#gen-angle'), false);
+  assert.equal(await p.isDisabled('#gen-steps'), true);
+  await p.click('#generator button[type="submit"]');
+  assert.match(await p.textContent('#status'), /Generator: footprints\[2\]\.yaw_rad: .* needs hip yaw joints; robot\.hip_yaw is false/);
+  // The robot gets its hip yaws (Settings): the same turn now plans, stable.
+  await p.check('#set-robot-hip_yaw');
+  assert.equal(JSON.parse(await planJson(p)).robot.hip_yaw, true);
+  assert.equal(await p.inputValue('#set-robot-joint_limits_rad-hip_yaw-0'), '-1');
+  assert.equal(await p.isDisabled('#set-robot-servo-joints-r_hip_yaw-stall_torque_nm'), false);
+  await p.click('#generator button[type="submit"]');
+  const plan = JSON.parse(await planJson(p));
+  assert.equal(plan.footprints.length, 6);
+  assert.ok(Math.abs(plan.footprints.at(-1).yaw_rad - Math.PI / 2) < 1e-12);
+  assert.equal(await summary(p, 'verdict'), 'STABLE');
+  const joints = await p.evaluate(() => window.playground.app.walk.joints);
+  assert.deepEqual(joints.slice(0, 2), ['r_hip_yaw', 'r_hip_roll']);
+  // The CLI plans the page's plan to the same verdict.
+  assert.match(cliLine(cli(['plan', await planFile(p, 'turn.json')]), 'verdict'), /^STABLE/);
+  for (const width of [390, 1280, 1440]) {
+    await p.setViewportSize({ width, height: 900 });
+    await p.evaluate(() => window.playground.app.setTime(2.0));
+    await p.click('#fit-view');
+    await drawn(p);
+    await p.screenshot({ path: path.join(OUTPUT, `turn-${width}.png`), fullPage: width === 390 });
+  }
+  await p.setViewportSize({ width: 1280, height: 800 });
+  await p.click('#fit-view');
+  await drawn(p);
+  // The rotate handle of footprint 2 (at its arrow's tip) turns it to face the pointer.
+  const tip = await p.evaluate(() => {
+    const { editor, app } = window.playground;
+    return editor.arrowTip(app.plan.footprints[2]);
+  });
+  const f2 = plan.footprints[2];
+  const [hx, hy] = await at(p, ...tip);
+  const [tx, ty] = await at(p, f2.x_m + 0.05, f2.y_m);
+  await p.mouse.move(hx, hy);
+  await p.mouse.down();
+  await p.mouse.move((hx + tx) / 2, (hy + ty) / 2);
+  await p.mouse.move(tx, ty);
+  await p.mouse.up();
+  const turned = JSON.parse(await planJson(p)).footprints[2];
+  assert.equal(turned.x_m, f2.x_m);
+  assert.ok(Math.abs(turned.yaw_rad) <= 0.002, `${turned.yaw_rad}`);
+  assert.equal(await p.evaluate(() => window.playground.app.selected), 2);
+  // The selected footprint's yaw, typed in degrees.
+  await p.fill('#sel-yaw', '12,5');
+  await p.press('#sel-yaw', 'Tab');
+  const typed = JSON.parse(await planJson(p)).footprints[2];
+  assert.ok(Math.abs(typed.yaw_rad - (12.5 * Math.PI) / 180) < 1e-12, `${typed.yaw_rad}`);
+  assert.equal(await p.inputValue('#sel-yaw'), '12.5');
+  // Soles that overlap are refused with the core's words, the footprint highlighted.
+  await p.fill('#sel-yaw', '80');
+  await p.press('#sel-yaw', 'Tab');
+  assert.match(await p.textContent('#error'), /the soles overlap by/);
+  await ctx.close();
   assertNoProblems();
 });
