@@ -3,7 +3,8 @@
 //! Times each stage (ZMP reference, each COM generator, swing, IK + FK check, support margins,
 //! multi-mass ZMP, servo loads: the joints' torques and speeds and their servo checks, exports)
 //! and the whole pipeline for the default walk and a 20-step walk at dt = 5 ms, and the O(N)
-//! preview recursion against the direct N × N_L sum. Each number is the fastest of several
+//! preview recursion against the direct N × N_L sum; then the physics replay
+//! (`zmpwalk::physics::simulate`) of both walks, per step and as a real-time factor. Each number is the fastest of several
 //! batches (the least disturbed by the rest of the machine). It prints numbers and ratios
 //! measured in this one run; nothing is asserted about time.
 //!
@@ -19,6 +20,7 @@ use zmpwalk::com::{self, CartTable};
 use zmpwalk::dynamics::{Body, joint_loads};
 use zmpwalk::export::{Exports, File};
 use zmpwalk::footsteps::{self, Direction, Timeline};
+use zmpwalk::physics;
 use zmpwalk::plan::ControllerKind;
 use zmpwalk::pose::solve_poses;
 use zmpwalk::support::SupportPolygon;
@@ -186,6 +188,32 @@ fn bench_walk(name: &str, plan: &Plan) -> f64 {
     whole_us
 }
 
+/// Times the physics replay of `plan`: the fastest of 5 runs (a run is a fraction of a second).
+/// Returns the seconds per run.
+fn bench_physics(name: &str, plan: &Plan) -> f64 {
+    let walk = zmpwalk::plan(plan).expect("the benchmark walks plan");
+    let table = JointTable::new(&walk);
+    let first = physics::simulate(&walk, &table);
+    let s = (0..5)
+        .map(|_| {
+            let t = Instant::now();
+            black_box(physics::simulate(black_box(&walk), &table));
+            t.elapsed().as_secs_f64()
+        })
+        .fold(f64::INFINITY, f64::min);
+    let simulated_s = plan.sim.settle_s + first.samples.last().map_or(0.0, |x| x.t_s);
+    println!(
+        "  {name:<34} {:>8.1} ms, {} steps, {:>5.1} µs/step, real-time factor {:.1} ({:.2} s simulated), verdict {}",
+        s * 1e3,
+        first.steps,
+        s * 1e6 / first.steps as f64,
+        simulated_s / s,
+        simulated_s,
+        first.verdict.name()
+    );
+    s
+}
+
 fn main() {
     println!("zmpwalk native benchmark (release build; fastest of 11 batches per number)");
     let default = Plan::default();
@@ -198,6 +226,17 @@ fn main() {
     println!(
         "\ngoal: whole pipeline for the 20-step walk <= 500 µs native: {whole_us:.1} µs ({:.2} of the goal)",
         whole_us / 500.0
+    );
+    println!(
+        "\nphysics replay (rapier3d, sim.dt_s {} s, fastest of 5 runs)",
+        default.sim.dt_s
+    );
+    let default_s = bench_physics("default walk", &default);
+    bench_physics("20-step walk", &twenty);
+    println!(
+        "goal: the default walk's replay <= 0.2 s native: {:.3} s ({:.2} of the goal)",
+        default_s,
+        default_s / 0.2
     );
     let wasm = std::path::Path::new("web/pkg/zmpwalk_bg.wasm");
     match std::fs::metadata(wasm) {

@@ -453,3 +453,62 @@ fn every_message_is_one_line() {
         assert!(!msg.contains('\n'), "{msg}");
     }
 }
+
+#[test]
+fn physics_step_longer_than_a_millisecond() {
+    let mut p = Plan::default();
+    p.sim.dt_s = 0.002;
+    let e = plan_err(&p);
+    assert!(
+        matches!(&e, PlanError::Input(InputError::OutOfRange { field, value, max, .. })
+            if field == "sim.dt_s" && *value == 0.002 && *max == zmpwalk::plan::MAX_SIM_DT_S),
+        "{e}"
+    );
+    assert!(e.to_string().contains("physics step"), "{e}");
+}
+
+#[test]
+fn export_period_not_a_multiple_of_the_physics_step() {
+    let mut p = Plan::default();
+    p.sim.dt_s = 0.0003;
+    let e = plan_err(&p);
+    assert_eq!(
+        e,
+        PlanError::Input(InputError::SimStep {
+            export_period_s: 0.01,
+            dt_s: 0.0003,
+        })
+    );
+    assert_eq!(e.field().unwrap(), "sim.dt_s");
+    assert!(e.to_string().contains("0.0003"), "{e}");
+}
+
+#[test]
+fn too_many_physics_steps() {
+    // Settle 0.5 s and the 7.5 s walk at a 0.1 µs step: 8·10⁷ steps.
+    let mut p = Plan::default();
+    p.sim.dt_s = 1e-7;
+    let e = plan_err(&p);
+    match e {
+        PlanError::Input(InputError::TooManySimSteps {
+            steps, dt_s, limit, ..
+        }) => {
+            assert_eq!(dt_s, 1e-7);
+            assert_eq!(limit, zmpwalk::plan::MAX_SIM_STEPS);
+            assert!(steps > limit as f64, "{steps}");
+        }
+        other => panic!("{other}"),
+    }
+}
+
+#[test]
+fn negative_floor_friction() {
+    let mut p = Plan::default();
+    p.sim.friction = -0.1;
+    let e = plan_err(&p);
+    assert!(
+        matches!(&e, PlanError::Input(InputError::Negative { field, value })
+            if field == "sim.friction" && *value == -0.1),
+        "{e}"
+    );
+}

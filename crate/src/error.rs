@@ -313,6 +313,18 @@ pub enum InputError {
     /// `export_period_s` is not an integer multiple of `dt_s`.
     #[error("timing.export_period_s: {} s is not an integer multiple of timing.dt_s {} s", Num(*.export_period_s), Num(*.dt_s))]
     ExportPeriod { export_period_s: f64, dt_s: f64 },
+    /// `export_period_s` is not an integer multiple of the physics step `sim.dt_s`.
+    #[error("sim.dt_s: timing.export_period_s {} s is not an integer multiple of the physics step {} s", Num(*.export_period_s), Num(*.dt_s))]
+    SimStep { export_period_s: f64, dt_s: f64 },
+    /// The physics replay would need more steps than it allows.
+    #[error("sim.dt_s: the replay needs {} physics steps (settle {} s + walk {} s at {} s), limit is {limit}", Num(*.steps), Num(*.settle_s), Num(*.duration_s), Num(*.dt_s))]
+    TooManySimSteps {
+        steps: f64,
+        settle_s: f64,
+        duration_s: f64,
+        dt_s: f64,
+        limit: usize,
+    },
     /// The walk would need more samples than the planner allows.
     #[error("plan implies {} samples (duration {} s / dt {} s), limit is {limit}", Num(*.samples), Num(*.duration_s), Num(*.dt_s))]
     TooManySamples {
@@ -506,6 +518,9 @@ impl InputError {
             InputError::ComBelowAnkle { .. } => Some(FieldPath::new("robot.com_height_m")),
             InputError::ExportPeriod { .. } => Some(FieldPath::new("timing.export_period_s")),
             InputError::TooManySamples { .. } => Some(FieldPath::new("timing.dt_s")),
+            InputError::SimStep { .. } | InputError::TooManySimSteps { .. } => {
+                Some(FieldPath::new("sim.dt_s"))
+            }
             InputError::TooFewFootprints { .. } | InputError::TooManyFootprints { .. } => {
                 Some(FieldPath::new("footprints"))
             }

@@ -19,7 +19,8 @@
 //!    optional multi-body correction ([`verify`]) — and finds the fastest stable gait per
 //!    controller ([`frontier`]); [`scene`] holds the geometry the browser page draws;
 //! 6. describes the robot as rigid bodies ([`body`]) for the robot-model exports and the
-//!    physics replay.
+//!    physics replay, which plays the joint table on the servos in rapier3d and says whether the
+//!    robot walks, falls, rocks or slips (`physics`, feature `physics`).
 //!
 //! [`walk::plan`] runs the whole pipeline. The core is pure computation: no I/O, no clocks, no
 //! web types; the command-line tool (`main.rs`) and the WebAssembly binding (`wasm.rs`, built for
@@ -34,6 +35,8 @@ pub mod export;
 pub mod footsteps;
 pub mod frontier;
 pub mod kinematics;
+#[cfg(feature = "physics")]
+pub mod physics;
 pub mod plan;
 pub mod pose;
 pub mod scene;

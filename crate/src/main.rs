@@ -7,6 +7,9 @@
 //! zmpwalk plan --example --out DIR       the same for the default plan
 //! zmpwalk frontier PLAN.json             fastest stable single support per controller
 //! zmpwalk frontier --example             the same for the default plan
+//! zmpwalk simulate PLAN.json [--out DIR] the joint table played in a rigid-body simulation:
+//!                                        a summary; with --out DIR/sim.csv and DIR/sim.json
+//! zmpwalk simulate --example [--out DIR] the same for the default plan
 //! zmpwalk schema [--json]                the plan's settings (the README's table)
 //! ```
 //! `--format`, `--servo-preset` and `--flash-budget` override the plan's `export` section.
@@ -25,6 +28,7 @@ use zmpwalk::export::firmware::Firmware;
 use zmpwalk::export::{Exports, File};
 use zmpwalk::frontier::{self, Bracket, Trial};
 use zmpwalk::kinematics::ALL_JOINT_NAMES;
+use zmpwalk::physics;
 use zmpwalk::plan::{ExportFormat, ServoPreset};
 use zmpwalk::servo::Overload;
 use zmpwalk::table::JointTable;
@@ -82,6 +86,19 @@ enum Command {
         /// Print the results as JSON instead of a table.
         #[arg(long)]
         json: bool,
+    },
+    /// Replay the plan's joint table on its servos in a rigid-body simulation (rapier3d) and
+    /// say whether the robot walks, falls, rocks or slips (thresholds in the plan's `sim`).
+    Simulate {
+        /// The plan JSON (format zmpwalk-plan/1).
+        #[arg(required_unless_present = "example", conflicts_with = "example")]
+        plan: Option<PathBuf>,
+        /// Use the default plan (9 steps: 8 of 5 cm and the closing step).
+        #[arg(long)]
+        example: bool,
+        /// Folder to write sim.csv and sim.json into (created if missing).
+        #[arg(long)]
+        out: Option<PathBuf>,
     },
     /// Print the plan's settings (path, unit, default, allowed values, meaning) as the
     /// README's Markdown table, or with --json as the page's form reads them.
@@ -179,6 +196,7 @@ fn run(command: Command) -> Result<(), String> {
             max_s,
             json,
         } => run_frontier(&read_plan(plan, example)?, min_s, max_s, json),
+        Command::Simulate { plan, example, out } => run_simulate(&read_plan(plan, example)?, out),
     }
 }
 
@@ -370,6 +388,87 @@ fn run_frontier(plan: &Plan, min_s: f64, max_s: f64, json: bool) -> Result<(), S
                 );
             }
             None => println!("{name:<10} {:>9} {:>9} {:>11}  {note}", "-", "-", "-"),
+        }
+    }
+    Ok(())
+}
+
+fn run_simulate(plan: &Plan, out: Option<PathBuf>) -> Result<(), String> {
+    let walk = zmpwalk::plan(plan).map_err(|e| e.to_string())?;
+    let table = JointTable::new(&walk);
+    let sim = physics::simulate(&walk, &table);
+    let files = [
+        ("sim.csv", physics::sim_csv(&sim)),
+        ("sim.json", physics::sim_json(plan, &sim)),
+    ];
+    if let Some(dir) = &out {
+        write_all(dir, &files)?;
+    }
+    let s = &plan.sim;
+    println!(
+        "physics           rapier3d, step {} s, friction {}, command {}, settle {} s",
+        s.dt_s,
+        s.friction,
+        s.command.name(),
+        s.settle_s
+    );
+    println!(
+        "replayed          {} of {} rows, {} steps",
+        sim.samples.len(),
+        table.len(),
+        sim.steps
+    );
+    let mm = |v: f64| format!("{:.1} mm", v * 1e3);
+    let at = |p: [f64; 3]| format!("({:.4}, {:.4}, {:.4}) m", p[0], p[1], p[2]);
+    println!(
+        "final pelvis      {} (plan {}), {} off horizontally",
+        at(sim.final_pelvis_m),
+        at(sim.planned_pelvis_m),
+        mm((sim.final_pelvis_m[0] - sim.planned_pelvis_m[0])
+            .hypot(sim.final_pelvis_m[1] - sim.planned_pelvis_m[1]))
+    );
+    let failure_text = |f: &physics::Failure| {
+        let sole = f.sole.map_or(String::new(), |s| format!(" ({s})"));
+        format!(
+            "{}{sole} at t = {:.3} s: {:.4} > {} {}",
+            f.cause.description(),
+            f.t_s,
+            f.value,
+            f.cause.threshold_field(),
+            f.limit
+        )
+    };
+    match &sim.first_failure {
+        None => println!("verdict           WALKS"),
+        Some(f) => println!(
+            "verdict           {}: {}",
+            sim.verdict.name().to_uppercase(),
+            failure_text(f)
+        ),
+    }
+    for f in sim
+        .failures
+        .iter()
+        .filter(|f| Some(**f) != sim.first_failure)
+    {
+        println!("also              {}", failure_text(f));
+    }
+    println!(
+        "  {:<14} {:>9} {:>9} {:>11}",
+        "joint", "peak_Nm", "stall_Nm", "at_limit_s"
+    );
+    for j in &sim.joints {
+        println!(
+            "  {:<14} {:>9.3} {:>9} {:>11.3}",
+            j.name,
+            j.peak_torque_nm,
+            j.limit_nm.map_or("-".to_string(), |l| format!("{l:.3}")),
+            j.time_at_limit_s
+        );
+    }
+    if let Some(dir) = out {
+        for (name, text) in &files {
+            println!("wrote {} ({} bytes)", dir.join(name).display(), text.len());
         }
     }
     Ok(())

@@ -48,6 +48,7 @@ pub struct Plan {
     pub export: Export,
     pub footprints: Vec<Footprint>,
     pub verify: Verify,
+    pub sim: Sim,
 }
 
 /// Geometry, masses and joint limits of the 10-DOF biped.
@@ -159,6 +160,78 @@ pub struct Verify {
     /// Fraction of each servo's stall torque that the walk may ask of it (ROBOTIS: stable
     /// motion at 1/5 of stall or less, [`crate::servo`]).
     pub torque_fraction: f64,
+}
+
+/// The physics replay of the joint table (`zmpwalk simulate`, [`crate::physics`]): the step,
+/// the floor, how the rows are played, and the thresholds of its verdict.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(default, deny_unknown_fields)]
+pub struct Sim {
+    /// Physics step, at most [`MAX_SIM_DT_S`], and `timing.export_period_s` an integer
+    /// multiple of it \[s\].
+    pub dt_s: f64,
+    /// Coulomb friction coefficient between the soles and the floor.
+    pub friction: f64,
+    /// How the rows become servo commands.
+    pub command: SimCommand,
+    /// Time the first row is held before the walk starts, the robot standing in its pose \[s\].
+    pub settle_s: f64,
+    /// `falls` when the pelvis drops this far below the plan's pelvis height \[m\].
+    pub max_pelvis_drop_m: f64,
+    /// `falls` when the pelvis tilts this far from upright \[rad\].
+    pub max_pelvis_tilt_rad: f64,
+    /// `rocks` when a sole the plan has on the ground tilts this far from flat \[rad\].
+    pub max_sole_tilt_rad: f64,
+    /// `slips` when a sole the plan has on the ground slides this far while it stands \[m\].
+    pub max_sole_slip_m: f64,
+    /// `slips` when the final pelvis lies this far (horizontally) from the plan's \[m\].
+    pub max_final_error_m: f64,
+}
+
+/// Largest physics step \[s\] (1 kHz: the servos' position loops run at about that rate).
+pub const MAX_SIM_DT_S: f64 = 0.001;
+/// Most physics steps a plan may ask for (settle and walk): about 4 minutes of computing at
+/// 25 µs a step, 2.8 hours of walk at 1 ms.
+pub const MAX_SIM_STEPS: usize = 10_000_000;
+
+/// How the physics replay plays the table's rows.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default, Serialize, Deserialize)]
+#[serde(rename_all = "snake_case")]
+pub enum SimCommand {
+    /// Row k is commanded for `export_period_s` (zero-order hold, as the firmware's
+    /// `gait_tick` plays it).
+    #[default]
+    Hold,
+    /// The command moves linearly from row k to row k + 1 over the period.
+    Linear,
+}
+
+impl SimCommand {
+    pub const ALL: [SimCommand; 2] = [SimCommand::Hold, SimCommand::Linear];
+
+    /// Name as in the plan JSON.
+    pub fn name(self) -> &'static str {
+        match self {
+            SimCommand::Hold => "hold",
+            SimCommand::Linear => "linear",
+        }
+    }
+}
+
+impl Default for Sim {
+    fn default() -> Self {
+        Sim {
+            dt_s: MAX_SIM_DT_S,
+            friction: 0.8,
+            command: SimCommand::Hold,
+            settle_s: 0.5,
+            max_pelvis_drop_m: 0.05,
+            max_pelvis_tilt_rad: 0.5,
+            max_sole_tilt_rad: 0.1,
+            max_sole_slip_m: 0.01,
+            max_final_error_m: 0.05,
+        }
+    }
 }
 
 /// The three COM generators.
@@ -458,6 +531,7 @@ impl Default for Plan {
             export: Export::default(),
             footprints: footsteps::generate(9, 0.05, 0.08, Direction::Forward),
             verify: Verify::default(),
+            sim: Sim::default(),
         }
     }
 }
@@ -752,6 +826,7 @@ impl Plan {
         self.validate_export()?;
         self.validate_footprints()?;
         self.validate_verify()?;
+        self.validate_sim()?;
         let samples = (self.duration_s() / self.timing.dt_s + SAMPLE_EPS).floor() + 1.0;
         if samples.is_nan() || samples > MAX_SAMPLES as f64 {
             return Err(InputError::TooManySamples {
@@ -908,6 +983,35 @@ impl Plan {
             });
         }
         Ok(())
+    }
+
+    /// The physics replay's step against the table's period and the walk's length; its
+    /// fields' ranges are the schema's.
+    fn validate_sim(&self) -> Result<(), InputError> {
+        let (period_s, dt_s) = (self.timing.export_period_s, self.sim.dt_s);
+        let ratio = period_s / dt_s;
+        if (ratio - ratio.round()).abs() > 1e-9 * ratio {
+            return Err(InputError::SimStep {
+                export_period_s: period_s,
+                dt_s,
+            });
+        }
+        let steps = ((self.sim.settle_s + self.duration_s()) / dt_s).ceil();
+        if steps > MAX_SIM_STEPS as f64 {
+            return Err(InputError::TooManySimSteps {
+                steps,
+                settle_s: self.sim.settle_s,
+                duration_s: self.duration_s(),
+                dt_s,
+                limit: MAX_SIM_STEPS,
+            });
+        }
+        Ok(())
+    }
+
+    /// Physics steps per exported row (call after [`Plan::validate`]).
+    pub fn sim_steps_per_row(&self) -> usize {
+        (self.timing.export_period_s / self.sim.dt_s).round() as usize
     }
 
     /// Step timing with the plan's defaults.

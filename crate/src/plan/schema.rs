@@ -12,7 +12,7 @@
 //! The struct definitions with serde's derives stay the one place for names and types; a test
 //! checks that [`FIELDS`] lists exactly the leaves of the default plan's JSON.
 
-use super::{MAX_CORRECTION_PASSES, MAX_LENGTH_M, MAX_MASS_KG, Plan};
+use super::{MAX_CORRECTION_PASSES, MAX_LENGTH_M, MAX_MASS_KG, MAX_SIM_DT_S, Plan};
 use crate::error::{FieldPath, InputError};
 use serde::Serialize;
 
@@ -137,11 +137,12 @@ pub enum Group {
     Servo,
     Verification,
     Export,
+    Simulation,
     JointLimits,
 }
 
 impl Group {
-    pub const ALL: [Group; 8] = [
+    pub const ALL: [Group; 9] = [
         Group::Geometry,
         Group::Masses,
         Group::Timing,
@@ -149,6 +150,7 @@ impl Group {
         Group::Servo,
         Group::Verification,
         Group::Export,
+        Group::Simulation,
         Group::JointLimits,
     ];
 
@@ -181,6 +183,11 @@ impl Group {
                 "export",
                 "Firmware export (gait.h)",
                 "q15: angle/π as Q15; qN: radians with N fraction bits; servo: the preset's units (per-joint zero and sign in the plan JSON).",
+            ),
+            Group::Simulation => (
+                "simulation",
+                "Physics replay",
+                "zmpwalk simulate: the joint table played on the servos in a rigid-body simulation (rapier3d); walks, or falls, rocks or slips by these thresholds.",
             ),
             Group::JointLimits => ("joint_limits", "Joint limits [rad]", ""),
         }
@@ -339,6 +346,10 @@ const ROBOT_SERVOS: &[&str] = &[
 ];
 /// Largest servo value a plan may give ([`crate::servo::MAX_SERVO_VALUE`]).
 const SERVO_VALUE: Range = at_most(POSITIVE, crate::servo::MAX_SERVO_VALUE);
+/// The names of `sim.command`, in [`super::SimCommand::ALL`] order (a test compares).
+const SIM_COMMANDS: &[&str] = &["hold", "linear"];
+/// An angle threshold: `(0, π]`.
+const ANGLE: Range = at_most(POSITIVE, std::f64::consts::PI);
 const EXPORT_FORMATS: &[&str] = &[
     "q15", "q0", "q1", "q2", "q3", "q4", "q5", "q6", "q7", "q8", "q9", "q10", "q11", "q12", "q13",
     "q14", "servo",
@@ -760,6 +771,95 @@ pub const FIELDS: &[Field] = &{
             "largest table gait.h may hold (131072: about what a dsPIC30F6014 has free)",
             |p| p.export.flash_budget_bytes as f64,
         )),
+        number(
+            "sim.dt_s",
+            Simulation,
+            "physics step",
+            "s",
+            at_most(POSITIVE, MAX_SIM_DT_S),
+            0.0001,
+            "physics step, at most 1 ms; timing.export_period_s an integer multiple of it",
+            |p| p.sim.dt_s,
+        ),
+        number(
+            "sim.friction",
+            Simulation,
+            "floor friction",
+            "",
+            at_most(NON_NEGATIVE, 10.0),
+            0.05,
+            "Coulomb friction coefficient between the soles and the floor",
+            |p| p.sim.friction,
+        ),
+        choice(
+            "sim.command",
+            Simulation,
+            "command",
+            Kind::Enum,
+            SIM_COMMANDS,
+            "hold: row k commanded for export_period_s (as the firmware plays it); linear: from row k to row k + 1",
+            |p| Value::Name(p.sim.command.name()),
+        ),
+        number(
+            "sim.settle_s",
+            Simulation,
+            "settle",
+            "s",
+            at_most(NON_NEGATIVE, 10.0),
+            0.1,
+            "the first row held before the walk, the robot standing in its pose",
+            |p| p.sim.settle_s,
+        ),
+        number(
+            "sim.max_pelvis_drop_m",
+            Simulation,
+            "fall: pelvis drop",
+            "m",
+            LENGTH,
+            0.005,
+            "falls when the pelvis drops this far below the plan's pelvis height",
+            |p| p.sim.max_pelvis_drop_m,
+        ),
+        number(
+            "sim.max_pelvis_tilt_rad",
+            Simulation,
+            "fall: pelvis tilt",
+            "rad",
+            ANGLE,
+            0.05,
+            "falls when the pelvis tilts this far from upright",
+            |p| p.sim.max_pelvis_tilt_rad,
+        ),
+        number(
+            "sim.max_sole_tilt_rad",
+            Simulation,
+            "rock: sole tilt",
+            "rad",
+            ANGLE,
+            0.01,
+            "rocks when a sole the plan has on the ground tilts this far from flat",
+            |p| p.sim.max_sole_tilt_rad,
+        ),
+        number(
+            "sim.max_sole_slip_m",
+            Simulation,
+            "slip: sole slide",
+            "m",
+            LENGTH,
+            0.001,
+            "slips when a sole the plan has on the ground slides this far while it stands",
+            |p| p.sim.max_sole_slip_m,
+        ),
+        number(
+            "sim.max_final_error_m",
+            Simulation,
+            "slip: final error",
+            "m",
+            LENGTH,
+            0.005,
+            "slips when the final pelvis lies this far (horizontally) from the plan's",
+            |p| p.sim.max_final_error_m,
+        ),
         hr0,
         hr1,
         hp0,
@@ -1023,6 +1123,12 @@ mod tests {
             names(ROBOT_SERVOS),
             crate::servo::Preset::ALL
                 .map(crate::servo::Preset::name)
+                .to_vec()
+        );
+        assert_eq!(
+            names(SIM_COMMANDS),
+            crate::plan::SimCommand::ALL
+                .map(crate::plan::SimCommand::name)
                 .to_vec()
         );
         for f in EXPORT_FORMATS {

@@ -1,0 +1,625 @@
+//! The physics replay: the joint table played on the robot's servos in a rigid-body simulation
+//! (rapier3d), and whether the robot walks.
+//!
+//! **Packaging.** rapier3d is an optional dependency behind the `zmpwalk` package's feature
+//! `physics`, which `cli` turns on: the CLI binary lives in this package and needs the replay,
+//! and a physics crate depending on `zmpwalk` would form a cycle with it. The page's planner
+//! module (feature `web`) leaves it out; the page's physics module is its own thin package that
+//! turns it on. rapier3d's default features (`dim3`, `f32`, `std`) are the ones it needs (none
+//! to turn off); `enhanced-determinism` makes its arithmetic the same on every target.
+//!
+//! **Robot** ([`crate::body`]). The pelvis is a free-floating rigid body and the root of a
+//! reduced-coordinate multibody (rapier's `MultibodyJointSet`, Featherstone's articulated
+//! bodies): per leg five revolute joints with the plan's limits, each link with the mass and
+//! inertia `body` gives it. The soles are boxes on the foot links, the only colliders: contacts
+//! between the links are off (they are not modelled as shapes), and so is every joint's
+//! contact between the two bodies it joins; the two soles may touch each other (a swing foot
+//! that knocks the stance foot is a real failure). The floor is a fixed half-space `z ≤ 0`;
+//! floor and soles both have the Coulomb friction `sim.friction` (their average is what rapier
+//! applies) and no restitution.
+//!
+//! **Servos** (the law both simulators implement, `SIM_CONTRACT.md`). Each joint has a position
+//! motor (`MotorModel::ForceBased`, so its gains are in N·m/rad and N·m·s/rad) with the numbers
+//! of [`crate::body::Joint::position_servo`]:
+//!
+//! ```text
+//! τ = kp·(q_cmd − q) − kv·q̇,   |τ| ≤ τs          (kp, kv, stall torque τs; no limit for ideal)
+//! |Δq_cmd| ≤ ω₀·(1 − |τ|/τs)·dt                   the command slewed by the torque–speed line
+//! ```
+//!
+//! rapier solves the motor implicitly: the impulse it applies over a step is
+//! `dt·(kp·(q_cmd − q⁺) − kv·q̇⁺)`, clamped to `±τs·dt`, with `q⁺ = q + dt·q̇⁺` and `q̇⁺` the
+//! state at the end of the step (its soft-constraint coefficients `erp = kp/(dt·kp + kv)` and
+//! `cfm = 1/(dt²·kp + dt·kv)`). rapier does not report the impulses of a multibody's internal
+//! constraints, so the torque reported ([`Sample::torque_nm`], the loads) is this law
+//! evaluated on the state after each step and clamped: the torque applied, as far as the
+//! solver converges (a test checks it against the ground force). `q_cmd` moves towards the
+//! table's value by at most the torque–speed line's step at the previous step's torque.
+//!
+//! The rotor inertia J is rapier's per-degree-of-freedom armature (it adds J to the joint's
+//! diagonal of the mass matrix, as MuJoCo's `armature` does): on the default XM430-W350,
+//! 3.7·10⁻³ kg·m², about 30 times the foot's own inertia about the ankle. Backlash
+//! (`robot.servo.backlash_rad`) is not modelled: neither rapier's joints nor MuJoCo's have gear
+//! play. rapier's default joint damping (0.1 N·m·s/rad on every angular degree of freedom of a
+//! multibody, the free pelvis's included) is set to zero: the servo's damper is the only one.
+//!
+//! **Commands.** The robot starts in row 0's pose (pelvis at the row's pelvis position,
+//! upright, soles flat on the floor), holds row 0 for `sim.settle_s`, then plays the rows:
+//! `sim.command` `hold` commands row k from `t_k` to `t_k + export_period_s` (zero-order hold,
+//! the firmware's `gait_tick`), `linear` moves from row k to row k + 1 over that period. The
+//! table already ends with the plan's `timing.end_s` of standing (the plan's duration includes
+//! it), so the replay ends at the last row's time with no further hold. The physics step is
+//! `sim.dt_s` (≤ 1 ms, `export_period_s` a multiple of it).
+//!
+//! **Result.** One [`Sample`] per row at the row's time: pelvis and sole poses, each sole's
+//! contact ([`Contact`]: `flat` when three or more of its contact points carry load, `tilted`
+//! on an edge or a corner, `off`), its centre of pressure (the contact points weighted by the
+//! solver's normal impulses) and normal force, and each joint's measured angle, tracking error
+//! (the row's angle minus the measured one) and motor torque. Per joint, the peak torque and
+//! the time at the torque limit over the walk (the settle excluded).
+//!
+//! **Verdict** ([`Verdict`], thresholds in the plan's `sim` section), checked at every row:
+//!
+//! - `falls`: the pelvis drops more than `max_pelvis_drop_m` below the plan's pelvis height,
+//!   or tilts more than `max_pelvis_tilt_rad` from upright. The replay stops there: the robot
+//!   has no colliders but its soles, and what follows is no longer the table's walk.
+//! - `rocks`: a sole that the plan has on the ground tilts more than `max_sole_tilt_rad`.
+//! - `slips`: such a sole slides more than `max_sole_slip_m` from where it stood when it first
+//!   carried load in that stance, or the final pelvis lies more than `max_final_error_m`
+//!   (horizontally) from the plan's.
+//! - `walks` otherwise.
+//!
+//! The verdict is the most severe kind that occurred (falls, then rocks, then slips);
+//! [`Simulation::first_failure`] is the first failure of that kind and
+//! [`Simulation::failures`] the first of each kind. A fall is a result, not an error.
+//!
+//! **Determinism.** The replay is pure (no I/O, no clocks) and rapier runs with
+//! `enhanced-determinism`: the same plan gives the same bytes of `sim.csv` natively and in
+//! wasm32 (a test pins the digest of the default walk's).
+//!
+//! Sources: rapier's user guide (multibody joints, joint motors) and its source for the motor
+//! and armature formulas above; R. Featherstone, *Rigid Body Dynamics Algorithms* (2008), for
+//! reduced coordinates; the MuJoCo documentation's `position` actuator and `armature`.
+
+mod model;
+mod report;
+
+use crate::body;
+use crate::footsteps::Side;
+use crate::kinematics::ALL_JOINT_NAMES;
+use crate::plan::SimCommand;
+use crate::table::{FIRST_JOINT, JointTable};
+use crate::walk::Walk;
+use model::Model;
+use serde::Serialize;
+
+pub use report::{SIM_FORMAT, sim_csv, sim_json};
+
+/// Column of the pelvis's x in a table row (`pelvis_x_m`, then y and z).
+const PELVIS_X: usize = 11;
+
+/// A sole's contact with the floor.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize)]
+#[serde(rename_all = "snake_case")]
+pub enum Contact {
+    /// Three or more contact points carry load: the sole stands on its face.
+    Flat,
+    /// One or two points carry load: the sole stands on an edge or a corner.
+    Tilted,
+    /// No contact point carries load.
+    Off,
+}
+
+impl Contact {
+    /// Name as in `sim.csv`.
+    pub fn name(self) -> &'static str {
+        match self {
+            Contact::Flat => "flat",
+            Contact::Tilted => "tilted",
+            Contact::Off => "off",
+        }
+    }
+}
+
+/// One sole at one sample.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize)]
+pub struct Sole {
+    /// Centre of the sole's bottom face \[m\].
+    pub center_m: [f64; 3],
+    /// Roll, pitch, yaw (`R = Rz(yaw)·Ry(pitch)·Rx(roll)`) \[rad\].
+    pub rpy_rad: [f64; 3],
+    pub contact: Contact,
+    /// Centre of pressure on the floor `[x, y]` \[m\]; `None` when off the floor.
+    pub cop_m: Option<[f64; 2]>,
+    /// Normal force of the floor \[N\].
+    pub normal_force_n: f64,
+}
+
+/// The simulated robot at one row's time.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct Sample {
+    pub t_s: f64,
+    pub pelvis_m: [f64; 3],
+    /// Roll, pitch, yaw of the pelvis \[rad\].
+    pub pelvis_rpy_rad: [f64; 3],
+    /// `[right, left]`.
+    pub soles: [Sole; 2],
+    /// Measured joint angles, [`ALL_JOINT_NAMES`] order \[rad\].
+    pub angle_rad: [f64; 10],
+    /// The row's angle minus the measured one \[rad\].
+    pub error_rad: [f64; 10],
+    /// Motor torques \[N·m\].
+    pub torque_nm: [f64; 10],
+}
+
+/// The physics verdict.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize)]
+#[serde(rename_all = "snake_case")]
+pub enum Verdict {
+    Walks,
+    Falls,
+    Rocks,
+    Slips,
+}
+
+impl Verdict {
+    /// Name as in `sim.json`.
+    pub fn name(self) -> &'static str {
+        match self {
+            Verdict::Walks => "walks",
+            Verdict::Falls => "falls",
+            Verdict::Rocks => "rocks",
+            Verdict::Slips => "slips",
+        }
+    }
+}
+
+/// What failed, each with the plan field of its threshold.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize)]
+#[serde(rename_all = "snake_case")]
+pub enum Cause {
+    /// `sim.max_pelvis_drop_m`.
+    PelvisDrop,
+    /// `sim.max_pelvis_tilt_rad`.
+    PelvisTilt,
+    /// `sim.max_sole_tilt_rad`.
+    SoleTilt,
+    /// `sim.max_sole_slip_m`.
+    SoleSlip,
+    /// `sim.max_final_error_m`.
+    FinalError,
+}
+
+impl Cause {
+    /// The verdict this failure gives.
+    pub fn verdict(self) -> Verdict {
+        match self {
+            Cause::PelvisDrop | Cause::PelvisTilt => Verdict::Falls,
+            Cause::SoleTilt => Verdict::Rocks,
+            Cause::SoleSlip | Cause::FinalError => Verdict::Slips,
+        }
+    }
+
+    /// The plan field of its threshold.
+    pub fn threshold_field(self) -> &'static str {
+        match self {
+            Cause::PelvisDrop => "sim.max_pelvis_drop_m",
+            Cause::PelvisTilt => "sim.max_pelvis_tilt_rad",
+            Cause::SoleTilt => "sim.max_sole_tilt_rad",
+            Cause::SoleSlip => "sim.max_sole_slip_m",
+            Cause::FinalError => "sim.max_final_error_m",
+        }
+    }
+
+    /// In words, for the CLI's summary.
+    pub fn description(self) -> &'static str {
+        match self {
+            Cause::PelvisDrop => "the pelvis dropped below the plan's height",
+            Cause::PelvisTilt => "the pelvis tilted",
+            Cause::SoleTilt => "a standing sole tilted",
+            Cause::SoleSlip => "a standing sole slid",
+            Cause::FinalError => "the final pelvis is away from the plan's",
+        }
+    }
+}
+
+/// A failure: when, why, the value against its threshold, and which sole.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize)]
+pub struct Failure {
+    pub t_s: f64,
+    pub cause: Cause,
+    /// The measured quantity (m or rad, as its threshold).
+    pub value: f64,
+    pub limit: f64,
+    /// `right` or `left` for a sole's failure.
+    pub sole: Option<&'static str>,
+}
+
+/// One joint's load over the walk.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize)]
+pub struct JointLoad {
+    pub name: &'static str,
+    /// Largest |τ| \[N·m\].
+    pub peak_torque_nm: f64,
+    /// Time the servo spent at its stall torque \[s\] (0 for `ideal`).
+    pub time_at_limit_s: f64,
+    /// The stall torque; `None` for `ideal` \[N·m\].
+    pub limit_nm: Option<f64>,
+}
+
+/// The replay of a walk.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Simulation {
+    /// One per row up to the end, or up to the fall.
+    pub samples: Vec<Sample>,
+    pub verdict: Verdict,
+    /// The first failure of the verdict's kind.
+    pub first_failure: Option<Failure>,
+    /// The first failure of each kind that occurred, in time order.
+    pub failures: Vec<Failure>,
+    /// The last sample's pelvis and the plan's at that time \[m\].
+    pub final_pelvis_m: [f64; 3],
+    pub planned_pelvis_m: [f64; 3],
+    pub joints: [JointLoad; 10],
+    /// Physics steps taken (settle and walk).
+    pub steps: usize,
+}
+
+/// Replays `table` (the joint table of `walk`) on the robot of `walk.plan`.
+pub fn simulate(walk: &Walk, table: &JointTable) -> Simulation {
+    simulate_with_progress(walk, table, &mut |_| {})
+}
+
+/// [`simulate`], calling `progress` with the fraction of the rows done after each row.
+pub fn simulate_with_progress(
+    walk: &Walk,
+    table: &JointTable,
+    progress: &mut dyn FnMut(f64),
+) -> Simulation {
+    let plan = &walk.plan;
+    let sim = &plan.sim;
+    let robot = body::Robot::new(plan);
+    let rows: Vec<&[f64]> = table.rows().collect();
+    let angles = |row: &[f64]| -> [f64; 10] { std::array::from_fn(|j| row[FIRST_JOINT + j]) };
+    let pelvis =
+        |row: &[f64]| -> [f64; 3] { [row[PELVIS_X], row[PELVIS_X + 1], row[PELVIS_X + 2]] };
+    let mut model = Model::new(
+        &robot,
+        pelvis(rows[0]),
+        &angles(rows[0]),
+        sim.friction,
+        sim.dt_s,
+    );
+    let servos: [body::PositionServo; 10] =
+        std::array::from_fn(|j| robot.joints[j].position_servo());
+    let dt = sim.dt_s;
+    let mut servo = Servo {
+        q_cmd: angles(rows[0]),
+        torque: [0.0; 10],
+        servos,
+        dt,
+    };
+    let mut steps = 0;
+    let settle_steps = (sim.settle_s / dt).round() as usize;
+    for _ in 0..settle_steps {
+        servo.step(&mut model, &angles(rows[0]), None);
+        steps += 1;
+    }
+
+    let mut judge = Judge::new(walk);
+    let mut loads = [(0.0f64, 0usize); 10];
+    let per_row = plan.sim_steps_per_row();
+    let mut samples = Vec::with_capacity(rows.len());
+    for (k, row) in rows.iter().enumerate() {
+        if k > 0 {
+            let (from, to) = (angles(rows[k - 1]), angles(row));
+            for s in 0..per_row {
+                let target = match sim.command {
+                    SimCommand::Hold => from,
+                    SimCommand::Linear => {
+                        let f = s as f64 / per_row as f64;
+                        std::array::from_fn(|j| from[j] + (to[j] - from[j]) * f)
+                    }
+                };
+                servo.step(&mut model, &target, Some(&mut loads));
+                steps += 1;
+            }
+        }
+        let sample = sample(&model, row, &servo.torque);
+        let fell = judge.sample(k, &sample, pelvis(row));
+        samples.push(sample);
+        progress((k + 1) as f64 / rows.len() as f64);
+        if fell {
+            break;
+        }
+    }
+
+    let last = samples.len() - 1;
+    let final_pelvis_m = samples[last].pelvis_m;
+    let planned_pelvis_m = pelvis(rows[last]);
+    if judge.failure(Verdict::Falls).is_none() {
+        let error = (final_pelvis_m[0] - planned_pelvis_m[0])
+            .hypot(final_pelvis_m[1] - planned_pelvis_m[1]);
+        judge.check(
+            samples[last].t_s,
+            Cause::FinalError,
+            error,
+            sim.max_final_error_m,
+            None,
+        );
+    }
+    let joints = std::array::from_fn(|j| JointLoad {
+        name: ALL_JOINT_NAMES[j],
+        peak_torque_nm: loads[j].0,
+        time_at_limit_s: loads[j].1 as f64 * dt,
+        limit_nm: servos[j].max_torque_nm,
+    });
+    let verdict = [Verdict::Falls, Verdict::Rocks, Verdict::Slips]
+        .into_iter()
+        .find(|&v| judge.failure(v).is_some())
+        .unwrap_or(Verdict::Walks);
+    let first_failure = judge.failure(verdict);
+    let mut failures = judge.failures;
+    failures.sort_by(|a, b| a.t_s.total_cmp(&b.t_s));
+    Simulation {
+        samples,
+        verdict,
+        first_failure,
+        failures,
+        final_pelvis_m,
+        planned_pelvis_m,
+        joints,
+        steps,
+    }
+}
+
+/// The servos' commanded angles and last torques, and one physics step under their law.
+struct Servo {
+    q_cmd: [f64; 10],
+    /// The torque each motor applied in the last step \[N·m\].
+    torque: [f64; 10],
+    servos: [body::PositionServo; 10],
+    dt: f64,
+}
+
+impl Servo {
+    /// Slews each command towards `target` (the torque–speed line at the last torque),
+    /// steps the model, and takes the torque each motor applied; with `loads`, adds the step
+    /// to each joint's `(peak |τ|, steps at the limit)`.
+    fn step(
+        &mut self,
+        model: &mut Model,
+        target: &[f64; 10],
+        loads: Option<&mut [(f64, usize); 10]>,
+    ) {
+        for j in 0..10 {
+            let s = &self.servos[j];
+            let wanted = target[j] - self.q_cmd[j];
+            self.q_cmd[j] += match (s.no_load_speed_rad_s, s.max_torque_nm) {
+                (Some(w0), Some(stall)) => {
+                    let max = w0 * (1.0 - self.torque[j].abs() / stall).max(0.0) * self.dt;
+                    wanted.clamp(-max, max)
+                }
+                (Some(w0), None) => wanted.clamp(-w0 * self.dt, w0 * self.dt),
+                (None, _) => wanted,
+            };
+        }
+        model.command(&self.q_cmd);
+        model.step();
+        let (q, qd) = model.joints();
+        let mut at_limit = [false; 10];
+        for j in 0..10 {
+            let s = &self.servos[j];
+            let law =
+                s.stiffness_nm_per_rad * (self.q_cmd[j] - q[j]) - s.damping_nm_s_per_rad * qd[j];
+            self.torque[j] = match s.max_torque_nm {
+                Some(stall) => {
+                    at_limit[j] = law.abs() >= stall;
+                    law.clamp(-stall, stall)
+                }
+                None => law,
+            };
+        }
+        if let Some(loads) = loads {
+            for j in 0..10 {
+                loads[j].0 = loads[j].0.max(self.torque[j].abs());
+                loads[j].1 += usize::from(at_limit[j]);
+            }
+        }
+    }
+}
+
+/// The sample of `model` at `row`'s time, with the motors' last torques.
+fn sample(model: &Model, row: &[f64], torque_nm: &[f64; 10]) -> Sample {
+    let (pelvis_m, rotation) = model.pelvis();
+    let soles = model.soles().map(|s| Sole {
+        center_m: s.center_m,
+        rpy_rad: s.rpy_rad,
+        contact: match s.loaded_points {
+            0 => Contact::Off,
+            1 | 2 => Contact::Tilted,
+            _ => Contact::Flat,
+        },
+        cop_m: s.cop_m,
+        normal_force_n: s.normal_force_n,
+    });
+    let (angle_rad, _) = model.joints();
+    Sample {
+        t_s: row[0],
+        pelvis_m,
+        pelvis_rpy_rad: model::rpy(rotation),
+        soles,
+        angle_rad,
+        error_rad: std::array::from_fn(|j| row[FIRST_JOINT + j] - angle_rad[j]),
+        torque_nm: *torque_nm,
+    }
+}
+
+/// The angle of a body's z axis from the vertical, from its roll, pitch, yaw \[rad\]: the
+/// z axis of `Rz(yaw)·Ry(pitch)·Rx(roll)` has the vertical component `cos roll · cos pitch`.
+pub fn tilt_rad([roll, pitch, _]: [f64; 3]) -> f64 {
+    libm::acos((libm::cos(roll) * libm::cos(pitch)).clamp(-1.0, 1.0))
+}
+
+/// The verdict's bookkeeping: the first failure of each kind, and where each standing sole
+/// first carried load in its current stance.
+struct Judge<'a> {
+    walk: &'a Walk,
+    /// Each sole's position `[x, y]` when it first carried load in its current stance.
+    anchor_m: [Option<[f64; 2]>; 2],
+    failures: Vec<Failure>,
+}
+
+impl<'a> Judge<'a> {
+    fn new(walk: &'a Walk) -> Judge<'a> {
+        Judge {
+            walk,
+            anchor_m: [None; 2],
+            failures: Vec::new(),
+        }
+    }
+
+    fn failure(&self, verdict: Verdict) -> Option<Failure> {
+        self.failures
+            .iter()
+            .find(|f| f.cause.verdict() == verdict)
+            .copied()
+    }
+
+    /// Records a failure of `cause` when `value` exceeds `limit` and none of its kind is
+    /// recorded yet; true when it exceeds.
+    fn check(
+        &mut self,
+        t_s: f64,
+        cause: Cause,
+        value: f64,
+        limit: f64,
+        sole: Option<&'static str>,
+    ) -> bool {
+        let failed = value > limit;
+        if failed && self.failure(cause.verdict()).is_none() {
+            self.failures.push(Failure {
+                t_s,
+                cause,
+                value,
+                limit,
+                sole,
+            });
+        }
+        failed
+    }
+
+    /// Which soles the plan has on the ground at row `k`, `[right, left]`.
+    fn standing(&self, k: usize) -> [bool; 2] {
+        let w = self.walk;
+        let phase = w.phase[k * w.plan.export_stride()];
+        let (a, b) = w.timeline.phases[phase].support.contacts();
+        let mut on = [false; 2];
+        for f in std::iter::once(a).chain(b) {
+            let side = usize::from(w.plan.footprints[f].side == Side::Left);
+            on[side] = true;
+        }
+        on
+    }
+
+    /// Checks row `k`'s sample against the thresholds; true when the robot fell.
+    fn sample(&mut self, k: usize, s: &Sample, planned_pelvis_m: [f64; 3]) -> bool {
+        let sim = &self.walk.plan.sim;
+        let t = s.t_s;
+        let drop_m = planned_pelvis_m[2] - s.pelvis_m[2];
+        let fell = self.check(t, Cause::PelvisDrop, drop_m, sim.max_pelvis_drop_m, None)
+            | self.check(
+                t,
+                Cause::PelvisTilt,
+                tilt_rad(s.pelvis_rpy_rad),
+                sim.max_pelvis_tilt_rad,
+                None,
+            );
+        let standing = self.standing(k);
+        for (side, sole) in s.soles.iter().enumerate() {
+            let name = if side == 0 { "right" } else { "left" };
+            if !standing[side] {
+                self.anchor_m[side] = None;
+                continue;
+            }
+            let tilt = tilt_rad(sole.rpy_rad);
+            self.check(t, Cause::SoleTilt, tilt, sim.max_sole_tilt_rad, Some(name));
+            let xy = [sole.center_m[0], sole.center_m[1]];
+            if sole.contact == Contact::Off {
+                continue;
+            }
+            let anchor = *self.anchor_m[side].get_or_insert(xy);
+            let slid_m = (xy[0] - anchor[0]).hypot(xy[1] - anchor[1]);
+            self.check(t, Cause::SoleSlip, slid_m, sim.max_sole_slip_m, Some(name));
+        }
+        fell
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::Plan;
+    use crate::table::COLUMNS;
+
+    #[test]
+    fn the_pelvis_columns_are_the_tables() {
+        assert_eq!(
+            &COLUMNS[PELVIS_X..PELVIS_X + 3],
+            &["pelvis_x_m", "pelvis_y_m", "pelvis_z_m"]
+        );
+    }
+
+    #[test]
+    fn dropped_above_the_floor_the_robot_falls_with_g_and_keeps_its_pose() {
+        // Soles 5 cm above the floor: 0.1 s of free fall moves them 4.9 cm, no contact. Each
+        // step is semi-implicit Euler (v += g·dt, then z += v·dt): after n steps the pelvis has
+        // dropped g·dt²·n(n+1)/2 (f32: within 0.1 %), and gravity, acting on every link alike,
+        // bends no joint (within 10 µrad).
+        let plan = Plan::default();
+        let robot = body::Robot::new(&plan);
+        let angles = [0.0, -0.3, 0.6, -0.3, 0.0, 0.0, -0.3, 0.6, -0.3, 0.0];
+        let dt = plan.sim.dt_s;
+        let start_m = [0.0, 0.0, 0.3];
+        let mut model = Model::new(&robot, start_m, &angles, plan.sim.friction, dt);
+        let n = 100;
+        for _ in 0..n {
+            model.command(&angles);
+            model.step();
+        }
+        let (pelvis_m, _) = model.pelvis();
+        let drop_m = start_m[2] - pelvis_m[2];
+        let expected_m = 9.81 * dt * dt * (n * (n + 1)) as f64 / 2.0;
+        assert!(
+            (drop_m - expected_m).abs() < 1e-3 * expected_m,
+            "{drop_m} vs {expected_m}"
+        );
+        assert!(
+            pelvis_m[0].abs() < 1e-6 && pelvis_m[1].abs() < 1e-6,
+            "{pelvis_m:?}"
+        );
+        let (q, _) = model.joints();
+        for (a, b) in q.iter().zip(angles) {
+            assert!((a - b).abs() < 1e-5, "{q:?}");
+        }
+        for s in model.soles() {
+            assert_eq!(s.loaded_points, 0);
+            assert!(s.center_m[2] > 0.0, "{s:?}");
+        }
+    }
+
+    #[test]
+    fn roll_pitch_yaw_and_tilt_read_a_rotation() {
+        use rapier3d::prelude::Rotation;
+        let (roll, pitch, yaw) = (0.1f32, -0.2f32, 0.3f32);
+        let q = Rotation::from_euler(rapier3d::glamx::EulerRot::ZYX, yaw, pitch, roll);
+        let rpy = model::rpy(q);
+        for (a, b) in rpy.iter().zip([roll, pitch, yaw]) {
+            assert!((a - f64::from(b)).abs() < 1e-6, "{rpy:?}");
+        }
+        // The z axis's angle from the vertical: acos of its z component.
+        let z = q * rapier3d::prelude::Vector::Z;
+        let tilt = f64::from(z.z).acos();
+        assert!((tilt_rad(rpy) - tilt).abs() < 1e-5, "{tilt}");
+    }
+}

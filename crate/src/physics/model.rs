@@ -1,0 +1,318 @@
+//! The robot of [`crate::body`] as a rapier3d multibody on a floor: building it, commanding its
+//! servos, stepping it and reading its state. Everything rapier-specific is here; the module
+//! above ([`super`]) plays the table and judges the result.
+
+use crate::body::{self, Inertial, PositionServo};
+use rapier3d::prelude::*;
+
+/// Rapier's length unit \[m\]: the size of the robot's parts (a 9 cm sole, 10 cm leg
+/// segments), so that its contact tolerances scale to them (allowed penetration
+/// `0.005·length_unit` = 0.5 mm, contact prediction `0.02·length_unit` = 2 mm). At rapier's
+/// default of 1 m a sole would sink 5 mm into the floor.
+const LENGTH_UNIT_M: f32 = 0.1;
+
+/// rapier's solver iterations, each a substep of `dt / SOLVER_ITERATIONS` that rebuilds the
+/// multibody's mass matrix and its LU factors (most of a step's time). One: the step is already
+/// 1 ms or less, and the motors' implicit law ([`super`]) then holds over the whole step. Measured
+/// on the default walk (README, Performance): rapier's default 4 took about three times as long,
+/// and moved the final pelvis by 2 mm.
+const SOLVER_ITERATIONS: usize = 1;
+
+/// Standard gravity \[m/s²\] (the planner's `g`, [`crate::com`]).
+const GRAVITY_M_S2: f32 = 9.81;
+
+/// One sole's state after a step.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub(super) struct SoleState {
+    /// Centre of the sole's bottom face \[m\].
+    pub center_m: [f64; 3],
+    /// Roll, pitch, yaw \[rad\] ([`rpy`]).
+    pub rpy_rad: [f64; 3],
+    /// Normal force of the floor on the sole \[N\] (0 when off the ground).
+    pub normal_force_n: f64,
+    /// Contact points that carry load.
+    pub loaded_points: usize,
+    /// Centre of pressure on the floor `[x, y]` \[m\]: the contact points weighted by their normal
+    /// impulses; `None` off the ground.
+    pub cop_m: Option<[f64; 2]>,
+}
+
+/// The robot on its floor, in rapier.
+pub(super) struct Model {
+    world: PhysicsWorld,
+    pelvis: RigidBodyHandle,
+    /// The foot links, `[right, left]`.
+    feet: [RigidBodyHandle; 2],
+    soles: [ColliderHandle; 2],
+    floor: ColliderHandle,
+    multibody: MultibodyIndex,
+    /// Each joint's link in the multibody, in [`crate::kinematics::ALL_JOINT_NAMES`] order.
+    links: [usize; 10],
+    servos: [PositionServo; 10],
+    /// Centre of the sole's bottom face in the foot link's frame \[m\].
+    sole_bottom_m: Vector,
+}
+
+fn vector(v: [f64; 3]) -> Vector {
+    Vector::new(v[0] as f32, v[1] as f32, v[2] as f32)
+}
+
+fn to_f64(v: Vector) -> [f64; 3] {
+    [f64::from(v.x), f64::from(v.y), f64::from(v.z)]
+}
+
+fn mass_properties(i: &Inertial) -> MassProperties {
+    MassProperties::new(vector(i.com_m), i.mass_kg as f32, vector(i.inertia_kg_m2))
+}
+
+/// A link body: dynamic, never asleep (a standing robot is still being driven), mass and
+/// inertia from [`body`] only (its colliders have no density).
+fn link_body(inertial: &Inertial) -> RigidBodyBuilder {
+    RigidBodyBuilder::dynamic()
+        .can_sleep(false)
+        .additional_mass_properties(mass_properties(inertial))
+}
+
+/// Roll, pitch, yaw of a rotation \[rad\]: `R = Rz(yaw)·Ry(pitch)·Rx(roll)` (REP-103's fixed
+/// axes x, y, z), computed in f64 with libm so that every target gives the same digits.
+pub(super) fn rpy(q: Rotation) -> [f64; 3] {
+    let [x, y, z, w] = [q.x, q.y, q.z, q.w].map(f64::from);
+    let roll = libm::atan2(2.0 * (w * x + y * z), 1.0 - 2.0 * (x * x + y * y));
+    let pitch = libm::asin((2.0 * (w * y - z * x)).clamp(-1.0, 1.0));
+    let yaw = libm::atan2(2.0 * (w * z + x * y), 1.0 - 2.0 * (y * y + z * z));
+    [roll, pitch, yaw]
+}
+
+impl Model {
+    /// The robot with its pelvis at `pelvis_m` (upright), its joints at `angles_rad`, servos
+    /// commanded to those angles, on a floor at z = 0 with Coulomb friction `friction`.
+    pub fn new(
+        robot: &body::Robot,
+        pelvis_m: [f64; 3],
+        angles_rad: &[f64; 10],
+        friction: f64,
+        dt_s: f64,
+    ) -> Model {
+        let mut world = PhysicsWorld::new();
+        world.gravity = Vector::new(0.0, 0.0, -GRAVITY_M_S2);
+        let p = &mut world.integration_parameters;
+        p.dt = dt_s as f32;
+        p.length_unit = LENGTH_UNIT_M;
+        p.num_solver_iterations = SOLVER_ITERATIONS;
+
+        let friction = friction as f32;
+        let floor_body = world.bodies.insert(RigidBodyBuilder::fixed());
+        let floor = world.colliders.insert_with_parent(
+            ColliderBuilder::new(SharedShape::halfspace(Vector::Z))
+                .friction(friction)
+                .restitution(0.0),
+            floor_body,
+            &mut world.bodies,
+        );
+
+        let pelvis = world
+            .bodies
+            .insert(link_body(&robot.pelvis).translation(vector(pelvis_m)));
+        let mut handles = vec![pelvis];
+        let mut joint_handles = Vec::with_capacity(robot.joints.len());
+        for (j, joint) in robot.joints.iter().enumerate() {
+            // Each leg's chain starts at the pelvis; within a leg, the previous joint's link.
+            let parent = if joint.parent == body::PELVIS {
+                pelvis
+            } else {
+                handles[j]
+            };
+            let link = world
+                .bodies
+                .insert(link_body(&joint.inertial).translation(vector(pelvis_m)));
+            let servo = joint.position_servo();
+            let revolute = RevoluteJointBuilder::new(vector(joint.axis))
+                .local_anchor1(vector(joint.origin_m))
+                .local_anchor2(Vector::ZERO)
+                .limits([joint.limit_rad[0] as f32, joint.limit_rad[1] as f32])
+                .motor_model(MotorModel::ForceBased)
+                .motor_position(
+                    angles_rad[j] as f32,
+                    servo.stiffness_nm_per_rad as f32,
+                    servo.damping_nm_s_per_rad as f32,
+                )
+                .motor_max_force(servo.max_torque_nm.map_or(f32::MAX, |t| t as f32))
+                .contacts_enabled(false);
+            let handle = world
+                .multibody_joints
+                .insert(parent, link, revolute, true)
+                .unwrap_or_else(|| unreachable!("a tree of new bodies is a valid multibody"));
+            handles.push(link);
+            joint_handles.push(handle);
+        }
+        let foot = |side: usize| handles[5 * side + 5];
+        let feet = [foot(0), foot(1)];
+        let [hx, hy, hz] = robot.sole_half_extents_m;
+        let soles = feet.map(|f| {
+            world.colliders.insert_with_parent(
+                ColliderBuilder::cuboid(hx as f32, hy as f32, hz as f32)
+                    .translation(vector(robot.sole_center_m))
+                    .density(0.0)
+                    .friction(friction)
+                    .restitution(0.0),
+                f,
+                &mut world.bodies,
+            )
+        });
+
+        let multibody = world
+            .multibody_joints
+            .rigid_body_link(pelvis)
+            .map(|l| l.multibody)
+            .unwrap_or_else(|| unreachable!("the pelvis is the multibody's root"));
+        let mut links = [0; 10];
+        for (l, h) in links.iter_mut().zip(&joint_handles) {
+            *l = world.multibody_joints.get(*h).map_or(0, |(_, id)| id);
+        }
+        let servos: [PositionServo; 10] = std::array::from_fn(|j| robot.joints[j].position_servo());
+        let mut model = Model {
+            world,
+            pelvis,
+            feet,
+            soles,
+            floor,
+            multibody,
+            links,
+            servos,
+            sole_bottom_m: vector(robot.sole_center_m) - Vector::new(0.0, 0.0, hz as f32),
+        };
+        model.pose(angles_rad);
+        model
+    }
+
+    fn multibody_mut(&mut self) -> &mut Multibody {
+        self.world
+            .multibody_joints
+            .get_multibody_mut(self.multibody)
+            .unwrap_or_else(|| unreachable!("the robot's multibody is never removed"))
+    }
+
+    fn multibody(&self) -> &Multibody {
+        self.world
+            .multibody_joints
+            .get_multibody(self.multibody)
+            .unwrap_or_else(|| unreachable!("the robot's multibody is never removed"))
+    }
+
+    /// Puts the joints at `angles_rad` (from zero), with the servo's model around them: no
+    /// damping of rapier's own (its default 0.1 N·m·s/rad on every angular degree of freedom,
+    /// the free pelvis's included, would be a second damper beside the servo's and a drag on
+    /// the whole robot), and each servo's rotor inertia as the armature of its joint.
+    fn pose(&mut self, angles_rad: &[f64; 10]) {
+        let links = self.links;
+        let servos = self.servos;
+        let mb = self.multibody_mut();
+        let ndofs = mb.ndofs();
+        let mut displacement = vec![0.0f32; ndofs];
+        mb.damping_mut().fill(0.0);
+        for (j, &l) in links.iter().enumerate() {
+            let dof = mb.link(l).map_or(0, |link| link.assembly_id());
+            displacement[dof] = angles_rad[j] as f32;
+            mb.armature_mut()[dof] = servos[j].armature_kg_m2 as f32;
+        }
+        mb.apply_displacements(&displacement);
+        let bodies = &mut self.world.bodies;
+        let mb = self
+            .world
+            .multibody_joints
+            .get_multibody_mut(self.multibody)
+            .unwrap_or_else(|| unreachable!("the robot's multibody is never removed"));
+        mb.forward_kinematics(bodies, true);
+        mb.update_rigid_bodies(bodies, false);
+    }
+
+    /// Sets every servo's commanded angle \[rad\].
+    pub fn command(&mut self, q_cmd_rad: &[f64; 10]) {
+        let links = self.links;
+        let servos = self.servos;
+        let mb = self.multibody_mut();
+        for (j, &l) in links.iter().enumerate() {
+            if let Some(link) = mb.link_mut(l) {
+                link.joint.data.set_motor_position(
+                    JointAxis::AngX,
+                    q_cmd_rad[j] as f32,
+                    servos[j].stiffness_nm_per_rad as f32,
+                    servos[j].damping_nm_s_per_rad as f32,
+                );
+            }
+        }
+    }
+
+    /// One physics step.
+    pub fn step(&mut self) {
+        self.world.step();
+    }
+
+    /// Each joint's angle \[rad\] and speed \[rad/s\].
+    pub fn joints(&self) -> ([f64; 10], [f64; 10]) {
+        let mb = self.multibody();
+        let mut q = [0.0; 10];
+        let mut qd = [0.0; 10];
+        for (j, &l) in self.links.iter().enumerate() {
+            if let Some(link) = mb.link(l) {
+                // A revolute joint's one coordinate: the rotation about its axis (its frame's x).
+                q[j] = f64::from(link.joint().coords()[3]);
+                qd[j] = f64::from(mb.joint_velocity(link)[0]);
+            }
+        }
+        (q, qd)
+    }
+
+    /// The pelvis's position \[m\] and orientation.
+    pub fn pelvis(&self) -> ([f64; 3], Rotation) {
+        let b = &self.world.bodies[self.pelvis];
+        (to_f64(b.translation()), *b.rotation())
+    }
+
+    /// Both soles, `[right, left]`.
+    pub fn soles(&self) -> [SoleState; 2] {
+        [0, 1].map(|s| self.sole(s))
+    }
+
+    fn sole(&self, side: usize) -> SoleState {
+        let foot = &self.world.bodies[self.feet[side]];
+        let pose = foot.position();
+        let rotation = *foot.rotation();
+        let sole = self.soles[side];
+        let mut impulse = 0.0f64;
+        let mut moment = [0.0f64; 2];
+        let mut loaded_points = 0;
+        if let Some(pair) = self.world.narrow_phase.contact_pair(self.floor, sole) {
+            let sole_is_first = pair.collider1 == sole;
+            let sole_pose = self.world.colliders[sole].position();
+            if let Some(rigid) = pair.rigid() {
+                for m in rigid.solver_manifolds() {
+                    for point in &m.points {
+                        let lambda = f64::from(point.data.impulse);
+                        if lambda <= 0.0 {
+                            continue;
+                        }
+                        let local = if sole_is_first {
+                            point.local_p1
+                        } else {
+                            point.local_p2
+                        };
+                        let world = to_f64(sole_pose * local);
+                        impulse += lambda;
+                        moment[0] += lambda * world[0];
+                        moment[1] += lambda * world[1];
+                        loaded_points += 1;
+                    }
+                }
+            }
+        }
+        let dt = f64::from(self.world.integration_parameters.dt);
+        SoleState {
+            center_m: to_f64(pose * self.sole_bottom_m),
+            rpy_rad: rpy(rotation),
+            normal_force_n: impulse / dt,
+            loaded_points,
+            cop_m: (impulse > 0.0).then(|| [moment[0] / impulse, moment[1] / impulse]),
+        }
+    }
+}

@@ -1,0 +1,221 @@
+//! The physics replay ([`zmpwalk::physics`]): the verdicts of the four plans of the MuJoCo
+//! cross-check (issue 12), standing identities, the servo's torque limit, the files, and the
+//! digest that pins the default walk's `sim.csv` on every target.
+
+use sha2::{Digest, Sha256};
+use zmpwalk::physics::{self, Cause, Contact, Simulation, Verdict};
+use zmpwalk::plan::ControllerKind;
+use zmpwalk::servo::Preset;
+use zmpwalk::table::JointTable;
+use zmpwalk::{Plan, Walk};
+
+/// sha256 of the default walk's `sim.csv`. It changes with any change to the replay, the
+/// robot or the planner: check the new numbers (`zmpwalk simulate --example --out DIR`), then
+/// update it. The wasm32 build of the page's physics module checks the same digest.
+const DEFAULT_SIM_CSV_SHA256: &str =
+    "805cc0e31dc695816a07b1078f83c240ab6ebe58b9910c32e0097d39734448a2";
+
+fn run(plan: &Plan) -> (Walk, Simulation) {
+    let walk = zmpwalk::plan(plan).unwrap();
+    let table = JointTable::new(&walk);
+    let sim = physics::simulate(&walk, &table);
+    (walk, sim)
+}
+
+/// The paper's controller on the default walk.
+fn lq_servo() -> Plan {
+    let mut p = Plan::default();
+    p.controller.kind = ControllerKind::LqServo;
+    p
+}
+
+/// A 3 kg pelvis on AX-12A servos: the planner already finds the knees over a fifth of stall.
+fn heavy_on_ax12a() -> Plan {
+    let mut p = Plan::default();
+    p.robot.servo.preset = Preset::DynamixelAx12a;
+    p.robot.mass_kg.pelvis = 3.0;
+    p
+}
+
+#[test]
+fn the_default_walk_walks() {
+    let (_, sim) = run(&Plan::default());
+    assert_eq!(sim.verdict, Verdict::Walks, "{:?}", sim.failures);
+    assert_eq!(sim.first_failure, None);
+    // Every row replayed; the final pelvis within the threshold of the plan's.
+    assert_eq!(sim.samples.len(), 751);
+    let error = (sim.final_pelvis_m[0] - sim.planned_pelvis_m[0])
+        .hypot(sim.final_pelvis_m[1] - sim.planned_pelvis_m[1]);
+    assert!(error <= Plan::default().sim.max_final_error_m, "{error}");
+}
+
+#[test]
+fn the_papers_lq_servo_falls_on_the_default_walk() {
+    let (walk, sim) = run(&lq_servo());
+    assert_eq!(sim.verdict, Verdict::Falls);
+    let f = sim.first_failure.unwrap();
+    assert!(matches!(f.cause, Cause::PelvisDrop | Cause::PelvisTilt));
+    assert!(f.value > f.limit);
+    // The replay stops at the fall: its last sample is the failure's.
+    assert_eq!(sim.samples.last().unwrap().t_s, f.t_s);
+    assert!(sim.samples.len() < JointTable::new(&walk).len());
+}
+
+#[test]
+fn a_slow_lq_servo_gait_walks() {
+    let mut p = lq_servo();
+    p.timing.single_support_s = 2.0;
+    p.timing.double_support_s = 0.8;
+    let (_, sim) = run(&p);
+    assert_eq!(sim.verdict, Verdict::Walks, "{:?}", sim.failures);
+}
+
+#[test]
+fn a_robot_too_heavy_for_ax12a_servos_falls_with_its_knees_at_stall() {
+    let p = heavy_on_ax12a();
+    let (_, sim) = run(&p);
+    assert_eq!(sim.verdict, Verdict::Falls);
+    let stall = Preset::DynamixelAx12a.params().stall_torque_nm;
+    for knee in [2, 7] {
+        let j = &sim.joints[knee];
+        assert_eq!(j.limit_nm, Some(stall));
+        assert!(j.time_at_limit_s > 0.0, "{j:?}");
+        assert!((j.peak_torque_nm - stall).abs() < 1e-12, "{j:?}");
+    }
+}
+
+#[test]
+fn motor_torques_stay_within_stall_and_peaks_are_the_samples_largest() {
+    let p = heavy_on_ax12a();
+    let (_, sim) = run(&p);
+    let stall = Preset::DynamixelAx12a.params().stall_torque_nm;
+    for s in &sim.samples {
+        for (j, t) in s.torque_nm.iter().enumerate() {
+            assert!(t.abs() <= stall, "{} at {} s: {t}", j, s.t_s);
+            // The peak is over every step, the samples are every tenth of them.
+            assert!(t.abs() <= sim.joints[j].peak_torque_nm);
+        }
+    }
+}
+
+/// The default walk's table with its first row held for `rows` rows (1 s at 100).
+fn standing(rows: usize) -> (Walk, JointTable) {
+    let walk = zmpwalk::plan(&Plan::default()).unwrap();
+    let table = JointTable::new(&walk);
+    let period_s = walk.plan.timing.export_period_s;
+    let first = &table.data[..zmpwalk::table::WIDTH];
+    let mut data = Vec::with_capacity(rows * first.len());
+    for k in 0..rows {
+        data.extend_from_slice(first);
+        let at = data.len() - first.len();
+        data[at] = k as f64 * period_s;
+    }
+    (walk, JointTable { data })
+}
+
+#[test]
+fn standing_still_the_robot_stays_where_planned_on_flat_soles_carrying_its_weight() {
+    // The default walk stands for its first second (timing.start_s): hold row 0 for it.
+    let (walk, table) = standing(100);
+    let sim = physics::simulate(&walk, &table);
+    assert_eq!(sim.verdict, Verdict::Walks, "{:?}", sim.failures);
+    let plan = &walk.plan;
+    let weight_n = zmpwalk::body::Robot::new(plan).mass_kg() * 9.81;
+    let planned = &table.data[11..14];
+    for s in &sim.samples {
+        // The servos sag under the load by about a millimetre: within 2 mm of the plan.
+        for a in 0..3 {
+            assert!((s.pelvis_m[a] - planned[a]).abs() < 2e-3, "{s:?}");
+        }
+        for sole in &s.soles {
+            assert_eq!(sole.contact, Contact::Flat, "{s:?}");
+        }
+        // At rest the floor carries the weight: the normal impulses over a step are m·g·dt
+        // (f32 arithmetic: within 0.5 %).
+        let normal_n: f64 = s.soles.iter().map(|s| s.normal_force_n).sum();
+        assert!(
+            (normal_n - weight_n).abs() < 5e-3 * weight_n,
+            "{normal_n} vs {weight_n}"
+        );
+    }
+}
+
+#[test]
+fn standing_knee_torques_are_the_planners_inverse_dynamics() {
+    // Both the planner ([`zmpwalk::dynamics`]) and the replay hold the robot in row 0's pose
+    // with half its weight on each sole (symmetric stance): the knee carries the same moment.
+    // Tolerance 5 %: the servos' sag (about 0.017 rad at the knee) and the 7 g links the planner
+    // does not have change the lever arms by a few per cent.
+    let (walk, table) = standing(50);
+    let sim = physics::simulate(&walk, &table);
+    let last = sim.samples.last().unwrap();
+    for knee in [2, 7] {
+        let planned = walk.loads.torque_nm[0][knee];
+        let simulated = last.torque_nm[knee];
+        assert!(
+            (simulated - planned).abs() < 0.05 * planned.abs(),
+            "joint {knee}: {simulated} vs {planned}"
+        );
+    }
+}
+
+#[test]
+fn friction_zero_slips() {
+    let mut p = Plan::default();
+    p.sim.friction = 0.0;
+    let (_, sim) = run(&p);
+    // On ice, the stance feet slide (or the robot falls first).
+    assert!(
+        sim.failures.iter().any(|f| f.cause == Cause::SoleSlip) || sim.verdict == Verdict::Falls,
+        "{:?}",
+        sim.failures
+    );
+    assert_ne!(sim.verdict, Verdict::Walks);
+}
+
+#[test]
+fn the_files_carry_the_samples_and_the_verdict() {
+    let plan = lq_servo();
+    let (_, sim) = run(&plan);
+    let csv = physics::sim_csv(&sim);
+    let mut lines = csv.lines();
+    let header: Vec<&str> = lines.next().unwrap().split(',').collect();
+    assert_eq!(header.len(), 1 + 6 + 2 * 10 + 3 * 10);
+    assert_eq!(lines.clone().count(), sim.samples.len());
+    for line in lines {
+        assert_eq!(line.split(',').count(), header.len(), "{line}");
+    }
+    let json: serde_json::Value = serde_json::from_str(&physics::sim_json(&plan, &sim)).unwrap();
+    assert_eq!(json["format"], physics::SIM_FORMAT);
+    assert_eq!(json["verdict"], "falls");
+    let f = sim.first_failure.unwrap();
+    assert_eq!(json["first_failure"]["t_s"], f.t_s);
+    assert_eq!(json["joints"].as_array().unwrap().len(), 10);
+    assert_eq!(json["joints"][2]["name"], "r_knee");
+    assert_eq!(
+        json["thresholds"]["max_pelvis_tilt_rad"],
+        plan.sim.max_pelvis_tilt_rad
+    );
+    assert_eq!(json["settings"]["command"], "hold");
+}
+
+#[test]
+fn the_default_walks_sim_csv_is_pinned() {
+    let (_, sim) = run(&Plan::default());
+    let digest: String = Sha256::digest(physics::sim_csv(&sim).as_bytes())
+        .iter()
+        .map(|b| format!("{b:02x}"))
+        .collect();
+    assert_eq!(digest, DEFAULT_SIM_CSV_SHA256);
+}
+
+#[test]
+fn linear_commands_also_walk_the_default_walk() {
+    let mut p = Plan::default();
+    p.sim.command = zmpwalk::plan::SimCommand::Linear;
+    let (_, linear) = run(&p);
+    assert_eq!(linear.verdict, Verdict::Walks, "{:?}", linear.failures);
+    let (_, hold) = run(&Plan::default());
+    // Not the same replay: the command differs between rows.
+    assert_ne!(linear.samples[300].angle_rad, hold.samples[300].angle_rad);
+}
