@@ -193,11 +193,11 @@ fn bench_walk(name: &str, plan: &Plan) -> f64 {
 fn bench_physics(name: &str, plan: &Plan) -> f64 {
     let walk = zmpwalk::plan(plan).expect("the benchmark walks plan");
     let table = JointTable::new(&walk);
-    let first = physics::simulate(&walk, &table);
+    let first = physics::simulate(&walk, &table).expect("the benchmark walks simulate");
     let s = (0..5)
         .map(|_| {
             let t = Instant::now();
-            black_box(physics::simulate(black_box(&walk), &table));
+            black_box(physics::simulate(black_box(&walk), &table).unwrap());
             t.elapsed().as_secs_f64()
         })
         .fold(f64::INFINITY, f64::min);

@@ -18,8 +18,11 @@ if ! command -v wasm-pack >/dev/null; then
     exit 1
 fi
 
-# --no-pack: no package.json, README or LICENSE copies in the page's folder.
-wasm-pack build --target web --profile wasm-release --no-pack --out-dir web/pkg -- --locked
+# --no-pack: no package.json, README or LICENSE copies in the page's folder. The planner's module
+# is the feature `web` alone: the default features' `cli` would bring `physics` (rapier3d), which
+# is the page's second module (crate/physics-web), fetched only when the user simulates.
+wasm-pack build --target web --profile wasm-release --no-pack --out-dir web/pkg -- --locked \
+    --no-default-features --features web
 # After wasm-bindgen, which reads the module's descriptors. wasm-opt drops the name section
 # (no -g); --strip-producers drops the toolchain's producers section. The features are those
 # rustc's wasm32-unknown-unknown target enables. --converge repeats -Oz while the module shrinks

@@ -31,8 +31,10 @@ bash scripts/build-web.sh
 
 step "wasm-pack test: the binding in headless Chromium"
 # Builds every test target for wasm32 (the native-only ones compile to nothing) and runs
-# tests/web.rs in Debian's chromium through its chromedriver (never a downloaded driver).
-wasm-pack test --headless --chrome --chromedriver "$(command -v chromedriver)" -- --locked
+# tests/web.rs in Debian's chromium through its chromedriver (never a downloaded driver). The
+# planner's module as the page builds it (feature `web`, without the CLI's physics).
+wasm-pack test --headless --chrome --chromedriver "$(command -v chromedriver)" -- --locked \
+    --no-default-features --features web
 
 step "end-to-end: the playground in headless Chromium (playwright-core)"
 node --test tests/e2e/

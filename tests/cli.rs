@@ -440,3 +440,58 @@ fn readme_lists_the_settings_as_the_schema_prints_them() {
         .sum();
     assert_eq!(fields, zmpwalk::plan::schema::FIELDS.len());
 }
+
+#[test]
+fn simulate_writes_the_cores_sim_files_and_prints_the_verdict() {
+    let dir = scratch("simulate");
+    let out = dir.join("out");
+    let run = zmpwalk(&["simulate", "--example", "--out", out.to_str().unwrap()]);
+    assert!(
+        run.status.success(),
+        "{}",
+        String::from_utf8_lossy(&run.stderr)
+    );
+    let text = stdout(&run);
+    assert!(text.contains("verdict           WALKS"), "{text}");
+    assert!(
+        text.contains("replayed          751 of 751 rows, 8000 steps"),
+        "{text}"
+    );
+    let plan = Plan::default();
+    let walk = zmpwalk::plan(&plan).unwrap();
+    let sim = zmpwalk::physics::simulate(&walk, &JointTable::new(&walk)).unwrap();
+    assert_eq!(
+        std::fs::read_to_string(out.join("sim.csv")).unwrap(),
+        zmpwalk::physics::sim_csv(&sim)
+    );
+    assert_eq!(
+        std::fs::read_to_string(out.join("sim.json")).unwrap(),
+        zmpwalk::physics::sim_json(&plan, &sim)
+    );
+    std::fs::remove_dir_all(&dir).unwrap();
+}
+
+#[test]
+fn simulate_prints_a_fall_with_its_time_and_threshold() {
+    let dir = scratch("simulate-fall");
+    let path = dir.join("lq_servo.json");
+    let mut plan = Plan::default();
+    plan.controller.kind = zmpwalk::plan::ControllerKind::LqServo;
+    std::fs::write(&path, plan.to_json()).unwrap();
+    let run = zmpwalk(&["simulate", path.to_str().unwrap()]);
+    assert!(
+        run.status.success(),
+        "{}",
+        String::from_utf8_lossy(&run.stderr)
+    );
+    let text = stdout(&run);
+    let line = text.lines().find(|l| l.starts_with("verdict")).unwrap();
+    assert!(
+        line.starts_with("verdict           FALLS: the pelvis"),
+        "{text}"
+    );
+    assert!(line.contains("sim.max_pelvis_"), "{line}");
+    // Nothing written without --out.
+    assert_eq!(std::fs::read_dir(&dir).unwrap().count(), 1);
+    std::fs::remove_dir_all(&dir).unwrap();
+}

@@ -467,11 +467,23 @@ fn physics_step_longer_than_a_millisecond() {
     assert!(e.to_string().contains("physics step"), "{e}");
 }
 
+/// The replay's refusal of a plan that plans (the table's period is the planner's business
+/// until the plan is simulated).
+#[cfg(feature = "physics")]
+fn sim_err(plan: &Plan) -> PlanError {
+    let walk = zmpwalk::plan(plan).expect("the plan plans");
+    let table = zmpwalk::table::JointTable::new(&walk);
+    zmpwalk::physics::simulate(&walk, &table)
+        .expect_err("the replay must refuse it")
+        .into()
+}
+
+#[cfg(feature = "physics")]
 #[test]
 fn export_period_not_a_multiple_of_the_physics_step() {
     let mut p = Plan::default();
     p.sim.dt_s = 0.0003;
-    let e = plan_err(&p);
+    let e = sim_err(&p);
     assert_eq!(
         e,
         PlanError::Input(InputError::SimStep {
@@ -483,12 +495,13 @@ fn export_period_not_a_multiple_of_the_physics_step() {
     assert!(e.to_string().contains("0.0003"), "{e}");
 }
 
+#[cfg(feature = "physics")]
 #[test]
 fn too_many_physics_steps() {
     // Settle 0.5 s and the 7.5 s walk at a 0.1 µs step: 8·10⁷ steps.
     let mut p = Plan::default();
     p.sim.dt_s = 1e-7;
-    let e = plan_err(&p);
+    let e = sim_err(&p);
     match e {
         PlanError::Input(InputError::TooManySimSteps {
             steps, dt_s, limit, ..

@@ -1,6 +1,11 @@
 //! The physics replay ([`zmpwalk::physics`]): the verdicts of the four plans of the MuJoCo
 //! cross-check (issue 12), standing identities, the servo's torque limit, the files, and the
 //! digest that pins the default walk's `sim.csv` on every target.
+//!
+//! Native only (thousands of physics steps per test); the page's physics module checks the
+//! digest in wasm32.
+
+#![cfg(not(target_arch = "wasm32"))]
 
 use sha2::{Digest, Sha256};
 use zmpwalk::physics::{self, Cause, Contact, Simulation, Verdict};
@@ -18,7 +23,7 @@ const DEFAULT_SIM_CSV_SHA256: &str =
 fn run(plan: &Plan) -> (Walk, Simulation) {
     let walk = zmpwalk::plan(plan).unwrap();
     let table = JointTable::new(&walk);
-    let sim = physics::simulate(&walk, &table);
+    let sim = physics::simulate(&walk, &table).unwrap();
     (walk, sim)
 }
 
@@ -117,15 +122,15 @@ fn standing(rows: usize) -> (Walk, JointTable) {
 fn standing_still_the_robot_stays_where_planned_on_flat_soles_carrying_its_weight() {
     // The default walk stands for its first second (timing.start_s): hold row 0 for it.
     let (walk, table) = standing(100);
-    let sim = physics::simulate(&walk, &table);
+    let sim = physics::simulate(&walk, &table).unwrap();
     assert_eq!(sim.verdict, Verdict::Walks, "{:?}", sim.failures);
     let plan = &walk.plan;
     let weight_n = zmpwalk::body::Robot::new(plan).mass_kg() * 9.81;
     let planned = &table.data[11..14];
     for s in &sim.samples {
         // The servos sag under the load by about a millimetre: within 2 mm of the plan.
-        for a in 0..3 {
-            assert!((s.pelvis_m[a] - planned[a]).abs() < 2e-3, "{s:?}");
+        for (got, want) in s.pelvis_m.iter().zip(planned) {
+            assert!((got - want).abs() < 2e-3, "{s:?}");
         }
         for sole in &s.soles {
             assert_eq!(sole.contact, Contact::Flat, "{s:?}");
@@ -147,7 +152,7 @@ fn standing_knee_torques_are_the_planners_inverse_dynamics() {
     // Tolerance 5 %: the servos' sag (about 0.017 rad at the knee) and the 7 g links the planner
     // does not have change the lever arms by a few per cent.
     let (walk, table) = standing(50);
-    let sim = physics::simulate(&walk, &table);
+    let sim = physics::simulate(&walk, &table).unwrap();
     let last = sim.samples.last().unwrap();
     for knee in [2, 7] {
         let planned = walk.loads.torque_nm[0][knee];

@@ -396,7 +396,7 @@ fn run_frontier(plan: &Plan, min_s: f64, max_s: f64, json: bool) -> Result<(), S
 fn run_simulate(plan: &Plan, out: Option<PathBuf>) -> Result<(), String> {
     let walk = zmpwalk::plan(plan).map_err(|e| e.to_string())?;
     let table = JointTable::new(&walk);
-    let sim = physics::simulate(&walk, &table);
+    let sim = physics::simulate(&walk, &table).map_err(|e| e.to_string())?;
     let files = [
         ("sim.csv", physics::sim_csv(&sim)),
         ("sim.json", physics::sim_json(plan, &sim)),

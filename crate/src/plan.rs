@@ -167,8 +167,8 @@ pub struct Verify {
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 #[serde(default, deny_unknown_fields)]
 pub struct Sim {
-    /// Physics step, at most [`MAX_SIM_DT_S`], and `timing.export_period_s` an integer
-    /// multiple of it \[s\].
+    /// Physics step, at most [`MAX_SIM_DT_S`]; the replay needs `timing.export_period_s` to be
+    /// an integer multiple of it ([`Plan::validate_sim`]) \[s\].
     pub dt_s: f64,
     /// Coulomb friction coefficient between the soles and the floor.
     pub friction: f64,
@@ -826,7 +826,6 @@ impl Plan {
         self.validate_export()?;
         self.validate_footprints()?;
         self.validate_verify()?;
-        self.validate_sim()?;
         let samples = (self.duration_s() / self.timing.dt_s + SAMPLE_EPS).floor() + 1.0;
         if samples.is_nan() || samples > MAX_SAMPLES as f64 {
             return Err(InputError::TooManySamples {
@@ -985,9 +984,12 @@ impl Plan {
         Ok(())
     }
 
-    /// The physics replay's step against the table's period and the walk's length; its
-    /// fields' ranges are the schema's.
-    fn validate_sim(&self) -> Result<(), InputError> {
+    /// What the physics replay needs beyond the `sim` fields' ranges (checked with the plan):
+    /// `timing.export_period_s` a whole number of physics steps, and at most [`MAX_SIM_STEPS`]
+    /// of them. Checked when the replay runs ([`crate::physics::simulate`]), so that a plan
+    /// that is never simulated is not refused for its table period. Call after
+    /// [`Plan::validate`].
+    pub fn validate_sim(&self) -> Result<(), InputError> {
         let (period_s, dt_s) = (self.timing.export_period_s, self.sim.dt_s);
         let ratio = period_s / dt_s;
         if (ratio - ratio.round()).abs() > 1e-9 * ratio {

@@ -85,6 +85,7 @@ mod model;
 mod report;
 
 use crate::body;
+use crate::error::InputError;
 use crate::footsteps::Side;
 use crate::kinematics::ALL_JOINT_NAMES;
 use crate::plan::SimCommand;
@@ -265,8 +266,9 @@ pub struct Simulation {
     pub steps: usize,
 }
 
-/// Replays `table` (the joint table of `walk`) on the robot of `walk.plan`.
-pub fn simulate(walk: &Walk, table: &JointTable) -> Simulation {
+/// Replays `table` (the joint table of `walk`) on the robot of `walk.plan`. A plan the replay
+/// cannot step ([`crate::Plan::validate_sim`]) is an error; a fall is a result.
+pub fn simulate(walk: &Walk, table: &JointTable) -> Result<Simulation, InputError> {
     simulate_with_progress(walk, table, &mut |_| {})
 }
 
@@ -275,8 +277,9 @@ pub fn simulate_with_progress(
     walk: &Walk,
     table: &JointTable,
     progress: &mut dyn FnMut(f64),
-) -> Simulation {
+) -> Result<Simulation, InputError> {
     let plan = &walk.plan;
+    plan.validate_sim()?;
     let sim = &plan.sim;
     let robot = body::Robot::new(plan);
     let rows: Vec<&[f64]> = table.rows().collect();
@@ -290,24 +293,23 @@ pub fn simulate_with_progress(
         sim.friction,
         sim.dt_s,
     );
-    let servos: [body::PositionServo; 10] =
-        std::array::from_fn(|j| robot.joints[j].position_servo());
+    let start = angles(rows[0]);
+    let mut servos: [JointServo; 10] = std::array::from_fn(|j| JointServo {
+        params: robot.joints[j].position_servo(),
+        q_cmd: start[j],
+        torque_nm: 0.0,
+        peak_torque_nm: 0.0,
+        steps_at_limit: 0,
+    });
     let dt = sim.dt_s;
-    let mut servo = Servo {
-        q_cmd: angles(rows[0]),
-        torque: [0.0; 10],
-        servos,
-        dt,
-    };
     let mut steps = 0;
     let settle_steps = (sim.settle_s / dt).round() as usize;
     for _ in 0..settle_steps {
-        servo.step(&mut model, &angles(rows[0]), None);
+        step(&mut model, &mut servos, &start, dt, false);
         steps += 1;
     }
 
     let mut judge = Judge::new(walk);
-    let mut loads = [(0.0f64, 0usize); 10];
     let per_row = plan.sim_steps_per_row();
     let mut samples = Vec::with_capacity(rows.len());
     for (k, row) in rows.iter().enumerate() {
@@ -321,11 +323,11 @@ pub fn simulate_with_progress(
                         std::array::from_fn(|j| from[j] + (to[j] - from[j]) * f)
                     }
                 };
-                servo.step(&mut model, &target, Some(&mut loads));
+                step(&mut model, &mut servos, &target, dt, true);
                 steps += 1;
             }
         }
-        let sample = sample(&model, row, &servo.torque);
+        let sample = sample(&model, row, &servos.map(|s| s.torque_nm));
         let fell = judge.sample(k, &sample, pelvis(row));
         samples.push(sample);
         progress((k + 1) as f64 / rows.len() as f64);
@@ -350,9 +352,9 @@ pub fn simulate_with_progress(
     }
     let joints = std::array::from_fn(|j| JointLoad {
         name: ALL_JOINT_NAMES[j],
-        peak_torque_nm: loads[j].0,
-        time_at_limit_s: loads[j].1 as f64 * dt,
-        limit_nm: servos[j].max_torque_nm,
+        peak_torque_nm: servos[j].peak_torque_nm,
+        time_at_limit_s: servos[j].steps_at_limit as f64 * dt,
+        limit_nm: servos[j].params.max_torque_nm,
     });
     let verdict = [Verdict::Falls, Verdict::Rocks, Verdict::Slips]
         .into_iter()
@@ -361,7 +363,7 @@ pub fn simulate_with_progress(
     let first_failure = judge.failure(verdict);
     let mut failures = judge.failures;
     failures.sort_by(|a, b| a.t_s.total_cmp(&b.t_s));
-    Simulation {
+    Ok(Simulation {
         samples,
         verdict,
         first_failure,
@@ -370,62 +372,67 @@ pub fn simulate_with_progress(
         planned_pelvis_m,
         joints,
         steps,
+    })
+}
+
+/// One joint's servo during the replay: its command, its last torque, and its load so far.
+#[derive(Debug, Clone, Copy)]
+struct JointServo {
+    params: body::PositionServo,
+    /// The commanded angle, slewed towards the table's \[rad\].
+    q_cmd: f64,
+    /// The torque the motor applied in the last step \[N·m\].
+    torque_nm: f64,
+    /// Over the steps counted as load (the walk, not the settle): the largest |τ| and the
+    /// steps at the stall torque.
+    peak_torque_nm: f64,
+    steps_at_limit: usize,
+}
+
+impl JointServo {
+    /// Moves the command towards `target` by at most the torque–speed line's step at the
+    /// last torque: `ω₀·(1 − |τ|/τs)·dt`.
+    fn slew(&mut self, target: f64, dt: f64) {
+        let wanted = target - self.q_cmd;
+        let p = &self.params;
+        self.q_cmd += match (p.no_load_speed_rad_s, p.max_torque_nm) {
+            (Some(w0), Some(stall)) => {
+                let max = w0 * (1.0 - self.torque_nm.abs() / stall).max(0.0) * dt;
+                wanted.clamp(-max, max)
+            }
+            (Some(w0), None) => wanted.clamp(-w0 * dt, w0 * dt),
+            (None, _) => wanted,
+        };
+    }
+
+    /// Takes the torque the motor applied in a step that ended at angle `q` and speed `qd`:
+    /// the servo law, clamped to the stall torque (the module doc); with `load`,
+    /// counts it in the peak and the time at the limit.
+    fn applied(&mut self, q: f64, qd: f64, load: bool) {
+        let p = &self.params;
+        let law = p.stiffness_nm_per_rad * (self.q_cmd - q) - p.damping_nm_s_per_rad * qd;
+        let (torque, at_limit) = match p.max_torque_nm {
+            Some(stall) => (law.clamp(-stall, stall), law.abs() >= stall),
+            None => (law, false),
+        };
+        self.torque_nm = torque;
+        if load {
+            self.peak_torque_nm = self.peak_torque_nm.max(torque.abs());
+            self.steps_at_limit += usize::from(at_limit);
+        }
     }
 }
 
-/// The servos' commanded angles and last torques, and one physics step under their law.
-struct Servo {
-    q_cmd: [f64; 10],
-    /// The torque each motor applied in the last step \[N·m\].
-    torque: [f64; 10],
-    servos: [body::PositionServo; 10],
-    dt: f64,
-}
-
-impl Servo {
-    /// Slews each command towards `target` (the torque–speed line at the last torque),
-    /// steps the model, and takes the torque each motor applied; with `loads`, adds the step
-    /// to each joint's `(peak |τ|, steps at the limit)`.
-    fn step(
-        &mut self,
-        model: &mut Model,
-        target: &[f64; 10],
-        loads: Option<&mut [(f64, usize); 10]>,
-    ) {
-        for j in 0..10 {
-            let s = &self.servos[j];
-            let wanted = target[j] - self.q_cmd[j];
-            self.q_cmd[j] += match (s.no_load_speed_rad_s, s.max_torque_nm) {
-                (Some(w0), Some(stall)) => {
-                    let max = w0 * (1.0 - self.torque[j].abs() / stall).max(0.0) * self.dt;
-                    wanted.clamp(-max, max)
-                }
-                (Some(w0), None) => wanted.clamp(-w0 * self.dt, w0 * self.dt),
-                (None, _) => wanted,
-            };
-        }
-        model.command(&self.q_cmd);
-        model.step();
-        let (q, qd) = model.joints();
-        let mut at_limit = [false; 10];
-        for j in 0..10 {
-            let s = &self.servos[j];
-            let law =
-                s.stiffness_nm_per_rad * (self.q_cmd[j] - q[j]) - s.damping_nm_s_per_rad * qd[j];
-            self.torque[j] = match s.max_torque_nm {
-                Some(stall) => {
-                    at_limit[j] = law.abs() >= stall;
-                    law.clamp(-stall, stall)
-                }
-                None => law,
-            };
-        }
-        if let Some(loads) = loads {
-            for j in 0..10 {
-                loads[j].0 = loads[j].0.max(self.torque[j].abs());
-                loads[j].1 += usize::from(at_limit[j]);
-            }
-        }
+/// Slews every command towards `target`, steps the model, and takes the motors' torques.
+fn step(model: &mut Model, servos: &mut [JointServo; 10], target: &[f64; 10], dt: f64, load: bool) {
+    for (s, &t) in servos.iter_mut().zip(target) {
+        s.slew(t, dt);
+    }
+    model.command(&servos.map(|s| s.q_cmd));
+    model.step();
+    let (q, qd) = model.joints();
+    for (s, (&q, &qd)) in servos.iter_mut().zip(q.iter().zip(&qd)) {
+        s.applied(q, qd, load);
     }
 }
 
