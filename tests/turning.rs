@@ -294,3 +294,29 @@ fn a_straight_walk_of_the_twelve_dof_robot_is_the_ten_dof_walk_with_yaws_at_zero
             < 1e-12
     );
 }
+
+#[test]
+fn the_quarter_turn_in_place_walks_in_the_physics_replay() {
+    let footprints = footsteps::turn_in_place(FRAC_PI_2, Turn::Left, 0.08, &robot()).unwrap();
+    let walk = zmpwalk::plan(&plan_on(footprints)).unwrap();
+    let table = JointTable::new(&walk);
+    let sim = zmpwalk::physics::simulate(&walk, &table).unwrap();
+    let last = sim.samples.last().unwrap();
+    let planned = walk.poses.last().unwrap().pelvis_yaw_rad;
+    println!(
+        "physics replay of the 90° turn: {}, {} joints, final pelvis {:.1} mm from the plan's, heading {:.2}° (planned {:.2}°), first failure {:?}",
+        sim.verdict.name(),
+        sim.joints.len(),
+        1e3 * (sim.final_pelvis_m[0] - sim.planned_pelvis_m[0])
+            .hypot(sim.final_pelvis_m[1] - sim.planned_pelvis_m[1]),
+        last.pelvis_rpy_rad[2].to_degrees(),
+        planned.to_degrees(),
+        sim.first_failure
+    );
+    assert_eq!(sim.verdict, zmpwalk::physics::Verdict::Walks);
+    assert_eq!(sim.joints[0].name, "r_hip_yaw");
+    // The robot turns, but less than planned: its standing soles twist on the floor under the
+    // yaw moment of the turn (measured 84.4° of 90°). The replay's verdict does not judge the
+    // heading; 10° is asserted here.
+    assert!((last.pelvis_rpy_rad[2] - planned).abs() < 10f64.to_radians());
+}
