@@ -1,8 +1,8 @@
 //! One test per bad-input path: each is a typed `PlanError` carrying the numbers that explain it,
 //! and its message names the field or footprint.
 
-use zmpwalk::error::{InputError, WalkError};
-use zmpwalk::footsteps::{Footprint, Side};
+use zmpwalk::error::{FieldPath, InputError, WalkError};
+use zmpwalk::footsteps::{self, Footprint, Side};
 use zmpwalk::plan::{MAX_FOOTPRINTS, MAX_SAMPLES};
 use zmpwalk::{Plan, PlanError};
 
@@ -522,6 +522,168 @@ fn negative_floor_friction() {
     assert!(
         matches!(&e, PlanError::Input(InputError::Negative { field, value })
             if field == "sim.friction" && *value == -0.1),
+        "{e}"
+    );
+}
+
+// ---- Turning (hip yaw, issue 15) ------------------------------------------------------------
+
+/// The default plan with hip yaw joints, as JSON with one edit applied.
+fn with_hip_yaw(edit: impl FnOnce(&mut serde_json::Value)) -> String {
+    edited(|v| {
+        v["robot"]["hip_yaw"] = true.into();
+        edit(v)
+    })
+}
+
+#[test]
+fn a_turned_footprint_needs_hip_yaw_joints() {
+    let e = parse_err(&edited(|v| v["footprints"][4]["yaw_rad"] = 0.2.into()));
+    assert_eq!(
+        e,
+        PlanError::Input(InputError::YawWithoutHipYaw {
+            footprint: 4,
+            yaw_rad: 0.2
+        })
+    );
+    assert_eq!(e.footprint(), Some(4));
+    assert_eq!(
+        e.to_string(),
+        "footprints[4].yaw_rad: 0.2 rad turns the sole, which needs hip yaw joints; robot.hip_yaw is false (the 10-DOF robot cannot turn its feet)"
+    );
+    // With them the same footprint plans.
+    let text = with_hip_yaw(|v| v["footprints"][4]["yaw_rad"] = 0.2.into());
+    assert!(zmpwalk::plan(&Plan::from_json(&text).unwrap()).is_ok());
+}
+
+#[test]
+fn a_heading_beyond_pi_is_out_of_range() {
+    let e = parse_err(&with_hip_yaw(|v| {
+        v["footprints"][3]["yaw_rad"] = 3.5.into()
+    }));
+    assert!(
+        matches!(&e, PlanError::Input(InputError::OutOfRange { field, value, .. })
+            if *field == FieldPath::footprint(3, "yaw_rad") && *value == 3.5),
+        "{e}"
+    );
+}
+
+#[test]
+fn a_hip_yaw_override_on_a_robot_without_hip_yaw() {
+    for path in ["robot", "export"] {
+        let e = parse_err(&edited(|v| {
+            v[path]["servo"]["joints"]["l_hip_yaw"] = serde_json::json!({});
+        }));
+        assert_eq!(
+            e,
+            PlanError::Input(InputError::AbsentJoint {
+                field: FieldPath::new(path)
+                    .key("servo")
+                    .key("joints")
+                    .key("l_hip_yaw"),
+                joint: "l_hip_yaw"
+            }),
+            "{e}"
+        );
+    }
+}
+
+#[test]
+fn soles_that_overlap_in_a_stance() {
+    // Footprint 3 (left) turned by 1.4 rad (80°) beside footprint 2, 6 cm from it: the turned
+    // sole reaches 0.045·sin 1.4 + 0.025·cos 1.4 = 4.87 cm below its centre, 1.37 cm into the
+    // right sole (the depth is the smallest overlap over the four edge normals: at most that).
+    let e = parse_err(&with_hip_yaw(|v| {
+        v["footprints"][3] =
+            serde_json::json!({"side": "left", "x_m": 0.05, "y_m": 0.02, "yaw_rad": 1.4});
+    }));
+    match &e {
+        PlanError::Input(InputError::SolesOverlap { a, b, depth_m }) => {
+            assert_eq!((*a, *b), (2, 3));
+            let along_y = 0.045 * 1.4f64.sin() + 0.025 * 1.4f64.cos() - 0.035;
+            assert!(
+                *depth_m > 0.013 && *depth_m <= along_y + 1e-12,
+                "{depth_m} {along_y}"
+            );
+        }
+        other => panic!("{other}"),
+    }
+    assert_eq!(e.footprint(), Some(3));
+    assert!(e.to_string().contains("the soles overlap by"), "{e}");
+}
+
+#[test]
+fn a_swing_sole_that_passes_through_the_stance_sole() {
+    // The right foot crosses behind the left one to land on its left side: each stance's soles
+    // are apart (the robot with hip yaw has no "left of" rule), but the swing sole's straight
+    // path from footprint 2 to 4 runs through footprint 3's sole.
+    let e = parse_err(&with_hip_yaw(|v| {
+        let f = v["footprints"].as_array_mut().unwrap();
+        f.truncate(5);
+        f[2] = serde_json::json!({"side": "right", "x_m": 0.05, "y_m": -0.04});
+        f[3] = serde_json::json!({"side": "left", "x_m": 0.05, "y_m": 0.04});
+        f[4] = serde_json::json!({"side": "right", "x_m": 0.05, "y_m": 0.12});
+    }));
+    match &e {
+        PlanError::Input(InputError::SwingCollision {
+            from,
+            to,
+            stance,
+            depth_m,
+            progress,
+        }) => {
+            assert_eq!((*from, *to, *stance), (2, 4, 3));
+            // Halfway the two soles lie on each other: the deepest overlap is the sole's width.
+            assert!((depth_m - 0.05).abs() < 1e-3, "{depth_m}");
+            assert!((progress - 0.5).abs() < 0.01, "{progress}");
+        }
+        other => panic!("{other}"),
+    }
+    assert_eq!(e.footprint(), Some(4));
+}
+
+#[test]
+fn a_stance_turned_beyond_the_hip_yaws_limit() {
+    // 1.2 rad between footprints 2 and 3 turns each hip yaw by 0.6 rad, past ±0.5.
+    let e = parse_err(&with_hip_yaw(|v| {
+        v["robot"]["joint_limits_rad"]["hip_yaw"] = serde_json::json!([-0.5, 0.5]);
+        v["footprints"][3]["yaw_rad"] = 1.2.into();
+        v["footprints"][3]["y_m"] = 0.15.into();
+    }));
+    assert_eq!(
+        e,
+        PlanError::Input(InputError::HipYawLimit {
+            footprint: 3,
+            previous: 2,
+            relative_rad: 1.2,
+            min_rad: -0.5,
+            max_rad: 0.5
+        }),
+        "{e}"
+    );
+    assert_eq!(e.field(), Some(FieldPath::footprint(3, "yaw_rad")));
+}
+
+#[test]
+fn the_turn_generators_refuse_bad_numbers() {
+    let robot = zmpwalk::plan::Robot {
+        hip_yaw: true,
+        ..Default::default()
+    };
+    let e = footsteps::turn_in_place(7.0, footsteps::Turn::Left, 0.08, &robot).unwrap_err();
+    assert!(
+        matches!(&e, InputError::OutOfRange { field, value: 7.0, .. } if field == "generator.angle_rad"),
+        "{e}"
+    );
+    let e = footsteps::arc(4, 0.05, 0.0, footsteps::Turn::Left, 0.08, &robot).unwrap_err();
+    assert!(
+        matches!(&e, InputError::NotPositive { field, .. } if field == "generator.radius_m"),
+        "{e}"
+    );
+    // Step width below the foot width: the stance's soles overlap at every number of steps.
+    let e = footsteps::turn_in_place(1.0, footsteps::Turn::Right, 0.03, &robot).unwrap_err();
+    assert!(
+        matches!(e, InputError::SolesOverlap { a: 0, b: 1, .. }),
         "{e}"
     );
 }

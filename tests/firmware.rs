@@ -543,11 +543,30 @@ fn gait_h_compiles_with_the_c_compiler_and_decodes_to_joints_csv() {
     let mut slow = Plan::default();
     slow.timing.single_support_s = 2.0;
     slow.timing.double_support_s = 0.4;
+    // Twelve joints: a turn in place with hip yaw, in servo units, a hip yaw mounted the other
+    // way.
+    let mut turn = Plan::default();
+    turn.robot.hip_yaw = true;
+    turn.footprints = zmpwalk::footsteps::turn_in_place(
+        std::f64::consts::FRAC_PI_2,
+        zmpwalk::footsteps::Turn::Left,
+        0.08,
+        &turn.robot,
+    )
+    .unwrap();
+    turn.export.format = ExportFormat::Servo;
+    turn.export.servo.preset = ServoPreset::KondoIcs;
+    turn.export.servo.joints.r_hip_yaw = Some(ServoOverride {
+        zero: Some(7400.0),
+        sign: Some(-1),
+        ..ServoOverride::default()
+    });
     for (name, plan) in [
         ("q15", Plan::default()),
         ("q12", q12),
         ("servo", servo),
         ("q15-48kb", slow),
+        ("servo-12-joints", turn),
     ] {
         let table = table(&plan);
         let fw = Firmware::encode(&plan, &table).unwrap();

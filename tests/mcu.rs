@@ -1,7 +1,8 @@
 //! The firmware examples on simulated microcontrollers.
 //!
 //! - `examples/firmware/avr` built with avr-gcc (through its Makefile) for the ATmega328P (Uno,
-//!   the default walk) and the ATmega2560 (Mega, a 75 KB table: parts above 64 KB, far reads);
+//!   the default walk, and a turn in place on the twelve servos of a robot with hip yaw) and the
+//!   ATmega2560 (Mega, a 75 KB table: parts above 64 KB, far reads);
 //!   the Arduino sketch `examples/firmware/arduino/zmpwalk_servo` built with arduino-mk against
 //!   Debian's arduino-core-avr for both boards, its trim and sign table edited. Both run in
 //!   simavr through `tests/mcu/trace.c`, a small program on libsimavr that prints every pin edge
@@ -20,7 +21,7 @@ use std::sync::OnceLock;
 use zmpwalk::Plan;
 use zmpwalk::export::board::{BOARDS, PLAYBACK_PROGRAM_BYTES};
 use zmpwalk::export::firmware::Firmware;
-use zmpwalk::kinematics::ALL_JOINT_NAMES;
+use zmpwalk::kinematics::Joints;
 use zmpwalk::plan::{ExportFormat, ServoPreset};
 use zmpwalk::table::{FIRST_JOINT, JointTable};
 
@@ -39,17 +40,16 @@ const SETUP: &str = "run `bash scripts/setup.sh firmware` (Debian gcc-avr, avr-l
 /// A pin as port letter and bit.
 type Pin = (char, u8);
 
-/// Per joint: trim \[µs\] and sign, as in the sketch's `JOINTS` table.
+/// Per joint of the ten: trim \[µs\] and sign, as in the sketch's `JOINTS` table.
 type Trims = [(i32, i32); 10];
-
-/// The examples' defaults: no trim, every sign +1.
-const NO_TRIMS: Trims = [(0, 1); 10];
 
 /// An AVR, the examples' pin map (examples/firmware/avr/zmpwalk_play.c, the sketch's `JOINTS`)
 /// and the sketch's arduino-mk board.
 struct Mcu {
     name: &'static str,
+    /// The ten joints' pins, and the hip yaws' (right, left) of a robot with hip yaw.
     servos: [Pin; 10],
+    hip_yaws: [Pin; 2],
     strobe: Pin,
     /// arduino-mk's board variables.
     arduino_board: &'static [&'static str],
@@ -69,6 +69,7 @@ const UNO: Mcu = Mcu {
         ('B', 3),
         ('B', 4),
     ],
+    hip_yaws: [('C', 0), ('C', 1)],
     strobe: ('B', 2),
     arduino_board: &["BOARD_TAG=uno"],
 };
@@ -87,9 +88,25 @@ const MEGA: Mcu = Mcu {
         ('C', 7),
         ('C', 6),
     ],
+    hip_yaws: [('C', 5), ('C', 4)],
     strobe: ('B', 6),
     arduino_board: &["BOARD_TAG=mega", "BOARD_SUB=atmega2560"],
 };
+
+impl Mcu {
+    /// The servo pins of a robot's joints, in `ZMPWALK_J_*` order: each leg's hip yaw first
+    /// when it has one.
+    fn pins(&self, joints: Joints) -> Vec<Pin> {
+        let mut pins = Vec::with_capacity(joints.count());
+        for (leg, yaw) in self.servos.chunks(5).zip(self.hip_yaws) {
+            if joints.hip_yaw {
+                pins.push(yaw);
+            }
+            pins.extend_from_slice(leg);
+        }
+        pins
+    }
+}
 
 fn root() -> &'static Path {
     Path::new(env!("CARGO_MANIFEST_DIR"))
@@ -333,13 +350,13 @@ impl Trace {
     }
 }
 
-/// The ten codes of row `k`.
+/// The joint codes of row `k`.
 fn codes(fw: &Firmware, k: usize) -> &[i64] {
-    &fw.data[k * fw.width() + FIRST_JOINT..][..10]
+    &fw.data[k * fw.width() + FIRST_JOINT..][..fw.joints.count()]
 }
 
-/// The dump: a header, then "row k v0 ... v9" for every row equal to `joints_fixed.csv`, then
-/// "end".
+/// The dump: a header, then "row k v0 ... v9" (or to v11) for every row equal to
+/// `joints_fixed.csv`, then "end".
 fn check_rows(lines: &[&str], fw: &Firmware) {
     assert_eq!(
         lines.first().copied(),
@@ -359,7 +376,11 @@ fn check_rows(lines: &[&str], fw: &Firmware) {
             .split(' ')
             .map(|v| v.parse().unwrap())
             .collect();
-        assert_eq!(got, want[FIRST_JOINT..FIRST_JOINT + 10], "row {k}");
+        assert_eq!(
+            got,
+            want[FIRST_JOINT..FIRST_JOINT + fw.joints.count()],
+            "row {k}"
+        );
     }
     assert_eq!(lines[fw.len() + 1], "end");
 }
@@ -406,7 +427,8 @@ fn check_frames(
     fw: &Firmware,
     value_us: &dyn Fn(usize, i64) -> f64,
 ) -> f64 {
-    let frames: Vec<u64> = trace.pulses(mcu.servos[0]).iter().map(|p| p.0).collect();
+    let pins = mcu.pins(fw.joints);
+    let frames: Vec<u64> = trace.pulses(pins[0]).iter().map(|p| p.0).collect();
     for w in frames.windows(2) {
         let d_ms = (w[1] - w[0]) as f64 / F_CPU as f64 * 1e3;
         assert!((d_ms - 20.0).abs() < 0.01, "frame of {d_ms} ms");
@@ -419,7 +441,7 @@ fn check_frames(
         "{held} frames after the last row"
     );
     let mut worst: f64 = 0.0;
-    for (j, &pin) in mcu.servos.iter().enumerate() {
+    for (j, &pin) in pins.iter().enumerate() {
         let pulses = trace.pulses(pin);
         assert!(
             pulses.len() + 1 >= frames.len(),
@@ -444,7 +466,7 @@ fn check_frames(
 /// The pulse of a table value \[µs\]: from the value itself for `servo` (rc_pwm_us), for q15
 /// and qN from the examples' map, 1500 µs + 2000 µs/π rad · angle; then the joint's trim and sign
 /// around 1500 µs, kept in 500 … 2500 µs.
-fn pulse_us<'a>(fw: &'a Firmware, trims: &'a Trims) -> impl Fn(usize, i64) -> f64 + 'a {
+fn pulse_us<'a>(fw: &'a Firmware, trims: &'a [(i32, i32)]) -> impl Fn(usize, i64) -> f64 + 'a {
     move |j, code| {
         let table_us = match fw.plan.export.format {
             ExportFormat::Servo => code as f64,
@@ -468,10 +490,13 @@ enum Program {
 fn play(name: &str, mcu: &Mcu, plan: &Plan, program: Program) -> (u64, u64) {
     let dir = scratch(name);
     let fw = export(plan, &dir);
-    let trims = match program {
-        Program::Plain => NO_TRIMS,
+    let trims: Vec<(i32, i32)> = match program {
+        // The examples' defaults: no trim, every sign +1.
+        Program::Plain => vec![(0, 1); fw.joints.count()],
         Program::Sketch(trims) => {
-            let edits: Vec<(&str, usize, String)> = ALL_JOINT_NAMES
+            let edits: Vec<(&str, usize, String)> = fw
+                .joints
+                .names()
                 .iter()
                 .zip(&trims)
                 .filter(|(_, t)| **t != (0, 1))
@@ -483,7 +508,7 @@ fn play(name: &str, mcu: &Mcu, plan: &Plan, program: Program) -> (u64, u64) {
                 })
                 .collect();
             copy_sketch(&dir, &edits);
-            trims
+            trims.to_vec()
         }
     };
     let build = |dump| {
@@ -553,6 +578,20 @@ fn uno_plays_the_default_walk_as_rc_pulses() {
         &rc_servo(Plan::default()),
         Program::Plain,
     );
+}
+
+#[test]
+fn uno_plays_a_quarter_turn_on_twelve_servos() {
+    let mut plan = Plan::default();
+    plan.robot.hip_yaw = true;
+    plan.footprints = zmpwalk::footsteps::turn_in_place(
+        std::f64::consts::FRAC_PI_2,
+        zmpwalk::footsteps::Turn::Left,
+        0.08,
+        &plan.robot,
+    )
+    .unwrap();
+    play("uno-turn-12", &UNO, &rc_servo(plan), Program::Plain);
 }
 
 #[test]

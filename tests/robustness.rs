@@ -7,7 +7,7 @@
 //! prints both, and asserts a lower bound on the accepted share and at least one refusal: a
 //! validator that refuses every plan (or none) fails them, where "no panic" alone would pass.
 //!
-//! 10 600 cases in all (see `CASES_*`), on short walks at coarse `dt` so that the debug-build
+//! 11 600 cases in all (see `CASES_*`), on short walks at coarse `dt` so that the debug-build
 //! `cargo test` stays quick. The seed is fixed so that CI is reproducible; set
 //! `PROPTEST_RNG_SEED=<u64>` to explore other plans and `PROPTEST_CASES=<n>` to run more.
 
@@ -29,17 +29,20 @@ const CASES_PLANS: u32 = 4_000;
 const CASES_EXTREME: u32 = 3_000;
 const CASES_JSON: u32 = 3_500;
 const CASES_FRONTIER: u32 = 100;
+const CASES_TURNING: u32 = 1_000;
 
 // The least share of each property's cases that must give a walk. Measured with the fixed
 // seed (`cargo test --test robustness -- --nocapture` prints them): random plans 2 379 of
 // 4 000 (59.5 %), extreme numbers 202 of 3 000 (6.7 %), mangled JSON 74 of 3 500 (2.1 %),
-// frontier 95 of 100. Each bound is about half of that, so that other seeds pass too; the
+// frontier 95 of 100, random turning plans (hip yaw) 360 of 1 000 (36.0 %). Each bound is
+// about half of that, so that other seeds pass too; the
 // rest of each property's cases must include a refusal (with `PROPTEST_CASES` far below these
 // counts the frontier's few refusals may not come up).
 const MIN_ACCEPTED_PLANS: f64 = 0.30;
 const MIN_ACCEPTED_EXTREME: f64 = 0.03;
 const MIN_ACCEPTED_JSON: f64 = 0.01;
 const MIN_ACCEPTED_FRONTIER: f64 = 0.50;
+const MIN_ACCEPTED_TURNING: f64 = 0.18;
 
 fn config(cases: u32) -> Config {
     let base = Config::default();
@@ -289,6 +292,27 @@ fn random_plans_give_a_finite_walk_or_a_typed_error() {
         MIN_ACCEPTED_PLANS,
         arb_plan(),
         |p| accepted(zmpwalk::plan(&p)),
+    );
+}
+
+/// The random plans on a robot with hip yaw, each footprint turned: mostly within ±0.5 rad,
+/// sometimes anywhere (beyond ±π, which is refused), and the hip yaw's limits random too.
+#[test]
+fn random_turning_plans_give_a_finite_walk_or_a_typed_error() {
+    let yaws = proptest::collection::vec(mostly(-0.5..0.5, -3.3..3.3), 6);
+    run_property(
+        "random turning plans",
+        CASES_TURNING,
+        MIN_ACCEPTED_TURNING,
+        (arb_plan(), yaws, 0.05..1.5f64),
+        |(mut p, yaws, limit)| {
+            p.robot.hip_yaw = true;
+            p.robot.joint_limits_rad.hip_yaw = [-limit, limit];
+            for (f, yaw) in p.footprints.iter_mut().zip(yaws) {
+                f.yaw_rad = yaw;
+            }
+            accepted(zmpwalk::plan(&p))
+        },
     );
 }
 

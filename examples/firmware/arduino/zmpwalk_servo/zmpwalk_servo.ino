@@ -1,5 +1,5 @@
-// zmpwalk_servo.ino: walks a 10-servo biped with a zmpwalk gait.h, on an Arduino Uno, Nano
-// (ATmega328P) or Mega 2560.
+// zmpwalk_servo.ino: walks a 10-servo biped (12 with hip yaw) with a zmpwalk gait.h, on an
+// Arduino Uno, Nano (ATmega328P) or Mega 2560.
 //
 // 1. Export the walk:   zmpwalk plan --out out   (or the page's gait.h download).
 // 2. Copy out/gait.h into this sketch's folder, beside zmpwalk_servo.ino and gait_player.h.
@@ -37,13 +37,21 @@ struct Joint {
     int16_t trim_us;
     int8_t sign;
 };
+// A gait.h of a robot with hip yaw (ZMPWALK_JOINT_COUNT 12) has each leg's hip yaw first.
+#if ZMPWALK_JOINT_COUNT == 12
+#define HIP_YAW(uno, mega) {uno, mega, 0, +1},
+#else
+#define HIP_YAW(uno, mega)
+#endif
 constexpr Joint JOINTS[ZMPWALK_JOINT_COUNT] = {
     // uno mega trim_us sign
+    HIP_YAW(A0, 32)  // r_hip_yaw (12 joints only)
     {2, 22, 0, +1},  // r_hip_roll
     {3, 23, 0, +1},  // r_hip_pitch
     {4, 24, 0, +1},  // r_knee
     {5, 25, 0, +1},  // r_ankle_pitch
     {6, 26, 0, +1},  // r_ankle_roll
+    HIP_YAW(A1, 33)  // l_hip_yaw (12 joints only)
     {7, 27, 0, +1},  // l_hip_roll
     {8, 28, 0, +1},  // l_hip_pitch
     {9, 29, 0, +1},  // l_knee
