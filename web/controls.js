@@ -155,6 +155,7 @@ export function wireGenerator(app, editor) {
       return;
     }
     app.change((plan) => (plan.footprints = footprints));
+    showStatus(`Generator: ${footprints.length} footprints (${footprints.length - 2} steps).`);
     app.select(null);
     if (app.walk && !app.error) editor.fit(app.walk.summary.bounds.ground_m);
   });

@@ -228,7 +228,7 @@ export class Editor {
         { color: COLORS.multibody, label: 'multi-mass ZMP' },
         { color: COLORS.com, label: 'COM' },
         { color: COLORS.supportEdge, label: 'support area now' },
-        { color: COLORS.text, label: 'hips and heading now' },
+        { color: COLORS.text, label: 'hips, heading now' },
         { color: COLORS.right, label: 'right foot' },
         { color: COLORS.left, label: 'left foot' },
       ]);

@@ -77,7 +77,7 @@ export function showSummary(app) {
     ['com-end', 'COM at the end', `x ${comX.toFixed(4)} m, y ${comY.toFixed(4)} m`],
     ['peak-speed', 'peak joint speed', `${peak.v.toFixed(3)} rad/s = ${degrees(peak.v)}/s (${walk.joints[peak.i]})`],
     servoRow(app.plan.robot.servo.preset, walk.verification),
-    ['fk', 'Table rows checked by FK', `max ankle error ${s.fk_max_error_m.toExponential(1)} m`],
+    ['fk', 'Table rows checked by FK', `max ankle error ${s.fk_max_error_m.toExponential(1)} m${s.fk_max_sole_error_rad === undefined ? '' : `, sole ${s.fk_max_sole_error_rad.toExponential(1)} rad`}`],
     flashRow(s),
   ];
   if (app.error) rows.unshift(['stale', 'shown', 'the last valid walk (the edited plan is refused)', true]);

@@ -1,4 +1,6 @@
-//! Footprints and the walk's timeline of support phases.
+//! Footprints and the walk's timeline of support phases; the footprint generators (a straight
+//! walk, and for a robot with hip yaw a turn in place and an arc) and the checks of turned soles
+//! ([`check_soles`]: no overlap in a stance or along a swing, the hip yaws within their limit).
 //!
 //! A plan lists footprints (foot centres on the ground, sides strictly alternating). The first two
 //! are the initial stance and the last two the final stance; every footprint from index 2 on is
@@ -339,7 +341,8 @@ pub const MAX_TURN_STEPS: usize = 64;
 /// closing one, `n` is the fewest (up to [`MAX_TURN_STEPS`]) whose footprints pass the plan's
 /// checks for `robot` ([`check_footprints`]: soles apart in each stance and along each swing,
 /// hip yaws within their limit). Errors: an angle outside (0, 2π], a step width not above 0,
-/// or the checks' error at the most steps.
+/// a robot without hip yaw (the checks' error at one step), or the checks' error at the most
+/// steps.
 pub fn turn_in_place(
     angle_rad: f64,
     turn: Turn,
@@ -373,6 +376,8 @@ pub fn turn_in_place(
         out.push(place(side, total));
         match check_footprints(&out, robot) {
             Ok(()) => return Ok(out),
+            // No number of steps turns a robot without hip yaw.
+            Err(e @ InputError::YawWithoutHipYaw { .. }) => return Err(e),
             Err(e) => refused = Some(e),
         }
     }

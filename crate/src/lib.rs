@@ -1,8 +1,10 @@
 //! # zmpwalk
 //!
 //! Walking patterns for a small 10-DOF biped (per leg: hip roll, hip pitch, knee, ankle pitch,
-//! ankle roll; no hip yaw), after Huy, Phuong, Loc & Cuong 2013, "A simple walking control method
-//! for biped robot with stable gait" (Journal of Computer Science and Cybernetics 29(2)).
+//! ankle roll), after Huy, Phuong, Loc & Cuong 2013, "A simple walking control method for biped
+//! robot with stable gait" (Journal of Computer Science and Cybernetics 29(2)), or a 12-DOF one
+//! with a hip yaw first in each leg (`robot.hip_yaw`), whose footprints turn
+//! ([`kinematics::Joints`]).
 //!
 //! The robot is a 3D linear inverted pendulum on a horizontal plane — per axis a cart-table with
 //! state `[x, ẋ, ẍ]`, input jerk and output ZMP `p = x − (zc/g)·ẍ` — whose mass sits at the

@@ -192,10 +192,11 @@ impl MultiBody {
         let dt = plan.timing.dt_s;
         let zc = plan.robot.com_height_m;
         let m = &plan.robot.mass_kg;
-        // The hips are fixed to the pelvis (torso upright, no hip yaw) at ±hip_width/2 in y, so
-        // they move with it and their two equal masses act as one at its centre: with r_hip =
-        // r_pelvis ± (0, w/2, 0) and equal accelerations, Σ_hips m(z̈+g)·y = 2m(z̈+g)·y_pelvis, and
-        // likewise for every other term of the sums below.
+        // The hips are fixed to the pelvis (torso upright) at ±hip_width/2 along its y, turned by
+        // its heading with hip yaw, so they lie symmetric about its centre at its height and their
+        // two equal masses act as one there: with r_hip = r_pelvis ± h(t), h horizontal, the
+        // terms in h and ḧ cancel, Σ_hips m(z̈+g)·y = 2m(z̈+g)·y_pelvis, and likewise for every
+        // other term of the sums below.
         let pelvis = m.pelvis + 2.0 * m.hip;
         // The sums of every sample, one moving point at a time: the pelvis with both hips, the
         // knees, the ankles (every sample adds them in this order; one point's window of three

@@ -1084,13 +1084,14 @@ test('turning: hip yaw joints, a turn in place from the generator, a rotate hand
   assert.equal(await p.isDisabled('#gen-angle'), false);
   assert.equal(await p.isDisabled('#gen-steps'), true);
   await p.click('#generator button[type="submit"]');
-  assert.match(await p.textContent('#status'), /Generator: footprints\[2\]\.yaw_rad: .* needs hip yaw joints; robot\.hip_yaw is false/);
+  assert.match(await p.textContent('#status'), /^Generator: footprints\[2\]\.yaw_rad: 1\.5707963267948966 rad turns the sole, which needs hip yaw joints; robot\.hip_yaw is false/);
   // The robot gets its hip yaws (Settings): the same turn now plans, stable.
   await p.check('#set-robot-hip_yaw');
   assert.equal(JSON.parse(await planJson(p)).robot.hip_yaw, true);
   assert.equal(await p.inputValue('#set-robot-joint_limits_rad-hip_yaw-0'), '-1');
   assert.equal(await p.isDisabled('#set-robot-servo-joints-r_hip_yaw-stall_torque_nm'), false);
   await p.click('#generator button[type="submit"]');
+  assert.equal(await p.textContent('#status'), 'Generator: 6 footprints (4 steps).');
   const plan = JSON.parse(await planJson(p));
   assert.equal(plan.footprints.length, 6);
   assert.ok(Math.abs(plan.footprints.at(-1).yaw_rad - Math.PI / 2) < 1e-12);
@@ -1104,38 +1105,48 @@ test('turning: hip yaw joints, a turn in place from the generator, a rotate hand
     await p.evaluate(() => window.playground.app.setTime(2.0));
     await p.click('#fit-view');
     await drawn(p);
-    await p.screenshot({ path: path.join(OUTPUT, `turn-${width}.png`), fullPage: width === 390 });
+    await p.screenshot({ path: path.join(OUTPUT, `turn-${width}.png`) });
+    await p.locator('#editor-panel').screenshot({ path: path.join(OUTPUT, `turn-${width}-editor.png`) });
+    await p.locator('#figure-panel').screenshot({ path: path.join(OUTPUT, `turn-${width}-figure.png`) });
   }
   await p.setViewportSize({ width: 1280, height: 800 });
+  await p.evaluate(() => window.scrollTo(0, 0));
   await p.click('#fit-view');
   await drawn(p);
-  // The rotate handle of footprint 2 (at its arrow's tip) turns it to face the pointer.
+  // The rotate handle of footprint 4 (at its arrow's tip, clear of the other handles) turns it
+  // to face the pointer.
   const tip = await p.evaluate(() => {
     const { editor, app } = window.playground;
-    return editor.arrowTip(app.plan.footprints[2]);
+    return editor.arrowTip(app.plan.footprints[4]);
   });
-  const f2 = plan.footprints[2];
+  const f4 = plan.footprints[4];
   const [hx, hy] = await at(p, ...tip);
-  const [tx, ty] = await at(p, f2.x_m + 0.05, f2.y_m);
+  const [tx, ty] = await at(p, f4.x_m + 0.05, f4.y_m);
+  const handle = await p.evaluate(([x, y]) => {
+    const { editor } = window.playground;
+    const r = editor.canvas.getBoundingClientRect();
+    return editor.hitHandle(x - r.left - editor.canvas.clientLeft, y - r.top - editor.canvas.clientTop);
+  }, [hx, hy]);
+  assert.equal(handle, 4);
   await p.mouse.move(hx, hy);
   await p.mouse.down();
   await p.mouse.move((hx + tx) / 2, (hy + ty) / 2);
   await p.mouse.move(tx, ty);
   await p.mouse.up();
-  const turned = JSON.parse(await planJson(p)).footprints[2];
-  assert.equal(turned.x_m, f2.x_m);
+  const turned = JSON.parse(await planJson(p)).footprints[4];
+  assert.equal(turned.x_m, f4.x_m);
   assert.ok(Math.abs(turned.yaw_rad) <= 0.002, `${turned.yaw_rad}`);
-  assert.equal(await p.evaluate(() => window.playground.app.selected), 2);
+  assert.equal(await p.evaluate(() => window.playground.app.selected), 4);
   // The selected footprint's yaw, typed in degrees.
   await p.fill('#sel-yaw', '12,5');
   await p.press('#sel-yaw', 'Tab');
-  const typed = JSON.parse(await planJson(p)).footprints[2];
+  const typed = JSON.parse(await planJson(p)).footprints[4];
   assert.ok(Math.abs(typed.yaw_rad - (12.5 * Math.PI) / 180) < 1e-12, `${typed.yaw_rad}`);
   assert.equal(await p.inputValue('#sel-yaw'), '12.5');
   // Soles that overlap are refused with the core's words, the footprint highlighted.
-  await p.fill('#sel-yaw', '80');
-  await p.press('#sel-yaw', 'Tab');
-  assert.match(await p.textContent('#error'), /the soles overlap by/);
+  await p.fill('#sel-x', '0.03');
+  await p.press('#sel-x', 'Tab');
+  assert.match(await p.textContent('#error'), /^footprints\[3\] and footprints\[4\] \(a stance\): the soles overlap by .* \(footprint 4 highlighted\)$/);
   await ctx.close();
   assertNoProblems();
 });
