@@ -1,5 +1,6 @@
 #!/usr/bin/env bash
-# Builds the playground's WebAssembly into web/pkg/ (git-ignored): `wasm-pack build --target web`
+# Builds the playground's WebAssembly into web/pkg/ (git-ignored), and the physics module
+# (crate/physics-web: rapier3d, fetched only when the user simulates) into web/pkg-physics/: `wasm-pack build --target web`
 # (the library for wasm32 and wasm-bindgen's ES-module glue for a page without a bundler, the
 # command README "Using the module from another page" gives), at the size-tuned `wasm-release`
 # profile, then binaryen's wasm-opt -Oz over the module (from npm, `scripts/setup.sh node`;
@@ -31,3 +32,14 @@ wasm-pack build --target web --profile wasm-release --no-pack --out-dir web/pkg 
     --enable-sign-ext --enable-reference-types --enable-multivalue --enable-mutable-globals \
     web/pkg/zmpwalk_bg.wasm -o web/pkg/zmpwalk_bg.wasm
 echo "web/pkg/zmpwalk_bg.wasm: $(wc -c <web/pkg/zmpwalk_bg.wasm) bytes"
+
+# The page's physics module, the same way: its own package (a workspace member), the same
+# profile and wasm-opt flags.
+wasm-pack build crate/physics-web --target web --profile wasm-release --no-pack \
+    --out-dir ../../web/pkg-physics -- --locked
+"$wasm_opt" -Oz --converge --strip-producers --enable-bulk-memory --enable-nontrapping-float-to-int \
+    --enable-sign-ext --enable-reference-types --enable-multivalue --enable-mutable-globals \
+    web/pkg-physics/zmpwalk_physics_web_bg.wasm -o web/pkg-physics/zmpwalk_physics_web_bg.wasm
+for f in web/pkg-physics/zmpwalk_physics_web_bg.wasm web/pkg-physics/zmpwalk_physics_web.js; do
+    echo "$f: $(wc -c <"$f") bytes, $(gzip -9 -c "$f" | wc -c) gzipped"
+done

@@ -11,14 +11,15 @@ step() { printf '\n== %s\n' "$*"; }
 # that this one command is all a newcomer or CI runs.
 bash scripts/setup.sh
 
-step "cargo fmt --check"
-cargo fmt --check
+step "cargo fmt --check (the package and the page's physics module)"
+cargo fmt --all --check
 
 step "cargo clippy (native, all targets)"
 cargo clippy --locked --all-targets -- -D warnings
 
 step "cargo clippy (wasm32 library and its browser test)"
 cargo clippy --locked --target wasm32-unknown-unknown --lib --test web -- -D warnings
+cargo clippy --locked -p zmpwalk-physics-web --target wasm32-unknown-unknown --all-targets -- -D warnings
 
 step "cargo doc"
 RUSTDOCFLAGS="-D warnings" cargo doc --locked --no-deps
@@ -35,6 +36,10 @@ step "wasm-pack test: the binding in headless Chromium"
 # planner's module as the page builds it (feature `web`, without the CLI's physics).
 wasm-pack test --headless --chrome --chromedriver "$(command -v chromedriver)" -- --locked \
     --no-default-features --features web
+
+step "wasm-pack test: the page's physics module in headless Chromium (the native sim.csv digest)"
+WASM_BINDGEN_TEST_TIMEOUT=300 wasm-pack test --headless --chrome \
+    --chromedriver "$(command -v chromedriver)" crate/physics-web -- --locked
 
 step "end-to-end: the playground in headless Chromium (playwright-core)"
 node --test tests/e2e/

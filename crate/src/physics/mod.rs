@@ -94,7 +94,7 @@ use crate::walk::Walk;
 use model::Model;
 use serde::Serialize;
 
-pub use report::{SIM_FORMAT, sim_csv, sim_json};
+pub use report::{SIM_FORMAT, sample_columns, sample_values, sim_csv, sim_json};
 
 /// Column of the pelvis's x in a table row (`pelvis_x_m`, then y and z).
 const PELVIS_X: usize = 11;
@@ -118,6 +118,15 @@ impl Contact {
             Contact::Flat => "flat",
             Contact::Tilted => "tilted",
             Contact::Off => "off",
+        }
+    }
+
+    /// Code in the page's typed array ([`sample_values`]): 0 flat, 1 tilted, 2 off.
+    pub fn code(self) -> f64 {
+        match self {
+            Contact::Flat => 0.0,
+            Contact::Tilted => 1.0,
+            Contact::Off => 2.0,
         }
     }
 }

@@ -1,75 +1,91 @@
 //! The replay's files: `sim.csv` (one row per sample) and `sim.json` (the verdict, the
 //! thresholds and settings used, the per-joint loads), the same bytes from the CLI and the page.
 
-use super::{Failure, JointLoad, Simulation};
+use super::{Failure, JointLoad, Sample, Simulation};
 use crate::export::push_number;
 use crate::kinematics::ALL_JOINT_NAMES;
 use crate::plan::Plan;
 use serde::Serialize;
-use std::fmt::Write;
 
 /// `format` of `sim.json`.
 pub const SIM_FORMAT: &str = "zmpwalk-sim/1";
 
-/// `sim.csv`: per sample `t_s`; the pelvis's position and roll, pitch, yaw; per sole (`r_`,
-/// `l_`) the centre of its bottom face, its roll, pitch, yaw, its contact (`flat`, `tilted`,
-/// `off`), centre of pressure (empty when off) and normal force; per joint its measured angle,
-/// tracking error and motor torque.
-pub fn sim_csv(sim: &Simulation) -> String {
-    let mut out = String::with_capacity((sim.samples.len() + 1) * 57 * 13);
-    out.push_str(
-        "t_s,pelvis_x_m,pelvis_y_m,pelvis_z_m,pelvis_roll_rad,pelvis_pitch_rad,pelvis_yaw_rad",
-    );
+/// Per sole (`r_`, `l_`), the names of its columns after the prefix.
+const SOLE_COLUMNS: [&str; 10] = [
+    "sole_x_m",
+    "sole_y_m",
+    "sole_z_m",
+    "sole_roll_rad",
+    "sole_pitch_rad",
+    "sole_yaw_rad",
+    "contact",
+    "cop_x_m",
+    "cop_y_m",
+    "force_n",
+];
+
+/// The columns of a sample, in `sim.csv`'s order: `t_s`; the pelvis's position and roll,
+/// pitch, yaw; per sole (`r_`, `l_`) the centre of its bottom face, its roll, pitch, yaw, its
+/// contact, centre of pressure and normal force; per joint its measured angle (`{joint}_rad`),
+/// then every joint's tracking error, then every joint's motor torque.
+pub fn sample_columns() -> Vec<String> {
+    let mut columns: Vec<String> = [
+        "t_s",
+        "pelvis_x_m",
+        "pelvis_y_m",
+        "pelvis_z_m",
+        "pelvis_roll_rad",
+        "pelvis_pitch_rad",
+        "pelvis_yaw_rad",
+    ]
+    .map(String::from)
+    .to_vec();
     for s in ["r", "l"] {
-        for c in [
-            "sole_x_m",
-            "sole_y_m",
-            "sole_z_m",
-            "sole_roll_rad",
-            "sole_pitch_rad",
-            "sole_yaw_rad",
-            "contact",
-            "cop_x_m",
-            "cop_y_m",
-            "force_n",
-        ] {
-            write!(out, ",{s}_{c}").expect("writing to a String cannot fail");
-        }
+        columns.extend(SOLE_COLUMNS.iter().map(|c| format!("{s}_{c}")));
     }
     for suffix in ["rad", "error_rad", "torque_nm"] {
-        for name in ALL_JOINT_NAMES {
-            write!(out, ",{name}_{suffix}").expect("writing to a String cannot fail");
-        }
+        columns.extend(ALL_JOINT_NAMES.iter().map(|j| format!("{j}_{suffix}")));
     }
+    columns
+}
+
+/// A sample's values in [`sample_columns`] order, all numbers: each contact as its code
+/// ([`Contact::code`]) and a centre of pressure of 0 where the sole is off the floor (its
+/// contact says so). The page's typed array.
+pub fn sample_values(s: &Sample, out: &mut Vec<f64>) {
+    out.push(s.t_s);
+    out.extend(s.pelvis_m.iter().chain(&s.pelvis_rpy_rad));
+    for sole in &s.soles {
+        out.extend(sole.center_m.iter().chain(&sole.rpy_rad));
+        out.push(sole.contact.code());
+        out.extend(sole.cop_m.unwrap_or([0.0; 2]));
+        out.push(sole.normal_force_n);
+    }
+    out.extend(s.angle_rad.iter().chain(&s.error_rad).chain(&s.torque_nm));
+}
+
+/// `sim.csv`: a header of [`sample_columns`] and one row per sample; the contact as its name
+/// (`flat`, `tilted`, `off`), the centre of pressure empty when off. Nine decimals.
+pub fn sim_csv(sim: &Simulation) -> String {
+    let columns = sample_columns();
+    let mut out = String::with_capacity((sim.samples.len() + 1) * columns.len() * 13);
+    out.push_str(&columns.join(","));
     out.push('\n');
+    let contact = |side: usize| 7 + SOLE_COLUMNS.len() * side + 6;
+    let mut values = Vec::with_capacity(columns.len());
     for s in &sim.samples {
-        push_number(&mut out, s.t_s);
-        for &v in s.pelvis_m.iter().chain(&s.pelvis_rpy_rad) {
-            out.push(',');
-            push_number(&mut out, v);
-        }
-        for sole in &s.soles {
-            for &v in sole.center_m.iter().chain(&sole.rpy_rad) {
+        values.clear();
+        sample_values(s, &mut values);
+        for (i, &v) in values.iter().enumerate() {
+            if i > 0 {
                 out.push(',');
-                push_number(&mut out, v);
             }
-            out.push(',');
-            out.push_str(sole.contact.name());
-            match sole.cop_m {
-                Some(cop) => {
-                    for v in cop {
-                        out.push(',');
-                        push_number(&mut out, v);
-                    }
-                }
-                None => out.push_str(",,"),
+            match (0..2).find(|&side| i >= contact(side) && i < contact(side) + 3) {
+                Some(side) if i == contact(side) => out.push_str(s.soles[side].contact.name()),
+                // The centre of pressure of a sole off the floor: none.
+                Some(side) if s.soles[side].cop_m.is_none() => {}
+                _ => push_number(&mut out, v),
             }
-            out.push(',');
-            push_number(&mut out, sole.normal_force_n);
-        }
-        for &v in s.angle_rad.iter().chain(&s.error_rad).chain(&s.torque_nm) {
-            out.push(',');
-            push_number(&mut out, v);
         }
         out.push('\n');
     }

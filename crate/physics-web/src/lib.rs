@@ -1,0 +1,106 @@
+//! The page's physics module: [`zmpwalk::physics`] (rapier3d) for the browser, every
+//! `#[wasm_bindgen]` item of this artifact in this one file (built for `wasm32` only).
+//!
+//! One call, [`simulate`], run in a Web Worker: the plan goes in as the plan JSON text the CLI
+//! reads; the result comes back once, as a plain object (serde-wasm-bindgen) whose bulk numbers
+//! are one `Float64Array`:
+//!
+//! | key | value |
+//! |---|---|
+//! | `verdict` | `"walks"`, `"falls"`, `"rocks"` or `"slips"` |
+//! | `first_failure`, `failures` | `{ t_s, cause, value, limit, sole }` (`null` / `[]` when it walks) |
+//! | `final_pelvis_m`, `planned_pelvis_m` | `[x, y, z]` |
+//! | `joints` | per joint `{ name, peak_torque_nm, time_at_limit_s, limit_nm }` |
+//! | `steps` | physics steps taken |
+//! | `columns` | [`zmpwalk::physics::sample_columns`] (= `sim.csv`'s header) |
+//! | `samples` | `Float64Array`, one row of `columns.length` per sample ([`zmpwalk::physics::sample_values`]: a contact as 0 flat, 1 tilted, 2 off) |
+//! | `sim_csv`, `sim_json` | the files, byte-identical to `zmpwalk simulate --out` |
+//!
+//! While it runs inside a dedicated worker it posts `{ type: "progress", fraction }` to the
+//! page (web-sys's `DedicatedWorkerGlobalScope::post_message`) after every
+//! [`PROGRESS_ROWS`] rows; elsewhere (the main thread, a test) it posts nothing. Cancelling is
+//! the page's `worker.terminate()`. A plan that is refused, or that the replay cannot step,
+//! throws an `Error` with the CLI's message.
+
+#![cfg(target_arch = "wasm32")]
+
+use serde::Serialize;
+use wasm_bindgen::JsCast;
+use wasm_bindgen::prelude::*;
+use zmpwalk::Plan;
+use zmpwalk::physics::{self, Failure, JointLoad};
+use zmpwalk::table::JointTable;
+
+/// talc, as the planner's module (smaller than the standard library's dlmalloc).
+#[global_allocator]
+static ALLOCATOR: talc::wasm::WasmDynamicTalc = talc::wasm::new_wasm_dynamic_allocator();
+
+/// Rows between two progress messages (8 % of the default walk's 751).
+pub const PROGRESS_ROWS: usize = 60;
+
+#[derive(Serialize)]
+struct Summary<'a> {
+    verdict: &'static str,
+    first_failure: Option<&'a Failure>,
+    failures: &'a [Failure],
+    final_pelvis_m: [f64; 3],
+    planned_pelvis_m: [f64; 3],
+    joints: &'a [JointLoad; 10],
+    steps: usize,
+    columns: Vec<String>,
+    sim_csv: String,
+    sim_json: String,
+}
+
+/// Replays the plan's joint table (`zmpwalk simulate`): see the module doc for the result.
+#[wasm_bindgen]
+pub fn simulate(plan_json: &str) -> Result<JsValue, JsError> {
+    let plan = Plan::from_json(plan_json).map_err(|e| JsError::new(&e.to_string()))?;
+    let walk = zmpwalk::plan(&plan).map_err(|e| JsError::new(&e.to_string()))?;
+    let table = JointTable::new(&walk);
+    let worker = js_sys::global()
+        .dyn_into::<web_sys::DedicatedWorkerGlobalScope>()
+        .ok();
+    let rows = table.len();
+    let mut posted = 0;
+    let mut progress = |fraction: f64| {
+        let done = (fraction * rows as f64).round() as usize;
+        if let Some(w) = &worker
+            && done >= posted + PROGRESS_ROWS
+        {
+            posted = done;
+            let message = js_sys::Object::new();
+            // Setting a property of a new plain object cannot fail.
+            let _ = js_sys::Reflect::set(&message, &"type".into(), &"progress".into());
+            let _ = js_sys::Reflect::set(&message, &"fraction".into(), &fraction.into());
+            // A page that has gone away cannot be told; the replay goes on.
+            let _ = w.post_message(&message);
+        }
+    };
+    let sim = physics::simulate_with_progress(&walk, &table, &mut progress)
+        .map_err(|e| JsError::new(&e.to_string()))?;
+    let summary = Summary {
+        verdict: sim.verdict.name(),
+        first_failure: sim.first_failure.as_ref(),
+        failures: &sim.failures,
+        final_pelvis_m: sim.final_pelvis_m,
+        planned_pelvis_m: sim.planned_pelvis_m,
+        joints: &sim.joints,
+        steps: sim.steps,
+        columns: physics::sample_columns(),
+        sim_csv: physics::sim_csv(&sim),
+        sim_json: physics::sim_json(&plan, &sim),
+    };
+    let result = summary
+        .serialize(&serde_wasm_bindgen::Serializer::json_compatible())
+        .map_err(|e| JsError::new(&e.to_string()))?;
+    let mut values = Vec::with_capacity(sim.samples.len() * summary.columns.len());
+    for s in &sim.samples {
+        physics::sample_values(s, &mut values);
+    }
+    let samples = js_sys::Float64Array::new_with_length(values.len() as u32);
+    samples.copy_from(&values);
+    js_sys::Reflect::set(&result, &"samples".into(), &samples)
+        .map_err(|_| JsError::new("the result object takes a new property"))?;
+    Ok(result)
+}
