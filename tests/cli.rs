@@ -5,6 +5,7 @@ use std::path::{Path, PathBuf};
 use std::process::{Command, Output};
 use zmpwalk::Plan;
 use zmpwalk::export::firmware::Firmware;
+use zmpwalk::export::{Exports, File};
 use zmpwalk::plan::{ExportFormat, ServoPreset};
 use zmpwalk::table::{COLUMNS, JointTable};
 
@@ -439,4 +440,29 @@ fn readme_lists_the_settings_as_the_schema_prints_them() {
         .map(|g| g["fields"].as_array().unwrap().len())
         .sum();
     assert_eq!(fields, zmpwalk::plan::schema::FIELDS.len());
+}
+
+#[test]
+fn plan_out_writes_every_export_file_with_the_cores_bytes() {
+    let dir = scratch("every-file");
+    let out = dir.join("out");
+    let run = plan_example(&out, &[]);
+    assert!(run.status.success());
+    let stdout = stdout(&run);
+    let walk = zmpwalk::plan(&Plan::default()).unwrap();
+    let table = JointTable::new(&walk);
+    let exports = Exports::new(&walk, &table).unwrap();
+    for file in File::ALL {
+        let text = exports.file(file);
+        assert_eq!(
+            std::fs::read_to_string(out.join(file.name())).unwrap(),
+            text,
+            "{}",
+            file.name()
+        );
+        let line = format!("{} ({} bytes)", out.join(file.name()).display(), text.len());
+        assert!(stdout.contains(&line), "{line} in\n{stdout}");
+    }
+    assert!(File::ALL.map(File::name).contains(&"robot.urdf"));
+    std::fs::remove_dir_all(&dir).unwrap();
 }

@@ -1,14 +1,15 @@
 //! Files written for a planned walk: `joints.csv`, `result.json` and `loads.csv` here, `gait.h`
-//! and `joints_fixed.csv` in [`firmware`]. The CLI writes them and the page offers them for
-//! download; both go through [`Exports`], so the bytes are the same. [`board`] says which boards'
-//! flash the table fits.
+//! and `joints_fixed.csv` in [`firmware`], the robot model `robot.urdf` in [`urdf`]. The CLI writes them and the page offers them for download; both go
+//! through [`Exports`], so the bytes are the same. [`board`] says which boards' flash the table
+//! fits.
 
 pub mod board;
 pub mod firmware;
+pub mod urdf;
 
 use crate::com::Gains;
 use crate::error::PlanError;
-use crate::kinematics::ALL_JOINT_NAMES;
+use crate::kinematics::{ALL_JOINT_NAMES, JOINT_NAMES};
 use crate::plan::Plan;
 use crate::table::{COLUMNS, JointTable};
 use crate::verify::Verification;
@@ -29,15 +30,17 @@ pub enum File {
     GaitH,
     JointsFixedCsv,
     LoadsCsv,
+    RobotUrdf,
 }
 
 impl File {
-    pub const ALL: [File; 5] = [
+    pub const ALL: [File; 6] = [
         File::JointsCsv,
         File::ResultJson,
         File::GaitH,
         File::JointsFixedCsv,
         File::LoadsCsv,
+        File::RobotUrdf,
     ];
 
     /// File name.
@@ -48,6 +51,7 @@ impl File {
             File::GaitH => "gait.h",
             File::JointsFixedCsv => "joints_fixed.csv",
             File::LoadsCsv => "loads.csv",
+            File::RobotUrdf => "robot.urdf",
         }
     }
 
@@ -91,6 +95,7 @@ impl<'a> Exports<'a> {
             File::GaitH => self.firmware.gait_h(),
             File::JointsFixedCsv => self.firmware.joints_fixed_csv(),
             File::LoadsCsv => loads_csv(self.walk),
+            File::RobotUrdf => urdf::robot_urdf(&self.walk.plan),
         }
     }
 }
@@ -107,6 +112,25 @@ fn push_number(out: &mut String, v: f64) {
         out.truncate(start);
         out.push_str("0.000000000");
     }
+}
+
+/// Whether joint `i` of [`crate::body::Robot::joints`] moves a foot, the link that carries a
+/// sole box (the last joint of each leg, the ankle roll).
+fn moves_a_foot(i: usize) -> bool {
+    i % JOINT_NAMES.len() == JOINT_NAMES.len() - 1
+}
+
+/// Writes ` name="v₁ v₂ …"`, an XML attribute of numbers, each as [`push_number`] writes it (the
+/// robot models).
+fn push_attribute(out: &mut String, name: &str, values: &[f64]) {
+    write!(out, " {name}=\"").expect("writing to a String cannot fail");
+    for (i, &v) in values.iter().enumerate() {
+        if i > 0 {
+            out.push(' ');
+        }
+        push_number(out, v);
+    }
+    out.push('"');
 }
 
 /// `joints.csv`: a header row of [`COLUMNS`] and one row per export sample.
