@@ -12,7 +12,8 @@
 # package-lock.json: playwright-core for the page's tests, binaryen's wasm-opt for its .wasm),
 # firmware (Debian gcc-avr, avr-libc, simavr with libsimavr-dev, arduino-core-avr and
 # arduino-mk, gcc-arm-none-eabi with newlib, qemu-system-arm: the microcontroller tests,
-# tests/mcu.rs).
+# tests/mcu.rs), mujoco (MuJoCo from PyPI in the venv .venv-mujoco: the physics cross-check,
+# tests/mujoco/crosscheck.py).
 set -euo pipefail
 cd "$(dirname "$0")/.."
 
@@ -111,8 +112,21 @@ firmware() {
     arm-none-eabi-gcc --version | head -n 1
 }
 
+mujoco() {
+    # This version, from PyPI, in a venv of the project's own (gitignored); numpy comes with it.
+    step "MuJoCo in .venv-mujoco (pip)"
+    local want=4.1.0 have
+    python3 -c 'import ensurepip' 2>/dev/null || apt_install python3-venv
+    [ -x .venv-mujoco/bin/python ] || python3 -m venv .venv-mujoco
+    have=$(.venv-mujoco/bin/python -c 'import mujoco; print(mujoco.__version__)' 2>/dev/null || true)
+    if [ "$have" != "$want" ]; then
+        .venv-mujoco/bin/pip install --quiet --disable-pip-version-check "mujoco==$want"
+    fi
+    .venv-mujoco/bin/python -c 'import mujoco, numpy; print("mujoco", mujoco.__version__, "numpy", numpy.__version__)'
+}
+
 parts=("$@")
-[ ${#parts[@]} -gt 0 ] || parts=(toolchain wasm-bindgen wasm-pack browser node firmware)
+[ ${#parts[@]} -gt 0 ] || parts=(toolchain wasm-bindgen wasm-pack browser node firmware mujoco)
 for part in "${parts[@]}"; do
     case "$part" in
         toolchain) toolchain ;;
@@ -121,6 +135,7 @@ for part in "${parts[@]}"; do
         browser) browser ;;
         node) node_modules ;;
         firmware) firmware ;;
-        *) echo "setup.sh: unknown part '$part' (toolchain, wasm-bindgen, wasm-pack, browser, node, firmware)" >&2; exit 2 ;;
+        mujoco) mujoco ;;
+        *) echo "setup.sh: unknown part '$part' (toolchain, wasm-bindgen, wasm-pack, browser, node, firmware, mujoco)" >&2; exit 2 ;;
     esac
 done

@@ -1,7 +1,8 @@
 #!/usr/bin/env bash
 # The one test command: formatting, lints, docs, native tests (with the firmware examples on
 # simulated microcontrollers, tests/mcu.rs: `scripts/setup.sh firmware` installs the tools), the
-# WebAssembly build, the binding's tests in headless Chromium and the page's end-to-end tests.
+# MuJoCo cross-check of the physics replay (tests/mujoco/crosscheck.py, `scripts/setup.sh mujoco`),
+# the WebAssembly build, the binding's tests in headless Chromium and the page's end-to-end tests.
 set -euo pipefail
 cd "$(dirname "$0")/.."
 
@@ -25,6 +26,10 @@ RUSTDOCFLAGS="-D warnings" cargo doc --locked --no-deps
 
 step "cargo test (native)"
 cargo test --locked
+
+step "MuJoCo cross-check: the four plans in rapier (zmpwalk simulate) and in MuJoCo (robot.xml)"
+cargo build --locked --release --bin zmpwalk
+.venv-mujoco/bin/python tests/mujoco/crosscheck.py target/release/zmpwalk test-output/mujoco
 
 step "the page's WebAssembly (wasm-pack build, wasm-opt: web/pkg)"
 bash scripts/build-web.sh

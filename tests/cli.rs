@@ -463,6 +463,7 @@ fn plan_out_writes_every_export_file_with_the_cores_bytes() {
         let line = format!("{} ({} bytes)", out.join(file.name()).display(), text.len());
         assert!(stdout.contains(&line), "{line} in\n{stdout}");
     }
+    assert!(File::ALL.map(File::name).contains(&"robot.xml"));
     assert!(File::ALL.map(File::name).contains(&"robot.urdf"));
     std::fs::remove_dir_all(&dir).unwrap();
 }

@@ -1,10 +1,12 @@
-//! The robot model `robot.urdf` read back by urdf-rs and compared with the plan and
-//! [`zmpwalk::body`]. Native only (the parser is a native dev-dependency).
+//! The robot models (`robot.urdf`, `robot.xml`) read back by other parsers and compared with the
+//! plan and [`zmpwalk::body`]: urdf-rs for the URDF, roxmltree for the MJCF. Native only (the
+//! parsers are native dev-dependencies). MuJoCo itself loads `robot.xml` in
+//! tests/mujoco/crosscheck.py.
 #![cfg(not(target_arch = "wasm32"))]
 
 use zmpwalk::Plan;
 use zmpwalk::body::{PELVIS, Robot};
-use zmpwalk::export::urdf;
+use zmpwalk::export::{mjcf, urdf};
 use zmpwalk::kinematics::ALL_JOINT_NAMES;
 use zmpwalk::servo::Preset;
 
@@ -112,5 +114,146 @@ fn robot_urdf_gives_a_servo_without_limits_the_written_stand_in() {
             (joint.limit.effort, joint.limit.velocity),
             (urdf::UNLIMITED, urdf::UNLIMITED)
         );
+    }
+}
+
+/// `attribute` of `node` as numbers.
+fn numbers(node: roxmltree::Node, attribute: &str) -> Vec<f64> {
+    node.attribute(attribute)
+        .unwrap_or_else(|| panic!("{:?} has no {attribute}", node.tag_name()))
+        .split(' ')
+        .map(|v| v.parse().unwrap())
+        .collect()
+}
+
+#[test]
+fn robot_xml_is_well_formed_and_names_every_joint_and_actuator() {
+    for plan in plans() {
+        let robot = Robot::new(&plan);
+        let text = mjcf::robot_xml(&plan);
+        let doc = roxmltree::Document::parse(&text).unwrap();
+        let root = doc.root_element();
+        assert_eq!(root.tag_name().name(), "mujoco");
+        let find = |tag: &'static str| doc.descendants().filter(move |n| n.has_tag_name(tag));
+        let compiler = find("compiler").next().unwrap();
+        assert_eq!(compiler.attribute("angle"), Some("radian"));
+        let option = find("option").next().unwrap();
+        assert!(close(&numbers(option, "timestep"), &[plan.sim.dt_s]));
+        // A free pelvis in the world.
+        let free = find("freejoint").next().unwrap();
+        let pelvis = free.parent_element().unwrap();
+        assert_eq!(pelvis.attribute("name"), Some(PELVIS));
+        assert_eq!(
+            pelvis.parent_element().unwrap().tag_name().name(),
+            "worldbody"
+        );
+
+        // Every joint: a hinge in the body of its link, nested in its parent's body, with the
+        // plan's limits and the servo's armature.
+        let hinges: Vec<_> = find("joint").collect();
+        let names: Vec<_> = hinges
+            .iter()
+            .map(|j| j.attribute("name").unwrap())
+            .collect();
+        assert_eq!(names, ALL_JOINT_NAMES);
+        let mut mass_kg = numbers(
+            pelvis
+                .children()
+                .find(|n| n.has_tag_name("inertial"))
+                .unwrap(),
+            "mass",
+        )[0];
+        for (hinge, joint) in hinges.iter().zip(&robot.joints) {
+            assert_eq!(hinge.attribute("type"), Some("hinge"));
+            assert_eq!(hinge.attribute("limited"), Some("true"));
+            assert!(close(&numbers(*hinge, "range"), &joint.limit_rad));
+            assert!(close(&numbers(*hinge, "axis"), &joint.axis));
+            let servo = joint.position_servo();
+            assert!(close(&numbers(*hinge, "armature"), &[servo.armature_kg_m2]));
+            let body = hinge.parent_element().unwrap();
+            assert_eq!(body.attribute("name"), Some(joint.link.as_str()));
+            assert!(close(&numbers(body, "pos"), &joint.origin_m));
+            let parent = body.parent_element().unwrap();
+            assert_eq!(parent.attribute("name"), Some(joint.parent.as_str()));
+            let inertial = body
+                .children()
+                .find(|n| n.has_tag_name("inertial"))
+                .unwrap();
+            assert!(close(&numbers(inertial, "mass"), &[joint.inertial.mass_kg]));
+            assert!(close(&numbers(inertial, "pos"), &joint.inertial.com_m));
+            assert!(close(
+                &numbers(inertial, "diaginertia"),
+                &joint.inertial.inertia_kg_m2
+            ));
+            mass_kg += numbers(inertial, "mass")[0];
+        }
+        assert!((mass_kg - robot.mass_kg()).abs() <= 11.0 * WRITTEN_TOL);
+
+        // One position actuator per joint, named as it, with the servo's numbers.
+        let actuators: Vec<_> = find("position").collect();
+        assert_eq!(actuators.len(), ALL_JOINT_NAMES.len());
+        for (actuator, joint) in actuators.iter().zip(&robot.joints) {
+            assert_eq!(actuator.attribute("name"), Some(joint.name));
+            assert_eq!(actuator.attribute("joint"), Some(joint.name));
+            let servo = joint.position_servo();
+            assert!(close(
+                &numbers(*actuator, "kp"),
+                &[servo.stiffness_nm_per_rad]
+            ));
+            assert!(close(
+                &numbers(*actuator, "kv"),
+                &[servo.damping_nm_s_per_rad]
+            ));
+            let stall = servo.max_torque_nm.unwrap();
+            assert_eq!(actuator.attribute("forcelimited"), Some("true"));
+            assert!(close(&numbers(*actuator, "forcerange"), &[-stall, stall]));
+        }
+
+        // Two sole boxes and the floor collide, with the plan's friction; nothing else does.
+        let colliding: Vec<_> = find("geom")
+            .filter(|g| g.attribute("class") == Some("contact"))
+            .map(|g| g.attribute("name").unwrap())
+            .collect();
+        assert_eq!(colliding, ["floor", "r_foot_sole", "l_foot_sole"]);
+        let contact_class = find("default")
+            .find(|d| d.attribute("class") == Some("contact"))
+            .unwrap();
+        let geom = contact_class.first_element_child().unwrap();
+        assert!(close(&numbers(geom, "friction")[..1], &[plan.sim.friction]));
+        for sole in find("geom").filter(|g| g.attribute("type") == Some("box")) {
+            assert!(close(&numbers(sole, "size"), &robot.sole_half_extents_m));
+            assert!(close(&numbers(sole, "pos"), &robot.sole_center_m));
+        }
+        // The neighbouring links' contacts excluded.
+        let excluded: Vec<_> = find("exclude")
+            .map(|e| (e.attribute("body1").unwrap(), e.attribute("body2").unwrap()))
+            .collect();
+        let neighbours: Vec<_> = robot
+            .joints
+            .iter()
+            .map(|j| (j.parent.as_str(), j.link.as_str()))
+            .collect();
+        assert_eq!(excluded, neighbours);
+    }
+}
+
+#[test]
+fn robot_xml_leaves_a_servo_without_a_torque_limit_unlimited() {
+    let mut plan = Plan::default();
+    plan.robot.servo.preset = Preset::Ideal;
+    let text = mjcf::robot_xml(&plan);
+    let doc = roxmltree::Document::parse(&text).unwrap();
+    let actuators: Vec<_> = doc
+        .descendants()
+        .filter(|n| n.has_tag_name("position"))
+        .collect();
+    assert_eq!(actuators.len(), ALL_JOINT_NAMES.len());
+    for a in actuators {
+        assert_eq!(a.attribute("forcelimited"), Some("false"));
+        assert_eq!(a.attribute("forcerange"), None);
+        assert!(close(
+            &numbers(a, "kp"),
+            &[zmpwalk::body::IDEAL_STIFFNESS_NM_PER_RAD]
+        ));
     }
 }

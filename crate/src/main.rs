@@ -3,7 +3,8 @@
 //! ```text
 //! zmpwalk plan --example                 print the default plan
 //! zmpwalk plan PLAN.json --out DIR       plan it, write DIR/joints.csv, DIR/result.json,
-//!                                        DIR/gait.h and DIR/joints_fixed.csv
+//!                                        DIR/gait.h, DIR/joints_fixed.csv, DIR/loads.csv
+//!                                        and the robot models DIR/robot.xml, DIR/robot.urdf
 //! zmpwalk plan --example --out DIR       the same for the default plan
 //! zmpwalk frontier PLAN.json             fastest stable single support per controller
 //! zmpwalk frontier --example             the same for the default plan
@@ -60,8 +61,8 @@ enum Command {
         /// Use the default plan (9 steps: 8 of 5 cm and the closing step).
         #[arg(long)]
         example: bool,
-        /// Folder to write joints.csv, result.json, gait.h and joints_fixed.csv into (created
-        /// if missing).
+        /// Folder to write joints.csv, result.json, gait.h, joints_fixed.csv, loads.csv and the
+        /// robot models robot.xml (MuJoCo) and robot.urdf into (created if missing).
         #[arg(long)]
         out: Option<PathBuf>,
         #[command(flatten)]

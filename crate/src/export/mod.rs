@@ -1,10 +1,12 @@
 //! Files written for a planned walk: `joints.csv`, `result.json` and `loads.csv` here, `gait.h`
-//! and `joints_fixed.csv` in [`firmware`], the robot model `robot.urdf` in [`urdf`]. The CLI writes them and the page offers them for download; both go
+//! and `joints_fixed.csv` in [`firmware`], the robot model `robot.xml` in [`mjcf`] and
+//! `robot.urdf` in [`urdf`]. The CLI writes them and the page offers them for download; both go
 //! through [`Exports`], so the bytes are the same. [`board`] says which boards' flash the table
 //! fits.
 
 pub mod board;
 pub mod firmware;
+pub mod mjcf;
 pub mod urdf;
 
 use crate::com::Gains;
@@ -30,16 +32,18 @@ pub enum File {
     GaitH,
     JointsFixedCsv,
     LoadsCsv,
+    RobotXml,
     RobotUrdf,
 }
 
 impl File {
-    pub const ALL: [File; 6] = [
+    pub const ALL: [File; 7] = [
         File::JointsCsv,
         File::ResultJson,
         File::GaitH,
         File::JointsFixedCsv,
         File::LoadsCsv,
+        File::RobotXml,
         File::RobotUrdf,
     ];
 
@@ -51,6 +55,7 @@ impl File {
             File::GaitH => "gait.h",
             File::JointsFixedCsv => "joints_fixed.csv",
             File::LoadsCsv => "loads.csv",
+            File::RobotXml => "robot.xml",
             File::RobotUrdf => "robot.urdf",
         }
     }
@@ -95,6 +100,7 @@ impl<'a> Exports<'a> {
             File::GaitH => self.firmware.gait_h(),
             File::JointsFixedCsv => self.firmware.joints_fixed_csv(),
             File::LoadsCsv => loads_csv(self.walk),
+            File::RobotXml => mjcf::robot_xml(&self.walk.plan),
             File::RobotUrdf => urdf::robot_urdf(&self.walk.plan),
         }
     }

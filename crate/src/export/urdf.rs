@@ -13,7 +13,7 @@
 //!   floats in a simulator that loads the file as a free body (a fixed base is the loader's
 //!   choice, e.g. `useFixedBase` in PyBullet).
 //!
-//! URDF has no position actuator, armature or servo loop: `robot.xml` (MuJoCo) carries
+//! URDF has no position actuator, armature or servo loop: `robot.xml` ([`super::mjcf`]) carries
 //! those. It also requires a finite `effort` and `velocity`, so a servo without a limit (the
 //! `ideal` preset) gets [`UNLIMITED`] for both. Numbers are written as in `joints.csv` (nine
 //! decimals), so the bytes are the same for the same plan on every platform.

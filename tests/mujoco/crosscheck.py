@@ -1,0 +1,338 @@
+"""The MuJoCo cross-check of the physics replay (issue 12): the same joint table on the same robot
+in MuJoCo, this field's reference simulator, against `zmpwalk simulate` (rapier3d).
+
+    .venv-mujoco/bin/python tests/mujoco/crosscheck.py ZMPWALK_BINARY OUT_DIR
+
+For each of four plans built here (the default walk; the paper's `lq_servo` on it; a slow
+`lq_servo` gait; a robot too heavy for AX-12A servos) it runs `zmpwalk plan --out` and
+`zmpwalk simulate --out`, loads the plan's `robot.xml` with MuJoCo, checks the model against the
+plan (total mass, joint ranges, actuator gains and torque limits), replays `joints.csv` on the
+position actuators under the servo law of `zmpwalk simulate` (crate/src/physics/mod.rs), judges
+the result with the thresholds of `sim.json`, and asserts:
+
+- both simulators agree on walks against not walks, in every case;
+- where both walk, their final pelvis positions lie within 2 cm.
+
+It prints a table of both verdicts, both final pelvis positions and their distance. Test tooling
+only: the product is the Rust crate; this needs `scripts/setup.sh mujoco`.
+"""
+
+import csv
+import json
+import math
+import subprocess
+import sys
+from pathlib import Path
+
+import mujoco
+import numpy as np
+
+JOINTS = [
+    f"{side}_{j}"
+    for side in ("r", "l")
+    for j in ("hip_roll", "hip_pitch", "knee", "ankle_pitch", "ankle_roll")
+]
+SIDES = ("right", "left")
+FEET = ("r_foot", "l_foot")
+SOLES = ("r_foot_sole", "l_foot_sole")
+
+# Final pelvis positions of two simulators that both walk lie within this [m] (issue 12).
+MAX_FINAL_DIFFERENCE_M = 0.02
+# Numbers in the files are written with nine decimals.
+WRITTEN_TOL = 5e-10
+# A sole is on the ground in the table when its ankle is at the ankle height, to this [m].
+GROUND_TOL_M = 1e-9
+
+# The datasheet numbers of the presets the plans use (crate/src/servo.rs, its module doc):
+# stall torque [N m], no-load speed [rad/s], error at which the drive saturates [deg].
+PRESETS = {
+    "dynamixel_xm430_w350": (4.1, 46.0 * math.tau / 60.0, 12.4),
+    "dynamixel_ax12a": (1.5, 59.0 * math.tau / 60.0, 9.4),
+}
+# The mass each link without one of the plan's point masses gets (crate/src/body.rs).
+EMPTY_LINK_MASS_FRACTION = 0.005
+
+
+def run(args):
+    done = subprocess.run(args, capture_output=True, text=True)
+    if done.returncode != 0:
+        sys.exit(f"{' '.join(map(str, args))} failed:\n{done.stdout}{done.stderr}")
+    return done.stdout
+
+
+def plans(binary):
+    """The four plans of the cross-check, by name."""
+    default = json.loads(run([binary, "plan", "--example"]))
+
+    def changed(edit):
+        plan = json.loads(json.dumps(default))
+        edit(plan)
+        return plan
+
+    def lq_servo(plan):
+        plan["controller"]["kind"] = "lq_servo"
+
+    # The same plans as tests/physics.rs.
+    def slow_lq_servo(plan):
+        lq_servo(plan)
+        plan["timing"]["single_support_s"] = 2.0
+        plan["timing"]["double_support_s"] = 0.8
+
+    def heavy(plan):
+        plan["robot"]["servo"]["preset"] = "dynamixel_ax12a"
+        plan["robot"]["mass_kg"]["pelvis"] = 3.0
+
+    return {
+        "default": default,
+        "lq_servo": changed(lq_servo),
+        "slow_lq_servo": changed(slow_lq_servo),
+        "heavy_ax12a": changed(heavy),
+    }
+
+
+def read_table(path, numeric=True):
+    """A CSV file's columns by name, and its number of rows; `numeric` reads every cell as a
+    number (sim.csv has text columns: give False and convert the columns wanted)."""
+    with open(path) as f:
+        rows = list(csv.reader(f))
+    header, body = rows[0], rows[1:]
+    if numeric:
+        values = np.array([[float(v) for v in r] for r in body])
+        return {name: values[:, i] for i, name in enumerate(header)}, len(body)
+    return {name: [r[i] for r in body] for i, name in enumerate(header)}, len(body)
+
+
+def check_model(model, plan):
+    """The loaded model against the plan: total mass, joint ranges, actuator kp, kv and torque
+    limits. Returns the number of values compared."""
+    robot = plan["robot"]
+    m = robot["mass_kg"]
+    total = m["pelvis"] + 2 * (m["hip"] + m["knee"] + m["ankle"])
+    # Per leg the ankle and foot links carry none of the point masses, and a zero mass leaves
+    # its link empty too.
+    empty_links = 4 + (m["pelvis"] == 0) + 2 * sum(m[k] == 0 for k in ("hip", "knee", "ankle"))
+    expected_mass = total * (1 + EMPTY_LINK_MASS_FRACTION * empty_links)
+    got_mass = float(np.sum(model.body_mass))
+    assert abs(got_mass - expected_mass) <= 20 * WRITTEN_TOL, (got_mass, expected_mass)
+    assert robot["servo"]["joints"] == {}, "the cross-check plans use one preset"
+    stall, speed, saturation_deg = PRESETS[robot["servo"]["preset"]]
+    kp, kv = stall / math.radians(saturation_deg), stall / speed
+    checked = 1
+    for name in JOINTS:
+        joint = model.joint(name)
+        limits = robot["joint_limits_rad"][name[2:]]
+        assert joint.type[0] == mujoco.mjtJoint.mjJNT_HINGE, name
+        assert model.jnt_limited[joint.id] == 1, name
+        assert np.allclose(joint.range, limits, rtol=0, atol=WRITTEN_TOL), (name, joint.range)
+        act = model.actuator(name)
+        assert model.actuator_trnid[act.id][0] == joint.id, name
+        # A position actuator: force = kp·ctrl − kp·q − kv·q̇.
+        assert abs(act.gainprm[0] - kp) <= WRITTEN_TOL, (name, act.gainprm[0], kp)
+        assert abs(act.biasprm[1] + kp) <= WRITTEN_TOL and abs(act.biasprm[2] + kv) <= WRITTEN_TOL
+        assert model.actuator_forcelimited[act.id] == 1, name
+        assert np.allclose(act.forcerange, [-stall, stall], rtol=0, atol=WRITTEN_TOL), name
+        checked += 6
+    return checked
+
+
+class Replay:
+    """`joints.csv` played on robot.xml's position actuators under zmpwalk simulate's servo law:
+    per step the command moves towards the row's angle by at most ω₀·(1 − |τ|/τs)·dt at the last
+    step's torque, MuJoCo steps (its position actuator: τ = kp·(ctrl − q) − kv·q̇, clamped to the
+    stall torque), and the torque is the law on the state after the step, clamped."""
+
+    def __init__(self, model, plan, table):
+        self.model, self.data = model, mujoco.MjData(model)
+        self.plan, self.table = plan, table
+        sim = plan["sim"]
+        self.dt = sim["dt_s"]
+        assert abs(model.opt.timestep - self.dt) <= WRITTEN_TOL
+        acts = [model.actuator(n) for n in JOINTS]
+        self.kp = np.array([a.gainprm[0] for a in acts])
+        self.kv = np.array([-a.biasprm[2] for a in acts])
+        self.stall = np.array([a.forcerange[1] for a in acts])
+        stall, speed, _ = PRESETS[plan["robot"]["servo"]["preset"]]
+        self.speed = np.full(10, speed)
+        self.qadr = np.array([model.joint(n).qposadr[0] for n in JOINTS])
+        self.vadr = np.array([model.joint(n).dofadr[0] for n in JOINTS])
+        self.act_ids = np.array([a.id for a in acts])
+        self.feet = [model.body(f).id for f in FEET]
+        self.soles = [model.geom(s).id for s in SOLES]
+        self.floor = model.geom("floor").id
+        half = model.geom_size[self.soles[0]]
+        self.sole_bottom = model.geom_pos[self.soles[0]] - np.array([0.0, 0.0, half[2]])
+        self.pelvis = model.body("pelvis").id
+
+    def angles(self, k):
+        return np.array([self.table[f"{n}_rad"][k] for n in JOINTS])
+
+    def start(self):
+        d = self.data
+        t = self.table
+        d.qpos[:3] = [t["pelvis_x_m"][0], t["pelvis_y_m"][0], t["pelvis_z_m"][0]]
+        d.qpos[3:7] = [1.0, 0.0, 0.0, 0.0]
+        d.qpos[self.qadr] = self.angles(0)
+        d.qvel[:] = 0.0
+        self.q_cmd = self.angles(0)
+        self.torque = np.zeros(10)
+        mujoco.mj_forward(self.model, d)
+
+    def step(self, target):
+        room = self.speed * np.maximum(1.0 - np.abs(self.torque) / self.stall, 0.0) * self.dt
+        self.q_cmd = self.q_cmd + np.clip(target - self.q_cmd, -room, room)
+        self.data.ctrl[self.act_ids] = self.q_cmd
+        mujoco.mj_step(self.model, self.data)
+        q, qd = self.data.qpos[self.qadr], self.data.qvel[self.vadr]
+        law = self.kp * (self.q_cmd - q) - self.kv * qd
+        self.torque = np.clip(law, -self.stall, self.stall)
+
+    def sole(self, side):
+        """The sole's bottom-face centre, its tilt from flat and whether the floor carries it."""
+        d = self.data
+        foot = self.feet[side]
+        rotation = d.xmat[foot].reshape(3, 3)
+        center = d.xpos[foot] + rotation @ self.sole_bottom
+        tilt = math.acos(max(-1.0, min(1.0, rotation[2, 2])))
+        loaded = False
+        force = np.zeros(6)
+        for i in range(d.ncon):
+            c = d.contact[i]
+            if {c.geom1, c.geom2} == {self.soles[side], self.floor}:
+                mujoco.mj_contactForce(self.model, d, i, force)
+                loaded |= force[0] > 0.0
+        return center, tilt, loaded
+
+    def pelvis_state(self):
+        rotation = self.data.xmat[self.pelvis].reshape(3, 3)
+        return self.data.xpos[self.pelvis].copy(), math.acos(max(-1.0, min(1.0, rotation[2, 2])))
+
+
+def standing(table, n_rows, ankle_height_m):
+    """Per row, which soles the plan has on the ground, as the walk's phases say: the ankle at the
+    ankle height at this row and the next (a swing's first row, where the foot has not risen
+    yet, is the swing's: the phases start at their first sample)."""
+    out = []
+    for k in range(n_rows):
+        on = []
+        for prefix in ("r", "l"):
+            z = table[f"{prefix}_ankle_z_m"]
+            here = z[k] <= ankle_height_m + GROUND_TOL_M
+            nxt = k + 1 >= n_rows or z[k + 1] <= ankle_height_m + GROUND_TOL_M
+            on.append(here and nxt)
+        out.append(on)
+    return out
+
+
+def mujoco_run(model, plan, table, n_rows):
+    """Replays the table in MuJoCo and judges it as zmpwalk simulate does: the verdict, the first
+    failure of its kind, the final and the planned final pelvis, and the pelvis at every row
+    replayed."""
+    sim = plan["sim"]
+    replay = Replay(model, plan, table)
+    replay.start()
+    for _ in range(round(sim["settle_s"] / replay.dt)):
+        replay.step(replay.angles(0))
+    per_row = round(plan["timing"]["export_period_s"] / sim["dt_s"])
+    on_ground = standing(table, n_rows, plan["robot"]["ankle_height_m"])
+    failures = {}
+    anchor = [None, None]
+
+    def check(t, cause, kind, value, limit):
+        if value > limit and kind not in failures:
+            failures[kind] = (t, cause, value, limit)
+        return value > limit
+
+    last = 0
+    path = []
+    for k in range(n_rows):
+        if k > 0:
+            start, end = replay.angles(k - 1), replay.angles(k)
+            for s in range(per_row):
+                if sim["command"] == "hold":
+                    target = start
+                else:
+                    target = start + (end - start) * (s / per_row)
+                replay.step(target)
+        last = k
+        t = table["t_s"][k]
+        pelvis, tilt = replay.pelvis_state()
+        path.append(pelvis)
+        planned_z = table["pelvis_z_m"][k]
+        fell = check(t, "pelvis_drop", "falls", planned_z - pelvis[2], sim["max_pelvis_drop_m"])
+        fell |= check(t, "pelvis_tilt", "falls", tilt, sim["max_pelvis_tilt_rad"])
+        for side in (0, 1):
+            if not on_ground[k][side]:
+                anchor[side] = None
+                continue
+            center, sole_tilt, loaded = replay.sole(side)
+            check(t, "sole_tilt", "rocks", sole_tilt, sim["max_sole_tilt_rad"])
+            if not loaded:
+                continue
+            if anchor[side] is None:
+                anchor[side] = center[:2].copy()
+            slid = math.hypot(*(center[:2] - anchor[side]))
+            check(t, "sole_slip", "slips", slid, sim["max_sole_slip_m"])
+        if fell:
+            break
+    final, _ = replay.pelvis_state()
+    planned = np.array([table[f"pelvis_{a}_m"][last] for a in "xyz"])
+    if "falls" not in failures:
+        error = math.hypot(*(final[:2] - planned[:2]))
+        check(table["t_s"][last], "final_error", "slips", error, sim["max_final_error_m"])
+    verdict = next((v for v in ("falls", "rocks", "slips") if v in failures), "walks")
+    return verdict, failures.get(verdict), final, planned, np.array(path)
+
+
+def main():
+    binary, out = sys.argv[1], Path(sys.argv[2])
+    out.mkdir(parents=True, exist_ok=True)
+    rows, problems = [], []
+    for name, plan in plans(binary).items():
+        folder = out / name
+        plan_path = out / f"{name}.json"
+        plan_path.write_text(json.dumps(plan, indent=2))
+        run([binary, "plan", plan_path, "--out", folder])
+        run([binary, "simulate", plan_path, "--out", folder])
+        used = json.loads((folder / "result.json").read_text())["plan"]
+        rapier = json.loads((folder / "sim.json").read_text())
+        # The thresholds and settings rapier used are the ones MuJoCo is judged by.
+        used["sim"].update(rapier["thresholds"])
+        used["sim"].update(rapier["settings"])
+        table, n_rows = read_table(folder / "joints.csv")
+        model = mujoco.MjModel.from_xml_path(str(folder / "robot.xml"))
+        checked = check_model(model, used)
+        verdict, failure, final, planned, path = mujoco_run(model, used, table, n_rows)
+        rapier_final = np.array(rapier["final_pelvis_m"])
+        difference = float(np.linalg.norm(final - rapier_final))
+        # The pelvis paths, row by row, up to the first simulator's fall.
+        rapier_csv, _ = read_table(folder / "sim.csv", numeric=False)
+        rapier_path = np.array([[float(v) for v in rapier_csv[f"pelvis_{a}_m"]] for a in "xyz"]).T
+        common = min(len(path), len(rapier_path))
+        path_difference = float(np.max(np.linalg.norm(path[:common] - rapier_path[:common], axis=1)))
+        rows.append((name, rapier["verdict"], verdict, rapier_final, final, difference,
+                     path_difference, rapier.get("first_failure"), failure, checked))
+        if (rapier["verdict"] == "walks") != (verdict == "walks"):
+            problems.append(f"{name}: rapier {rapier['verdict']}, MuJoCo {verdict}")
+        elif verdict == "walks" and difference > MAX_FINAL_DIFFERENCE_M:
+            problems.append(f"{name}: final pelvis {difference * 1e3:.1f} mm apart "
+                            f"(at most {MAX_FINAL_DIFFERENCE_M * 1e3:.0f} mm)")
+
+    fmt = lambda p: "(" + ", ".join(f"{v:+.4f}" for v in p) + ")"
+    print(f"MuJoCo {mujoco.__version__}: the four cross-check plans in both simulators")
+    print(f"{'plan':<14} {'rapier':<7} {'mujoco':<7} {'rapier final pelvis [m]':<28} "
+          f"{'mujoco final pelvis [m]':<28} {'|diff| mm':>9} {'path max mm':>11}")
+    for name, rv, mv, rf, mf, diff, path_diff, *_ in rows:
+        print(f"{name:<14} {rv:<7} {mv:<7} {fmt(rf):<28} {fmt(mf):<28} {diff * 1e3:>9.1f} "
+              f"{path_diff * 1e3:>11.1f}")
+    print("(path max: the largest pelvis distance at the same row, up to the first fall)")
+    for name, _, _, _, _, _, _, rfail, mfail, checked in rows:
+        rtext = "-" if rfail is None else f"{rfail['cause']} at t = {rfail['t_s']:.2f} s"
+        mtext = "-" if mfail is None else f"{mfail[1]} at t = {mfail[0]:.2f} s ({mfail[2]:.4f} > {mfail[3]})"
+        print(f"  {name}: first failure rapier {rtext}; MuJoCo {mtext}; model checks {checked}")
+    if problems:
+        sys.exit("the simulators disagree:\n  " + "\n  ".join(problems))
+    print("ok: both simulators agree")
+
+
+if __name__ == "__main__":
+    main()
