@@ -1,14 +1,17 @@
 //! Files written for a planned walk: `joints.csv`, `result.json` and `loads.csv` here, `gait.h`
-//! and `joints_fixed.csv` in [`firmware`]. The CLI writes them and the page offers them for
-//! download; both go through [`Exports`], so the bytes are the same. [`board`] says which boards'
-//! flash the table fits.
+//! and `joints_fixed.csv` in [`firmware`], the robot model `robot.xml` in [`mjcf`] and
+//! `robot.urdf` in [`urdf`]. The CLI writes them and the page offers them for download; both go
+//! through [`Exports`], so the bytes are the same. [`board`] says which boards' flash the table
+//! fits.
 
 pub mod board;
 pub mod firmware;
+pub mod mjcf;
+pub mod urdf;
 
 use crate::com::Gains;
 use crate::error::PlanError;
-use crate::kinematics::ALL_JOINT_NAMES;
+use crate::kinematics::{ALL_JOINT_NAMES, JOINT_NAMES};
 use crate::plan::Plan;
 use crate::table::{COLUMNS, JointTable};
 use crate::verify::Verification;
@@ -29,15 +32,19 @@ pub enum File {
     GaitH,
     JointsFixedCsv,
     LoadsCsv,
+    RobotXml,
+    RobotUrdf,
 }
 
 impl File {
-    pub const ALL: [File; 5] = [
+    pub const ALL: [File; 7] = [
         File::JointsCsv,
         File::ResultJson,
         File::GaitH,
         File::JointsFixedCsv,
         File::LoadsCsv,
+        File::RobotXml,
+        File::RobotUrdf,
     ];
 
     /// File name.
@@ -48,6 +55,8 @@ impl File {
             File::GaitH => "gait.h",
             File::JointsFixedCsv => "joints_fixed.csv",
             File::LoadsCsv => "loads.csv",
+            File::RobotXml => "robot.xml",
+            File::RobotUrdf => "robot.urdf",
         }
     }
 
@@ -91,6 +100,8 @@ impl<'a> Exports<'a> {
             File::GaitH => self.firmware.gait_h(),
             File::JointsFixedCsv => self.firmware.joints_fixed_csv(),
             File::LoadsCsv => loads_csv(self.walk),
+            File::RobotXml => mjcf::robot_xml(&self.walk.plan),
+            File::RobotUrdf => urdf::robot_urdf(&self.walk.plan),
         }
     }
 }
@@ -107,6 +118,25 @@ pub(crate) fn push_number(out: &mut String, v: f64) {
         out.truncate(start);
         out.push_str("0.000000000");
     }
+}
+
+/// Whether joint `i` of [`crate::body::Robot::joints`] moves a foot, the link that carries a
+/// sole box (the last joint of each leg, the ankle roll).
+fn moves_a_foot(i: usize) -> bool {
+    i % JOINT_NAMES.len() == JOINT_NAMES.len() - 1
+}
+
+/// Writes ` name="v₁ v₂ …"`, an XML attribute of numbers, each as [`push_number`] writes it (the
+/// robot models).
+fn push_attribute(out: &mut String, name: &str, values: &[f64]) {
+    write!(out, " {name}=\"").expect("writing to a String cannot fail");
+    for (i, &v) in values.iter().enumerate() {
+        if i > 0 {
+            out.push(' ');
+        }
+        push_number(out, v);
+    }
+    out.push('"');
 }
 
 /// `joints.csv`: a header row of [`COLUMNS`] and one row per export sample.
