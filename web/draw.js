@@ -18,6 +18,8 @@ export const COLORS = {
   bad: '#e00000', // a refused footprint, the first failure of the verdict
   good: '#1a7f37',
   cursor: '#111',
+  fall: '#7b1fa2', // the physics replay's fall (sim.js)
+  sim: '#111', // the simulated robot: its pelvis path, its soles, its stick figure
 };
 
 /** Sizes the canvas's backing store to its CSS box at the device pixel ratio. */

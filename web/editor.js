@@ -1,7 +1,8 @@
 // The top-view footprint editor: draws the footprints (sole rectangles from Rust), the ZMP
 // reference, the model ZMP, the multi-mass ZMP, the COM path, the support area of the current
 // phase and the verdict with its first failure (where the multi-mass ZMP fails, on the support
-// area it fails), and turns mouse gestures into edits of the plan (app.addFootprint /
+// area it fails), with a physics replay of the plan (sim.js) the simulated pelvis path and the
+// soles where they really landed, and turns mouse gestures into edits of the plan (app.addFootprint /
 // moveFootprint / select / commit). A click never changes the plan: on a foot it selects it, on
 // the ground it deselects. Adding a footprint is a gesture of its own, a double-click on the
 // ground: it works with a mouse, a touchpad and a touch screen alike (no key to hold), and a
@@ -154,6 +155,8 @@ export class Editor {
     this.drawFootprints(ctx);
     if (walk) this.drawSupport(ctx, walk, k);
     if (walk) this.drawPaths(ctx, walk, k);
+    const sim = this.app.sim.current;
+    if (sim) this.drawSim(ctx, sim, k);
     this.drawLabels(ctx);
     if (walk) this.drawVerdict(ctx, walk, w);
     ctx.drawImage(over, 0, 0, w, h);
@@ -357,6 +360,65 @@ export class Editor {
     dot(zmp, COLORS.zmp, 4);
     dot(multibody, COLORS.multibody, 4);
     dot(com, COLORS.com, 5);
+    ctx.restore();
+  }
+
+  /** The physics replay: each sole where it touched down (outlined, at the robot's foot size)
+   * and the simulated pelvis path up to the replay's end, with the pelvis at row `k`. */
+  drawSim(ctx, sim, k) {
+    const { robot } = this.app.plan;
+    const landings = sim.landings();
+    const rects = soles(landings.map((l) => ({ x_m: l.x_m, y_m: l.y_m })), robot.foot_length_m, robot.foot_width_m);
+    ctx.save();
+    ctx.lineWidth = 1.5;
+    ctx.setLineDash([3, 2]);
+    landings.forEach((l, i) => {
+      ctx.strokeStyle = l.side === 'l' ? COLORS.left : COLORS.right;
+      ctx.beginPath();
+      rects[i].forEach(([x, y], c) => {
+        const [sx, sy] = this.toScreen(x, y);
+        if (c === 0) ctx.moveTo(sx, sy);
+        else ctx.lineTo(sx, sy);
+      });
+      ctx.closePath();
+      ctx.stroke();
+    });
+    ctx.setLineDash([]);
+    const [xs, ys] = [sim.series('pelvis_x_m'), sim.series('pelvis_y_m')];
+    ctx.strokeStyle = COLORS.sim;
+    ctx.lineWidth = 2;
+    ctx.beginPath();
+    for (let i = 0; i < xs.length; i++) {
+      const [sx, sy] = this.toScreen(xs[i], ys[i]);
+      if (i === 0) ctx.moveTo(sx, sy);
+      else ctx.lineTo(sx, sy);
+    }
+    ctx.stroke();
+    const j = sim.sample(k);
+    const [px, py] = this.toScreen(xs[j], ys[j]);
+    ctx.beginPath();
+    ctx.arc(px, py, 5, 0, 2 * Math.PI);
+    ctx.fillStyle = COLORS.sim;
+    ctx.fill();
+    ctx.strokeStyle = '#fff';
+    ctx.stroke();
+    const fall = sim.fall;
+    if (fall) {
+      const [fx, fy] = this.toScreen(xs.at(-1), ys.at(-1));
+      ctx.strokeStyle = COLORS.fall;
+      ctx.lineWidth = 2.5;
+      ctx.beginPath();
+      ctx.moveTo(fx - 7, fy - 7);
+      ctx.lineTo(fx + 7, fy + 7);
+      ctx.moveTo(fx + 7, fy - 7);
+      ctx.lineTo(fx - 7, fy + 7);
+      ctx.stroke();
+    }
+    legend(ctx, 10, 44, [
+      { color: COLORS.sim, label: 'simulated pelvis' },
+      { color: COLORS.axis, label: 'soles as they landed', dash: [3, 2] },
+      ...(fall ? [{ color: COLORS.fall, label: `falls, t = ${fall.t_s.toFixed(3)} s` }] : []),
+    ]);
     ctx.restore();
   }
 

@@ -1,7 +1,9 @@
 // The stick figure: side (x–z, seen from the robot's right) and front (y–z, seen from ahead)
 // views of the pelvis, hips, knees, ankles and soles as the IK solves them, and the model ZMP
 // on the ground, at the current time. Each view follows the pelvis; both share one scale. The
-// joint whose servo fails first is ringed in red.
+// joint whose servo fails first is ringed in red. With a physics replay of the plan (sim.js) the
+// simulated robot (its points from Rust, crate/src/physics/figure.rs) is drawn over a ghost of
+// the planned one, at the same time.
 import { COLORS, axis, fitCanvas, ticks, tickLabel } from './draw.js';
 import { jointPoint, jointWords } from './adapter.js';
 
@@ -19,6 +21,8 @@ export class Figure {
     const k = this.app.row();
     const { summary } = walk;
     const p = (name) => walk.point(name, k);
+    const sim = this.app.sim.current;
+    const simPoint = sim?.hasFigure ? (name) => sim.point(name, sim.sample(k)) : null;
     const top = 18;
     const ground = h - 24;
     const scale = (ground - top) / (summary.bounds.height_m + 0.02);
@@ -39,48 +43,9 @@ export class Figure {
       ctx.rect(v.left, 0, vw, h);
       ctx.clip();
       this.drawGround(ctx, v, vw, ground, centre, scale);
-      // Seen from the right, the left leg is the far one: drawn first and faded.
-      for (const side of ['l', 'r']) {
-        const color = side === 'l' ? COLORS.left : COLORS.right;
-        const faded = v.axis === 0 && side === 'l';
-        const chain = [`${side}_hip`, `${side}_knee`, `${side}_ankle`].map(p);
-        const sole = v.axis === 0 ? [`${side}_heel`, `${side}_toe`].map(p) : [`${side}_sole_right`, `${side}_sole_left`].map(p);
-        ctx.globalAlpha = faded ? 0.5 : 1;
-        ctx.strokeStyle = color;
-        ctx.lineWidth = 4;
-        ctx.lineCap = 'round';
-        ctx.lineJoin = 'round';
-        ctx.beginPath();
-        chain.forEach((q, i) => (i === 0 ? ctx.moveTo(sx(q), sy(q)) : ctx.lineTo(sx(q), sy(q))));
-        ctx.stroke();
-        ctx.lineWidth = 3;
-        ctx.beginPath();
-        ctx.moveTo(sx(sole[0]), sy(sole[0]));
-        ctx.lineTo(sx(chain[2]), sy(chain[2]));
-        ctx.lineTo(sx(sole[1]), sy(sole[1]));
-        ctx.closePath();
-        ctx.stroke();
-        ctx.fillStyle = '#fff';
-        for (const q of chain) {
-          ctx.beginPath();
-          ctx.arc(sx(q), sy(q), 2.5, 0, 2 * Math.PI);
-          ctx.fill();
-          ctx.stroke();
-        }
-        ctx.globalAlpha = 1;
-      }
-      // Pelvis: the line between the hips, and the COM at its centre.
-      const [rh, lh, pelvis] = [p('r_hip'), p('l_hip'), p('pelvis')];
-      ctx.strokeStyle = COLORS.text;
-      ctx.lineWidth = 4;
-      ctx.beginPath();
-      ctx.moveTo(sx(rh), sy(rh));
-      ctx.lineTo(sx(lh), sy(lh));
-      ctx.stroke();
-      ctx.fillStyle = COLORS.com;
-      ctx.beginPath();
-      ctx.arc(sx(pelvis), sy(pelvis), 5, 0, 2 * Math.PI);
-      ctx.fill();
+      // The planned robot, as a ghost under the simulated one when there is one.
+      this.drawBody(ctx, v, p, sx, sy, simPoint ? 0.3 : 1);
+      if (simPoint) this.drawBody(ctx, v, simPoint, sx, sy, 1);
       if (failing) {
         const q = p(failing);
         ctx.strokeStyle = COLORS.bad;
@@ -116,11 +81,63 @@ export class Figure {
     ctx.font = '11px system-ui, sans-serif';
     ctx.textAlign = 'right';
     ctx.fillText('▲ model ZMP  ● COM', w - 6, 12);
+    if (simPoint) {
+      ctx.fillStyle = COLORS.fall;
+      ctx.fillText(sim.fall && k >= sim.rows - 1 ? `simulated: fell at t = ${sim.fall.t_s.toFixed(3)} s; faint: planned` : 'simulated; faint: planned', w - 6, h - 4);
+    }
     if (failing) {
       ctx.fillStyle = COLORS.bad;
       ctx.font = '600 11px system-ui, sans-serif';
       ctx.fillText(`◉ ${jointWords(failure.joint)}: servo ${failure.cause === 'torque_limit' ? 'torque' : 'speed'} limit`, w - 6, 26);
     }
+  }
+
+  /** The legs, soles and pelvis of a figure whose points `p(name)` gives, at `alpha`. */
+  drawBody(ctx, v, p, sx, sy, alpha) {
+    // Seen from the right, the left leg is the far one: drawn first and faded.
+    for (const side of ['l', 'r']) {
+      const color = side === 'l' ? COLORS.left : COLORS.right;
+      const faded = v.axis === 0 && side === 'l';
+      const chain = [`${side}_hip`, `${side}_knee`, `${side}_ankle`].map(p);
+      const sole = v.axis === 0 ? [`${side}_heel`, `${side}_toe`].map(p) : [`${side}_sole_right`, `${side}_sole_left`].map(p);
+      ctx.globalAlpha = alpha * (faded ? 0.5 : 1);
+      ctx.strokeStyle = color;
+      ctx.lineWidth = 4;
+      ctx.lineCap = 'round';
+      ctx.lineJoin = 'round';
+      ctx.beginPath();
+      chain.forEach((q, i) => (i === 0 ? ctx.moveTo(sx(q), sy(q)) : ctx.lineTo(sx(q), sy(q))));
+      ctx.stroke();
+      ctx.lineWidth = 3;
+      ctx.beginPath();
+      ctx.moveTo(sx(sole[0]), sy(sole[0]));
+      ctx.lineTo(sx(chain[2]), sy(chain[2]));
+      ctx.lineTo(sx(sole[1]), sy(sole[1]));
+      ctx.closePath();
+      ctx.stroke();
+      ctx.fillStyle = '#fff';
+      for (const q of chain) {
+        ctx.beginPath();
+        ctx.arc(sx(q), sy(q), 2.5, 0, 2 * Math.PI);
+        ctx.fill();
+        ctx.stroke();
+      }
+      ctx.globalAlpha = 1;
+    }
+    ctx.globalAlpha = alpha;
+    // Pelvis: the line between the hips, and the COM at its centre.
+    const [rh, lh, pelvis] = [p('r_hip'), p('l_hip'), p('pelvis')];
+    ctx.strokeStyle = COLORS.text;
+    ctx.lineWidth = 4;
+    ctx.beginPath();
+    ctx.moveTo(sx(rh), sy(rh));
+    ctx.lineTo(sx(lh), sy(lh));
+    ctx.stroke();
+    ctx.fillStyle = COLORS.com;
+    ctx.beginPath();
+    ctx.arc(sx(pelvis), sy(pelvis), 5, 0, 2 * Math.PI);
+    ctx.fill();
+    ctx.globalAlpha = 1;
   }
 
   /** Ground line with metric ticks, so the motion shows against it. */

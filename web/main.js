@@ -10,6 +10,8 @@
 //   editor.js, plots.js, figure.js, draw.js   the drawings; settings.js the settings form (from
 //                the core's schema, built after the first frame: it is below the first view)
 //   probes.js    latency probes, installed only with the benchmark flag (?bench)
+//   sim.js       the physics replay: Simulate, its worker (sim-worker.js, the second module,
+//                web/pkg-physics, fetched on the first run), the verdict and the result drawn
 import { compiling } from './boot.js';
 import init, { default_plan_json } from './pkg/zmpwalk.js';
 import { readLayouts } from './adapter.js';
@@ -23,6 +25,7 @@ import { Figure } from './figure.js';
 import { Plots } from './plots.js';
 import { Settings } from './settings.js';
 import { install as installProbes } from './probes.js';
+import { Simulation } from './sim.js';
 
 const BENCH = new URLSearchParams(location.search).has('bench');
 /** A timing mark for the benchmark (bench/browser.mjs), with its flag only. */
@@ -47,6 +50,7 @@ async function start() {
       showSelection(app);
       showSummary(app);
       showDownloads(app);
+      app.sim.show();
     },
     loaded: () => editor.fit(app.walk.summary.bounds.ground_m),
     committed: (json) => comparison.schedule(json),
@@ -55,6 +59,7 @@ async function start() {
     status: showStatus,
     unopened: showUnopened,
   });
+  app.sim = new Simulation(app);
   editor = new Editor($('editor'), app);
   plots = new Plots($('plots'), app);
   figure = new Figure($('figure'), app);

@@ -3,7 +3,9 @@
 // with the servos' usable torque and their speeds with the torque–speed line of the most loaded
 // joint (the failing one when a servo fails), and the support margins of both ZMPs with the
 // required margin, against time, with the time cursor shared with the animation and the first
-// failure of the verdict marked. The curves are drawn once per plan into an off-screen canvas;
+// failure of the verdict marked; with a physics replay of the plan (sim.js) two more panels, the
+// simulated joints' torques with their stall torque and the pelvis's roll and pitch with the tilt
+// threshold, and the fall marked through every panel. The curves are drawn once per plan into an off-screen canvas;
 // each frame adds the cursor.
 import { COLORS, Frame, axis, curve, degrees, fitCanvas, legend, ticks } from './draw.js';
 import { jointWords } from './adapter.js';
@@ -31,6 +33,7 @@ export class Plots {
     this.app = app;
     this.cache = null; // the curves of `cacheFor` (a walk) at the canvas's size
     this.cacheFor = null;
+    this.cacheSim = null; // the physics result drawn into the cache, or null
     this.frames = [];
     const scrub = (e) => {
       const frame = this.frames.find((f) => f.contains(e.offsetX, e.offsetY)) || this.frames[0];
@@ -51,14 +54,16 @@ export class Plots {
     ctx.clearRect(0, 0, w, h);
     if (!walk) return;
     const dpr = window.devicePixelRatio || 1;
-    if (this.cacheFor !== walk || this.cache.width !== this.canvas.width || this.cache.height !== this.canvas.height) {
+    const sim = this.app.sim.current;
+    if (this.cacheFor !== walk || this.cacheSim !== sim || this.cache.width !== this.canvas.width || this.cache.height !== this.canvas.height) {
       this.cacheFor = walk;
+      this.cacheSim = sim;
       this.cache = document.createElement('canvas');
       this.cache.width = this.canvas.width;
       this.cache.height = this.canvas.height;
       const c = this.cache.getContext('2d');
       c.setTransform(dpr, 0, 0, dpr, 0, 0);
-      this.drawCurves(c, w, h, walk);
+      this.drawCurves(c, w, h, walk, sim);
     }
     ctx.drawImage(this.cache, 0, 0, w, h);
     const t = this.app.t;
@@ -75,7 +80,7 @@ export class Plots {
     ctx.restore();
   }
 
-  drawCurves(ctx, w, h, walk) {
+  drawCurves(ctx, w, h, walk, sim) {
     const { summary, verification } = walk;
     const failure = verification.first_failure;
     const b = summary.bounds;
@@ -91,7 +96,17 @@ export class Plots {
     const speedLimit = walk.series(`${limiting}_speed_limit_rad_s`);
     const hasSpeedLimit = speedLimit.every(Number.isFinite);
     const speedLimits = servo.speed_limit_rad_s.filter((l) => l !== null);
-    const panelH = (h - titleH) / 6;
+    const stall = sim ? [...new Set(sim.joints.map((j) => j.limit_nm).filter((l) => l !== null))] : [];
+    const maxTilt = this.app.plan.sim.max_pelvis_tilt_rad;
+    const simPanels = sim ? [
+      { range: symmetric([...sim.joints.map((j) => j.peak_torque_nm), ...stall]), title: 'sim. τ [N·m]', sim: 'torque_nm' },
+      {
+        range: symmetric([maxTilt, ...['roll', 'pitch'].flatMap((a) => Array.from(sim.series(`pelvis_${a}_rad`), Math.abs))]),
+        title: 'pelvis [rad]',
+        sim: 'tilt',
+      },
+    ] : [];
+    const panelH = (h - titleH) / (6 + simPanels.length);
     const tAxis = axis(0, summary.duration_s, Math.max(4, Math.floor((w - left) / 55)));
     const time = walk.series('t_s');
     const panels = [
@@ -101,7 +116,10 @@ export class Plots {
       { range: symmetric([...servo.peak_torque_nm, ...usable]), title: 'torque [N·m]', load: 'torque_nm' },
       { range: symmetric([...servo.peak_speed_rad_s, ...speedLimits]), title: 'speed [rad/s]', load: 'speed_rad_s' },
       { range: b.margin_m, title: 'margin [m]', margins: true },
+      ...simPanels,
     ];
+    const fall = sim?.fall;
+    const simTime = sim?.series('t_s');
     this.frames = panels.map((p, n) => {
       const top = n * panelH + legendH;
       const rect = { left, top, width: w - left - right, height: panelH - legendH - ticksH };
@@ -131,7 +149,41 @@ export class Plots {
         curve(ctx, f, time, values);
         ctx.setLineDash([]);
       };
-      if (p.axis) {
+      if (p.sim) {
+        // The physics replay: against its own samples' times (it stops at a fall).
+        const limitLine = (v) => {
+          ctx.strokeStyle = COLORS.bad;
+          ctx.lineWidth = 1.2;
+          ctx.setLineDash(LIMIT_DASH);
+          for (const sign of [1, -1]) {
+            const y = Math.round(f.py(sign * v)) + 0.5;
+            ctx.beginPath();
+            ctx.moveTo(f.rect.left, y);
+            ctx.lineTo(f.rect.left + f.rect.width, y);
+            ctx.stroke();
+          }
+          ctx.setLineDash([]);
+        };
+        const simSeries = (values, color, lw, dash = []) => {
+          ctx.strokeStyle = color;
+          ctx.lineWidth = lw;
+          ctx.setLineDash(dash);
+          curve(ctx, f, simTime, values);
+          ctx.setLineDash([]);
+        };
+        if (p.sim === 'torque_nm') {
+          for (const u of stall) limitLine(u);
+          for (const side of ['r', 'l']) {
+            for (const [joint, color] of Object.entries(JOINT_COLORS)) {
+              simSeries(sim.series(`${side}_${joint}_torque_nm`), color, 1.3, side === 'l' ? LEFT_DASH : []);
+            }
+          }
+        } else {
+          limitLine(maxTilt);
+          simSeries(sim.series('pelvis_roll_rad'), COLORS.right, 1.5);
+          simSeries(sim.series('pelvis_pitch_rad'), COLORS.left, 1.5);
+        }
+      } else if (p.axis) {
         const a = p.axis === 'x' ? 0 : 1;
         series(walk.track('zmp_ref')[a], COLORS.zmpRef, 2, [5, 3]);
         series(walk.track('zmp')[a], COLORS.zmp, 1.5);
@@ -198,9 +250,35 @@ export class Plots {
         ctx.stroke();
         ctx.setLineDash([]);
       }
+      if (fall) {
+        // The physics replay's fall, through every panel.
+        const fx = Math.round(f.px(fall.t_s)) + 0.5;
+        ctx.strokeStyle = COLORS.fall;
+        ctx.lineWidth = 2;
+        ctx.setLineDash([2, 2]);
+        ctx.beginPath();
+        ctx.moveTo(fx, f.rect.top);
+        ctx.lineTo(fx, f.rect.top + f.rect.height);
+        ctx.stroke();
+        ctx.setLineDash([]);
+      }
       ctx.restore();
       const ly = f.rect.top - legendH / 2;
-      if (p.axis) {
+      const fallEntry = fall ? [{ color: COLORS.fall, label: `falls, t = ${fall.t_s.toFixed(3)} s`, dash: [2, 2] }] : [];
+      if (p.sim === 'torque_nm') {
+        legend(ctx, left, ly, [
+          { color: COLORS.axis, label: 'simulated' },
+          ...(stall.length ? [{ color: COLORS.bad, label: `stall ±${stall.map((u) => u.toFixed(3)).join(', ')} N·m`, dash: LIMIT_DASH }] : []),
+          ...fallEntry,
+        ]);
+      } else if (p.sim) {
+        legend(ctx, left, ly, [
+          { color: COLORS.right, label: 'roll' },
+          { color: COLORS.left, label: 'pitch' },
+          { color: COLORS.bad, label: `threshold ±${maxTilt.toFixed(3)} rad`, dash: LIMIT_DASH },
+          ...fallEntry,
+        ]);
+      } else if (p.axis) {
         legend(ctx, left, ly, [
           { color: COLORS.zmpRef, label: `ZMP reference ${p.axis}`, dash: [5, 3] },
           { color: COLORS.zmp, label: `model ZMP ${p.axis}` },

@@ -1069,3 +1069,120 @@ test('the default walk and the overloaded robot at 390, 1280 and 1440 px: nothin
   }
   assertNoProblems();
 });
+
+// ---- the physics replay (sim.js, sim-worker.js, the second module web/pkg-physics) ----
+
+/** Presses Simulate and waits for the physics verdict; resolves to its text. */
+async function simulated(p) {
+  await p.click('#sim-run');
+  await p.waitForSelector('#sim-verdict[data-verdict]:not([data-verdict=""])', { timeout: 60000 });
+  return p.textContent('#sim-verdict');
+}
+
+test('the physics module is not fetched on the first load; Simulate runs it in a worker with progress, the verdict beside the ZMP one, no long task and no layout shift', async () => {
+  const ctx = await shiftContext(1280);
+  await observeLongTasks(ctx);
+  const p = await watchedPage(ctx);
+  const requests = [];
+  p.on('request', (r) => requests.push(new URL(r.url()).pathname));
+  await open(p);
+  await drawn(p);
+  await p.waitForTimeout(1500);
+  const physics = (list) => list.filter((u) => u.includes('pkg-physics') || u.includes('sim-worker'));
+  assert.deepEqual(physics(requests), [], 'the first load fetches no physics');
+  assert.equal(await p.textContent('#sim-verdict'), 'not simulated yet: press Simulate');
+  assert.equal(await p.isDisabled('#sim-downloads button[data-file="sim.csv"]'), true);
+
+  const t0 = await p.evaluate(() => {
+    window.simProgress = [];
+    const bar = document.getElementById('sim-progress');
+    new MutationObserver(() => bar.value > 0 && window.simProgress.push(bar.value)).observe(bar, { attributes: true });
+    return performance.now();
+  });
+  const verdict = await simulated(p);
+  const t1 = await p.evaluate(() => performance.now());
+  assert.ok(physics(requests).some((u) => u.endsWith('zmpwalk_physics_web_bg.wasm')), `fetched on Simulate: ${physics(requests)}`);
+  // The CLI's verdict for the same plan: WALKS (README, "Does it walk under physics?").
+  const cliVerdict = cliLine(cli(['simulate', await planFile(p, 'sim-plan.json')]), 'verdict');
+  assert.equal(cliVerdict, 'WALKS');
+  assert.equal(verdict, 'WALKS');
+  assert.equal(await p.textContent('#sim-zmp-verdict'), 'STABLE');
+  const progress = await p.evaluate(() => window.simProgress);
+  assert.ok(progress.length >= 3 && progress.every((v, i) => i === 0 || v >= progress[i - 1]), `progress ${progress}`);
+  // The joints' loads, as the CLI prints them (10 rows, peak / stall).
+  assert.equal(await p.locator('#sim-joints tbody tr').count(), 10);
+  const { longTasks, shifts } = await p.evaluate(() => ({ longTasks: window.longTasks, shifts: window.shifts }));
+  const during = longTasks.filter((t) => t.start + t.duration > t0 && t.start < t1);
+  console.log(`simulation on the page: ${(t1 - t0).toFixed(0)} ms, long tasks meanwhile: ${during.length}`);
+  assert.deepEqual(during, [], `long tasks while the simulation ran (${(t1 - t0).toFixed(0)} ms)`);
+  assert.deepEqual(shifts, [], 'layout shifts');
+  await ctx.close();
+  assertNoProblems();
+});
+
+test('Cancel ends the simulation and leaves the page usable; the next Simulate starts anew', async () => {
+  const ctx = await browser.newContext({ viewport: { width: 1280, height: 800 } });
+  const p = await watchedPage(ctx);
+  await open(p);
+  await p.click('#sim-run');
+  await p.waitForFunction(() => /^Simulating: \d+ %/.test(document.getElementById('sim-status').textContent), null, { timeout: 60000 });
+  assert.equal(await p.isDisabled('#sim-run'), true);
+  await p.click('#sim-cancel');
+  assert.equal(await p.textContent('#sim-status'), 'Simulation cancelled.');
+  assert.equal(await p.isEnabled('#sim-run'), true);
+  assert.equal(await p.textContent('#sim-verdict'), 'not simulated yet: press Simulate');
+  // The page still plans: an edit re-plans at once.
+  await p.fill('#gen-steps', '5');
+  await p.click('#generator button[type="submit"]');
+  assert.equal(await summary(p, 'footprints'), '7 (5 steps)');
+  assert.equal(await simulated(p), 'WALKS');
+  await ctx.close();
+  assertNoProblems();
+});
+
+test('a plan edit marks the simulation stale: not drawn, no downloads; undo brings it back', async () => {
+  const ctx = await browser.newContext({ viewport: { width: 1280, height: 800 } });
+  const p = await watchedPage(ctx);
+  await open(p);
+  await simulated(p);
+  const simDrawn = () => p.evaluate(() => window.playground.app.sim.current !== null);
+  assert.equal(await simDrawn(), true);
+  await p.fill('#gen-steps', '5');
+  await p.click('#generator button[type="submit"]');
+  await p.waitForSelector('#sim-panel.stale');
+  assert.match(await p.textContent('#sim-verdict'), /the plan has changed since the last simulation/);
+  assert.equal(await p.isDisabled('#sim-downloads button[data-file="sim.csv"]'), true);
+  assert.equal(await simDrawn(), false);
+  await p.click('#undo');
+  await p.waitForSelector('#sim-panel:not(.stale)');
+  assert.equal(await p.textContent('#sim-verdict'), 'WALKS');
+  assert.equal(await simDrawn(), true);
+  await ctx.close();
+  assertNoProblems();
+});
+
+test('the simulation\'s downloads equal the CLI\'s bytes (native and wasm32 replay the same), for a walk and a fall', async () => {
+  for (const controller of ['default', 'lq_servo']) {
+    const ctx = await browser.newContext({ viewport: { width: 1280, height: 800 }, acceptDownloads: true });
+    const p = await watchedPage(ctx);
+    await open(p);
+    if (controller !== 'default') {
+      await p.evaluate((c) => window.playground.app.change((plan) => (plan.controller.kind = c)), controller);
+    }
+    const verdict = await simulated(p);
+    const cliOut = path.join(tmp, `sim-${controller}`);
+    const cliText = cli(['simulate', await planFile(p, `sim-${controller}.json`), '--out', cliOut]);
+    assert.equal(verdict.split(' ')[0], cliLine(cliText, 'verdict').split(':')[0]);
+    for (const name of ['sim.csv', 'sim.json']) {
+      const [download] = await Promise.all([p.waitForEvent('download'), p.click(`#sim-downloads button[data-file="${name}"]`)]);
+      assert.equal(download.suggestedFilename(), name);
+      const saved = path.join(tmp, `page-${controller}-${name}`);
+      await download.saveAs(saved);
+      const [fromPage, fromCli] = await Promise.all([fs.readFile(saved), fs.readFile(path.join(cliOut, name))]);
+      assert.ok(fromPage.length > 500, `${name}: ${fromPage.length} bytes`);
+      assert.ok(fromPage.equals(fromCli), `${controller} ${name}: the page's ${fromPage.length} bytes differ from the CLI's ${fromCli.length}`);
+    }
+    await ctx.close();
+  }
+  assertNoProblems();
+});

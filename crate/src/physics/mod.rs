@@ -81,6 +81,7 @@
 //! and armature formulas above; R. Featherstone, *Rigid Body Dynamics Algorithms* (2008), for
 //! reduced coordinates; the MuJoCo documentation's `position` actuator and `armature`.
 
+mod figure;
 mod model;
 mod report;
 
@@ -94,6 +95,7 @@ use crate::walk::Walk;
 use model::Model;
 use serde::Serialize;
 
+pub use figure::{SIM_FIGURE_POINTS, figure};
 pub use report::{SIM_FORMAT, sim_csv, sim_json};
 
 /// Column of the pelvis's x in a table row (`pelvis_x_m`, then y and z).

@@ -1,0 +1,256 @@
+// The physics replay on the page (issue 12): the joint table played on the servos in rapier3d,
+// as `zmpwalk simulate` does. The physics is the page's second WebAssembly module
+// (web/pkg-physics, crate/physics-web): its worker (sim-worker.js) fetches it on the first
+// Simulate, never on the page's first load. The run shows its progress (posted by the module
+// itself) and can be cancelled (the worker is terminated; the next run starts a new one). The
+// result is kept with the plan it was run on and shown only while that is the plan on screen:
+// after an edit it is marked stale and the drawings leave it out. The drawings read it through
+// `app.sim.current` (figure.js, plots.js, editor.js); every number in it comes from Rust.
+import { jointWords } from './adapter.js';
+
+const $ = (id) => document.getElementById(id);
+
+/** A failure's cause in words (crate/src/physics Cause::description, the CLI's summary) and the
+ * unit of its value and threshold. */
+const CAUSES = {
+  pelvis_drop: ['the pelvis dropped below the plan\'s height', 'm'],
+  pelvis_tilt: ['the pelvis tilted', 'rad'],
+  sole_tilt: ['a standing sole tilted', 'rad'],
+  sole_slip: ['a standing sole slid', 'm'],
+  final_error: ['the final pelvis is away from the plan\'s', 'm'],
+};
+
+/** A failure's value against its threshold, in its unit: `0.612 rad (35.1°) > 0.500 rad`. */
+function quantity(v, unit) {
+  return unit === 'm' ? `${(v * 1e3).toFixed(1)} mm` : `${v.toFixed(3)} rad (${((v * 180) / Math.PI).toFixed(1)}°)`;
+}
+
+/** The physics verdict in words: `FALLS at t = 3.210 s: the pelvis tilted, 0.612 rad > 0.500 rad`. */
+export function physicsVerdictText(result) {
+  const f = result.first_failure;
+  if (!f) return 'WALKS';
+  const [words, unit] = CAUSES[f.cause];
+  const sole = f.sole ? ` (${f.sole} sole)` : '';
+  return `${result.verdict.toUpperCase()} at t = ${f.t_s.toFixed(3)} s: ${words}${sole}, ` +
+    `${quantity(f.value, unit)} > ${quantity(f.limit, unit)}`;
+}
+
+/** One replay's result: the module's summary and its samples, read by column name (the columns
+ * of sim.csv, `columns`). A fall ends the replay, so it may have fewer samples than the table
+ * has rows; sample k is the table's row k. */
+export class SimResult {
+  #samples;
+  #columns;
+  #width;
+  #cache = new Map();
+  #figure;
+  #points;
+  #figureRow;
+
+  constructor(result, plan) {
+    this.plan = plan; // the plan JSON it was run on
+    this.verdict = result.verdict;
+    this.first_failure = result.first_failure;
+    this.failures = result.failures;
+    this.joints = result.joints;
+    this.final_pelvis_m = result.final_pelvis_m;
+    this.planned_pelvis_m = result.planned_pelvis_m;
+    this.sim_csv = result.sim_csv;
+    this.sim_json = result.sim_json;
+    this.#samples = result.samples;
+    this.#width = result.columns.length;
+    this.#columns = new Map(result.columns.map((c, i) => [c, i]));
+    this.rows = this.#samples.length / this.#width;
+    // The simulated stick figure per sample (crate/src/physics/figure.rs): `figure_points` ×
+    // [x, y, z] [m].
+    this.#figure = result.figure ?? null;
+    this.#points = new Map((result.figure_points ?? []).map((p, i) => [p, 3 * i]));
+    this.#figureRow = 3 * this.#points.size;
+  }
+
+  /** Whether the result has the simulated stick figure. */
+  get hasFigure() {
+    return this.#figure !== null;
+  }
+
+  /** A point of the simulated stick figure (`pelvis`, `r_knee`, `l_toe`, …) at sample `k`:
+   * [x, y, z] [m]. */
+  point(name, k) {
+    const o = k * this.#figureRow + this.#points.get(name);
+    const f = this.#figure;
+    return [f[o], f[o + 1], f[o + 2]];
+  }
+
+  /** A column of sim.csv over the samples (`t_s`, `pelvis_x_m`, `r_knee_torque_nm`, `l_contact`
+   * as 0 flat, 1 tilted, 2 off, …). */
+  series(name) {
+    let s = this.#cache.get(name);
+    if (!s) {
+      const c = this.#columns.get(name);
+      if (c === undefined) throw new Error(`sim.csv has no column ${name}`);
+      s = new Float64Array(this.rows);
+      for (let i = 0; i < s.length; i++) s[i] = this.#samples[i * this.#width + c];
+      this.#cache.set(name, s);
+    }
+    return s;
+  }
+
+  /** The sample shown at table row `k` (the last one once the replay has stopped at a fall). */
+  sample(k) {
+    return Math.min(k, this.rows - 1);
+  }
+
+  /** Where the soles really landed: per touchdown (a sole on the floor at the first sample, or
+   * after a sample off it) its side and the sole's centre then, `{ side, k, x_m, y_m }`. */
+  landings() {
+    if (!this.landed) {
+      this.landed = [];
+      for (const side of ['r', 'l']) {
+        const contact = this.series(`${side}_contact`);
+        const [xs, ys] = ['x', 'y'].map((a) => this.series(`${side}_sole_${a}_m`));
+        for (let k = 0; k < this.rows; k++) {
+          if (contact[k] !== CONTACT_OFF && (k === 0 || contact[k - 1] === CONTACT_OFF)) {
+            this.landed.push({ side, k, x_m: xs[k], y_m: ys[k] });
+          }
+        }
+      }
+    }
+    return this.landed;
+  }
+
+  /** The failure that ended the replay (a fall), or null. */
+  get fall() {
+    return this.verdict === 'falls' ? this.first_failure : null;
+  }
+}
+
+/** A contact code of `sample_values` (crate/src/physics): off the floor. */
+export const CONTACT_OFF = 2;
+
+export class Simulation {
+  constructor(app) {
+    this.app = app;
+    this.worker = null;
+    this.result = null;
+    $('sim-run').addEventListener('click', () => this.run());
+    $('sim-cancel').addEventListener('click', () => this.cancel());
+    for (const b of $('sim-downloads').querySelectorAll('button')) {
+      b.addEventListener('click', () => this.download(b.dataset.file));
+    }
+  }
+
+  /** The result for the plan on screen, or null (none yet, another plan's, or a refused edit). */
+  get current() {
+    const r = this.result;
+    return r && !this.app.error && r.plan === this.app.planJson() ? r : null;
+  }
+
+  status(message, bad = false) {
+    const el = $('sim-status');
+    el.textContent = message;
+    el.classList.toggle('bad', bad);
+  }
+
+  running(on) {
+    $('sim-run').disabled = on;
+    $('sim-cancel').hidden = !on;
+    $('sim-progress').hidden = !on;
+  }
+
+  run() {
+    const plan = this.app.planJson();
+    this.worker?.terminate();
+    this.worker = new Worker(new URL('./sim-worker.js', import.meta.url), { type: 'module' });
+    const bar = $('sim-progress');
+    bar.removeAttribute('value'); // indeterminate while the module loads
+    this.running(true);
+    this.status('Loading the physics module …');
+    const t0 = performance.now();
+    this.worker.addEventListener('message', ({ data }) => {
+      if (data.type === 'progress') {
+        bar.value = data.fraction;
+        this.status(`Simulating: ${Math.round(100 * data.fraction)} % of the walk …`);
+        return;
+      }
+      this.worker.terminate();
+      this.worker = null;
+      this.running(false);
+      if (data.type === 'error') {
+        this.status(data.message, true);
+        return;
+      }
+      this.result = new SimResult(data.result, plan);
+      const seconds = ((performance.now() - t0) / 1000).toFixed(1);
+      this.status(`Simulated ${data.result.steps} physics steps in ${seconds} s.`);
+      this.show();
+      this.app.requestDraw();
+    });
+    this.worker.addEventListener('error', (e) => {
+      this.worker?.terminate();
+      this.worker = null;
+      this.running(false);
+      this.status(`The physics worker failed: ${e.message}`, true);
+    });
+    this.worker.postMessage({ plan });
+  }
+
+  cancel() {
+    this.worker?.terminate();
+    this.worker = null;
+    this.running(false);
+    this.status('Simulation cancelled.');
+  }
+
+  download(name) {
+    const r = this.current;
+    if (!r) return;
+    const text = name === 'sim.csv' ? r.sim_csv : r.sim_json;
+    const url = URL.createObjectURL(new Blob([text], { type: name.endsWith('.csv') ? 'text/csv' : 'application/json' }));
+    const a = document.createElement('a');
+    a.href = url;
+    a.download = name;
+    document.body.append(a);
+    a.click();
+    a.remove();
+    setTimeout(() => URL.revokeObjectURL(url), 1000);
+  }
+
+  /** The verdict card (the ZMP verdict beside the physics one), the joints' loads and the
+   * downloads, for the plan on screen: a result of another plan is marked stale. */
+  show() {
+    const walk = this.app.walk;
+    if (!walk) return;
+    const zmp = $('sim-zmp-verdict');
+    const stable = walk.verification.verdict === 'stable';
+    const f = walk.verification.first_failure;
+    zmp.textContent = this.app.error ? 'REFUSED' : stable ? 'STABLE' : `UNSTABLE at t = ${f.t_s.toFixed(3)} s`;
+    zmp.className = this.app.error || !stable ? 'bad' : 'good';
+    const r = this.current;
+    const stale = Boolean(this.result) && !r;
+    $('sim-panel').classList.toggle('stale', stale);
+    const phys = $('sim-verdict');
+    phys.textContent = r ? physicsVerdictText(r)
+      : stale ? 'the plan has changed since the last simulation: Simulate again'
+      : 'not simulated yet: press Simulate';
+    phys.className = r ? (r.verdict === 'walks' ? 'good' : 'bad') : '';
+    phys.dataset.verdict = r ? r.verdict : '';
+    const body = $('sim-joints').tBodies[0];
+    body.replaceChildren();
+    for (const j of r ? r.joints : []) {
+      const tr = body.insertRow();
+      tr.dataset.joint = j.name;
+      const atLimit = j.time_at_limit_s > 0;
+      const cells = [
+        jointWords(j.name),
+        `${j.peak_torque_nm.toFixed(3)} / ${j.limit_nm === null ? '–' : j.limit_nm.toFixed(3)}`,
+        j.limit_nm === null ? '–' : `${j.time_at_limit_s.toFixed(3)}`,
+      ];
+      cells.forEach((text, i) => {
+        const td = tr.insertCell();
+        td.textContent = text;
+        td.classList.toggle('bad', i === 2 && atLimit);
+      });
+    }
+    for (const b of $('sim-downloads').querySelectorAll('button')) b.disabled = !r;
+  }
+}
