@@ -5,7 +5,7 @@ use std::path::{Path, PathBuf};
 use std::process::{Command, Output};
 use zmpwalk::Plan;
 use zmpwalk::export::firmware::Firmware;
-use zmpwalk::export::{Exports, File};
+use zmpwalk::export::{Exports, File, ROBOT_MODELS};
 use zmpwalk::plan::{ExportFormat, ServoPreset};
 use zmpwalk::table::{COLUMNS, JointTable};
 
@@ -463,8 +463,16 @@ fn plan_out_writes_every_export_file_with_the_cores_bytes() {
         let line = format!("{} ({} bytes)", out.join(file.name()).display(), text.len());
         assert!(stdout.contains(&line), "{line} in\n{stdout}");
     }
-    assert!(File::ALL.map(File::name).contains(&"robot.xml"));
-    assert!(File::ALL.map(File::name).contains(&"robot.urdf"));
+    for (name, model) in ROBOT_MODELS {
+        let text = model(&walk.plan);
+        assert_eq!(
+            std::fs::read_to_string(out.join(name)).unwrap(),
+            text,
+            "{name}"
+        );
+        let line = format!("{} ({} bytes)", out.join(name).display(), text.len());
+        assert!(stdout.contains(&line), "{line} in\n{stdout}");
+    }
     std::fs::remove_dir_all(&dir).unwrap();
 }
 

@@ -57,6 +57,8 @@ export class SimResult {
     this.planned_pelvis_m = result.planned_pelvis_m;
     this.sim_csv = result.sim_csv;
     this.sim_json = result.sim_json;
+    this.robot_xml = result.robot_xml;
+    this.robot_urdf = result.robot_urdf;
     this.#samples = result.samples;
     this.#width = result.columns.length;
     this.#columns = new Map(result.columns.map((c, i) => [c, i]));
@@ -204,8 +206,10 @@ export class Simulation {
   download(name) {
     const r = this.current;
     if (!r) return;
-    const text = name === 'sim.csv' ? r.sim_csv : r.sim_json;
-    const url = URL.createObjectURL(new Blob([text], { type: name.endsWith('.csv') ? 'text/csv' : 'application/json' }));
+    // The physics module's files: the replay's, and the robot models it was built from.
+    const text = { 'sim.csv': r.sim_csv, 'sim.json': r.sim_json, 'robot.xml': r.robot_xml, 'robot.urdf': r.robot_urdf }[name];
+    const type = name.endsWith('.csv') ? 'text/csv' : name.endsWith('.json') ? 'application/json' : 'application/xml';
+    const url = URL.createObjectURL(new Blob([text], { type }));
     const a = document.createElement('a');
     a.href = url;
     a.download = name;

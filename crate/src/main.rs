@@ -26,7 +26,7 @@ use std::path::{Path, PathBuf};
 use std::process::ExitCode;
 use zmpwalk::export::board;
 use zmpwalk::export::firmware::Firmware;
-use zmpwalk::export::{Exports, File};
+use zmpwalk::export::{Exports, File, ROBOT_MODELS};
 use zmpwalk::frontier::{self, Bracket, Trial};
 use zmpwalk::kinematics::ALL_JOINT_NAMES;
 use zmpwalk::physics;
@@ -221,7 +221,11 @@ fn run_plan(plan: &Plan, out: Option<PathBuf>) -> Result<(), String> {
     let table = JointTable::new(&walk);
     // Every file is made before any is written: an export error leaves nothing behind.
     let exports = Exports::new(&walk, &table).map_err(|e| e.to_string())?;
-    let files = File::ALL.map(|f| (f.name(), exports.file(f)));
+    let files: Vec<(&str, String)> = File::ALL
+        .map(|f| (f.name(), exports.file(f)))
+        .into_iter()
+        .chain(ROBOT_MODELS.map(|(name, model)| (name, model(&walk.plan))))
+        .collect();
     if let Some(dir) = &out {
         write_all(dir, &files)?;
     }

@@ -1161,7 +1161,7 @@ test('a plan edit marks the simulation stale: not drawn, no downloads; undo brin
   assertNoProblems();
 });
 
-test('the simulation\'s downloads equal the CLI\'s bytes (native and wasm32 replay the same), for a walk and a fall', async () => {
+test('the simulation\'s downloads (sim.csv, sim.json, robot.xml, robot.urdf) equal the CLI\'s bytes (native and wasm32 replay the same), for a walk and a fall', async () => {
   for (const controller of ['default', 'lq_servo']) {
     const ctx = await browser.newContext({ viewport: { width: 1280, height: 800 }, acceptDownloads: true });
     const p = await watchedPage(ctx);
@@ -1171,9 +1171,12 @@ test('the simulation\'s downloads equal the CLI\'s bytes (native and wasm32 repl
     }
     const verdict = await simulated(p);
     const cliOut = path.join(tmp, `sim-${controller}`);
-    const cliText = cli(['simulate', await planFile(p, `sim-${controller}.json`), '--out', cliOut]);
+    const planPath = await planFile(p, `sim-${controller}.json`);
+    const cliText = cli(['simulate', planPath, '--out', cliOut]);
     assert.equal(verdict.split(' ')[0], cliLine(cliText, 'verdict').split(':')[0]);
-    for (const name of ['sim.csv', 'sim.json']) {
+    // The robot models come from `plan --out`, into the same folder.
+    cli(['plan', planPath, '--out', cliOut]);
+    for (const name of ['sim.csv', 'sim.json', 'robot.xml', 'robot.urdf']) {
       const [download] = await Promise.all([p.waitForEvent('download'), p.click(`#sim-downloads button[data-file="${name}"]`)]);
       assert.equal(download.suggestedFilename(), name);
       const saved = path.join(tmp, `page-${controller}-${name}`);

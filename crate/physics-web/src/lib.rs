@@ -15,6 +15,7 @@
 //! | `columns` | [`zmpwalk::physics::sample_columns`] (= `sim.csv`'s header) |
 //! | `samples` | `Float64Array`, one row of `columns.length` per sample ([`zmpwalk::physics::sample_values`]: a contact as 0 flat, 1 tilted, 2 off) |
 //! | `sim_csv`, `sim_json` | the files, byte-identical to `zmpwalk simulate --out` |
+//! | `robot_xml`, `robot_urdf` | the plan's robot models ([`zmpwalk::export::ROBOT_MODELS`]), byte-identical to `zmpwalk plan --out` |
 //!
 //! While it runs inside a dedicated worker it posts `{ type: "progress", fraction }` to the
 //! page (web-sys's `DedicatedWorkerGlobalScope::post_message`) after every
@@ -50,6 +51,8 @@ struct Summary<'a> {
     columns: Vec<String>,
     sim_csv: String,
     sim_json: String,
+    robot_xml: String,
+    robot_urdf: String,
 }
 
 /// Replays the plan's joint table (`zmpwalk simulate`): see the module doc for the result.
@@ -90,6 +93,8 @@ pub fn simulate(plan_json: &str) -> Result<JsValue, JsError> {
         columns: physics::sample_columns(),
         sim_csv: physics::sim_csv(&sim),
         sim_json: physics::sim_json(&plan, &sim),
+        robot_xml: zmpwalk::export::mjcf::robot_xml(&plan),
+        robot_urdf: zmpwalk::export::urdf::robot_urdf(&plan),
     };
     let result = summary
         .serialize(&serde_wasm_bindgen::Serializer::json_compatible())

@@ -1,7 +1,10 @@
 //! Files written for a planned walk: `joints.csv`, `result.json` and `loads.csv` here, `gait.h`
-//! and `joints_fixed.csv` in [`firmware`], the robot model `robot.xml` in [`mjcf`] and
-//! `robot.urdf` in [`urdf`]. The CLI writes them and the page offers them for download; both go
-//! through [`Exports`], so the bytes are the same. [`board`] says which boards' flash the table
+//! and `joints_fixed.csv` in [`firmware`]. The CLI writes them and the page offers them for
+//! download; both go through [`Exports`], so the bytes are the same. The robot models,
+//! `robot.xml` in [`mjcf`] and `robot.urdf` in [`urdf`], are files of the plan's robot rather
+//! than of its walk ([`ROBOT_MODELS`]): the CLI's `plan --out` writes them too, and the page
+//! serves them from its physics module, so that the planner's module does not carry them
+//! (4 459 bytes gzipped). [`board`] says which boards' flash the table
 //! fits.
 
 pub mod board;
@@ -32,19 +35,15 @@ pub enum File {
     GaitH,
     JointsFixedCsv,
     LoadsCsv,
-    RobotXml,
-    RobotUrdf,
 }
 
 impl File {
-    pub const ALL: [File; 7] = [
+    pub const ALL: [File; 5] = [
         File::JointsCsv,
         File::ResultJson,
         File::GaitH,
         File::JointsFixedCsv,
         File::LoadsCsv,
-        File::RobotXml,
-        File::RobotUrdf,
     ];
 
     /// File name.
@@ -55,8 +54,6 @@ impl File {
             File::GaitH => "gait.h",
             File::JointsFixedCsv => "joints_fixed.csv",
             File::LoadsCsv => "loads.csv",
-            File::RobotXml => "robot.xml",
-            File::RobotUrdf => "robot.urdf",
         }
     }
 
@@ -65,6 +62,12 @@ impl File {
         File::ALL.into_iter().find(|f| f.name() == name)
     }
 }
+
+/// The robot models of a plan (a validated plan), by file name: `robot.xml` and `robot.urdf`.
+pub const ROBOT_MODELS: [(&str, fn(&Plan) -> String); 2] = [
+    ("robot.xml", mjcf::robot_xml),
+    ("robot.urdf", urdf::robot_urdf),
+];
 
 /// Everything the files of a walk are made from. Encoding the firmware table is the one step
 /// that can fail (a value outside the format's range, a table over the flash budget), so it
@@ -100,8 +103,6 @@ impl<'a> Exports<'a> {
             File::GaitH => self.firmware.gait_h(),
             File::JointsFixedCsv => self.firmware.joints_fixed_csv(),
             File::LoadsCsv => loads_csv(self.walk),
-            File::RobotXml => mjcf::robot_xml(&self.walk.plan),
-            File::RobotUrdf => urdf::robot_urdf(&self.walk.plan),
         }
     }
 }
