@@ -44,10 +44,11 @@ WRITTEN_TOL = 5e-10
 GROUND_TOL_M = 1e-9
 
 # The datasheet numbers of the presets the plans use (crate/src/servo.rs, its module doc):
-# stall torque [N m], no-load speed [rad/s], error at which the drive saturates [deg].
+# stall torque [N m], no-load speed [rad/s], error at which the drive saturates [deg], and the
+# rotor inertia at the output, J_motor [g cm²] × gear ratio², in kg m².
 PRESETS = {
-    "dynamixel_xm430_w350": (4.1, 46.0 * math.tau / 60.0, 12.4),
-    "dynamixel_ax12a": (1.5, 59.0 * math.tau / 60.0, 9.4),
+    "dynamixel_xm430_w350": (4.1, 46.0 * math.tau / 60.0, 12.4, 0.3e-7 * 353.5**2),
+    "dynamixel_ax12a": (1.5, 59.0 * math.tau / 60.0, 9.4, 1.0e-7 * 254.0**2),
 }
 # The mass each link without one of the plan's point masses gets (crate/src/body.rs).
 EMPTY_LINK_MASS_FRACTION = 0.005
@@ -103,8 +104,8 @@ def read_table(path, numeric=True):
 
 
 def check_model(model, plan):
-    """The loaded model against the plan: total mass, joint ranges, actuator kp, kv and torque
-    limits. Returns the number of values compared."""
+    """The loaded model against the plan: total mass, joint ranges and armatures, actuator kp, kv
+    and torque limits. Returns the number of values compared."""
     robot = plan["robot"]
     m = robot["mass_kg"]
     total = m["pelvis"] + 2 * (m["hip"] + m["knee"] + m["ankle"])
@@ -115,7 +116,7 @@ def check_model(model, plan):
     got_mass = float(np.sum(model.body_mass))
     assert abs(got_mass - expected_mass) <= 20 * WRITTEN_TOL, (got_mass, expected_mass)
     assert robot["servo"]["joints"] == {}, "the cross-check plans use one preset"
-    stall, speed, saturation_deg = PRESETS[robot["servo"]["preset"]]
+    stall, speed, saturation_deg, armature = PRESETS[robot["servo"]["preset"]]
     kp, kv = stall / math.radians(saturation_deg), stall / speed
     checked = 1
     for name in JOINTS:
@@ -124,6 +125,7 @@ def check_model(model, plan):
         assert joint.type[0] == mujoco.mjtJoint.mjJNT_HINGE, name
         assert model.jnt_limited[joint.id] == 1, name
         assert np.allclose(joint.range, limits, rtol=0, atol=WRITTEN_TOL), (name, joint.range)
+        assert abs(joint.armature[0] - armature) <= WRITTEN_TOL, (name, joint.armature, armature)
         act = model.actuator(name)
         assert model.actuator_trnid[act.id][0] == joint.id, name
         # A position actuator: force = kp·ctrl − kp·q − kv·q̇.
@@ -131,7 +133,7 @@ def check_model(model, plan):
         assert abs(act.biasprm[1] + kp) <= WRITTEN_TOL and abs(act.biasprm[2] + kv) <= WRITTEN_TOL
         assert model.actuator_forcelimited[act.id] == 1, name
         assert np.allclose(act.forcerange, [-stall, stall], rtol=0, atol=WRITTEN_TOL), name
-        checked += 6
+        checked += 7
     return checked
 
 
@@ -151,8 +153,8 @@ class Replay:
         self.kp = np.array([a.gainprm[0] for a in acts])
         self.kv = np.array([-a.biasprm[2] for a in acts])
         self.stall = np.array([a.forcerange[1] for a in acts])
-        stall, speed, _ = PRESETS[plan["robot"]["servo"]["preset"]]
-        self.speed = np.full(10, speed)
+        # MJCF has no torque–speed line: ω₀ is the preset's.
+        self.speed = np.full(10, PRESETS[plan["robot"]["servo"]["preset"]][1])
         self.qadr = np.array([model.joint(n).qposadr[0] for n in JOINTS])
         self.vadr = np.array([model.joint(n).dofadr[0] for n in JOINTS])
         self.act_ids = np.array([a.id for a in acts])
