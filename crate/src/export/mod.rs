@@ -63,8 +63,11 @@ impl File {
     }
 }
 
-/// The robot models of a plan (a validated plan), by file name: `robot.xml` and `robot.urdf`.
-pub const ROBOT_MODELS: [(&str, fn(&Plan) -> String); 2] = [
+/// A robot model's file name and its writer (for a validated plan).
+pub type RobotModel = (&'static str, fn(&Plan) -> String);
+
+/// The robot models of a plan: `robot.xml` and `robot.urdf`.
+pub const ROBOT_MODELS: [RobotModel; 2] = [
     ("robot.xml", mjcf::robot_xml),
     ("robot.urdf", urdf::robot_urdf),
 ];
