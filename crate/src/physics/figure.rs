@@ -78,11 +78,18 @@ mod tests {
             let f = figure(&robot, s);
             assert_eq!(f[at("pelvis")], s.pelvis_m);
             for (leg, side) in ["r", "l"].into_iter().enumerate() {
-                let (heel, toe) = (f[at(&format!("{side}_heel"))], f[at(&format!("{side}_toe"))]);
+                let (heel, toe) = (
+                    f[at(&format!("{side}_heel"))],
+                    f[at(&format!("{side}_toe"))],
+                );
                 for a in 0..3 {
                     let mid = (heel[a] + toe[a]) / 2.0;
                     let centre = s.soles[leg].center_m[a];
-                    assert!((mid - centre).abs() < 1e-5, "t {} {side} axis {a}: {mid} vs {centre}", s.t_s);
+                    assert!(
+                        (mid - centre).abs() < 1e-5,
+                        "t {} {side} axis {a}: {mid} vs {centre}",
+                        s.t_s
+                    );
                 }
             }
         }
