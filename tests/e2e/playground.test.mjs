@@ -1111,6 +1111,13 @@ test('the physics module is not fetched on the first load; Simulate runs it in a
   assert.ok(progress.length >= 3 && progress.every((v, i) => i === 0 || v >= progress[i - 1]), `progress ${progress}`);
   // The joints' loads, as the CLI prints them (10 rows, peak / stall).
   assert.equal(await p.locator('#sim-joints tbody tr').count(), 10);
+  // The stick figure of every sample, from the module (crate/src/physics/figure.rs): its pelvis is
+  // the sample's (sim.csv's pelvis columns), at the first and the last sample.
+  const pelvis = await p.evaluate(() => {
+    const sim = window.playground.app.sim.current;
+    return [0, sim.rows - 1].map((k) => [sim.point('pelvis', k), ['x', 'y', 'z'].map((a) => sim.series(`pelvis_${a}_m`)[k])]);
+  });
+  for (const [figure, columns] of pelvis) assert.deepEqual(figure, columns);
   const { longTasks, shifts } = await p.evaluate(() => ({ longTasks: window.longTasks, shifts: window.shifts }));
   const during = longTasks.filter((t) => t.start + t.duration > t0 && t.start < t1);
   console.log(`simulation on the page: ${(t1 - t0).toFixed(0)} ms, long tasks meanwhile: ${during.length}`);
@@ -1183,6 +1190,21 @@ test('the simulation\'s downloads equal the CLI\'s bytes (native and wasm32 repl
       assert.ok(fromPage.equals(fromCli), `${controller} ${name}: the page's ${fromPage.length} bytes differ from the CLI's ${fromCli.length}`);
     }
     await ctx.close();
+  }
+  assertNoProblems();
+});
+
+test('robot.xml and robot.urdf download as the CLI writes them', async () => {
+  const cliOut = path.join(tmp, 'cli-robot');
+  cli(['plan', await planFile(page, 'plan-robot.json'), '--out', cliOut]);
+  for (const name of ['robot.xml', 'robot.urdf']) {
+    const [download] = await Promise.all([page.waitForEvent('download'), page.click(`#downloads button[data-file="${name}"]`)]);
+    assert.equal(download.suggestedFilename(), name);
+    const saved = path.join(tmp, `page-${name}`);
+    await download.saveAs(saved);
+    const [fromPage, fromCli] = await Promise.all([fs.readFile(saved), fs.readFile(path.join(cliOut, name))]);
+    assert.ok(fromPage.length > 1000, `${name}: ${fromPage.length} bytes`);
+    assert.ok(fromPage.equals(fromCli), `${name}: the page's ${fromPage.length} bytes differ from the CLI's ${fromCli.length}`);
   }
   assertNoProblems();
 });

@@ -14,6 +14,8 @@
 //! | `steps` | physics steps taken |
 //! | `columns` | [`zmpwalk::physics::sample_columns`] (= `sim.csv`'s header) |
 //! | `samples` | `Float64Array`, one row of `columns.length` per sample ([`zmpwalk::physics::sample_values`]: a contact as 0 flat, 1 tilted, 2 off) |
+//! | `figure_points` | the simulated stick figure's points ([`zmpwalk::scene::FIGURE_POINTS`] without `zmp`) |
+//! | `figure` | `Float64Array`, per sample `figure_points.length` × `[x, y, z]` \[m\] ([`zmpwalk::physics::figure`]) |
 //! | `sim_csv`, `sim_json` | the files, byte-identical to `zmpwalk simulate --out` |
 //!
 //! While it runs inside a dedicated worker it posts `{ type: "progress", fraction }` to the
@@ -48,6 +50,7 @@ struct Summary<'a> {
     joints: &'a [JointLoad; 10],
     steps: usize,
     columns: Vec<String>,
+    figure_points: &'static [&'static str],
     sim_csv: String,
     sim_json: String,
 }
@@ -88,6 +91,7 @@ pub fn simulate(plan_json: &str) -> Result<JsValue, JsError> {
         joints: &sim.joints,
         steps: sim.steps,
         columns: physics::sample_columns(),
+        figure_points: &zmpwalk::scene::FIGURE_POINTS[..physics::SIM_FIGURE_POINTS],
         sim_csv: physics::sim_csv(&sim),
         sim_json: physics::sim_json(&plan, &sim),
     };
@@ -101,6 +105,17 @@ pub fn simulate(plan_json: &str) -> Result<JsValue, JsError> {
     let samples = js_sys::Float64Array::new_with_length(values.len() as u32);
     samples.copy_from(&values);
     js_sys::Reflect::set(&result, &"samples".into(), &samples)
+        .map_err(|_| JsError::new("the result object takes a new property"))?;
+    let robot = zmpwalk::body::Robot::new(&plan);
+    let points: Vec<f64> = sim
+        .samples
+        .iter()
+        .flat_map(|s| physics::figure(&robot, s))
+        .flatten()
+        .collect();
+    let figure = js_sys::Float64Array::new_with_length(points.len() as u32);
+    figure.copy_from(&points);
+    js_sys::Reflect::set(&result, &"figure".into(), &figure)
         .map_err(|_| JsError::new("the result object takes a new property"))?;
     Ok(result)
 }
