@@ -1196,18 +1196,3 @@ test('the simulation\'s downloads (sim.csv, sim.json, robot.xml, robot.urdf) equ
   }
   assertNoProblems();
 });
-
-test('robot.xml and robot.urdf download as the CLI writes them', async () => {
-  const cliOut = path.join(tmp, 'cli-robot');
-  cli(['plan', await planFile(page, 'plan-robot.json'), '--out', cliOut]);
-  for (const name of ['robot.xml', 'robot.urdf']) {
-    const [download] = await Promise.all([page.waitForEvent('download'), page.click(`#downloads button[data-file="${name}"]`)]);
-    assert.equal(download.suggestedFilename(), name);
-    const saved = path.join(tmp, `page-${name}`);
-    await download.saveAs(saved);
-    const [fromPage, fromCli] = await Promise.all([fs.readFile(saved), fs.readFile(path.join(cliOut, name))]);
-    assert.ok(fromPage.length > 1000, `${name}: ${fromPage.length} bytes`);
-    assert.ok(fromPage.equals(fromCli), `${name}: the page's ${fromPage.length} bytes differ from the CLI's ${fromCli.length}`);
-  }
-  assertNoProblems();
-});
