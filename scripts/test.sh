@@ -38,8 +38,9 @@ wasm-pack test --headless --chrome --chromedriver "$(command -v chromedriver)" -
     --no-default-features --features web
 
 step "wasm-pack test: the page's physics module in headless Chromium (the native sim.csv digest)"
+# (No `-- --locked` after a package path: wasm-pack hands it to the test runner, which refuses it.)
 WASM_BINDGEN_TEST_TIMEOUT=300 wasm-pack test --headless --chrome \
-    --chromedriver "$(command -v chromedriver)" crate/physics-web -- --locked
+    --chromedriver "$(command -v chromedriver)" crate/physics-web
 
 step "end-to-end: the playground in headless Chromium (playwright-core)"
 node --test tests/e2e/

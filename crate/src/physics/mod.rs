@@ -33,15 +33,17 @@
 //! `cfm = 1/(dt²·kp + dt·kv)`). rapier does not report the impulses of a multibody's internal
 //! constraints, so the torque reported ([`Sample::torque_nm`], the loads) is this law
 //! evaluated on the state after each step and clamped: the torque applied, as far as the
-//! solver converges (a test checks it against the ground force). `q_cmd` moves towards the
-//! table's value by at most the torque–speed line's step at the previous step's torque.
+//! solver converges (standing, the knee torques equal the planner's inverse dynamics within
+//! 5 %, tests/physics.rs). `q_cmd` moves towards the table's value by at most the
+//! torque–speed line's step at the previous step's torque.
 //!
 //! The rotor inertia J is rapier's per-degree-of-freedom armature (it adds J to the joint's
 //! diagonal of the mass matrix, as MuJoCo's `armature` does): on the default XM430-W350,
-//! 3.7·10⁻³ kg·m², about 30 times the foot's own inertia about the ankle. Backlash
-//! (`robot.servo.backlash_rad`) is not modelled: neither rapier's joints nor MuJoCo's have gear
-//! play. rapier's default joint damping (0.1 N·m·s/rad on every angular degree of freedom of a
-//! multibody, the free pelvis's included) is set to zero: the servo's damper is the only one.
+//! 3.75·10⁻³ kg·m², three thousand times the foot link's own 1.1·10⁻⁶ kg·m² about the ankle.
+//! Backlash (`robot.servo.backlash_rad`) is not modelled: neither rapier's joints nor MuJoCo's
+//! have gear play. rapier's default joint damping (0.1 N·m·s/rad on every angular degree of
+//! freedom of a multibody, the free pelvis's included) is set to zero: the servo's damper is
+//! the only one.
 //!
 //! **Commands.** The robot starts in row 0's pose (pelvis at the row's pelvis position,
 //! upright, soles flat on the floor), holds row 0 for `sim.settle_s`, then plays the rows:

@@ -50,7 +50,7 @@ pub fn sample_columns() -> Vec<String> {
 }
 
 /// A sample's values in [`sample_columns`] order, all numbers: each contact as its code
-/// ([`Contact::code`]) and a centre of pressure of 0 where the sole is off the floor (its
+/// ([`super::Contact::code`]) and a centre of pressure of 0 where the sole is off the floor (its
 /// contact says so). The page's typed array.
 pub fn sample_values(s: &Sample, out: &mut Vec<f64>) {
     out.push(s.t_s);
