@@ -3,7 +3,8 @@
 //! ```text
 //! zmpwalk plan --example                 print the default plan
 //! zmpwalk plan PLAN.json --out DIR       plan it, write DIR/joints.csv, DIR/result.json,
-//!                                        DIR/gait.h and DIR/joints_fixed.csv
+//!                                        DIR/gait.h, DIR/joints_fixed.csv, DIR/loads.csv
+//!                                        and the robot models DIR/robot.xml, DIR/robot.urdf
 //! zmpwalk plan --example --out DIR       the same for the default plan
 //! zmpwalk frontier PLAN.json             fastest stable single support per controller
 //! zmpwalk frontier --example             the same for the default plan
@@ -25,7 +26,7 @@ use std::path::{Path, PathBuf};
 use std::process::ExitCode;
 use zmpwalk::export::board;
 use zmpwalk::export::firmware::Firmware;
-use zmpwalk::export::{Exports, File};
+use zmpwalk::export::{Exports, File, ROBOT_MODELS};
 use zmpwalk::frontier::{self, Bracket, Trial};
 use zmpwalk::kinematics::ALL_JOINT_NAMES;
 use zmpwalk::physics;
@@ -60,8 +61,8 @@ enum Command {
         /// Use the default plan (9 steps: 8 of 5 cm and the closing step).
         #[arg(long)]
         example: bool,
-        /// Folder to write joints.csv, result.json, gait.h and joints_fixed.csv into (created
-        /// if missing).
+        /// Folder to write joints.csv, result.json, gait.h, joints_fixed.csv, loads.csv and the
+        /// robot models robot.xml (MuJoCo) and robot.urdf into (created if missing).
         #[arg(long)]
         out: Option<PathBuf>,
         #[command(flatten)]
@@ -220,7 +221,11 @@ fn run_plan(plan: &Plan, out: Option<PathBuf>) -> Result<(), String> {
     let table = JointTable::new(&walk);
     // Every file is made before any is written: an export error leaves nothing behind.
     let exports = Exports::new(&walk, &table).map_err(|e| e.to_string())?;
-    let files = File::ALL.map(|f| (f.name(), exports.file(f)));
+    let files: Vec<(&str, String)> = File::ALL
+        .map(|f| (f.name(), exports.file(f)))
+        .into_iter()
+        .chain(ROBOT_MODELS.map(|(name, model)| (name, model(&walk.plan))))
+        .collect();
     if let Some(dir) = &out {
         write_all(dir, &files)?;
     }

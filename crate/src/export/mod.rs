@@ -1,14 +1,20 @@
 //! Files written for a planned walk: `joints.csv`, `result.json` and `loads.csv` here, `gait.h`
 //! and `joints_fixed.csv` in [`firmware`]. The CLI writes them and the page offers them for
-//! download; both go through [`Exports`], so the bytes are the same. [`board`] says which boards'
-//! flash the table fits.
+//! download; both go through [`Exports`], so the bytes are the same. The robot models,
+//! `robot.xml` in [`mjcf`] and `robot.urdf` in [`urdf`], are files of the plan's robot rather
+//! than of its walk ([`ROBOT_MODELS`]): the CLI's `plan --out` writes them too, and the page
+//! serves them from its physics module, so that the planner's module does not carry them
+//! (4 459 bytes gzipped). [`board`] says which boards' flash the table
+//! fits.
 
 pub mod board;
 pub mod firmware;
+pub mod mjcf;
+pub mod urdf;
 
 use crate::com::Gains;
 use crate::error::PlanError;
-use crate::kinematics::ALL_JOINT_NAMES;
+use crate::kinematics::{ALL_JOINT_NAMES, JOINT_NAMES};
 use crate::plan::Plan;
 use crate::table::{COLUMNS, JointTable};
 use crate::verify::Verification;
@@ -56,6 +62,12 @@ impl File {
         File::ALL.into_iter().find(|f| f.name() == name)
     }
 }
+
+/// The robot models of a plan (a validated plan), by file name: `robot.xml` and `robot.urdf`.
+pub const ROBOT_MODELS: [(&str, fn(&Plan) -> String); 2] = [
+    ("robot.xml", mjcf::robot_xml),
+    ("robot.urdf", urdf::robot_urdf),
+];
 
 /// Everything the files of a walk are made from. Encoding the firmware table is the one step
 /// that can fail (a value outside the format's range, a table over the flash budget), so it
@@ -107,6 +119,25 @@ pub(crate) fn push_number(out: &mut String, v: f64) {
         out.truncate(start);
         out.push_str("0.000000000");
     }
+}
+
+/// Whether joint `i` of [`crate::body::Robot::joints`] moves a foot, the link that carries a
+/// sole box (the last joint of each leg, the ankle roll).
+fn moves_a_foot(i: usize) -> bool {
+    i % JOINT_NAMES.len() == JOINT_NAMES.len() - 1
+}
+
+/// Writes ` name="v₁ v₂ …"`, an XML attribute of numbers, each as [`push_number`] writes it (the
+/// robot models).
+fn push_attribute(out: &mut String, name: &str, values: &[f64]) {
+    write!(out, " {name}=\"").expect("writing to a String cannot fail");
+    for (i, &v) in values.iter().enumerate() {
+        if i > 0 {
+            out.push(' ');
+        }
+        push_number(out, v);
+    }
+    out.push('"');
 }
 
 /// `joints.csv`: a header row of [`COLUMNS`] and one row per export sample.
