@@ -440,3 +440,126 @@ fn readme_lists_the_settings_as_the_schema_prints_them() {
         .sum();
     assert_eq!(fields, zmpwalk::plan::schema::FIELDS.len());
 }
+
+// ---- the firmware bundle ----------------------------------------------------------------
+
+/// The entries of a zip, read and CRC-checked by Python's zipfile (an implementation other than
+/// the one that wrote it): (name, bytes) in order.
+fn unzip(path: &Path) -> Vec<(String, Vec<u8>)> {
+    let script = "import sys, zipfile\n\
+                  z = zipfile.ZipFile(sys.argv[1])\n\
+                  assert z.testzip() is None, 'a CRC differs'\n\
+                  for i in z.infolist():\n\
+                  \x20   assert i.compress_type == zipfile.ZIP_STORED and i.date_time == (1980, 1, 1, 0, 0, 0)\n\
+                  \x20   sys.stdout.buffer.write(b'%s %d\\n' % (i.filename.encode(), i.file_size) + z.read(i) + b'\\n')\n";
+    let out = Command::new("python3")
+        .args(["-c", script, path.to_str().unwrap()])
+        .output()
+        .expect("python3 runs (scripts/setup.sh toolchain installs it)");
+    assert!(
+        out.status.success(),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    let mut rest = &out.stdout[..];
+    let mut entries = Vec::new();
+    while !rest.is_empty() {
+        let eol = rest.iter().position(|&b| b == b'\n').unwrap();
+        let head = std::str::from_utf8(&rest[..eol]).unwrap();
+        let (name, size) = head.rsplit_once(' ').unwrap();
+        let size: usize = size.parse().unwrap();
+        entries.push((name.to_string(), rest[eol + 1..eol + 1 + size].to_vec()));
+        rest = &rest[eol + 2 + size..];
+    }
+    entries
+}
+
+#[test]
+fn bundle_is_a_zip_of_gait_h_and_the_example_of_each_board() {
+    let root = Path::new(env!("CARGO_MANIFEST_DIR"));
+    for (board, folder, files) in [
+        (
+            "arduino_uno",
+            "zmpwalk_servo",
+            &[
+                "arduino/zmpwalk_servo/README.md",
+                "arduino/zmpwalk_servo/zmpwalk_servo.ino",
+                "arduino/zmpwalk_servo/gait_player.h",
+                "arduino/zmpwalk_servo/Makefile",
+            ][..],
+        ),
+        (
+            "arduino_mega",
+            "zmpwalk_servo",
+            &[
+                "arduino/zmpwalk_servo/README.md",
+                "arduino/zmpwalk_servo/zmpwalk_servo.ino",
+                "arduino/zmpwalk_servo/gait_player.h",
+                "arduino/zmpwalk_servo/Makefile",
+            ],
+        ),
+        (
+            "generic_c",
+            "zmpwalk_arm",
+            &[
+                "arm/README.md",
+                "arm/zmpwalk_arm.c",
+                "arm/Makefile",
+                "arm/lm3s6965.ld",
+            ],
+        ),
+        ("dspic30f6014", "zmpwalk_dspic", &["dspic/README.md"]),
+    ] {
+        let dir = scratch(&format!("bundle-{board}"));
+        let zip = dir.join("bundle.zip");
+        let out = dir.join("out");
+        let run = plan_example(&out, &["--board", board, "--bundle", zip.to_str().unwrap()]);
+        assert!(
+            run.status.success(),
+            "{board}: {}",
+            String::from_utf8_lossy(&run.stderr)
+        );
+        assert!(stdout(&run).contains(&format!("wrote {} (", zip.display())));
+        let mut want = vec![(
+            format!("{folder}/gait.h"),
+            std::fs::read(out.join("gait.h")).unwrap(),
+        )];
+        for f in files {
+            let name = f.rsplit('/').next().unwrap();
+            let text = std::fs::read(root.join("examples/firmware").join(f)).unwrap();
+            want.push((format!("{folder}/{name}"), text));
+        }
+        assert_eq!(unzip(&zip), want, "{board}");
+        // The plan of the bundle is the plan written with it, its board in it.
+        let gait_h = String::from_utf8(want.swap_remove(0).1).unwrap();
+        let mut plan = Plan::default();
+        plan.export.board = board.parse().unwrap();
+        let fw = Firmware::encode(&plan, &JointTable::new(&zmpwalk::plan(&plan).unwrap())).unwrap();
+        assert!(gait_h.contains(&fw.plan_sha256), "{board}");
+        std::fs::remove_dir_all(&dir).unwrap();
+    }
+}
+
+#[test]
+fn bundle_of_dynamixel_servos_for_an_arduino_is_refused_and_nothing_written() {
+    let dir = scratch("bundle-refused");
+    let zip = dir.join("bundle.zip");
+    let out = dir.join("out");
+    let run = plan_example(
+        &out,
+        &[
+            "--servo-preset",
+            "dynamixel_ax",
+            "--bundle",
+            zip.to_str().unwrap(),
+        ],
+    );
+    assert_eq!(run.status.code(), Some(1));
+    let stderr = String::from_utf8_lossy(&run.stderr);
+    assert!(
+        stderr.starts_with("error: export.servo.preset: dynamixel_ax servos take positions over their serial bus, and the Arduino Uno (ATmega328P) sketch drives RC servos"),
+        "{stderr}"
+    );
+    assert!(!zip.exists() && !out.exists());
+    std::fs::remove_dir_all(&dir).unwrap();
+}

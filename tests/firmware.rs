@@ -11,7 +11,7 @@ use std::path::{Path, PathBuf};
 use std::process::Command;
 use std::sync::atomic::{AtomicUsize, Ordering};
 use zmpwalk::error::{ExportError, InputError};
-use zmpwalk::export::firmware::{Firmware, Quantizer};
+use zmpwalk::export::firmware::{Firmware, Quantizer, servo_ranges};
 use zmpwalk::export::joints_csv;
 use zmpwalk::kinematics::ALL_JOINT_NAMES;
 use zmpwalk::plan::{ExportFormat, ServoOverride, ServoPreset};
@@ -266,6 +266,55 @@ fn servo_value_outside_its_min_max_is_an_error_never_clamped() {
         matches!(e, PlanError::Export(ExportError::Range { joint: "r_knee", code, min: 900, .. }) if code < 899.5),
         "{e}"
     );
+}
+
+#[test]
+fn servo_ranges_are_the_extremes_of_the_commands_whatever_the_format() {
+    let plan = Plan::default();
+    let t = table(&plan);
+    let ranges = servo_ranges(&plan.export.servo, &t);
+    for (j, (r, m)) in ranges.iter().zip(plan.export.servo.maps()).enumerate() {
+        let q = Quantizer::of_servo(m);
+        // The first row of the lowest and of the highest command, as written row by row.
+        let (mut lowest, mut highest) = ((f64::INFINITY, 0.0), (f64::NEG_INFINITY, 0.0));
+        for row in t.rows() {
+            let c = q.scaled(row[FIRST_JOINT + j]);
+            if c < lowest.0 {
+                lowest = (c, row[0]);
+            }
+            if c > highest.0 {
+                highest = (c, row[0]);
+            }
+        }
+        let name = ALL_JOINT_NAMES[j];
+        assert_eq!((r.lowest, r.lowest_t_s), lowest, "{name}");
+        assert_eq!((r.highest, r.highest_t_s), highest, "{name}");
+        assert_eq!((r.min, r.max), (500, 2500), "{name}");
+        assert!(r.fits(), "{name}");
+    }
+    // The default format is q15: the servo's check does not depend on it.
+    let mut servo = plan.clone();
+    servo.export.format = ExportFormat::Servo;
+    assert_eq!(servo_ranges(&servo.export.servo, &t), ranges);
+    assert!(encode(&servo).is_ok());
+    // The knee's zero 300 us up: its highest command goes over 2500 us, the end the servo
+    // format refuses; the other joints keep theirs.
+    servo.export.servo.joints.r_knee = Some(ServoOverride {
+        zero: Some(1800.0),
+        ..ServoOverride::default()
+    });
+    let moved = servo_ranges(&servo.export.servo, &t);
+    let knee = ALL_JOINT_NAMES.iter().position(|&n| n == "r_knee").unwrap();
+    assert!(moved[knee].lowest_fits && !moved[knee].highest_fits);
+    assert!((moved[knee].highest - (ranges[knee].highest + 300.0)).abs() < 1e-9);
+    assert_eq!(moved[knee].highest_t_s, ranges[knee].highest_t_s);
+    for (j, r) in moved.iter().enumerate().filter(|&(j, _)| j != knee) {
+        assert_eq!(*r, ranges[j]);
+    }
+    assert!(matches!(
+        encode(&servo),
+        Err(PlanError::Export(ExportError::Range { joint: "r_knee", code, max: 2500, .. })) if code > 2500.5
+    ));
 }
 
 #[test]
@@ -596,7 +645,7 @@ fn golden_default_walk_gait_h() {
         (h.len(), digest.as_str()),
         (
             69_350,
-            "6b126d6181f658a3fcac5dce2e56b3dc685b805383dfbf403c3f908100ecc019"
+            "8543a1ae61a3cb9be75d4daab51e07f7d9a11909941d956b32ba7bdc15e401a6"
         )
     );
 }

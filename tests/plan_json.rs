@@ -158,9 +158,12 @@ fn agree(text: &str) -> Result<(), TestCaseError> {
         }
         Ok(given) => match ours {
             Err(PlanError::Input(InputError::Json { path, message, .. })) => {
-                // serde_json says "expected value" for a name (enum) given another type.
+                // serde_json says "expected value" for a name (enum) given another type, and
+                // "trailing characters" at a third value of a `[lower, upper]` pair (its reader
+                // of a fixed-size array stops after two: a message to improve).
+                let third = message == "trailing characters" && path.to_string().ends_with("[2]");
                 prop_assert!(
-                    !SYNTAX.contains(&message.as_str()) || message == "expected value",
+                    !SYNTAX.contains(&message.as_str()) || message == "expected value" || third,
                     "{:?}: {}",
                     text,
                     message

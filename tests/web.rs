@@ -743,3 +743,105 @@ fn a_servo_failure_names_its_joint_and_the_joints_come_worst_first() {
         assert!(get(&first, key).is_null(), "{key}");
     }
 }
+
+// ---- step 4: the calibration check, the export's refusal, the firmware bundle ----
+
+/// The default plan with the `servo` format and `edit`, planned by the binding.
+fn servo_walk(edit: impl FnOnce(&mut Plan)) -> (Plan, PlannedWalk) {
+    let mut plan = Plan::default();
+    plan.export.format = zmpwalk::plan::ExportFormat::Servo;
+    edit(&mut plan);
+    let planned = wasm::plan_walk(&plan.to_json()).unwrap();
+    (plan, planned)
+}
+
+#[wasm_bindgen_test]
+fn calibration_rows_are_the_core_servo_ranges() {
+    let (plan, planned) = servo_walk(|p| {
+        p.export.servo.joints.r_knee = Some(zmpwalk::plan::ServoOverride {
+            zero: Some(1800.0),
+            ..Default::default()
+        })
+    });
+    let table = JointTable::new(&zmpwalk::plan(&plan).unwrap());
+    let ranges = zmpwalk::export::firmware::servo_ranges(&plan.export.servo, &table);
+    let rows = planned.calibration();
+    assert_eq!(rows.len(), 10 * 10);
+    for ((row, r), m) in rows
+        .chunks_exact(10)
+        .zip(&ranges)
+        .zip(plan.export.servo.maps())
+    {
+        assert_eq!(
+            row,
+            [
+                r.lowest,
+                r.lowest_t_s,
+                r.highest,
+                r.highest_t_s,
+                r.min as f64,
+                r.max as f64,
+                f64::from(u8::from(r.lowest_fits)),
+                f64::from(u8::from(r.highest_fits)),
+                m.zero,
+                f64::from(m.sign),
+            ]
+        );
+    }
+    // The knee's row says its highest command fails, as the core's export refuses it.
+    assert_eq!(rows[2 * 10 + 7], 0.0);
+    let error = planned.export_error().expect("the export is refused");
+    assert_eq!(String::from(error.name()), "PlanError");
+    let core = Exports::new(&zmpwalk::plan(&plan).unwrap(), &table).unwrap_err();
+    assert_eq!(String::from(error.message()), core.to_string());
+    assert_eq!(get(&error, "field").as_string().unwrap(), "export.format");
+    assert!(planned.firmware_bundle("").is_err());
+    // Without the override nothing is refused.
+    assert!(servo_walk(|_| {}).1.export_error().is_none());
+}
+
+#[wasm_bindgen_test]
+fn firmware_bundle_is_the_core_zip_and_refuses_bad_input() {
+    let mut plan = Plan::default();
+    plan.export.board = zmpwalk::plan::BoardKind::GenericC;
+    let planned = wasm::plan_walk(&plan.to_json()).unwrap();
+    let examples = zmpwalk::export::bundle::examples(plan.export.board);
+    assert_eq!(
+        strings(planned.firmware_examples()),
+        examples.paths().collect::<Vec<_>>()
+    );
+    // Any texts, one per file, each ended by a NUL.
+    let texts: Vec<String> = examples
+        .names
+        .iter()
+        .map(|n| format!("the text of {n}"))
+        .collect();
+    let joined: String = texts.iter().map(|t| format!("{t}\0")).collect();
+    let walk = zmpwalk::plan(&plan).unwrap();
+    let table = JointTable::new(&walk);
+    let exports = Exports::new(&walk, &table).unwrap();
+    let refs: Vec<&str> = texts.iter().map(String::as_str).collect();
+    assert_eq!(
+        planned.firmware_bundle(&joined).unwrap(),
+        zmpwalk::export::bundle::firmware_zip(&exports, &refs).unwrap()
+    );
+    // One text short: refused with the counts.
+    let short: String = texts[1..].iter().map(|t| format!("{t}\0")).collect();
+    let e = planned.firmware_bundle(&short).unwrap_err();
+    assert_eq!(String::from(e.name()), "PlanError");
+    assert_eq!(
+        String::from(e.message()),
+        "firmware bundle for generic_c: 3 example files given, the board takes 4"
+    );
+    // Dynamixel servos for the Arduino sketch: refused, naming the preset's field.
+    let (_, dynamixel) =
+        servo_walk(|p| p.export.servo.preset = zmpwalk::plan::ServoPreset::DynamixelX);
+    let e = dynamixel.export_error().expect("refused");
+    assert_eq!(get(&e, "field").as_string().unwrap(), "export.servo.preset");
+    // The summary names the board's row of the flash fit (none for generic C).
+    assert!(get(&planned.summary().unwrap(), "board_flash").is_null());
+    assert_eq!(
+        number(&default_walk().summary().unwrap(), "board_flash"),
+        0.0
+    );
+}

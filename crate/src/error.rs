@@ -431,6 +431,21 @@ pub enum ExportError {
         samples: usize,
         budget_bytes: u64,
     },
+    /// The board's example cannot play this servo format: the Arduino sketch sends RC pulses.
+    #[error(
+        "export.servo.preset: {preset} servos take positions over their serial bus, and the {board} sketch drives RC servos: choose rc_pwm_us, an angle format (q15), or the board generic_c"
+    )]
+    BoardServo {
+        board: &'static str,
+        preset: &'static str,
+    },
+    /// The firmware bundle was given another number of example files than its board takes.
+    #[error("firmware bundle for {board}: {given} example files given, the board takes {expected}")]
+    Examples {
+        board: &'static str,
+        expected: usize,
+        given: usize,
+    },
 }
 
 /// The frontier search's bracket is bad ([`crate::frontier::Bracket::new`]).
@@ -473,6 +488,10 @@ impl PlanError {
                 Some(FieldPath::new("export.flash_budget_bytes"))
             }
             PlanError::Export(ExportError::Range { .. }) => Some(FieldPath::new("export.format")),
+            PlanError::Export(ExportError::BoardServo { .. }) => {
+                Some(FieldPath::new("export.servo.preset"))
+            }
+            PlanError::Export(ExportError::Examples { .. }) => None,
             PlanError::Frontier(_) => None,
         }
     }

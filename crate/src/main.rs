@@ -5,11 +5,14 @@
 //! zmpwalk plan PLAN.json --out DIR       plan it, write DIR/joints.csv, DIR/result.json,
 //!                                        DIR/gait.h and DIR/joints_fixed.csv
 //! zmpwalk plan --example --out DIR       the same for the default plan
+//! zmpwalk plan PLAN.json --bundle FILE   also write the firmware bundle (a .zip: gait.h, the
+//!                                        example program of export.board, a README)
 //! zmpwalk frontier PLAN.json             fastest stable single support per controller
 //! zmpwalk frontier --example             the same for the default plan
 //! zmpwalk schema [--json]                the plan's settings (the README's table)
 //! ```
-//! `--format`, `--servo-preset` and `--flash-budget` override the plan's `export` section.
+//! `--board`, `--format`, `--servo-preset` and `--flash-budget` override the plan's `export`
+//! section.
 //! Errors are one line on stderr and exit code 1; nothing is written.
 //!
 //! Native only: `cargo test --target wasm32-unknown-unknown` builds every binary of the package,
@@ -20,12 +23,12 @@
 use clap::{Parser, Subcommand};
 use std::path::{Path, PathBuf};
 use std::process::ExitCode;
-use zmpwalk::export::board;
 use zmpwalk::export::firmware::Firmware;
 use zmpwalk::export::{Exports, File};
+use zmpwalk::export::{board, bundle};
 use zmpwalk::frontier::{self, Bracket, Trial};
 use zmpwalk::kinematics::ALL_JOINT_NAMES;
-use zmpwalk::plan::{ExportFormat, ServoPreset};
+use zmpwalk::plan::{BoardKind, ExportFormat, ServoPreset};
 use zmpwalk::servo::Overload;
 use zmpwalk::table::JointTable;
 use zmpwalk::verify::{Cause, Verdict};
@@ -60,6 +63,10 @@ enum Command {
         /// if missing).
         #[arg(long)]
         out: Option<PathBuf>,
+        /// Also write the firmware bundle to this file: a .zip of gait.h, the example program of
+        /// the plan's board (export.board) and a README of three steps.
+        #[arg(long, value_name = "FILE")]
+        bundle: Option<PathBuf>,
         #[command(flatten)]
         export: ExportArgs,
     },
@@ -95,6 +102,10 @@ enum Command {
 /// Overrides of the plan's `export` section.
 #[derive(clap::Args)]
 struct ExportArgs {
+    /// Board of the firmware bundle and the flash fit: arduino_uno, arduino_mega, generic_c or
+    /// dspic30f6014 (export.board).
+    #[arg(long, value_name = "NAME")]
+    board: Option<BoardKind>,
     /// Number format of gait.h: q15 (angle/pi), q0 ... q14 (radians with N fraction bits) or
     /// servo (export.format).
     #[arg(long, value_name = "FORMAT")]
@@ -111,6 +122,9 @@ struct ExportArgs {
 impl ExportArgs {
     /// Puts the overrides into the plan and checks it again.
     fn apply(&self, plan: &mut Plan) -> Result<(), String> {
+        if let Some(board) = self.board {
+            plan.export.board = board;
+        }
         if let Some(preset) = self.servo_preset {
             match self.format {
                 Some(ExportFormat::Servo) | None => {}
@@ -160,17 +174,18 @@ fn run(command: Command) -> Result<(), String> {
             plan,
             example,
             out,
+            bundle,
             export,
         } => {
             // `--example` alone prints the default plan (with any export overrides).
-            let print_plan = plan.is_none() && out.is_none();
+            let print_plan = plan.is_none() && out.is_none() && bundle.is_none();
             let mut plan = read_plan(plan, example)?;
             export.apply(&mut plan)?;
             if print_plan {
                 println!("{}", plan.to_json());
                 return Ok(());
             }
-            run_plan(&plan, out)
+            run_plan(&plan, out, bundle)
         }
         Command::Frontier {
             plan,
@@ -197,16 +212,86 @@ fn read_plan(path: Option<PathBuf>, example: bool) -> Result<Plan, String> {
     }
 }
 
-fn run_plan(plan: &Plan, out: Option<PathBuf>) -> Result<(), String> {
+/// The example files of the firmware bundles ([`bundle::examples`] names them), compiled in.
+const EXAMPLES: [(&str, &str); 9] = [
+    (
+        "examples/firmware/arduino/zmpwalk_servo/README.md",
+        include_str!("../../examples/firmware/arduino/zmpwalk_servo/README.md"),
+    ),
+    (
+        "examples/firmware/arm/README.md",
+        include_str!("../../examples/firmware/arm/README.md"),
+    ),
+    (
+        "examples/firmware/dspic/README.md",
+        include_str!("../../examples/firmware/dspic/README.md"),
+    ),
+    (
+        "examples/firmware/arduino/zmpwalk_servo/zmpwalk_servo.ino",
+        include_str!("../../examples/firmware/arduino/zmpwalk_servo/zmpwalk_servo.ino"),
+    ),
+    (
+        "examples/firmware/arduino/zmpwalk_servo/gait_player.h",
+        include_str!("../../examples/firmware/arduino/zmpwalk_servo/gait_player.h"),
+    ),
+    (
+        "examples/firmware/arduino/zmpwalk_servo/Makefile",
+        include_str!("../../examples/firmware/arduino/zmpwalk_servo/Makefile"),
+    ),
+    (
+        "examples/firmware/arm/zmpwalk_arm.c",
+        include_str!("../../examples/firmware/arm/zmpwalk_arm.c"),
+    ),
+    (
+        "examples/firmware/arm/Makefile",
+        include_str!("../../examples/firmware/arm/Makefile"),
+    ),
+    (
+        "examples/firmware/arm/lm3s6965.ld",
+        include_str!("../../examples/firmware/arm/lm3s6965.ld"),
+    ),
+];
+
+/// The firmware bundle of `exports` for its plan's board.
+fn firmware_zip(exports: &Exports) -> Result<Vec<u8>, String> {
+    let examples = bundle::examples(exports.firmware().plan.export.board);
+    let texts = examples
+        .paths()
+        .map(|p| {
+            EXAMPLES
+                .iter()
+                .find(|(path, _)| *path == p)
+                .map(|(_, text)| *text)
+                .ok_or_else(|| format!("{p}: not compiled into this zmpwalk"))
+        })
+        .collect::<Result<Vec<_>, _>>()?;
+    bundle::firmware_zip(exports, &texts).map_err(|e| e.to_string())
+}
+
+fn run_plan(plan: &Plan, out: Option<PathBuf>, bundle: Option<PathBuf>) -> Result<(), String> {
     let walk = zmpwalk::plan(plan).map_err(|e| e.to_string())?;
     let table = JointTable::new(&walk);
     // Every file is made before any is written: an export error leaves nothing behind.
     let exports = Exports::new(&walk, &table).map_err(|e| e.to_string())?;
     let files = File::ALL.map(|f| (f.name(), exports.file(f)));
+    let bundle = bundle
+        .map(|path| firmware_zip(&exports).map(|zip| (path, zip)))
+        .transpose()?;
     if let Some(dir) = &out {
         write_all(dir, &files)?;
     }
+    if let Some((path, zip)) = &bundle {
+        std::fs::write(path, zip).map_err(|e| format!("{}: {e}", path.display()))?;
+    }
     print_summary(&walk, exports.firmware(), out.as_deref(), &files);
+    if let Some((path, zip)) = &bundle {
+        let board = board::title(plan.export.board);
+        println!(
+            "wrote {} ({} bytes, for {board})",
+            path.display(),
+            zip.len()
+        );
+    }
     Ok(())
 }
 

@@ -195,6 +195,9 @@ impl ControllerKind {
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 #[serde(default, deny_unknown_fields)]
 pub struct Export {
+    /// The board the firmware bundle is for ([`crate::export::bundle`]) and whose flash the
+    /// table is fitted to ([`crate::export::board`]).
+    pub board: BoardKind,
     /// Number format of the table.
     pub format: ExportFormat,
     /// Servo maps of the `servo` format (checked always, used only by `servo`).
@@ -202,6 +205,63 @@ pub struct Export {
     /// Largest table `gait.h` may hold \[bytes\]. The default, 131072, is about what a
     /// dsPIC30F6014 has free.
     pub flash_budget_bytes: u64,
+}
+
+/// The boards a firmware bundle is made for; in JSON their [`BoardKind::name`]s (read as a
+/// string, as [`ExportFormat`] is: a smaller module than serde's derived enum).
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default, Serialize, Deserialize)]
+#[serde(into = "&'static str", try_from = "String")]
+pub enum BoardKind {
+    /// Arduino Uno or Nano (ATmega328P): the sketch `examples/firmware/arduino/zmpwalk_servo`.
+    #[default]
+    ArduinoUno,
+    /// Arduino Mega 2560 (ATmega2560): the same sketch.
+    ArduinoMega,
+    /// Any C99 compiler (plain `const` tables): the Cortex-M example `examples/firmware/arm`.
+    GenericC,
+    /// dsPIC30F6014 under XC16 (the paper's board): `gait.h` and a README.
+    Dspic30f6014,
+}
+
+impl BoardKind {
+    pub const ALL: [BoardKind; 4] = [
+        BoardKind::ArduinoUno,
+        BoardKind::ArduinoMega,
+        BoardKind::GenericC,
+        BoardKind::Dspic30f6014,
+    ];
+
+    /// Name as in the plan JSON.
+    pub fn name(self) -> &'static str {
+        match self {
+            BoardKind::ArduinoUno => "arduino_uno",
+            BoardKind::ArduinoMega => "arduino_mega",
+            BoardKind::GenericC => "generic_c",
+            BoardKind::Dspic30f6014 => "dspic30f6014",
+        }
+    }
+}
+
+impl std::str::FromStr for BoardKind {
+    type Err = String;
+
+    fn from_str(s: &str) -> Result<Self, String> {
+        by_name(&BoardKind::ALL, BoardKind::name, s)
+    }
+}
+
+impl TryFrom<String> for BoardKind {
+    type Error = String;
+
+    fn try_from(s: String) -> Result<Self, String> {
+        s.parse()
+    }
+}
+
+impl From<BoardKind> for &'static str {
+    fn from(board: BoardKind) -> &'static str {
+        board.name()
+    }
 }
 
 /// Largest `N` of the `qN` format: Q0.15 radians would only span ±1 rad, and its name would be
@@ -440,6 +500,7 @@ impl Servo {
 impl Default for Export {
     fn default() -> Self {
         Export {
+            board: BoardKind::default(),
             format: ExportFormat::Q15,
             servo: Servo::default(),
             flash_budget_bytes: 131_072,

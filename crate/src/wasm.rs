@@ -22,8 +22,8 @@
 
 use crate::compare;
 use crate::error::{InputError, PlanError};
-use crate::export::firmware::table_bytes;
-use crate::export::{Exports, File, board};
+use crate::export::firmware::{servo_ranges, table_bytes};
+use crate::export::{Exports, File, board, bundle};
 use crate::footsteps::{self, Direction};
 use crate::frontier::{self, Bracket, Probe};
 use crate::kinematics::ALL_JOINT_NAMES;
@@ -48,6 +48,9 @@ const POLYGON_STRIDE: usize = 3 + 2 * 8;
 const MULTIBODY_STRIDE: usize = 3;
 /// Values per row of `loads()`: torque, speed and speed limit of the ten joints.
 const LOADS_STRIDE: usize = 3 * 10;
+/// Values per joint of `calibration()`: the servo's commands, its range, whether they fit, its
+/// zero and sign.
+const CALIBRATION_STRIDE: usize = 10;
 
 /// A JS `Error` named `PlanError` with the error's text, the dotted path of the plan field it is
 /// about in `field` (when there is one) and its footprint index in `footprint`.
@@ -388,6 +391,8 @@ struct Summary<'a> {
     /// Bytes of the firmware table, and how it fits each board's flash ([`board::fits`]).
     table_bytes: u64,
     flash: [board::Fit; board::BOARDS.len()],
+    /// The index in `flash` of the plan's board (`export.board`); `null` for generic C.
+    board_flash: Option<usize>,
 }
 
 #[derive(Serialize)]
@@ -438,7 +443,8 @@ impl PlannedWalk {
     /// `{ controller, footprints, dt_s, export_period_s, duration_s, samples, export_samples,
     /// max_zmp_error_m, min_support_margin_m, min_support_margin_t_s, peak_joint_speed_rad_s,
     /// fk_max_error_m, bounds: { ground_m, x_m, y_m, margin_m, joints_rad, height_m },
-    /// table_bytes, flash: [{ board, table_flash_bytes, free_bytes, fits }] }`.
+    /// table_bytes, flash: [{ board, table_flash_bytes, free_bytes, fits }], board_flash }`
+    /// (`board_flash`: the index in `flash` of the plan's board, `null` for generic C).
     pub fn summary(&self) -> Result<JsValue, js_sys::Error> {
         let plan = &self.walk.plan;
         to_js(&Summary {
@@ -450,6 +456,7 @@ impl PlannedWalk {
             bounds: Bounds::new(&self.walk),
             table_bytes: table_bytes(self.walk.metrics.export_samples),
             flash: board::fits(self.walk.metrics.export_samples),
+            board_flash: board::index(plan.export.board),
         })
     }
 
@@ -548,6 +555,57 @@ impl PlannedWalk {
             out.extend((0..10).map(|j| params[j].speed_limit_rad_s(torque[j])));
         }
         out
+    }
+
+    /// Why `gait.h` or the firmware bundle of this walk cannot be made (a `PlanError`, with
+    /// the `field` it names), or `null`.
+    pub fn export_error(&self) -> Option<js_sys::Error> {
+        Exports::new(&self.walk, &self.table)
+            .and_then(|_| Ok(bundle::check(&self.walk.plan.export)?))
+            .err()
+            .map(|e| plan_error(&e))
+    }
+
+    /// The calibration check, one row of [`CALIBRATION_STRIDE`] per joint (table order), in
+    /// the units of the joint's servo (`export.servo`, whatever the number format): the lowest
+    /// command the walk gives it (before rounding) and its time \[s\], the highest and its time,
+    /// the servo's `min` and `max`, 1 when the lowest command rounds to `min` or above (else 0),
+    /// 1 when the highest rounds to `max` or below, then the joint's `zero` and `sign`.
+    pub fn calibration(&self) -> Vec<f64> {
+        let servo = &self.walk.plan.export.servo;
+        let mut out = Vec::with_capacity(10 * CALIBRATION_STRIDE);
+        for (r, m) in servo_ranges(servo, &self.table).iter().zip(servo.maps()) {
+            out.extend_from_slice(&[
+                r.lowest,
+                r.lowest_t_s,
+                r.highest,
+                r.highest_t_s,
+                r.min as f64,
+                r.max as f64,
+                f64::from(u8::from(r.lowest_fits)),
+                f64::from(u8::from(r.highest_fits)),
+                m.zero,
+                f64::from(m.sign),
+            ]);
+        }
+        out
+    }
+
+    /// The repository paths (under `examples/firmware/`) of the example files the firmware
+    /// bundle of the plan's board takes, in the order `firmware_bundle` wants their texts.
+    pub fn firmware_examples(&self) -> js_sys::Array {
+        let examples = bundle::examples(self.walk.plan.export.board);
+        examples.paths().map(|p| JsValue::from_str(&p)).collect()
+    }
+
+    /// The firmware bundle, a `.zip` byte for byte the CLI's `--bundle`. `examples`: the texts
+    /// of `firmware_examples()` in order, each ended by a NUL character (one string crosses
+    /// into the module; no text file holds a NUL). Throws a `PlanError` when it cannot be made.
+    pub fn firmware_bundle(&self, examples: &str) -> Result<Vec<u8>, js_sys::Error> {
+        let texts: Vec<&str> = examples.split_terminator('\0').collect();
+        Exports::new(&self.walk, &self.table)
+            .and_then(|exports| bundle::firmware_zip(&exports, &texts))
+            .map_err(|e| plan_error(&e))
     }
 
     /// The text of an export file (one of [`export_file_names`]), byte for byte the CLI's.

@@ -17,6 +17,7 @@
 //! program of `examples/firmware/` (tests/mcu.rs builds both and checks it holds).
 
 use super::firmware::table_bytes;
+use crate::plan::BoardKind;
 use serde::Serialize;
 
 /// Flash kept for the playback program on the Arduino boards \[bytes\]: the larger of
@@ -99,6 +100,29 @@ impl Board {
     }
 }
 
+/// The board of the plan's `export.board` in [`BOARDS`]; `None` for generic C, whose flash is
+/// the user's to know.
+pub fn of(kind: BoardKind) -> Option<&'static Board> {
+    index(kind).map(|i| &BOARDS[i])
+}
+
+/// The index in [`BOARDS`] (and in [`fits`]) of the plan's `export.board`; `None` for generic C.
+pub fn index(kind: BoardKind) -> Option<usize> {
+    match kind {
+        BoardKind::ArduinoUno => Some(0),
+        BoardKind::Dspic30f6014 => Some(1),
+        BoardKind::ArduinoMega => Some(2),
+        BoardKind::GenericC => None,
+    }
+}
+
+/// The board in words: its [`Board::name`], or for generic C what it stands for.
+pub fn title(kind: BoardKind) -> &'static str {
+    of(kind).map_or("generic C (any C99 compiler, plain const tables)", |b| {
+        b.name
+    })
+}
+
 /// How the table of `rows` rows of ten joints fits each of [`BOARDS`].
 pub fn fits(rows: usize) -> [Fit; BOARDS.len()] {
     let entries = table_bytes(rows) / 2;
@@ -123,6 +147,18 @@ mod tests {
             ]
         );
         assert_eq!(big[0].free_bytes, 32_768 - 512 - PLAYBACK_PROGRAM_BYTES);
+    }
+
+    #[test]
+    fn each_board_kind_but_generic_c_is_one_of_the_boards() {
+        assert_eq!(of(BoardKind::ArduinoUno).unwrap().flash_bytes, 32_768);
+        assert_eq!(of(BoardKind::ArduinoMega).unwrap().flash_bytes, 262_144);
+        assert_eq!(of(BoardKind::Dspic30f6014).unwrap().entry_flash_bytes, 3);
+        assert_eq!(of(BoardKind::GenericC), None);
+        assert_eq!(
+            title(BoardKind::ArduinoMega),
+            "Arduino Mega 2560 (ATmega2560)"
+        );
     }
 
     #[test]

@@ -22,7 +22,7 @@
 
 use crate::error::{ExportError, Num, PlanError};
 use crate::kinematics::ALL_JOINT_NAMES;
-use crate::plan::{Export, ExportFormat, Plan, ServoPreset};
+use crate::plan::{Export, ExportFormat, Plan, Servo, ServoMap, ServoPreset};
 use crate::table::{COLUMNS, FIRST_JOINT, JointTable, WIDTH};
 use sha2::{Digest, Sha256};
 use std::fmt::Write;
@@ -70,12 +70,17 @@ impl Quantizer {
         match export.format {
             ExportFormat::Q15 => [signed(32768.0 / std::f64::consts::PI); JOINTS],
             ExportFormat::Radians { frac_bits } => [signed(f64::from(1u32 << frac_bits)); JOINTS],
-            ExportFormat::Servo => export.servo.maps().map(|m| Quantizer {
-                zero: m.zero,
-                units_per_rad: f64::from(m.sign) * m.units_per_rad,
-                min: m.min.into(),
-                max: m.max.into(),
-            }),
+            ExportFormat::Servo => export.servo.maps().map(Quantizer::of_servo),
+        }
+    }
+
+    /// The map of a joint's servo in the `servo` format.
+    pub fn of_servo(m: ServoMap) -> Quantizer {
+        Quantizer {
+            zero: m.zero,
+            units_per_rad: f64::from(m.sign) * m.units_per_rad,
+            min: m.min.into(),
+            max: m.max.into(),
         }
     }
 
@@ -86,7 +91,12 @@ impl Quantizer {
 
     /// The code of an angle, or `None` when it falls outside `[min, max]`.
     pub fn encode(&self, angle_rad: f64) -> Option<i64> {
-        let code = self.scaled(angle_rad).round();
+        self.encode_scaled(self.scaled(angle_rad))
+    }
+
+    /// A [`Quantizer::scaled`] code rounded, or `None` when it falls outside `[min, max]`.
+    fn encode_scaled(&self, scaled: f64) -> Option<i64> {
+        let code = scaled.round();
         (code >= self.min as f64 && code <= self.max as f64).then_some(code as i64)
     }
 
@@ -99,6 +109,63 @@ impl Quantizer {
     pub fn lsb_rad(&self) -> f64 {
         1.0 / self.units_per_rad.abs()
     }
+}
+
+/// The commands one joint's servo gets over a walk, against the servo's range: the calibration
+/// check the page shows per joint, whatever the number format (in the `servo` format a command
+/// outside `[min, max]` is the [`ExportError::Range`] that [`Firmware::encode`] refuses, at the
+/// first row that has one).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct ServoRange {
+    /// The lowest and the highest command before rounding, and when \[s\].
+    pub lowest: f64,
+    pub lowest_t_s: f64,
+    pub highest: f64,
+    pub highest_t_s: f64,
+    /// The servo's smallest and largest command.
+    pub min: i64,
+    pub max: i64,
+    /// The lowest command rounds to `min` or above, the highest to `max` or below.
+    pub lowest_fits: bool,
+    pub highest_fits: bool,
+}
+
+impl ServoRange {
+    /// Every command of the joint rounds into `[min, max]`.
+    pub fn fits(&self) -> bool {
+        self.lowest_fits && self.highest_fits
+    }
+}
+
+/// Per joint, in [`ALL_JOINT_NAMES`] order, the commands of `servo`'s maps over `table`
+/// (rounding keeps the order of commands, so the extremes decide whether all fit).
+pub fn servo_ranges(servo: &Servo, table: &JointTable) -> [ServoRange; JOINTS] {
+    let quantizers = servo.maps().map(Quantizer::of_servo);
+    std::array::from_fn(|j| {
+        let q = &quantizers[j];
+        let mut r = ServoRange {
+            lowest: f64::INFINITY,
+            lowest_t_s: 0.0,
+            highest: f64::NEG_INFINITY,
+            highest_t_s: 0.0,
+            min: q.min,
+            max: q.max,
+            lowest_fits: false,
+            highest_fits: false,
+        };
+        for row in table.rows() {
+            let code = q.scaled(row[FIRST_JOINT + j]);
+            if code < r.lowest {
+                (r.lowest, r.lowest_t_s) = (code, row[0]);
+            }
+            if code > r.highest {
+                (r.highest, r.highest_t_s) = (code, row[0]);
+            }
+        }
+        r.lowest_fits = q.encode_scaled(r.lowest).is_some();
+        r.highest_fits = q.encode_scaled(r.highest).is_some();
+        r
+    })
 }
 
 /// The joint table in integers, ready to be written as `gait.h` and `joints_fixed.csv`.

@@ -1,9 +1,10 @@
 //! Files written for a planned walk: `joints.csv`, `result.json` and `loads.csv` here, `gait.h`
 //! and `joints_fixed.csv` in [`firmware`]. The CLI writes them and the page offers them for
 //! download; both go through [`Exports`], so the bytes are the same. [`board`] says which boards'
-//! flash the table fits.
+//! flash the table fits; [`bundle`] zips `gait.h` with the example program of the plan's board.
 
 pub mod board;
+pub mod bundle;
 pub mod firmware;
 
 use crate::com::Gains;

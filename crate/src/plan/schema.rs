@@ -141,15 +141,17 @@ pub enum Group {
 }
 
 impl Group {
+    /// In the page's order, the order of its steps: the robot (geometry, masses, joint limits,
+    /// servos), the steps' timing, the controller and the verification, the export.
     pub const ALL: [Group; 8] = [
         Group::Geometry,
         Group::Masses,
+        Group::JointLimits,
+        Group::Servo,
         Group::Timing,
         Group::Controller,
-        Group::Servo,
         Group::Verification,
         Group::Export,
-        Group::JointLimits,
     ];
 
     /// `(id, legend, note)`.
@@ -180,7 +182,7 @@ impl Group {
             Group::Export => (
                 "export",
                 "Firmware export (gait.h)",
-                "q15: angle/π as Q15; qN: radians with N fraction bits; servo: the preset's units (per-joint zero and sign in the plan JSON).",
+                "q15: angle/π as Q15; qN: radians with N fraction bits; servo: the servo's own units, with each joint's zero, sign and limits from the calibration table.",
             ),
             Group::JointLimits => ("joint_limits", "Joint limits [rad]", ""),
         }
@@ -325,6 +327,8 @@ const fn choice(
 
 /// The names of `controller.kind`, in [`ControllerKind::ALL`] order (a test compares).
 const CONTROLLERS: &[&str] = &["lq_servo", "preview", "exact"];
+/// The names of `export.board`, in [`crate::plan::BoardKind::ALL`] order (a test compares).
+const BOARDS: &[&str] = &["arduino_uno", "arduino_mega", "generic_c", "dspic30f6014"];
 /// The names of `export.servo.preset`, in [`ServoPreset::ALL`] order (a test compares).
 const SERVO_PRESETS: &[&str] = &["rc_pwm_us", "dynamixel_ax", "dynamixel_x", "kondo_ics"];
 /// The names of `export.format` (each parses, a test checks).
@@ -733,6 +737,15 @@ pub const FIELDS: &[Field] = &{
             &[Value::Bool(true)],
         ),
         choice(
+            "export.board",
+            Export,
+            "board",
+            Kind::Enum,
+            BOARDS,
+            "the board of the firmware bundle (gait.h, the example program for it and a README) and of the flash fit",
+            |p| Value::Name(p.export.board.name()),
+        ),
+        choice(
             "export.format",
             Export,
             "number format",
@@ -744,10 +757,10 @@ pub const FIELDS: &[Field] = &{
         choice(
             "export.servo.preset",
             Export,
-            "servo preset",
+            "servo units",
             Kind::Enum,
             SERVO_PRESETS,
-            "servo units of the servo format (export.servo.joints: per-joint zero, sign, units_per_rad, min, max)",
+            "the servos' units: of the servo format, and of the calibration check (export.servo.joints: per-joint zero, sign, units_per_rad, min, max)",
             |p| Value::Name(p.export.servo.preset.name()),
         ),
         integer(number(
@@ -1014,6 +1027,12 @@ mod tests {
         assert_eq!(
             names(CONTROLLERS),
             ControllerKind::ALL.map(ControllerKind::name).to_vec()
+        );
+        assert_eq!(
+            names(BOARDS),
+            crate::plan::BoardKind::ALL
+                .map(crate::plan::BoardKind::name)
+                .to_vec()
         );
         assert_eq!(
             names(SERVO_PRESETS),
