@@ -23,8 +23,19 @@ wasm-pack build --target web --profile wasm-release --no-pack --out-dir web/pkg 
 # After wasm-bindgen, which reads the module's descriptors. wasm-opt drops the name section
 # (no -g); --strip-producers drops the toolchain's producers section. The features are those
 # rustc's wasm32-unknown-unknown target enables. --converge repeats -Oz while the module shrinks
-# (docs/engineering.md, Module size).
-"$wasm_opt" -Oz --converge --strip-producers --enable-bulk-memory --enable-nontrapping-float-to-int \
+# (docs/engineering.md, Module size). --low-memory-unused lets it fold constant addresses into
+# the loads and stores: nothing lives in the lowest 1 KB (rustc puts the 1 MB stack first, below
+# the data at 1 MB, and the stack never grows down to its last kilobyte).
+"$wasm_opt" -Oz --converge --low-memory-unused --strip-producers --enable-bulk-memory --enable-nontrapping-float-to-int \
     --enable-sign-ext --enable-reference-types --enable-multivalue --enable-mutable-globals \
     web/pkg/zmpwalk_bg.wasm -o web/pkg/zmpwalk_bg.wasm
+# The glue without its JSDoc blocks: wasm-bindgen copies the binding's doc comments into it
+# (crate/src/wasm.rs keeps them, rustdoc shows them), 2.9 KB of its 7.1 KB gzipped.
+node -e 'const fs = require("fs"); const f = process.argv[1];
+fs.writeFileSync(f, fs.readFileSync(f, "utf8").replace(/^[ \t]*\/\*\*[\s\S]*?\*\/[ \t]*\n/gm, ""));' web/pkg/zmpwalk.js
+# The example programs the page puts into the firmware bundle (crate/src/export/bundle.rs),
+# at their repository paths under web/.
+rm -rf web/examples
+mkdir -p web/examples
+cp -r examples/firmware web/examples/
 echo "web/pkg/zmpwalk_bg.wasm: $(wc -c <web/pkg/zmpwalk_bg.wasm) bytes"
