@@ -101,6 +101,8 @@ await page.evaluate(() => {
   probes.latency_from_event_ms.length = 0;
 });
 const fp = await page.evaluate(() => window.playground.app.plan.footprints[4]);
+// The top view is the second step, below the robot's settings: in view first.
+await page.evaluate(() => window.playground.editor.canvas.scrollIntoView({ block: 'center' }));
 const [x0, y0] = await page.evaluate(([x, y]) => window.playground.clientPoint(x, y), [fp.x_m, fp.y_m]);
 await page.mouse.move(x0, y0);
 await page.mouse.down();

@@ -12,6 +12,10 @@ const MULTIBODY_ROW = 3;
 /** Values per row of `loads()`: per joint (the table's joint order) the torque [N·m], then the
  * speed [rad/s], then the torque–speed line at that torque [rad/s] (Infinity: no limit). */
 const LOADS = ['torque_nm', 'speed_rad_s', 'speed_limit_rad_s'];
+/** The values per joint of `calibration()`, in order, in its servo's units: the lowest command
+ * the walk gives it (before rounding) and when [s], the highest and when, the servo's range,
+ * whether each end rounds into it (1 or 0), the joint's zero and sign. */
+const CALIBRATION = ['lowest', 'lowest_t_s', 'highest', 'highest_t_s', 'min', 'max', 'lowest_fits', 'highest_fits', 'zero', 'sign'];
 /** Values per point of `figure()`: x, y, z [m]. */
 const POINT = 3;
 /** Corners per footprint of `sole_rectangles()`, each x, y [m]. */
@@ -110,6 +114,8 @@ export class Walk {
   #loads;
   #figureRow;
   #cache = new Map(); // series by name
+  #calibration = null;
+  #exportError = undefined;
 
   constructor(planned) {
     this.planned = planned;
@@ -124,6 +130,27 @@ export class Walk {
     this.#mb = planned.multibody();
     this.#loads = planned.loads();
     this.#figureRow = POINT * points.size;
+  }
+
+  /** The calibration check per joint (the table's joint order): { lowest, lowest_t_s, highest,
+   * highest_t_s, min, max, lowest_fits, highest_fits (booleans), zero, sign } (CALIBRATION). */
+  calibration() {
+    if (!this.#calibration) {
+      const c = this.planned.calibration();
+      this.#calibration = joints.map((_, j) => {
+        const row = Object.fromEntries(CALIBRATION.map((name, k) => [name, c[j * CALIBRATION.length + k]]));
+        row.lowest_fits = row.lowest_fits === 1;
+        row.highest_fits = row.highest_fits === 1;
+        return row;
+      });
+    }
+    return this.#calibration;
+  }
+
+  /** Why gait.h or the firmware bundle cannot be made (a PlanError with its `field`), or null. */
+  exportError() {
+    if (this.#exportError === undefined) this.#exportError = this.planned.export_error() ?? null;
+    return this.#exportError;
   }
 
   /** Releases the Rust side. */

@@ -1,13 +1,14 @@
-// The page's controls outside the drawings and the panels: the downloads, import (file picker,
-// drop, a plan in the link), the keyboard, the footprint generator and the player.
+// The page's controls outside the drawings and the panels: the steps' bar, the downloads, import
+// (file picker, drop, a plan in the link), the keyboard, the footprint generator and the player.
 import { export_file_names, generate_footprints } from './pkg/zmpwalk.js';
 import { showStatus } from './panels.js';
 import { readNumber } from './state.js';
 
 const $ = (id) => document.getElementById(id);
 
-function download(name, text, type) {
-  const url = URL.createObjectURL(new Blob([text], { type }));
+/** Offers `data` (text or bytes) as a file named `name`. */
+export function download(name, data, type) {
+  const url = URL.createObjectURL(new Blob([data], { type }));
   const a = document.createElement('a');
   a.href = url;
   a.download = name;
@@ -15,6 +16,22 @@ function download(name, text, type) {
   a.click();
   a.remove();
   setTimeout(() => URL.revokeObjectURL(url), 1000);
+}
+
+/** The steps' bar: a link goes to its step without changing the URL (whose #plan= holds the
+ * plan), and the keyboard focus goes with it. */
+export function wirePath() {
+  for (const a of document.querySelectorAll('#path a')) {
+    a.addEventListener('click', (e) => {
+      e.preventDefault();
+      const title = document.getElementById(a.hash.slice(1)).querySelector('.step-title');
+      title.tabIndex = -1;
+      title.focus({ preventScroll: true });
+      // Its title just below the bar (which is sticky, one or two lines high).
+      const below = document.getElementById('path').offsetHeight + 6;
+      window.scrollTo({ top: window.scrollY + title.getBoundingClientRect().top - below });
+    });
+  }
 }
 
 /** One button per export file of the core (crate/src/export: File::ALL, the list the CLI

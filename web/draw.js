@@ -136,24 +136,56 @@ export class Frame {
   }
 }
 
-/** A legend row at (x, y): colour swatches and names; dashed entries draw a dashed swatch. */
-export function legend(ctx, x, y, entries) {
+const LEGEND_FONT = '11px system-ui, sans-serif';
+/** Height of a line of a legend [px]. */
+export const LEGEND_LINE = 14;
+
+/** Where each legend entry goes from (x, y) within `width`: a new line when the next one would
+ * not fit (so a legend is never cut on a narrow screen). [{ entry, x, line }] */
+function legendLayout(ctx, x, width, entries) {
   ctx.save();
-  ctx.font = '11px system-ui, sans-serif';
+  ctx.font = LEGEND_FONT;
+  let at = x;
+  let line = 0;
+  const out = entries.map((entry) => {
+    const w = 20 + ctx.measureText(entry.label).width;
+    if (at > x && at + w > x + width) {
+      at = x;
+      line++;
+    }
+    const placed = { entry, x: at, line };
+    at += w + 6;
+    return placed;
+  });
+  ctx.restore();
+  return out;
+}
+
+/** The lines a legend takes within `width`. */
+export function legendLines(ctx, width, entries) {
+  return 1 + Math.max(0, ...legendLayout(ctx, 0, width, entries).map((p) => p.line));
+}
+
+/** A legend at (x, y) (the middle of its first line) within `width`: colour swatches and names,
+ * in as many lines as it needs; dashed entries draw a dashed swatch. */
+export function legend(ctx, x, y, entries, width = Infinity) {
+  ctx.save();
+  ctx.font = LEGEND_FONT;
   ctx.textBaseline = 'middle';
   ctx.textAlign = 'left';
-  for (const { color, label, dash } of entries) {
+  for (const { entry, x: ex, line } of legendLayout(ctx, x, width, entries)) {
+    const { color, label, dash } = entry;
+    const ey = y + line * LEGEND_LINE;
     ctx.strokeStyle = color;
     ctx.lineWidth = 2;
     ctx.setLineDash(dash || []);
     ctx.beginPath();
-    ctx.moveTo(x, y);
-    ctx.lineTo(x + 16, y);
+    ctx.moveTo(ex, ey);
+    ctx.lineTo(ex + 16, ey);
     ctx.stroke();
     ctx.setLineDash([]);
     ctx.fillStyle = COLORS.text;
-    ctx.fillText(label, x + 20, y);
-    x += 26 + ctx.measureText(label).width;
+    ctx.fillText(label, ex + 20, ey);
   }
   ctx.restore();
 }

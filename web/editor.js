@@ -8,7 +8,7 @@
 // stray click cannot add a footprint the plan then refuses.
 // World frame: x forward to the right of the screen, y left upwards; view = centre + px per metre.
 import { soles } from './adapter.js';
-import { COLORS, axis, ticks, tickLabel, fitCanvas, legend } from './draw.js';
+import { COLORS, LEGEND_LINE, axis, ticks, tickLabel, fitCanvas, legend, legendLines } from './draw.js';
 
 const DRAG_THRESHOLD_PX = 4;
 
@@ -161,7 +161,7 @@ export class Editor {
       ctx.fillStyle = COLORS.bad;
       ctx.font = '600 12px system-ui, sans-serif';
       ctx.textAlign = 'right';
-      ctx.fillText('plan refused: paths show the last valid walk', w - 10, 32);
+      ctx.fillText('plan refused: paths show the last valid walk', w - 10, this.legendY + 20);
     }
   }
 
@@ -180,8 +180,7 @@ export class Editor {
       };
       const [under, u] = layer();
       const [over, o] = layer();
-      const step = this.drawGrid(u, w, h);
-      legend(o, 10, 12, [
+      const entries = [
         { color: COLORS.zmpRef, label: 'ZMP reference', dash: [5, 3] },
         { color: COLORS.zmp, label: 'model ZMP' },
         { color: COLORS.multibody, label: 'multi-mass ZMP' },
@@ -189,7 +188,12 @@ export class Editor {
         { color: COLORS.supportEdge, label: 'support area now' },
         { color: COLORS.right, label: 'right foot' },
         { color: COLORS.left, label: 'left foot' },
-      ]);
+      ];
+      // The middle of the legend's last line (it takes two or three on a phone): what is drawn
+      // under it starts below.
+      this.legendY = 12 + (legendLines(o, w - 20, entries) - 1) * LEGEND_LINE;
+      const step = this.drawGrid(u, w, h);
+      legend(o, 10, 12, entries, w - 20);
       this.drawScaleBar(o, w, h, step);
       this.cachedLayers = { under, over };
       this.layerKey = key;
@@ -231,7 +235,7 @@ export class Editor {
     ctx.fillStyle = COLORS.text;
     ctx.textAlign = 'left';
     ctx.fillText('x [m] →', 6, h - 16);
-    ctx.fillText('↑ y [m]', 6, 30);
+    ctx.fillText('↑ y [m]', 6, this.legendY + 18);
     ctx.restore();
     return ax.step;
   }
@@ -368,7 +372,7 @@ export class Editor {
     if (!this.app.error) {
       const text = f ? `UNSTABLE: first failure at t = ${f.t_s.toFixed(3)} s` : 'STABLE';
       const b = this.textBox('verdict', text, f ? COLORS.bad : COLORS.good, dpr);
-      ctx.drawImage(b.canvas, w - 4 - b.w, 22, b.w, b.h);
+      ctx.drawImage(b.canvas, w - 4 - b.w, this.legendY + 10, b.w, b.h);
     }
     if (!f) return;
     ctx.save();

@@ -112,14 +112,19 @@ export class Figure {
     ctx.moveTo(w / 2 + 0.5, 0);
     ctx.lineTo(w / 2 + 0.5, h);
     ctx.stroke();
-    ctx.fillStyle = COLORS.axis;
+    // The key, beside the front view's title where it fits, else under it (a narrow screen).
+    const key = '▲ model ZMP  ● COM';
+    ctx.font = '600 11px system-ui, sans-serif';
+    const titleEnd = w / 2 + 6 + ctx.measureText(views[1].title).width;
     ctx.font = '11px system-ui, sans-serif';
+    const y = titleEnd + 8 < w - 6 - ctx.measureText(key).width ? 12 : 26;
+    ctx.fillStyle = COLORS.axis;
     ctx.textAlign = 'right';
-    ctx.fillText('▲ model ZMP  ● COM', w - 6, 12);
+    ctx.fillText(key, w - 6, y);
     if (failing) {
       ctx.fillStyle = COLORS.bad;
       ctx.font = '600 11px system-ui, sans-serif';
-      ctx.fillText(`◉ ${jointWords(failure.joint)}: servo ${failure.cause === 'torque_limit' ? 'torque' : 'speed'} limit`, w - 6, 26);
+      ctx.fillText(`◉ ${jointWords(failure.joint)}: servo ${failure.cause === 'torque_limit' ? 'torque' : 'speed'} limit`, w - 6, y + 14);
     }
   }
 

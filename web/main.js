@@ -7,8 +7,9 @@
 //   jobs.js      the Web Worker (worker.js) that runs the comparison and the frontier search
 //   frame.js     the frame loop
 //   controls.js  downloads, import, keyboard, generator, player
-//   editor.js, plots.js, figure.js, draw.js   the drawings; settings.js the settings form (from
-//                the core's schema, built after the first frame: it is below the first view)
+//   editor.js, plots.js, figure.js, draw.js   the drawings; settings.js the settings forms (from
+//                the core's schema, each group in its step's form)
+//   export.js    step 4: the board, the calibration table, the flash fit, the firmware bundle
 //   probes.js    latency probes, installed only with the benchmark flag (?bench)
 import { compiling } from './boot.js';
 import init, { default_plan_json } from './pkg/zmpwalk.js';
@@ -17,11 +18,12 @@ import { State } from './state.js';
 import { Comparison, Frontier, showError, showSelection, showStatus, showSummary, showUnopened, wireSelection, wireUnopened } from './panels.js';
 import { Jobs } from './jobs.js';
 import { FrameLoop } from './frame.js';
-import { buildDownloads, showDownloads, showTime, showUndo, wireGenerator, wireImport, wireKeys, wirePlayer } from './controls.js';
+import { buildDownloads, showDownloads, showTime, showUndo, wireGenerator, wireImport, wireKeys, wirePath, wirePlayer } from './controls.js';
 import { Editor } from './editor.js';
 import { Figure } from './figure.js';
 import { Plots } from './plots.js';
 import { Settings } from './settings.js';
+import { ExportPanel } from './export.js';
 import { install as installProbes } from './probes.js';
 
 const BENCH = new URLSearchParams(location.search).has('bench');
@@ -37,13 +39,14 @@ async function start() {
   mark('ready');
   readLayouts();
 
-  let editor, plots, figure, settings, comparison, frontier, loop;
+  let editor, plots, figure, settings, exportPanel, comparison, frontier, loop;
   const app = new State({
     shown() {
       showError(app.error);
       comparison.showState();
       frontier.showState();
       settings.show(app.plan, app.error);
+      exportPanel.show();
       showSelection(app);
       showSummary(app);
       showDownloads(app);
@@ -58,7 +61,17 @@ async function start() {
   editor = new Editor($('editor'), app);
   plots = new Plots($('plots'), app);
   figure = new Figure($('figure'), app);
-  settings = new Settings($('settings'), app);
+  // Each group of the schema in the form of its step (a group not named here: the third step's).
+  settings = new Settings({
+    geometry: $('robot-body'),
+    masses: $('robot-body'),
+    joint_limits: $('robot-body'),
+    servo: $('robot-servos'),
+    timing: $('steps-settings'),
+    export: $('export-settings'),
+    default: $('walk-settings'),
+  }, app);
+  exportPanel = new ExportPanel(app, settings);
   comparison = new Comparison(app, new Jobs(module));
   frontier = new Frontier(app, new Jobs(module));
   loop = new FrameLoop(
@@ -72,22 +85,25 @@ async function start() {
     },
   );
   buildDownloads(app);
+  wirePath();
   wireUnopened();
   wireSelection(app);
   wirePlayer(app);
   wireKeys(app);
   wireGenerator(app, editor);
   wireImport(app);
+  // The forms are the first step, at the top: built before the first plan opens, and the page
+  // shown once they are (style.css: nothing shown moves when they are built).
+  settings.build();
   app.open(default_plan_json());
+  document.body.dataset.built = 'true';
   showUndo(app);
-  new ResizeObserver(() => loop.request()).observe(document.body);
+  // A drawing is redrawn when its canvas changes size (not on every change of the page's height).
+  const resized = new ResizeObserver(() => loop.request());
+  for (const canvas of [editor.canvas, plots.canvas, figure.canvas]) resized.observe(canvas);
   const probes = BENCH ? installProbes(app, loop) : null;
   loop.start();
-  // The settings form is the last panel, below the first view on every screen: it is built once
-  // the first frame with the walk is on screen.
   await loop.firstWalk;
-  settings.build();
-  settings.show(app.plan, app.error);
   // A handle for the console, the end-to-end tests and the benchmark.
   window.playground = {
     app,

@@ -179,9 +179,9 @@ function verificationRows(v, refused) {
       `${mm(c.after.max_zmp_error_m[0])}, y ${mm(c.before.max_zmp_error_m[1])} → ${mm(c.after.max_zmp_error_m[1])}; ` +
       `margin ${mm(c.before.min_margin_m)} → ${mm(c.after.min_margin_m)} (${c.before_stable ? 'stable' : 'unstable'} before)`]);
   } else if (f?.joint) {
-    rows.push(['hint', 'try', 'a stronger servo (Settings › Servo), a lighter robot, or slower steps (Fastest stable gait)']);
+    rows.push(['hint', 'try', 'a stronger servo (1 Your robot › Servos), a lighter robot, or slower steps (Fastest stable gait)']);
   } else if (!stable) {
-    rows.push(['hint', 'try', 'the multi-body correction (Settings › Verification), or slower steps (Fastest stable gait)']);
+    rows.push(['hint', 'try', 'the multi-body correction (Verification, below), or slower steps (Fastest stable gait)']);
   }
   return rows;
 }

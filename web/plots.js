@@ -5,7 +5,7 @@
 // required margin, against time, with the time cursor shared with the animation and the first
 // failure of the verdict marked. The curves are drawn once per plan into an off-screen canvas;
 // each frame adds the cursor.
-import { COLORS, Frame, axis, curve, degrees, fitCanvas, legend, ticks } from './draw.js';
+import { COLORS, Frame, LEGEND_LINE, axis, curve, degrees, fitCanvas, legend, legendLines, ticks } from './draw.js';
 import { jointWords } from './adapter.js';
 
 const JOINT_COLORS = {
@@ -81,7 +81,6 @@ export class Plots {
     const b = summary.bounds;
     const left = 58;
     const right = 10;
-    const legendH = 18;
     const ticksH = 16;
     const titleH = 14;
     const servo = verification.servo;
@@ -102,10 +101,44 @@ export class Plots {
       { range: symmetric([...servo.peak_speed_rad_s, ...speedLimits]), title: 'speed [rad/s]', load: 'speed_rad_s' },
       { range: b.margin_m, title: 'margin [m]', margins: true },
     ];
+    // Each panel's legend, above it, in as many lines as the width needs.
+    const legends = panels.map((p) => {
+      if (p.axis) {
+        return [
+          { color: COLORS.zmpRef, label: `ZMP reference ${p.axis}`, dash: [5, 3] },
+          { color: COLORS.zmp, label: `model ZMP ${p.axis}` },
+          { color: COLORS.multibody, label: `multi-mass ZMP ${p.axis}` },
+          { color: COLORS.com, label: `COM ${p.axis}` },
+        ];
+      } else if (p.margins) {
+        return [
+          { color: COLORS.zmp, label: 'model ZMP margin' },
+          { color: COLORS.multibody, label: 'multi-mass ZMP margin' },
+          { color: COLORS.bad, label: 'required margin', dash: [4, 3] },
+          ...(failure ? [{ color: COLORS.bad, label: `first failure, t = ${failure.t_s.toFixed(3)} s`, dash: [6, 3] }] : []),
+        ];
+      } else if (p.load === 'rad') {
+        return [
+          ...Object.entries(JOINT_COLORS).map(([joint, color]) => ({ color, label: joint.replace('_', ' ') })),
+          { color: COLORS.axis, label: 'right leg' },
+          { color: COLORS.axis, label: 'left leg', dash: LEFT_DASH },
+        ];
+      } else {
+        // Short labels: one line on a phone too, where it fits.
+        const failing = failure?.joint ? [{ color: COLORS.bad, label: `${jointWords(failure.joint)} fails (thick)` }] : [];
+        const limits = p.load === 'torque_nm'
+          ? usable.length ? [{ color: COLORS.bad, label: `usable ±${usable.map((u) => u.toFixed(3)).join(', ')} N·m`, dash: LIMIT_DASH }] : []
+          : hasSpeedLimit ? [{ color: COLORS.bad, label: `limit (${jointWords(limiting)})`, dash: LIMIT_DASH }] : [];
+        return [...limits, ...(limits.length ? failing : [{ color: COLORS.axis, label: 'ideal servos: no limit' }])];
+      }
+    });
     this.frames = panels.map((p, n) => {
+      const legendH = 6 + LEGEND_LINE * legendLines(ctx, w - left - right, legends[n]);
       const top = n * panelH + legendH;
       const rect = { left, top, width: w - left - right, height: panelH - legendH - ticksH };
-      return new Frame(rect, tAxis, axis(p.range[0], p.range[1], Math.max(3, Math.floor(rect.height / 20))));
+      const frame = new Frame(rect, tAxis, axis(p.range[0], p.range[1], Math.max(3, Math.floor(rect.height / 20))));
+      frame.legendH = legendH;
+      return frame;
     });
     panels.forEach((p, n) => {
       const f = this.frames[n];
@@ -199,35 +232,7 @@ export class Plots {
         ctx.setLineDash([]);
       }
       ctx.restore();
-      const ly = f.rect.top - legendH / 2;
-      if (p.axis) {
-        legend(ctx, left, ly, [
-          { color: COLORS.zmpRef, label: `ZMP reference ${p.axis}`, dash: [5, 3] },
-          { color: COLORS.zmp, label: `model ZMP ${p.axis}` },
-          { color: COLORS.multibody, label: `multi-mass ZMP ${p.axis}` },
-          { color: COLORS.com, label: `COM ${p.axis}` },
-        ]);
-      } else if (p.margins) {
-        legend(ctx, left, ly, [
-          { color: COLORS.zmp, label: 'model ZMP margin' },
-          { color: COLORS.multibody, label: 'multi-mass ZMP margin' },
-          { color: COLORS.bad, label: 'required margin', dash: [4, 3] },
-          ...(failure ? [{ color: COLORS.bad, label: `first failure, t = ${failure.t_s.toFixed(3)} s`, dash: [6, 3] }] : []),
-        ]);
-      } else if (p.load === 'rad') {
-        legend(ctx, left, ly, [
-          ...Object.entries(JOINT_COLORS).map(([joint, color]) => ({ color, label: joint.replace('_', ' ') })),
-          { color: COLORS.axis, label: 'right leg' },
-          { color: COLORS.axis, label: 'left leg', dash: LEFT_DASH },
-        ]);
-      } else {
-        // Short labels: the legend is one line on a phone too.
-        const failing = failure?.joint ? [{ color: COLORS.bad, label: `${jointWords(failure.joint)} fails (thick)` }] : [];
-        const limits = p.load === 'torque_nm'
-          ? usable.length ? [{ color: COLORS.bad, label: `usable ±${usable.map((u) => u.toFixed(3)).join(', ')} N·m`, dash: LIMIT_DASH }] : []
-          : hasSpeedLimit ? [{ color: COLORS.bad, label: `limit (${jointWords(limiting)})`, dash: LIMIT_DASH }] : [];
-        legend(ctx, left, ly, [...limits, ...(limits.length ? failing : [{ color: COLORS.axis, label: 'ideal servos: no limit' }])]);
-      }
+      legend(ctx, left, f.rect.top - f.legendH + LEGEND_LINE / 2 + 2, legends[n], w - left - right);
     });
   }
 }

@@ -1,6 +1,9 @@
-// The settings form, built from the core's schema of the plan (plan_schema(): crate/src/plan/
-// schema.rs), so a setting added there appears here by itself: one fieldset per group, one
-// labelled input per field (a number input, a select for an enum, a checkbox for a boolean).
+// The settings forms, built from the core's schema of the plan (plan_schema(): crate/src/plan/
+// schema.rs), so a setting added there appears here by itself: one fieldset per group, in the
+// form of the group's step (the robot's groups first, the timing with the footprints, …), one
+// labelled input per field (a text input for a number, a select for an enum, a checkbox for a
+// boolean). Other panels add inputs of their own plan fields through `wire` (export.js: the
+// calibration table).
 // Every change re-plans at once (app.change), and a whole typing session is one undo step. The
 // field a refused plan names (its error's `field`, a dotted path) is marked, and its message
 // shown in the line reserved under it (which otherwise shows degrees beside radians). A number
@@ -17,7 +20,7 @@ import { degrees } from './draw.js';
 const JOINT_FIELDS = ['stall_torque_nm', 'no_load_speed_rad_s'];
 const SERVO = 'robot.servo';
 
-function get(obj, path) {
+export function get(obj, path) {
   return path.split('.').reduce((o, key) => o?.[key], obj);
 }
 
@@ -94,17 +97,18 @@ function describe(field) {
 }
 
 export class Settings {
-  constructor(form, app) {
-    this.form = form;
+  /** `forms`: the form of each group (by its id); `default` takes a group not named. */
+  constructor(forms, app) {
+    this.forms = forms;
     this.app = app;
     this.fields = []; // { field, input }, once built
     this.typing = false; // an undo step is open for the field being typed in
   }
 
-  /** Builds the form (until then `show` has nothing to show). */
+  /** Builds the forms (until then `show` has nothing to show). */
   build() {
-    const form = this.form;
     for (const group of plan_schema()) {
+      const form = this.forms[group.id] ?? this.forms.default;
       const fieldset = document.createElement('fieldset');
       fieldset.dataset.group = group.id;
       const legend = document.createElement('legend');
@@ -138,10 +142,12 @@ export class Settings {
       }
       form.append(fieldset);
     }
-    form.addEventListener('submit', (e) => e.preventDefault());
+    for (const form of new Set(Object.values(this.forms))) form.addEventListener('submit', (e) => e.preventDefault());
   }
 
-  /** Listens to an input; `entry.msg` is the line under it (none in the per-joint table). */
+  /** Listens to an input; `entry`: { field (a schema field: path, kind, optional), input, msg
+   * (the line under it, none in a table), typo: null, placeholder (plan) (the value an empty
+   * optional field takes, shown; by default the servo preset's) }. */
   wire(entry) {
     const { field, input: el } = entry;
     el.addEventListener('input', () => this.edit(entry));
@@ -226,7 +232,7 @@ export class Settings {
         input.value = v === null || v === undefined || Number.isNaN(v) ? '' : String(v);
         entry.typo = null;
       }
-      if (field.optional) input.placeholder = shown(inherited(plan, field.path));
+      if (field.optional) input.placeholder = shown(entry.placeholder ? entry.placeholder(plan) : inherited(plan, field.path));
       const applies = field.applies;
       input.disabled = applies !== null && !applies.values.includes(get(plan, applies.path));
       const named = bad !== null && (field.path === bad || field.path.startsWith(`${bad}.`));

@@ -5,7 +5,7 @@
 // default view go to test-output/.
 import { after, before, test } from 'node:test';
 import assert from 'node:assert/strict';
-import { execFileSync } from 'node:child_process';
+import { execFileSync, spawnSync } from 'node:child_process';
 import fs from 'node:fs/promises';
 import os from 'node:os';
 import path from 'node:path';
@@ -38,8 +38,15 @@ async function open(p, hash = '') {
 const summary = (p, key) => p.textContent(`#summary dd[data-key="${key}"]`);
 const planJson = (p) => p.evaluate(() => window.playground.planJson());
 
-/** Page coordinates of a ground point (m) in the editor. */
-const at = (p, x, y) => p.evaluate(([x, y]) => window.playground.clientPoint(x, y), [x, y]);
+/** Page coordinates of a ground point (m) in the editor; the editor is scrolled into view first
+ * when it is not all in view (between the steps' bar and the status line). */
+const at = (p, x, y) => p.evaluate(([x, y]) => {
+  const r = window.playground.editor.canvas.getBoundingClientRect();
+  const top = document.getElementById('path').getBoundingClientRect().bottom;
+  const bottom = document.getElementById('messages').getBoundingClientRect().top;
+  if (r.top < top || r.bottom > bottom) window.playground.editor.canvas.scrollIntoView({ block: 'center' });
+  return window.playground.clientPoint(x, y);
+}, [x, y]);
 
 /** RGBA of the editor canvas's device pixel under a ground point. */
 async function editorPixel(p, x, y) {
@@ -73,6 +80,14 @@ function cli(args) {
     cliBinary = path.join(ROOT, 'target', 'release', 'zmpwalk');
   }
   return execFileSync(cliBinary, args, { cwd: ROOT, encoding: 'utf8' });
+}
+
+/** The CLI's error line (without `error: `) for `args`, which it must refuse. */
+function cliRefusal(args) {
+  cli(['schema']); // (built)
+  const run = spawnSync(cliBinary, args, { cwd: ROOT, encoding: 'utf8' });
+  assert.equal(run.status, 1, run.stdout);
+  return run.stderr.trim().replace(/^error: /, '');
 }
 
 /** Writes the page's plan (every default written out) to a file for the CLI. */
@@ -816,7 +831,7 @@ test('the settings form is the core\'s schema; a refused field is marked from it
   // its unit, an enum's options and a number's bounds from the schema.
   const { schema, form } = await p.evaluate(async () => {
     const schema = (await import('./pkg/zmpwalk.js')).plan_schema();
-    const form = [...document.querySelectorAll('#settings fieldset')].map((fs) => ({
+    const form = [...document.querySelectorAll('.settings fieldset')].map((fs) => ({
       id: fs.dataset.group,
       legend: fs.querySelector('legend').textContent,
       // (the fields; the servo group's per-joint table is tested on its own)
@@ -860,7 +875,7 @@ test('the settings form is the core\'s schema; a refused field is marked from it
   assert.equal(await p.isDisabled('#set-controller-preview_s'), true);
 
   // A refused value marks its field (the error's `field`), nothing else, and the message says it.
-  const marked = () => p.$$eval('#settings [data-path].bad', (els) => els.map((el) => el.dataset.path));
+  const marked = () => p.$$eval('.settings [data-path].bad', (els) => els.map((el) => el.dataset.path));
   await p.fill('#set-robot-shank_m', '0');
   await p.waitForSelector('#error:not([hidden])');
   assert.equal(await p.evaluate(() => window.playground.app.error.field), 'robot.shank_m');
@@ -962,7 +977,7 @@ test('the Servo settings: a field re-plans, empty is the preset; a per-joint ove
   // A refused override marks its cell, from the error's path.
   await p.fill(cell, '-1');
   await p.waitForSelector('#error:not([hidden])');
-  assert.deepEqual(await p.$$eval('#settings .bad', (els) => els.map((el) => el.dataset.path)), [`robot.servo.joints.${worst}.stall_torque_nm`]);
+  assert.deepEqual(await p.$$eval('.settings .bad', (els) => els.map((el) => el.dataset.path)), [`robot.servo.joints.${worst}.stall_torque_nm`]);
   await p.fill(cell, '');
   await p.waitForSelector('#error[hidden]', { state: 'attached' });
   // The preset: ideal has no limits (∞ as the placeholder, no ratios).
@@ -1067,5 +1082,204 @@ test('the default walk and the overloaded robot at 390, 1280 and 1440 px: nothin
       await ctx.close();
     }
   }
+  assertNoProblems();
+});
+
+// ---- the first-run path and step 4, into the robot (issue 16) ----
+
+test('the first-run path: four steps in order, each a section the bar goes to; the robot\'s settings first', async () => {
+  for (const width of [390, 1280]) {
+    const ctx = await browser.newContext({ viewport: { width, height: 900 } });
+    const p = await watchedPage(ctx);
+    await open(p);
+    const links = await p.$$eval('#path a', (as) => as.map((a) => [a.textContent, a.hash]));
+    assert.deepEqual(links, [
+      ['1 Your robot', '#step-robot'],
+      ['2 Your steps', '#step-steps'],
+      ['3 Will it walk?', '#step-walk'],
+      ['4 Into your robot', '#step-export'],
+    ]);
+    // The steps down the page in that order, each holding its part.
+    const steps = await p.$$eval('main > .step', (ss) => ss.map((s) => [s.id, s.getBoundingClientRect().top + window.scrollY]));
+    assert.deepEqual(steps.map(([id]) => id), links.map(([, hash]) => hash.slice(1)));
+    for (let i = 1; i < steps.length; i++) assert.ok(steps[i][1] > steps[i - 1][1], `${width} px: ${steps[i][0]} below ${steps[i - 1][0]}`);
+    const parts = {
+      'step-robot': ['#set-robot-shank_m', '#set-robot-mass_kg-pelvis', '#set-robot-servo-preset', '#set-robot-joint_limits_rad-knee-1', '#figure'],
+      'step-steps': ['#editor', '#generator', '#set-timing-single_support_s'],
+      'step-walk': ['#plots', '#summary', '#compare', '#frontier-panel', '#set-controller-kind', '#set-verify-min_margin_m'],
+      'step-export': ['#set-export-board', '#set-export-servo-preset', '#flash-fit', '#calibration', '#bundle', '#downloads', '#import'],
+    };
+    for (const [step, selectors] of Object.entries(parts)) {
+      for (const sel of selectors) assert.equal(await p.$eval(sel, (el) => el.closest('.step').id), step, `${width} px: ${sel}`);
+    }
+    // The first settings of the page are the robot's: its geometry, then its masses.
+    const first = await p.$$eval('[data-path]', (els) => els.slice(0, 11).map((el) => el.dataset.path));
+    assert.deepEqual(first.slice(0, 2), ['robot.shank_m', 'robot.thigh_m']);
+    assert.ok(first.every((path) => /^robot\.(\w+_m|mass_kg\.\w+)$/.test(path)), first.join());
+    // The bar takes each step's title to just below it, and leaves the plan's link as it was.
+    const url = p.url();
+    for (const [, hash] of [...links].reverse()) {
+      await p.click(`#path a[href="${hash}"]`);
+      const [title, bar] = await p.evaluate((id) => [
+        document.querySelector(`${id} .step-title`).getBoundingClientRect().top,
+        document.getElementById('path').getBoundingClientRect().bottom,
+      ], hash);
+      assert.ok(title >= bar && title <= bar + 12, `${width} px: ${hash} title at ${title}, the bar ends at ${bar}`);
+      assert.equal(await p.evaluate(() => document.activeElement.closest('.step')?.id), hash.slice(1));
+      assert.equal(p.url(), url);
+    }
+    assert.equal(await p.evaluate(() => document.documentElement.scrollWidth), width, `${width} px: no horizontal scroll`);
+    await ctx.close();
+  }
+  assertNoProblems();
+});
+
+/** The CLI summary's flash fit of `board` (its name as the summary prints it): [fits, bytes, free]. */
+function cliFit(summaryText, board) {
+  const line = summaryText.split('\n').find((l) => l.includes(`${board}: `));
+  assert.ok(line, `no flash fit of ${board} in\n${summaryText}`);
+  const [, verdict, bytes, free] = line.match(/: (fits|does NOT fit), (\d+) of (\d+) bytes/);
+  return [verdict === 'fits', Number(bytes), Number(free)];
+}
+
+test('the export panel: board and servo are plan fields (undo, storage); the flash fit is the board\'s, as the CLI says', async () => {
+  const ctx = await browser.newContext({ viewport: { width: 1280, height: 800 } });
+  const p = await watchedPage(ctx);
+  await open(p);
+  const exported = async () => JSON.parse(await planJson(p)).export;
+  const fit = () => p.textContent('#flash-fit');
+  const expectFit = async (name) => {
+    const [fits, bytes, free] = cliFit(cli(['plan', await planFile(p, 'fit.json')]), name);
+    assert.equal(await fit(), `Flash: ${fits ? 'fits' : 'does NOT fit'} the ${name}: the table takes ${bytes} of the ${free} bytes free`);
+    assert.equal(await p.getAttribute('#flash-fit', 'class') === 'bad', !fits);
+  };
+  assert.equal((await exported()).board, 'arduino_uno');
+  await expectFit('Arduino Uno (ATmega328P)');
+  await p.selectOption('#set-export-board', 'arduino_mega');
+  assert.equal((await exported()).board, 'arduino_mega');
+  await expectFit('Arduino Mega 2560 (ATmega2560)');
+  await p.selectOption('#set-export-board', 'dspic30f6014');
+  await expectFit('dsPIC30F6014');
+  await p.selectOption('#set-export-board', 'generic_c');
+  const bytes = Number(cli(['plan', await planFile(p, 'generic.json')]).match(/(\d+) bytes of flash \(budget/)[1]);
+  assert.equal(await fit(), `Flash: the table takes ${bytes} bytes; with generic C your board's flash decides`);
+  // Undo and storage are the settings' own.
+  await p.click('#undo');
+  assert.equal((await exported()).board, 'dspic30f6014');
+  await p.reload();
+  await p.waitForSelector('body[data-ready="true"]');
+  assert.equal((await exported()).board, 'dspic30f6014');
+  assert.equal(await p.inputValue('#set-export-board'), 'dspic30f6014');
+  // A table too long for the Uno: reported in the panel as the CLI reports it.
+  await p.selectOption('#set-export-board', 'arduino_uno');
+  await p.fill('#set-timing-export_period_s', '0.005');
+  await p.press('#set-timing-export_period_s', 'Tab');
+  await expectFit('Arduino Uno (ATmega328P)');
+  assert.match(await fit(), /does NOT fit/);
+  await p.fill('#set-timing-export_period_s', '0.01');
+  await p.press('#set-timing-export_period_s', 'Tab');
+
+  // The servo: its units are the calibration's; Dynamixel servos are no RC servos for the sketch.
+  assert.equal(await p.getAttribute('#set-export-servo-joints-r_knee-zero', 'placeholder'), '1500');
+  await p.selectOption('#set-export-format', 'servo');
+  await p.selectOption('#set-export-servo-preset', 'dynamixel_ax');
+  assert.deepEqual((await exported()).servo.preset, 'dynamixel_ax');
+  assert.equal(await p.getAttribute('#set-export-servo-joints-r_knee-zero', 'placeholder'), '512');
+  assert.equal(await p.getAttribute('#set-export-servo-joints-r_knee-max', 'placeholder'), '1023');
+  assert.match(await p.textContent('#calibration tr.check[data-joint="r_knee"] td'), /within 0 … 1023$/);
+  const refusal = cliRefusal(['plan', await planFile(p, 'dynamixel.json'), '--bundle', path.join(tmp, 'no.zip')]);
+  assert.equal(await p.textContent('#export-msg'), refusal);
+  assert.match(refusal, /dynamixel_ax servos take positions over their serial bus/);
+  assert.equal(await p.isDisabled('#bundle'), true);
+  await p.selectOption('#set-export-board', 'generic_c');
+  assert.equal(await p.textContent('#export-msg'), '');
+  assert.equal(await p.isDisabled('#bundle'), false);
+  await ctx.close();
+  assertNoProblems();
+});
+
+test('the calibration table: an out-of-range zero shows the failing value in its row, fixing it clears it; CLS 0', async () => {
+  for (const width of [390, 1280]) {
+    const ctx = await shiftContext(width);
+    const p = await watchedPage(ctx);
+    await open(p);
+    await p.waitForSelector('#compare tbody tr[data-controller="exact"]:not([data-pending])');
+    const failing = () => p.$$eval('#calibration tr.check td.bad', (tds) => tds.map((td) => td.parentElement.dataset.joint));
+    await p.selectOption('#set-export-format', 'servo');
+    assert.deepEqual(await failing(), []);
+    // The right knee's zero 300 us up: its highest command passes the servo's 2500 us.
+    const zero = '#set-export-servo-joints-r_knee-zero';
+    assert.equal(await p.getAttribute(zero, 'placeholder'), '1500');
+    await p.fill(zero, '1800');
+    await p.press(zero, 'Tab');
+    assert.deepEqual(await failing(), ['r_knee']);
+    const text = await p.textContent('#calibration tr.check[data-joint="r_knee"] td');
+    const [, shown, at] = text.match(/^commands (\d+\.\d) at t = (\d+\.\d{3}) s, above max 2500$/);
+    // The value is the command of the knee's largest angle: 1800 us + 2000 us / pi per rad.
+    const { knee, t } = await p.evaluate(() => {
+      const walk = window.playground.app.walk;
+      const q = walk.series('r_knee_rad');
+      let k = 0;
+      for (let i = 1; i < q.length; i++) if (q[i] > q[k]) k = i;
+      return { knee: q[k], t: walk.series('t_s')[k] };
+    });
+    assert.ok(Math.abs(Number(shown) - (1800 + (2000 / Math.PI) * knee)) <= 0.05, `${shown} for ${knee} rad`);
+    assert.equal(at, t.toFixed(3));
+    assert.equal(await p.getAttribute('#calibration tr[data-joint="r_knee"]:not(.check)', 'class'), 'failing');
+    // The panel says why gait.h cannot be made, as the CLI does; nothing to download.
+    assert.equal(await p.textContent('#export-msg'), cliRefusal(['plan', await planFile(p, 'knee.json')]));
+    assert.match(await p.textContent('#export-msg'), /joint r_knee at t = /);
+    assert.equal(await p.isDisabled('#bundle'), true);
+    // Fixed: the row is clear, the bundle back.
+    await p.fill(zero, '');
+    await p.press(zero, 'Tab');
+    assert.deepEqual(await failing(), []);
+    assert.match(await p.textContent('#calibration tr.check[data-joint="r_knee"] td'), /^commands \d+\.\d … \d+\.\d, within 500 … 2500$/);
+    assert.equal(await p.textContent('#export-msg'), '');
+    assert.equal(await p.isDisabled('#bundle'), false);
+    assert.equal(JSON.parse(await planJson(p)).export.servo.joints?.r_knee, undefined);
+    // A sign that is not ±1 is refused by the plan: its cell marked, its row says it.
+    const sign = '#set-export-servo-joints-l_knee-sign';
+    await p.fill(sign, '2');
+    await p.waitForSelector('#error:not([hidden])');
+    assert.equal(await p.evaluate(() => window.playground.app.error.field), 'export.servo.joints.l_knee.sign');
+    assert.equal(await p.getAttribute(sign, 'class'), 'bad');
+    assert.deepEqual(await failing(), ['l_knee']);
+    assert.equal(await p.textContent('#calibration tr.check[data-joint="l_knee"] td'), 'sign: must be 1 or -1, got 2');
+    await p.fill(sign, '-1');
+    await p.press(sign, 'Tab');
+    await p.waitForSelector('#error[hidden]', { state: 'attached' });
+    assert.equal(JSON.parse(await planJson(p)).export.servo.joints.l_knee.sign, -1);
+    await p.waitForTimeout(600); // the comparison of the new plan arrives
+    assert.deepEqual(await p.evaluate(() => window.shifts), [], `${width} px: layout shifts`);
+    await ctx.close();
+  }
+  assertNoProblems();
+});
+
+test('the firmware bundle downloads byte for byte as the CLI\'s --bundle, for every board', async () => {
+  const ctx = await browser.newContext({ viewport: { width: 1280, height: 800 }, acceptDownloads: true });
+  const p = await watchedPage(ctx);
+  await open(p);
+  for (const board of ['arduino_uno', 'arduino_mega', 'generic_c', 'dspic30f6014']) {
+    await p.selectOption('#set-export-board', board);
+    if (board === 'arduino_mega') {
+      // The servo format with a trim: the calibration goes into the bundle's gait.h.
+      await p.selectOption('#set-export-format', 'servo');
+      await p.fill('#set-export-servo-joints-r_hip_roll-zero', '1520');
+      await p.press('#set-export-servo-joints-r_hip_roll-zero', 'Tab');
+    }
+    const [download] = await Promise.all([p.waitForEvent('download'), p.click('#bundle')]);
+    assert.equal(download.suggestedFilename(), `zmpwalk-${board}.zip`);
+    const saved = path.join(tmp, `page-${board}.zip`);
+    await download.saveAs(saved);
+    const fromCli = path.join(tmp, `cli-${board}.zip`);
+    cli(['plan', await planFile(p, `bundle-${board}.json`), '--bundle', fromCli]);
+    const [a, b] = await Promise.all([fs.readFile(saved), fs.readFile(fromCli)]);
+    assert.ok(a.length > 1000, `${board}: ${a.length} bytes`);
+    assert.ok(a.equals(b), `${board}: the page's ${a.length} bytes differ from the CLI's ${b.length}`);
+    assert.match(await p.textContent('#status'), new RegExp(`^Downloaded the firmware bundle for ${board} \\(${a.length} bytes\\)\\.$`));
+  }
+  await ctx.close();
   assertNoProblems();
 });

@@ -1,0 +1,146 @@
+// Step 4, "Into your robot": the board, the number format and the servo (the schema's export
+// group, which settings.js puts into this panel's form), the flash fit of the board, the
+// calibration table and the firmware bundle. The calibration table edits each joint's zero,
+// sign and limits of the `servo` format (export.servo.joints.NAME: plan fields, through the
+// settings' inputs, so undo, storage and the refused-field marks are theirs); below each joint
+// the core says what the walk commands it (PlannedWalk.calibration), the value that fails when
+// one does. The bundle is made by the core (PlannedWalk.firmware_bundle, the CLI's --bundle)
+// from the example files it names, fetched from examples/ beside the page (build-web.sh copies
+// them there).
+import { jointNames, jointWords } from './adapter.js';
+import { download } from './controls.js';
+import { fieldMessage } from './state.js';
+import { showStatus } from './panels.js';
+
+const $ = (id) => document.getElementById(id);
+
+/** The columns of the calibration table: the keys of a joint's servo override. */
+const COLUMNS = [
+  { key: 'zero', kind: 'number', doc: 'the command at angle 0: the servo centre plus the horn trim' },
+  { key: 'sign', kind: 'integer', doc: '+1, or -1 for a servo mounted the other way round' },
+  { key: 'min', kind: 'integer', doc: 'the smallest command the servo takes' },
+  { key: 'max', kind: 'integer', doc: 'the largest command the servo takes' },
+];
+/** A code as the check shows it: one decimal (it is the code before rounding). */
+const code = (v) => v.toFixed(1);
+
+export class ExportPanel {
+  constructor(app, settings) {
+    this.app = app;
+    this.texts = new Map(); // example path → its text, once fetched
+    const body = $('calibration').tBodies[0];
+    this.checks = new Map(); // joint → the cell under its row
+    jointNames().forEach((joint, j) => {
+      const row = body.insertRow();
+      row.dataset.joint = joint;
+      const th = document.createElement('th');
+      th.scope = 'row';
+      th.textContent = jointWords(joint);
+      row.append(th);
+      for (const c of COLUMNS) {
+        const path = `export.servo.joints.${joint}.${c.key}`;
+        const field = { path, kind: c.kind, optional: true, label: c.key, unit: '', applies: null };
+        const input = document.createElement('input');
+        input.type = 'text';
+        input.inputMode = 'decimal';
+        input.id = `set-${path.replaceAll('.', '-')}`;
+        input.dataset.path = path;
+        input.title = `${path}: ${c.doc}; empty: the servo's value`;
+        input.setAttribute('aria-label', `${jointWords(joint)} ${c.key}`);
+        settings.wire({ field, input, msg: null, typo: null, placeholder: () => this.calibration()?.[j][c.key] ?? null });
+        row.insertCell().append(input);
+      }
+      const check = body.insertRow();
+      check.className = 'check';
+      check.dataset.joint = joint;
+      const cell = check.insertCell();
+      cell.colSpan = 1 + COLUMNS.length;
+      this.checks.set(joint, cell);
+    });
+    $('bundle').addEventListener('click', () => this.downloadBundle());
+  }
+
+  /** The walk's calibration check, or null before the first walk. */
+  calibration() {
+    return this.app.walk?.calibration() ?? null;
+  }
+
+  show() {
+    const app = this.app;
+    const walk = app.walk;
+    if (!walk) return;
+    const s = walk.summary;
+    const fit = s.board_flash === null ? null : s.flash[s.board_flash];
+    const flash = $('flash-fit');
+    flash.textContent = fit
+      ? `Flash: ${fit.fits ? 'fits' : 'does NOT fit'} the ${fit.board}: the table takes ${fit.table_flash_bytes} of the ${fit.free_bytes} bytes free`
+      : `Flash: the table takes ${s.table_bytes} bytes; with generic C your board's flash decides`;
+    flash.title = flash.textContent;
+    flash.classList.toggle('bad', Boolean(fit && !fit.fits));
+
+    // Per joint: a refused value of its own (the plan's error names it), else what the walk
+    // commands, the end that fails marked with its value.
+    const error = app.error;
+    const calibration = walk.calibration();
+    jointNames().forEach((joint, j) => {
+      const c = calibration[j];
+      const cell = this.checks.get(joint);
+      const own = error?.field?.startsWith(`export.servo.joints.${joint}`);
+      let text;
+      if (own) {
+        // Which of the row's fields, when it is one of them (a min above the max names the joint).
+        const key = error.field.split('.').at(-1);
+        text = COLUMNS.some((c) => c.key === key) ? `${key}: ${fieldMessage(error)}` : fieldMessage(error);
+      } else {
+        const fails = [
+          c.lowest_fits ? '' : `${code(c.lowest)} at t = ${c.lowest_t_s.toFixed(3)} s, below min ${c.min}`,
+          c.highest_fits ? '' : `${code(c.highest)} at t = ${c.highest_t_s.toFixed(3)} s, above max ${c.max}`,
+        ].filter(Boolean);
+        text = fails.length ? `commands ${fails.join('; ')}` : `commands ${code(c.lowest)} … ${code(c.highest)}, within ${c.min} … ${c.max}`;
+      }
+      const bad = own || !(c.lowest_fits && c.highest_fits);
+      cell.textContent = text;
+      cell.title = text;
+      cell.classList.toggle('bad', bad);
+      cell.parentElement.previousElementSibling.classList.toggle('failing', bad);
+    });
+
+    const refused = walk.exportError();
+    const msg = $('export-msg');
+    msg.textContent = error
+      ? 'The edited plan is refused (see the status line): the bundle is the last valid walk\'s, off until it is fixed.'
+      : refused ? `${refused.message}` : '';
+    msg.classList.toggle('bad', Boolean(error || refused));
+    $('bundle').disabled = Boolean(error || refused);
+  }
+
+  /** Fetches the example files the bundle of the current walk takes (once each). */
+  async examples() {
+    for (;;) {
+      const paths = Array.from(this.app.walk.planned.firmware_examples());
+      const missing = paths.filter((p) => !this.texts.has(p));
+      if (missing.length === 0) return paths.map((p) => this.texts.get(p));
+      await Promise.all(missing.map(async (p) => {
+        const response = await fetch(p);
+        if (!response.ok) throw new Error(`${p}: ${response.status} ${response.statusText}`);
+        this.texts.set(p, await response.text());
+      }));
+      // The walk may have changed meanwhile (another board): look again.
+    }
+  }
+
+  async downloadBundle() {
+    const app = this.app;
+    let bytes;
+    try {
+      const texts = await this.examples();
+      bytes = app.walk.planned.firmware_bundle(texts.map((t) => `${t}\0`).join(''));
+    } catch (e) {
+      showStatus(`Firmware bundle: ${e.message}`, true);
+      return;
+    }
+    const board = JSON.parse(app.walk.planned.plan_json()).export.board;
+    download(`zmpwalk-${board}.zip`, bytes, 'application/zip');
+    showStatus(`Downloaded the firmware bundle for ${board} (${bytes.length} bytes).`);
+  }
+}
