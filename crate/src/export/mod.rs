@@ -5,9 +5,10 @@
 //! than of its walk ([`ROBOT_MODELS`]): the CLI's `plan --out` writes them too, and the page
 //! serves them from its physics module, so that the planner's module does not carry them
 //! (4 459 bytes gzipped). [`board`] says which boards' flash the table
-//! fits.
+//! fits; [`bundle`] zips `gait.h` with the example program of the plan's board.
 
 pub mod board;
+pub mod bundle;
 pub mod firmware;
 pub mod mjcf;
 pub mod urdf;
