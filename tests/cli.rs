@@ -5,8 +5,9 @@ use std::path::{Path, PathBuf};
 use std::process::{Command, Output};
 use zmpwalk::Plan;
 use zmpwalk::export::firmware::Firmware;
+use zmpwalk::export::{Exports, File, ROBOT_MODELS};
 use zmpwalk::plan::{ExportFormat, ServoPreset};
-use zmpwalk::table::JointTable;
+use zmpwalk::table::{COLUMNS, JointTable};
 
 fn zmpwalk(args: &[&str]) -> Output {
     Command::new(env!("CARGO_BIN_EXE_zmpwalk"))
@@ -58,18 +59,17 @@ fn example_walk_writes_table_result_and_summary() {
     ] {
         assert!(summary.contains(needle), "missing {needle:?} in\n{summary}");
     }
-    let joints = Plan::default().robot.joints();
-    for joint in joints.names() {
+    for joint in zmpwalk::kinematics::ALL_JOINT_NAMES {
         assert!(summary.contains(joint), "{joint}");
     }
     let csv = std::fs::read_to_string(out_dir.join("joints.csv")).unwrap();
     let mut lines = csv.lines();
     assert_eq!(
         lines.next().unwrap().split(',').collect::<Vec<_>>(),
-        zmpwalk::table::columns(joints)
+        COLUMNS
     );
     assert_eq!(lines.clone().count(), 751);
-    assert!(lines.all(|l| l.split(',').count() == zmpwalk::table::columns(joints).len()));
+    assert!(lines.all(|l| l.split(',').count() == COLUMNS.len()));
     let result: serde_json::Value =
         serde_json::from_str(&std::fs::read_to_string(out_dir.join("result.json")).unwrap())
             .unwrap();
@@ -440,6 +440,95 @@ fn readme_lists_the_settings_as_the_schema_prints_them() {
         .map(|g| g["fields"].as_array().unwrap().len())
         .sum();
     assert_eq!(fields, zmpwalk::plan::schema::FIELDS.len());
+}
+
+#[test]
+fn plan_out_writes_every_export_file_with_the_cores_bytes() {
+    let dir = scratch("every-file");
+    let out = dir.join("out");
+    let run = plan_example(&out, &[]);
+    assert!(run.status.success());
+    let stdout = stdout(&run);
+    let walk = zmpwalk::plan(&Plan::default()).unwrap();
+    let table = JointTable::new(&walk);
+    let exports = Exports::new(&walk, &table).unwrap();
+    for file in File::ALL {
+        let text = exports.file(file);
+        assert_eq!(
+            std::fs::read_to_string(out.join(file.name())).unwrap(),
+            text,
+            "{}",
+            file.name()
+        );
+        let line = format!("{} ({} bytes)", out.join(file.name()).display(), text.len());
+        assert!(stdout.contains(&line), "{line} in\n{stdout}");
+    }
+    for (name, model) in ROBOT_MODELS {
+        let text = model(&walk.plan);
+        assert_eq!(
+            std::fs::read_to_string(out.join(name)).unwrap(),
+            text,
+            "{name}"
+        );
+        let line = format!("{} ({} bytes)", out.join(name).display(), text.len());
+        assert!(stdout.contains(&line), "{line} in\n{stdout}");
+    }
+    std::fs::remove_dir_all(&dir).unwrap();
+}
+
+#[test]
+fn simulate_writes_the_cores_sim_files_and_prints_the_verdict() {
+    let dir = scratch("simulate");
+    let out = dir.join("out");
+    let run = zmpwalk(&["simulate", "--example", "--out", out.to_str().unwrap()]);
+    assert!(
+        run.status.success(),
+        "{}",
+        String::from_utf8_lossy(&run.stderr)
+    );
+    let text = stdout(&run);
+    assert!(text.contains("verdict           WALKS"), "{text}");
+    assert!(
+        text.contains("replayed          751 of 751 rows, 8000 steps"),
+        "{text}"
+    );
+    let plan = Plan::default();
+    let walk = zmpwalk::plan(&plan).unwrap();
+    let sim = zmpwalk::physics::simulate(&walk, &JointTable::new(&walk)).unwrap();
+    assert_eq!(
+        std::fs::read_to_string(out.join("sim.csv")).unwrap(),
+        zmpwalk::physics::sim_csv(&sim)
+    );
+    assert_eq!(
+        std::fs::read_to_string(out.join("sim.json")).unwrap(),
+        zmpwalk::physics::sim_json(&plan, &sim)
+    );
+    std::fs::remove_dir_all(&dir).unwrap();
+}
+
+#[test]
+fn simulate_prints_a_fall_with_its_time_and_threshold() {
+    let dir = scratch("simulate-fall");
+    let path = dir.join("lq_servo.json");
+    let mut plan = Plan::default();
+    plan.controller.kind = zmpwalk::plan::ControllerKind::LqServo;
+    std::fs::write(&path, plan.to_json()).unwrap();
+    let run = zmpwalk(&["simulate", path.to_str().unwrap()]);
+    assert!(
+        run.status.success(),
+        "{}",
+        String::from_utf8_lossy(&run.stderr)
+    );
+    let text = stdout(&run);
+    let line = text.lines().find(|l| l.starts_with("verdict")).unwrap();
+    assert!(
+        line.starts_with("verdict           FALLS: the pelvis"),
+        "{text}"
+    );
+    assert!(line.contains("sim.max_pelvis_"), "{line}");
+    // Nothing written without --out.
+    assert_eq!(std::fs::read_dir(&dir).unwrap().count(), 1);
+    std::fs::remove_dir_all(&dir).unwrap();
 }
 
 // ---- the firmware bundle ----------------------------------------------------------------
