@@ -1310,11 +1310,19 @@ test('the physics module is not fetched on the first load; Simulate runs it in a
   const t0 = await p.evaluate(() => {
     window.simProgress = [];
     const bar = document.getElementById('sim-progress');
-    new MutationObserver(() => bar.value > 0 && window.simProgress.push(bar.value)).observe(bar, { attributes: true });
+    window.simProgressAt = [];
+    new MutationObserver(() => {
+      if (bar.value > 0) {
+        window.simProgress.push(bar.value);
+        window.simProgressAt.push(performance.now());
+      }
+    }).observe(bar, { attributes: true });
     return performance.now();
   });
   const verdict = await simulated(p);
-  const t1 = await p.evaluate(() => performance.now());
+  // While the simulation runs: from the click to its last progress message. The result's own
+  // arrival and first drawing come after (docs/engineering.md says what that task costs).
+  const t1 = await p.evaluate(() => window.simProgressAt.at(-1));
   assert.ok(physics(requests).some((u) => u.endsWith('zmpwalk_physics_web_bg.wasm')), `fetched on Simulate: ${physics(requests)}`);
   // The CLI's verdict for the same plan: WALKS (README, "Does it walk under physics?").
   const cliVerdict = cliLine(cli(['simulate', await planFile(p, 'sim-plan.json')]), 'verdict');
