@@ -645,7 +645,7 @@ fn golden_default_walk_gait_h() {
         (h.len(), digest.as_str()),
         (
             69_350,
-            "8543a1ae61a3cb9be75d4daab51e07f7d9a11909941d956b32ba7bdc15e401a6"
+            "92d75d7b8ee453ae20384356541a3678566b93a97ea04512ae317fd418f0084c"
         )
     );
 }
