@@ -1,7 +1,8 @@
 #!/usr/bin/env bash
 # The one test command: formatting, lints, docs, native tests (with the firmware examples on
 # simulated microcontrollers, tests/mcu.rs: `scripts/setup.sh firmware` installs the tools), the
-# WebAssembly build, the binding's tests in headless Chromium and the page's end-to-end tests.
+# MuJoCo cross-check of the physics replay (tests/mujoco/crosscheck.py, `scripts/setup.sh mujoco`),
+# the WebAssembly build, the binding's tests in headless Chromium and the page's end-to-end tests.
 set -euo pipefail
 cd "$(dirname "$0")/.."
 
@@ -11,20 +12,25 @@ step() { printf '\n== %s\n' "$*"; }
 # that this one command is all a newcomer or CI runs.
 bash scripts/setup.sh
 
-step "cargo fmt --check"
-cargo fmt --check
+step "cargo fmt --check (the package and the page's physics module)"
+cargo fmt --all --check
 
 step "cargo clippy (native, all targets)"
 cargo clippy --locked --all-targets -- -D warnings
 
 step "cargo clippy (wasm32 library and its browser test)"
 cargo clippy --locked --target wasm32-unknown-unknown --lib --test web -- -D warnings
+cargo clippy --locked -p zmpwalk-physics-web --target wasm32-unknown-unknown --all-targets -- -D warnings
 
 step "cargo doc"
 RUSTDOCFLAGS="-D warnings" cargo doc --locked --no-deps
 
 step "cargo test (native)"
 cargo test --locked
+
+step "MuJoCo cross-check: the four plans in rapier (zmpwalk simulate) and in MuJoCo (robot.xml)"
+cargo build --locked --release --bin zmpwalk
+.venv-mujoco/bin/python tests/mujoco/crosscheck.py target/release/zmpwalk test-output/mujoco
 
 step "the page's WebAssembly (wasm-pack build, wasm-opt: web/pkg)"
 bash scripts/build-web.sh
@@ -35,6 +41,11 @@ step "wasm-pack test: the binding in headless Chromium"
 # planner's module as the page builds it (feature `web`, without the CLI's physics).
 wasm-pack test --headless --chrome --chromedriver "$(command -v chromedriver)" -- --locked \
     --no-default-features --features web
+
+step "wasm-pack test: the page's physics module in headless Chromium (the native sim.csv digest)"
+# (No `-- --locked` after a package path: wasm-pack hands it to the test runner, which refuses it.)
+WASM_BINDGEN_TEST_TIMEOUT=300 wasm-pack test --headless --chrome \
+    --chromedriver "$(command -v chromedriver)" crate/physics-web
 
 step "end-to-end: the playground in headless Chromium (playwright-core)"
 node --test tests/e2e/

@@ -6,6 +6,10 @@
 //! fields (issue 15: the hip yaw) leaves its files exactly as they were. A digest that changes
 //! means a 10-DOF output changed: find why before updating it (a change of the planner's
 //! numerics, a default, or a field that now shows in the plan JSON).
+//!
+//! Pinned before the hip yaw (b2da9bd); pinned again on main at d7c5fc1, whose plan JSON gained
+//! the `sim` section and `export.board` (every plan.json, result.json and gait.h changed with
+//! them, nothing else): with the hip yaw merged the 42 outputs equal main's there, byte for byte.
 
 #![cfg(not(target_arch = "wasm32"))]
 
@@ -79,8 +83,8 @@ fn ten_dof_outputs_are_unchanged() {
         (
             "default",
             "plan.json",
-            2_162,
-            "1cc7e94b752893a593fc00b8c7c72eb8c08ecdf8a09f49f932b0633b97bd5fcd",
+            2_442,
+            "8288f6456e1e22bbfd9f6407283856f9bf3332ef43c69965a0205f23e088dc5d",
         ),
         (
             "default",
@@ -91,14 +95,14 @@ fn ten_dof_outputs_are_unchanged() {
         (
             "default",
             "result.json",
-            462_872,
-            "a5fc5c8a989df8118bd1e291fbf49a894cb2a8bade49b45b6ecf7a38163e6176",
+            463_176,
+            "4f9b5e948281a135593ca07b6e3302779c46f98bf2b97e73579c9d92e2b43082",
         ),
         (
             "default",
             "gait.h",
             69_350,
-            "6b126d6181f658a3fcac5dce2e56b3dc685b805383dfbf403c3f908100ecc019",
+            "92d75d7b8ee453ae20384356541a3678566b93a97ea04512ae317fd418f0084c",
         ),
         (
             "default",
@@ -115,8 +119,8 @@ fn ten_dof_outputs_are_unchanged() {
         (
             "q12",
             "plan.json",
-            2_162,
-            "03c04b26720603c5b89debe8b69dbcf3df16610d0bb1ddd281bb2988ca407202",
+            2_442,
+            "f6818b256f27a8438cd2c82e7d2d2b344b104372c97a948c233d3815ab58576f",
         ),
         (
             "q12",
@@ -127,14 +131,14 @@ fn ten_dof_outputs_are_unchanged() {
         (
             "q12",
             "result.json",
-            462_872,
-            "794763d9e7c0b7b0029741bc9fad59f1de611ae512bfda2f0c5c0050663660e9",
+            463_176,
+            "5b7f5337909405140c9edd0a539be24403992629208c0679a23be9c1cdbe1f21",
         ),
         (
             "q12",
             "gait.h",
             69_399,
-            "93126cd0f6c9d52b2f00d9f1441e6dccf2cf64dc60856d11197f3b7e6c9dd68d",
+            "886d4003f6a5b76909a32886bff7683806d699fe3355ce5b785df6422421e34f",
         ),
         (
             "q12",
@@ -151,8 +155,8 @@ fn ten_dof_outputs_are_unchanged() {
         (
             "servo",
             "plan.json",
-            2_250,
-            "d7f2fc5fd086509417a3b1cfd2663c8f9eef2e114188da7a5949a5c3961a8196",
+            2_530,
+            "bf552c6a035d9efa002bc6fb4cfcbe5675580104f46a185932ea50a420487b08",
         ),
         (
             "servo",
@@ -163,14 +167,14 @@ fn ten_dof_outputs_are_unchanged() {
         (
             "servo",
             "result.json",
-            462_970,
-            "3dc3601e507344f0aa9963ad3e2c90cc153d7e6f833b853d626c4c0a4e4c5939",
+            463_274,
+            "146021b4794ca64854edd75d9be115cc80d385fa5366e74fe551a7d21d82ea3b",
         ),
         (
             "servo",
             "gait.h",
             71_474,
-            "01674d4c2c658e0cdbc237dd5f1fa56ee8bbaff67b9f8ee9dca4f1e0ddb57c8a",
+            "9fef23531112a8c4a9c1cbe53a697f6e256a87b54248d19a5c66ceeeb278efbb",
         ),
         (
             "servo",
@@ -187,8 +191,8 @@ fn ten_dof_outputs_are_unchanged() {
         (
             "lq_servo_corrected",
             "plan.json",
-            2_163,
-            "673ed7a56ddcb3800300a10c031e289f7328681b8e8233edd69ce6fe0f3fa3ad",
+            2_443,
+            "2bac6a7afac35a3cbfeee0d108ae07ee0df12fb9e61f6f9e9c938f037c7815d6",
         ),
         (
             "lq_servo_corrected",
@@ -199,14 +203,14 @@ fn ten_dof_outputs_are_unchanged() {
         (
             "lq_servo_corrected",
             "result.json",
-            446_052,
-            "d3402170c91ce0c2ba7fedf211491c8ddca8d9b44cc07afe4c39309593f53b4a",
+            446_356,
+            "fe303bc5c7a2bfb02741020615d42f828bc19979c0438f106ad56a71ed45dd11",
         ),
         (
             "lq_servo_corrected",
             "gait.h",
             69_354,
-            "db16ff46ff5ffe944efaa2b2dfa4b781ec6132274b06d81f42cead78839cbc0e",
+            "ebf1cf86372b595407ad2bda32e0cb1d8b5d48836c04719d70297ad7064d8782",
         ),
         (
             "lq_servo_corrected",
@@ -223,8 +227,8 @@ fn ten_dof_outputs_are_unchanged() {
         (
             "exact_sideways_own_timing",
             "plan.json",
-            1_808,
-            "ad6fd2946366de662ee751c9517b8f18cf00e001715713f7a9a9d16455e12563",
+            2_088,
+            "7fe7c78dc5ad02d58b0b58004df1fb71d3f18de78f3e8699be5b29c17f445e58",
         ),
         (
             "exact_sideways_own_timing",
@@ -235,14 +239,14 @@ fn ten_dof_outputs_are_unchanged() {
         (
             "exact_sideways_own_timing",
             "result.json",
-            267_811,
-            "d392a8b0258f9589656ca859ed368d1beebf425aa613d2826b1ef471adec0288",
+            268_115,
+            "8dbad8009f95cde4dfaefe775ee090407ed3ff79542f3bf88938042d9f75265c",
         ),
         (
             "exact_sideways_own_timing",
             "gait.h",
             45_611,
-            "b58c76a903f257ffe92ec14f6f4aa8bff6044ed27f837df2cf42aa3d4b7a1f3f",
+            "2a9ede815b79a48929cbfd6108c06e579a92612b29403534ee002090f3154361",
         ),
         (
             "exact_sideways_own_timing",
@@ -259,8 +263,8 @@ fn ten_dof_outputs_are_unchanged() {
         (
             "unstable_fast",
             "plan.json",
-            2_161,
-            "17377860e17b0ca6be31b7c938054d1c728287bfb0b192dc1850583b808ada2d",
+            2_441,
+            "f9e05d8766ccdea62b70a2d9feaebcc7fb2269a2682f9e18eabff975d0bcc0d7",
         ),
         (
             "unstable_fast",
@@ -271,14 +275,14 @@ fn ten_dof_outputs_are_unchanged() {
         (
             "unstable_fast",
             "result.json",
-            271_019,
-            "0f340a14517bd621dcbfcac0f8d6d6f3e278e0db83945d9edee53bbdcb5598c7",
+            271_323,
+            "3e30ad4f64aaa2496ddeb27e9f2ef295e99994ff3c4bdac6154e952e131d9e59",
         ),
         (
             "unstable_fast",
             "gait.h",
             41_190,
-            "0c5cb2168be528ed6ac82072836747a86d717db0d81edff34d2c62a721e8bcd3",
+            "c90d854beaebef85ef43c1eea31d23a9567637aea9d2f353b1b6cf4111c93c6d",
         ),
         (
             "unstable_fast",
@@ -295,8 +299,8 @@ fn ten_dof_outputs_are_unchanged() {
         (
             "ideal_servos",
             "plan.json",
-            2_146,
-            "06f798c3545ecea98163a8775c2f59d2be603438758f3ddaff7ccab5a859ff6b",
+            2_426,
+            "331de843bb9cce9efe0f9fe91e499f9c57d0c862e526e5dfee47312af2f828e0",
         ),
         (
             "ideal_servos",
@@ -307,14 +311,14 @@ fn ten_dof_outputs_are_unchanged() {
         (
             "ideal_servos",
             "result.json",
-            462_731,
-            "ed6ebe3b4cff2698c224bdef38aed4dedc3f352cf5fdd851c672a6bd543bd80b",
+            463_035,
+            "e51eb4eab0b2c9a8bf0a73957f75842e8a839ee90e54e8a54aa7bc2eb48f1765",
         ),
         (
             "ideal_servos",
             "gait.h",
             69_395,
-            "9982b7abb45e0c08b0915f596733da158198460c18620425e3a35e7db8919172",
+            "04b2e7236aa1f6dd9366edb7d530fc11c15cf47eceb03f8116ae6d800c8fe333",
         ),
         (
             "ideal_servos",

@@ -2,16 +2,17 @@
 // their yaw) with a heading arrow each, the ZMP reference, the model ZMP, the multi-mass ZMP, the
 // COM path, the robot's hips and heading at the current time, the support area of the current
 // phase and the verdict with its first failure (where the multi-mass ZMP fails, on the support
-// area it fails), and turns mouse gestures into edits of the plan (app.addFootprint /
-// moveFootprint / rotateFootprint / select / commit). A click never changes the plan: on a foot
-// it selects it, on the ground it deselects. Adding a footprint is a gesture of its own, a
-// double-click on the ground: it works with a mouse, a touchpad and a touch screen alike (no key
-// to hold), and a stray click cannot add a footprint the plan then refuses. With hip yaw joints
-// (robot.hip_yaw) each footprint has a rotate handle at its arrow's tip: dragging it turns the
-// footprint to face the pointer.
+// area it fails), with a physics replay of the plan (sim.js) the simulated pelvis path and the
+// soles where they really landed, and turns mouse gestures into edits of the plan
+// (app.addFootprint / moveFootprint / rotateFootprint / select / commit). A click never changes
+// the plan: on a foot it selects it, on the ground it deselects. Adding a footprint is a gesture
+// of its own, a double-click on the ground: it works with a mouse, a touchpad and a touch screen
+// alike (no key to hold), and a stray click cannot add a footprint the plan then refuses. With
+// hip yaw joints (robot.hip_yaw) each footprint has a rotate handle at its arrow's tip: dragging
+// it turns the footprint to face the pointer.
 // World frame: x forward to the right of the screen, y left upwards; view = centre + px per metre.
 import { soles } from './adapter.js';
-import { COLORS, axis, ticks, tickLabel, fitCanvas, legend } from './draw.js';
+import { COLORS, LEGEND_LINE, axis, ticks, tickLabel, fitCanvas, legend, legendLines } from './draw.js';
 
 const DRAG_THRESHOLD_PX = 4;
 /** A heading arrow's length, of the foot length; the rotate handle sits at its tip. */
@@ -193,6 +194,8 @@ export class Editor {
     this.drawFootprints(ctx);
     if (walk) this.drawSupport(ctx, walk, k);
     if (walk) this.drawPaths(ctx, walk, k);
+    const sim = this.app.sim.current;
+    if (sim) this.drawSim(ctx, sim, k);
     if (walk) this.drawRobot(ctx, walk, k);
     this.drawHeadings(ctx);
     this.drawLabels(ctx);
@@ -202,7 +205,7 @@ export class Editor {
       ctx.fillStyle = COLORS.bad;
       ctx.font = '600 12px system-ui, sans-serif';
       ctx.textAlign = 'right';
-      ctx.fillText('plan refused: paths show the last valid walk', w - 10, 32);
+      ctx.fillText('plan refused: paths show the last valid walk', w - 10, this.legendY + 20);
     }
   }
 
@@ -221,8 +224,7 @@ export class Editor {
       };
       const [under, u] = layer();
       const [over, o] = layer();
-      const step = this.drawGrid(u, w, h);
-      legend(o, 10, 12, [
+      const entries = [
         { color: COLORS.zmpRef, label: 'ZMP reference', dash: [5, 3] },
         { color: COLORS.zmp, label: 'model ZMP' },
         { color: COLORS.multibody, label: 'multi-mass ZMP' },
@@ -231,7 +233,12 @@ export class Editor {
         { color: COLORS.text, label: 'hips, heading now' },
         { color: COLORS.right, label: 'right foot' },
         { color: COLORS.left, label: 'left foot' },
-      ]);
+      ];
+      // The middle of the legend's last line (it takes two or three on a phone): what is drawn
+      // under it starts below.
+      this.legendY = 12 + (legendLines(o, w - 20, entries) - 1) * LEGEND_LINE;
+      const step = this.drawGrid(u, w, h);
+      legend(o, 10, 12, entries, w - 20);
       this.drawScaleBar(o, w, h, step);
       this.cachedLayers = { under, over };
       this.layerKey = key;
@@ -273,7 +280,7 @@ export class Editor {
     ctx.fillStyle = COLORS.text;
     ctx.textAlign = 'left';
     ctx.fillText('x [m] →', 6, h - 16);
-    ctx.fillText('↑ y [m]', 6, 30);
+    ctx.fillText('↑ y [m]', 6, this.legendY + 18);
     ctx.restore();
     return ax.step;
   }
@@ -453,6 +460,65 @@ export class Editor {
     ctx.restore();
   }
 
+  /** The physics replay: each sole where it touched down (outlined, at the robot's foot size)
+   * and the simulated pelvis path up to the replay's end, with the pelvis at row `k`. */
+  drawSim(ctx, sim, k) {
+    const { robot } = this.app.plan;
+    const landings = sim.landings();
+    const rects = soles(landings, robot.foot_length_m, robot.foot_width_m);
+    ctx.save();
+    ctx.lineWidth = 1.5;
+    ctx.setLineDash([3, 2]);
+    landings.forEach((l, i) => {
+      ctx.strokeStyle = l.side === 'l' ? COLORS.left : COLORS.right;
+      ctx.beginPath();
+      rects[i].forEach(([x, y], c) => {
+        const [sx, sy] = this.toScreen(x, y);
+        if (c === 0) ctx.moveTo(sx, sy);
+        else ctx.lineTo(sx, sy);
+      });
+      ctx.closePath();
+      ctx.stroke();
+    });
+    ctx.setLineDash([]);
+    const [xs, ys] = [sim.series('pelvis_x_m'), sim.series('pelvis_y_m')];
+    ctx.strokeStyle = COLORS.sim;
+    ctx.lineWidth = 2;
+    ctx.beginPath();
+    for (let i = 0; i < xs.length; i++) {
+      const [sx, sy] = this.toScreen(xs[i], ys[i]);
+      if (i === 0) ctx.moveTo(sx, sy);
+      else ctx.lineTo(sx, sy);
+    }
+    ctx.stroke();
+    const j = sim.sample(k);
+    const [px, py] = this.toScreen(xs[j], ys[j]);
+    ctx.beginPath();
+    ctx.arc(px, py, 5, 0, 2 * Math.PI);
+    ctx.fillStyle = COLORS.sim;
+    ctx.fill();
+    ctx.strokeStyle = '#fff';
+    ctx.stroke();
+    const fall = sim.fall;
+    if (fall) {
+      const [fx, fy] = this.toScreen(xs.at(-1), ys.at(-1));
+      ctx.strokeStyle = COLORS.fall;
+      ctx.lineWidth = 2.5;
+      ctx.beginPath();
+      ctx.moveTo(fx - 7, fy - 7);
+      ctx.lineTo(fx + 7, fy + 7);
+      ctx.moveTo(fx + 7, fy - 7);
+      ctx.lineTo(fx - 7, fy + 7);
+      ctx.stroke();
+    }
+    legend(ctx, 10, 44, [
+      { color: COLORS.sim, label: 'simulated pelvis' },
+      { color: COLORS.axis, label: 'soles as they landed', dash: [3, 2] },
+      ...(fall ? [{ color: COLORS.fall, label: `falls, t = ${fall.t_s.toFixed(3)} s` }] : []),
+    ]);
+    ctx.restore();
+  }
+
   /** The verdict (top right) and, for an unstable walk, its first failure: the support area it
    * fails on (dashed) and a marker at the multi-mass ZMP there, with its time. */
   drawVerdict(ctx, walk, w) {
@@ -461,7 +527,7 @@ export class Editor {
     if (!this.app.error) {
       const text = f ? `UNSTABLE: first failure at t = ${f.t_s.toFixed(3)} s` : 'STABLE';
       const b = this.textBox('verdict', text, f ? COLORS.bad : COLORS.good, dpr);
-      ctx.drawImage(b.canvas, w - 4 - b.w, 22, b.w, b.h);
+      ctx.drawImage(b.canvas, w - 4 - b.w, this.legendY + 10, b.w, b.h);
     }
     if (!f) return;
     ctx.save();

@@ -22,7 +22,7 @@
 
 use crate::error::{ExportError, Num, PlanError};
 use crate::kinematics::{Joints, PerJoint};
-use crate::plan::{Export, ExportFormat, Plan, ServoPreset};
+use crate::plan::{Export, ExportFormat, Plan, Servo, ServoMap, ServoPreset};
 use crate::table::{FIRST_JOINT, JointTable};
 use sha2::{Digest, Sha256};
 use std::fmt::Write;
@@ -75,12 +75,17 @@ impl Quantizer {
             ExportFormat::Radians { frac_bits } => {
                 PerJoint::splat(joints, signed(f64::from(1u32 << frac_bits)))
             }
-            ExportFormat::Servo => export.servo.maps(joints).map(|m| Quantizer {
-                zero: m.zero,
-                units_per_rad: f64::from(m.sign) * m.units_per_rad,
-                min: m.min.into(),
-                max: m.max.into(),
-            }),
+            ExportFormat::Servo => export.servo.maps(joints).map(Quantizer::of_servo),
+        }
+    }
+
+    /// The map of a joint's servo in the `servo` format.
+    pub fn of_servo(m: ServoMap) -> Quantizer {
+        Quantizer {
+            zero: m.zero,
+            units_per_rad: f64::from(m.sign) * m.units_per_rad,
+            min: m.min.into(),
+            max: m.max.into(),
         }
     }
 
@@ -91,7 +96,12 @@ impl Quantizer {
 
     /// The code of an angle, or `None` when it falls outside `[min, max]`.
     pub fn encode(&self, angle_rad: f64) -> Option<i64> {
-        let code = self.scaled(angle_rad).round();
+        self.encode_scaled(self.scaled(angle_rad))
+    }
+
+    /// A [`Quantizer::scaled`] code rounded, or `None` when it falls outside `[min, max]`.
+    fn encode_scaled(&self, scaled: f64) -> Option<i64> {
+        let code = scaled.round();
         (code >= self.min as f64 && code <= self.max as f64).then_some(code as i64)
     }
 
@@ -104,6 +114,65 @@ impl Quantizer {
     pub fn lsb_rad(&self) -> f64 {
         1.0 / self.units_per_rad.abs()
     }
+}
+
+/// The commands one joint's servo gets over a walk, against the servo's range: the calibration
+/// check the page shows per joint, whatever the number format (in the `servo` format a command
+/// outside `[min, max]` is the [`ExportError::Range`] that [`Firmware::encode`] refuses, at the
+/// first row that has one).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct ServoRange {
+    /// The lowest and the highest command before rounding, and when \[s\].
+    pub lowest: f64,
+    pub lowest_t_s: f64,
+    pub highest: f64,
+    pub highest_t_s: f64,
+    /// The servo's smallest and largest command.
+    pub min: i64,
+    pub max: i64,
+    /// The lowest command rounds to `min` or above, the highest to `max` or below.
+    pub lowest_fits: bool,
+    pub highest_fits: bool,
+}
+
+impl ServoRange {
+    /// Every command of the joint rounds into `[min, max]`.
+    pub fn fits(&self) -> bool {
+        self.lowest_fits && self.highest_fits
+    }
+}
+
+/// Per joint of the table's robot, in [`Joints::names`] order, the commands of `servo`'s maps
+/// over `table` (rounding keeps the order of commands, so the extremes decide whether all fit).
+pub fn servo_ranges(servo: &Servo, table: &JointTable) -> Vec<ServoRange> {
+    let quantizers = servo.maps(table.joints).map(Quantizer::of_servo);
+    (0..table.joints.count())
+        .map(|j| {
+            let q = &quantizers[j];
+            let mut r = ServoRange {
+                lowest: f64::INFINITY,
+                lowest_t_s: 0.0,
+                highest: f64::NEG_INFINITY,
+                highest_t_s: 0.0,
+                min: q.min,
+                max: q.max,
+                lowest_fits: false,
+                highest_fits: false,
+            };
+            for row in table.rows() {
+                let code = q.scaled(row[FIRST_JOINT + j]);
+                if code < r.lowest {
+                    (r.lowest, r.lowest_t_s) = (code, row[0]);
+                }
+                if code > r.highest {
+                    (r.highest, r.highest_t_s) = (code, row[0]);
+                }
+            }
+            r.lowest_fits = q.encode_scaled(r.lowest).is_some();
+            r.highest_fits = q.encode_scaled(r.highest).is_some();
+            r
+        })
+        .collect()
 }
 
 /// The joint table in integers, ready to be written as `gait.h` and `joints_fixed.csv`.

@@ -1,10 +1,17 @@
 //! Files written for a planned walk: `joints.csv`, `result.json` and `loads.csv` here, `gait.h`
 //! and `joints_fixed.csv` in [`firmware`]. The CLI writes them and the page offers them for
-//! download; both go through [`Exports`], so the bytes are the same. [`board`] says which boards'
-//! flash the table fits.
+//! download; both go through [`Exports`], so the bytes are the same. The robot models,
+//! `robot.xml` in [`mjcf`] and `robot.urdf` in [`urdf`], are files of the plan's robot rather
+//! than of its walk ([`ROBOT_MODELS`]): the CLI's `plan --out` writes them too, and the page
+//! serves them from its physics module, so that the planner's module does not carry them
+//! (4 459 bytes gzipped). [`board`] says which boards' flash the table
+//! fits; [`bundle`] zips `gait.h` with the example program of the plan's board.
 
 pub mod board;
+pub mod bundle;
 pub mod firmware;
+pub mod mjcf;
+pub mod urdf;
 
 use crate::com::Gains;
 use crate::error::PlanError;
@@ -56,6 +63,15 @@ impl File {
     }
 }
 
+/// A robot model's file name and its writer (for a validated plan).
+pub type RobotModel = (&'static str, fn(&Plan) -> String);
+
+/// The robot models of a plan: `robot.xml` and `robot.urdf`.
+pub const ROBOT_MODELS: [RobotModel; 2] = [
+    ("robot.xml", mjcf::robot_xml),
+    ("robot.urdf", urdf::robot_urdf),
+];
+
 /// Everything the files of a walk are made from. Encoding the firmware table is the one step
 /// that can fail (a value outside the format's range, a table over the flash budget), so it
 /// happens here, once, and making any [`File`] afterwards cannot fail.
@@ -106,6 +122,26 @@ pub(crate) fn push_number(out: &mut String, v: f64) {
         out.truncate(start);
         out.push_str("0.000000000");
     }
+}
+
+/// Whether joint `i` of `robot`'s joints moves a foot, the link that carries a sole box (the
+/// last joint of each leg, the ankle roll).
+fn moves_a_foot(robot: &crate::body::Robot, i: usize) -> bool {
+    let per_leg = robot.joints.len() / 2;
+    i % per_leg == per_leg - 1
+}
+
+/// Writes ` name="v₁ v₂ …"`, an XML attribute of numbers, each as [`push_number`] writes it (the
+/// robot models).
+fn push_attribute(out: &mut String, name: &str, values: &[f64]) {
+    write!(out, " {name}=\"").expect("writing to a String cannot fail");
+    for (i, &v) in values.iter().enumerate() {
+        if i > 0 {
+            out.push(' ');
+        }
+        push_number(out, v);
+    }
+    out.push('"');
 }
 
 /// `joints.csv`: a header row of the table's columns ([`crate::table::columns`]) and one row
