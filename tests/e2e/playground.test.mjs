@@ -1196,7 +1196,7 @@ test('the first-run path: four steps in order, each a section the bar goes to; t
     // The first settings of the page are the robot's: its geometry, then its masses.
     const first = await p.$$eval('[data-path]', (els) => els.slice(0, 11).map((el) => el.dataset.path));
     assert.deepEqual(first.slice(0, 2), ['robot.shank_m', 'robot.thigh_m']);
-    assert.ok(first.every((path) => /^robot\.(\w+_m|mass_kg\.\w+)$/.test(path)), first.join());
+    assert.ok(first.every((path) => /^robot\.(\w+_m|hip_yaw|mass_kg\.\w+)$/.test(path)), first.join());
     // The bar takes each step's title to just below it, and leaves the plan's link as it was.
     const url = p.url();
     for (const [, hash] of [...links].reverse()) {
