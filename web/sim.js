@@ -7,6 +7,7 @@
 // after an edit it is marked stale and the drawings leave it out. The drawings read it through
 // `app.sim.current` (figure.js, plots.js, editor.js); every number in it comes from Rust.
 import { jointWords } from './adapter.js';
+import { download } from './controls.js';
 
 const $ = (id) => document.getElementById(id);
 
@@ -209,14 +210,7 @@ export class Simulation {
     // The physics module's files: the replay's, and the robot models it was built from.
     const text = { 'sim.csv': r.sim_csv, 'sim.json': r.sim_json, 'robot.xml': r.robot_xml, 'robot.urdf': r.robot_urdf }[name];
     const type = name.endsWith('.csv') ? 'text/csv' : name.endsWith('.json') ? 'application/json' : 'application/xml';
-    const url = URL.createObjectURL(new Blob([text], { type }));
-    const a = document.createElement('a');
-    a.href = url;
-    a.download = name;
-    document.body.append(a);
-    a.click();
-    a.remove();
-    setTimeout(() => URL.revokeObjectURL(url), 1000);
+    download(name, text, type);
   }
 
   /** The verdict card (the ZMP verdict beside the physics one), the joints' loads and the
