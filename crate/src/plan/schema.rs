@@ -143,7 +143,8 @@ pub enum Group {
 
 impl Group {
     /// In the page's order, the order of its steps: the robot (geometry, masses, joint limits,
-    /// servos), the steps' timing, the controller and the verification, the export.
+    /// servos), the steps' timing, the controller, the verification and the physics replay, the
+    /// export.
     pub const ALL: [Group; 9] = [
         Group::Geometry,
         Group::Masses,
@@ -152,8 +153,8 @@ impl Group {
         Group::Timing,
         Group::Controller,
         Group::Verification,
-        Group::Export,
         Group::Simulation,
+        Group::Export,
     ];
 
     /// `(id, legend, note)`.
