@@ -143,7 +143,7 @@ pub enum Group {
 
 impl Group {
     /// In the page's order, the order of its steps: the robot (geometry, masses, joint limits,
-    /// servos), the steps' timing, the controller, the verification and the simulation, the
+    /// servos), the steps' timing, the controller, the verification and the physics replay, the
     /// export.
     pub const ALL: [Group; 9] = [
         Group::Geometry,
