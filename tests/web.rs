@@ -835,7 +835,7 @@ fn calibration_rows_are_the_core_servo_ranges() {
     for ((row, r), m) in rows
         .chunks_exact(10)
         .zip(&ranges)
-        .zip(plan.export.servo.maps())
+        .zip(&plan.export.servo.maps(plan.robot.joints()))
     {
         assert_eq!(
             row,

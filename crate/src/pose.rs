@@ -274,8 +274,9 @@ fn solve_poses_6dof(
     })
 }
 
-/// The angle between two rotations \[rad\]: `2·asin(‖a − b‖_F / (2√2))`, the rotation angle of
-/// `aᵀb` (its Frobenius distance is `2√2·sin(θ/2)`), exact for small angles.
+/// The angle between two rotations \[rad\], as `‖a − b‖_F / √2` = `2·sin(θ/2)` for the
+/// rotation angle θ of `aᵀb`: θ to within θ³/24 (1e-48 relative for the 1e-16 rad of these
+/// checks; an asin for the exact angle cost 336 bytes of the page's module).
 fn rotation_angle(a: &crate::kinematics::Rotation, b: &crate::kinematics::Rotation) -> f64 {
     let d2: f64 = a
         .iter()
@@ -283,5 +284,5 @@ fn rotation_angle(a: &crate::kinematics::Rotation, b: &crate::kinematics::Rotati
         .zip(b.iter().flatten())
         .map(|(x, y)| (x - y) * (x - y))
         .sum();
-    2.0 * libm::asin((d2.sqrt() / (2.0 * std::f64::consts::SQRT_2)).min(1.0))
+    (0.5 * d2).sqrt()
 }

@@ -476,8 +476,8 @@ struct ServoRow {
 impl ServoRow {
     fn worst_first(s: &ServoSummary, joints: Joints) -> Vec<ServoRow> {
         s.worst_first()
-            .into_iter()
-            .map(|j| ServoRow {
+            .iter()
+            .map(|&j| ServoRow {
                 joint: joints.names()[j],
                 peak_torque_nm: s.peak_torque_nm[j],
                 rms_torque_nm: s.rms_torque_nm[j],
