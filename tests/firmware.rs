@@ -13,7 +13,6 @@ use std::sync::atomic::{AtomicUsize, Ordering};
 use zmpwalk::error::{ExportError, InputError};
 use zmpwalk::export::firmware::{Firmware, Quantizer, servo_ranges};
 use zmpwalk::export::joints_csv;
-use zmpwalk::kinematics::ALL_JOINT_NAMES;
 use zmpwalk::plan::{ExportFormat, ServoOverride, ServoPreset};
 use zmpwalk::table::{FIRST_JOINT, JointTable};
 use zmpwalk::{Plan, PlanError};
@@ -60,13 +59,13 @@ fn encode(plan: &Plan) -> Result<Firmware, PlanError> {
 fn max_error_lsb(fw: &Firmware, table: &JointTable) -> f64 {
     let decoded = fw.decode();
     let mut worst: f64 = 0.0;
-    for (row, got) in table.rows().zip(decoded.chunks_exact(10)) {
+    for (row, got) in table.rows().zip(decoded.chunks_exact(fw.joints.count())) {
         for (j, q) in fw.quantizers.iter().enumerate() {
             let err = (got[j] - row[FIRST_JOINT + j]).abs();
             assert!(
                 err <= 0.5 * q.lsb_rad() + DECODE_EPS_RAD,
                 "{}: t = {} s: {} rad decodes to {} rad",
-                ALL_JOINT_NAMES[j],
+                fw.joints.names()[j],
                 row[0],
                 row[FIRST_JOINT + j],
                 got[j]
@@ -296,7 +295,7 @@ fn servo_ranges_are_the_extremes_of_the_commands_whatever_the_format() {
                 highest = (c, row[0]);
             }
         }
-        let name = ALL_JOINT_NAMES[j];
+        let name = plan.robot.joints().names()[j];
         assert_eq!((r.lowest, r.lowest_t_s), lowest, "{name}");
         assert_eq!((r.highest, r.highest_t_s), highest, "{name}");
         assert_eq!((r.min, r.max), (500, 2500), "{name}");
@@ -314,7 +313,7 @@ fn servo_ranges_are_the_extremes_of_the_commands_whatever_the_format() {
         ..ServoOverride::default()
     });
     let moved = servo_ranges(&servo.export.servo, &t);
-    let knee = ALL_JOINT_NAMES.iter().position(|&n| n == "r_knee").unwrap();
+    let knee = plan.robot.joints().index("r_knee").unwrap();
     assert!(moved[knee].lowest_fits && !moved[knee].highest_fits);
     assert!((moved[knee].highest - (ranges[knee].highest + 300.0)).abs() < 1e-9);
     assert_eq!(moved[knee].highest_t_s, ranges[knee].highest_t_s);
@@ -411,10 +410,10 @@ fn unknown_servo_preset() {
 
 #[test]
 fn unknown_servo_joint() {
-    let e = parse_err(r#"{"export": {"servo": {"joints": {"r_hip_yaw": {"zero": 1500}}}}}"#);
+    let e = parse_err(r#"{"export": {"servo": {"joints": {"r_hip_twist": {"zero": 1500}}}}}"#);
     let msg = e.to_string();
     assert!(
-        msg.contains("r_hip_yaw") && msg.contains("r_hip_roll"),
+        msg.contains("r_hip_twist") && msg.contains("r_hip_roll"),
         "{msg}"
     );
 }

@@ -7,7 +7,6 @@
 use zmpwalk::Plan;
 use zmpwalk::body::{PELVIS, Robot};
 use zmpwalk::export::{mjcf, urdf};
-use zmpwalk::kinematics::ALL_JOINT_NAMES;
 use zmpwalk::servo::Preset;
 
 /// Numbers are written with nine decimals: each read back within half a unit of the last.
@@ -17,9 +16,9 @@ fn close(a: &[f64], b: &[f64]) -> bool {
     a.len() == b.len() && a.iter().zip(b).all(|(x, y)| (x - y).abs() <= WRITTEN_TOL)
 }
 
-/// The default plan, and one with another servo, a hip mass (no empty hip link), other lengths
-/// and limits and one joint's own servo.
-fn plans() -> [Plan; 2] {
+/// The default plan, one with another servo, a hip mass (no empty hip link), other lengths
+/// and limits and one joint's own servo, and the default robot with hip yaws (12 joints).
+fn plans() -> [Plan; 3] {
     let mut other = Plan::default();
     let r = &mut other.robot;
     r.servo.preset = Preset::DynamixelAx12a;
@@ -33,7 +32,10 @@ fn plans() -> [Plan; 2] {
     r.foot_length_m = 0.1;
     r.joint_limits_rad.ankle_roll = [-0.4, 0.5];
     other.validate().unwrap();
-    [Plan::default(), other]
+    let mut yaw = Plan::default();
+    yaw.robot.hip_yaw = true;
+    yaw.validate().unwrap();
+    [Plan::default(), other, yaw]
 }
 
 #[test]
@@ -74,10 +76,13 @@ fn robot_urdf_reads_back_as_the_plans_robot() {
                 assert!(close(&c.origin.xyz.0, &[0.0, 0.0, -r.ankle_height_m / 2.0]));
             }
         }
-        assert!((total_kg - robot.mass_kg()).abs() <= 11.0 * WRITTEN_TOL);
+        assert!(
+            (total_kg - robot.mass_kg()).abs() <= (1 + robot.joints.len()) as f64 * WRITTEN_TOL
+        );
 
         let names: Vec<&str> = read.joints.iter().map(|j| j.name.as_str()).collect();
-        assert_eq!(names, ALL_JOINT_NAMES);
+        let joints = plan.robot.joints();
+        assert_eq!(names, joints.names());
         let limits = plan.robot.joint_limits_rad.as_array();
         for (i, (joint, body)) in read.joints.iter().zip(&robot.joints).enumerate() {
             assert!(matches!(joint.joint_type, urdf_rs::JointType::Revolute));
@@ -87,20 +92,34 @@ fn robot_urdf_reads_back_as_the_plans_robot() {
             assert_eq!(joint.origin.rpy.0, [0.0; 3]);
             assert!(close(&joint.axis.xyz.0, &body.axis));
             let l = &joint.limit;
-            assert!(close(&[l.lower, l.upper], &limits[i % 5]), "{}", joint.name);
+            assert!(
+                close(
+                    &[l.lower, l.upper],
+                    &limits[joints.absent() + i % joints.per_leg()]
+                ),
+                "{}",
+                joint.name
+            );
             let servo = body.position_servo();
             assert!(close(&[l.effort], &[servo.max_torque_nm.unwrap()]));
             assert!(close(&[l.velocity], &[servo.no_load_speed_rad_s.unwrap()]));
         }
-        // The plan's lengths along the right leg: hip at half the hip width, knee a thigh
-        // below, ankle a shank below.
+        // The plan's lengths along the right leg: the first hip joint at half the hip width,
+        // the knee a thigh below the hip, the ankle a shank below the knee.
         let r = &plan.robot;
+        let knee = joints.index("r_knee").unwrap();
         assert!(close(
             &read.joints[0].origin.xyz.0,
             &[0.0, -r.hip_width_m / 2.0, 0.0]
         ));
-        assert!(close(&read.joints[2].origin.xyz.0, &[0.0, 0.0, -r.thigh_m]));
-        assert!(close(&read.joints[3].origin.xyz.0, &[0.0, 0.0, -r.shank_m]));
+        assert!(close(
+            &read.joints[knee].origin.xyz.0,
+            &[0.0, 0.0, -r.thigh_m]
+        ));
+        assert!(close(
+            &read.joints[knee + 1].origin.xyz.0,
+            &[0.0, 0.0, -r.shank_m]
+        ));
     }
 }
 
@@ -155,7 +174,7 @@ fn robot_xml_is_well_formed_and_names_every_joint_and_actuator() {
             .iter()
             .map(|j| j.attribute("name").unwrap())
             .collect();
-        assert_eq!(names, ALL_JOINT_NAMES);
+        assert_eq!(names, plan.robot.joints().names());
         let mut mass_kg = numbers(
             pelvis
                 .children()
@@ -187,11 +206,11 @@ fn robot_xml_is_well_formed_and_names_every_joint_and_actuator() {
             ));
             mass_kg += numbers(inertial, "mass")[0];
         }
-        assert!((mass_kg - robot.mass_kg()).abs() <= 11.0 * WRITTEN_TOL);
+        assert!((mass_kg - robot.mass_kg()).abs() <= (1 + robot.joints.len()) as f64 * WRITTEN_TOL);
 
         // One position actuator per joint, named as it, with the servo's numbers.
         let actuators: Vec<_> = find("position").collect();
-        assert_eq!(actuators.len(), ALL_JOINT_NAMES.len());
+        assert_eq!(actuators.len(), plan.robot.joints().count());
         for (actuator, joint) in actuators.iter().zip(&robot.joints) {
             assert_eq!(actuator.attribute("name"), Some(joint.name));
             assert_eq!(actuator.attribute("joint"), Some(joint.name));
@@ -247,7 +266,7 @@ fn robot_xml_leaves_a_servo_without_a_torque_limit_unlimited() {
         .descendants()
         .filter(|n| n.has_tag_name("position"))
         .collect();
-    assert_eq!(actuators.len(), ALL_JOINT_NAMES.len());
+    assert_eq!(actuators.len(), plan.robot.joints().count());
     for a in actuators {
         assert_eq!(a.attribute("forcelimited"), Some("false"));
         assert_eq!(a.attribute("forcerange"), None);

@@ -5,7 +5,6 @@ use zmpwalk::error::InputError;
 use zmpwalk::export::loads_csv;
 use zmpwalk::footsteps::{Direction, generate};
 use zmpwalk::frontier::{self, Bracket, Outcome, Trial};
-use zmpwalk::kinematics::ALL_JOINT_NAMES;
 use zmpwalk::plan::ControllerKind;
 use zmpwalk::servo::{Overrides, Preset};
 use zmpwalk::verify::{Cause, Verdict};
@@ -53,7 +52,7 @@ fn a_heavy_robot_on_ax12a_fails_its_servos_but_not_its_zmp() {
     };
     assert_eq!(f.cause, Cause::TorqueLimit);
     let o = f.servo.unwrap();
-    let j = ALL_JOINT_NAMES.iter().position(|&n| n == o.joint).unwrap();
+    let j = p.robot.joints().index(o.joint).unwrap();
     assert_eq!(o.torque_nm, w.loads.torque_nm[f.sample][j]);
     assert_eq!(o.usable_torque_nm, Some(0.2 * 1.5));
     assert!(o.torque_nm.abs() > 0.3);
