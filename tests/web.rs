@@ -238,8 +238,17 @@ fn schema_lists_every_setting_with_its_default() {
                 serde_json::Value::String(s) => {
                     assert_eq!(js.as_string().as_ref(), Some(s), "{path}")
                 }
-                // An optional servo field: the preset gives its value.
-                serde_json::Value::Null => assert!(core.optional && js.is_null(), "{path}"),
+                // A field the plan's JSON writes only away from its default (robot.hip_yaw, its limits):
+                // the default plan's value.
+                serde_json::Value::Null => match core.value_in(&Plan::default()) {
+                    zmpwalk::plan::schema::Value::Bool(b) => {
+                        assert_eq!(js.as_bool(), Some(b), "{path}")
+                    }
+                    zmpwalk::plan::schema::Value::Number(x) => {
+                        assert_eq!(js.as_f64(), Some(x), "{path}")
+                    }
+                    other => panic!("{path}: {other:?}"),
+                },
                 other => panic!("{path}: {other}"),
             }
             count += 1;
