@@ -28,7 +28,7 @@ RUSTDOCFLAGS="-D warnings" cargo doc --locked --no-deps
 step "cargo test (native)"
 cargo test --locked
 
-step "MuJoCo cross-check: the four plans in rapier (zmpwalk simulate) and in MuJoCo (robot.xml)"
+step "MuJoCo cross-check: the five plans in rapier (zmpwalk simulate) and in MuJoCo (robot.xml)"
 cargo build --locked --release --bin zmpwalk
 .venv-mujoco/bin/python tests/mujoco/crosscheck.py target/release/zmpwalk test-output/mujoco
 

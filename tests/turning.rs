@@ -297,8 +297,7 @@ fn a_straight_walk_of_the_twelve_dof_robot_is_the_ten_dof_walk_with_yaws_at_zero
 
 #[test]
 fn the_quarter_turn_in_place_walks_in_the_physics_replay() {
-    let footprints = footsteps::turn_in_place(FRAC_PI_2, Turn::Left, 0.08, &robot()).unwrap();
-    let walk = zmpwalk::plan(&plan_on(footprints)).unwrap();
+    let walk = zmpwalk::plan(&quarter_turn()).unwrap();
     let table = JointTable::new(&walk);
     let sim = zmpwalk::physics::simulate(&walk, &table).unwrap();
     let last = sim.samples.last().unwrap();
@@ -319,4 +318,25 @@ fn the_quarter_turn_in_place_walks_in_the_physics_replay() {
     // yaw moment of the turn (measured 84.4° of 90°). The replay's verdict does not judge the
     // heading; 10° is asserted here.
     assert!((last.pelvis_rpy_rad[2] - planned).abs() < 10f64.to_radians());
+}
+
+/// The 90° left turn in place, as the generator makes it for the default robot with hip yaw.
+fn quarter_turn() -> Plan {
+    plan_on(footsteps::turn_in_place(FRAC_PI_2, Turn::Left, 0.08, &robot()).unwrap())
+}
+
+#[test]
+fn the_quarter_turn_example_plan_is_the_generators_turn() {
+    // examples/plans/quarter_turn.json: a plan a 12-DOF builder can start from, and the MuJoCo
+    // cross-check's turning plan (tests/mujoco/crosscheck.py). Written by `Plan::to_json`.
+    let path = concat!(
+        env!("CARGO_MANIFEST_DIR"),
+        "/examples/plans/quarter_turn.json"
+    );
+    let written = std::fs::read_to_string(path).unwrap();
+    assert_eq!(
+        written,
+        quarter_turn().to_json(),
+        "{path} is not the generator's quarter turn (write it from Plan::to_json)"
+    );
 }

@@ -3,8 +3,9 @@ in MuJoCo, this field's reference simulator, against `zmpwalk simulate` (rapier3
 
     .venv-mujoco/bin/python tests/mujoco/crosscheck.py ZMPWALK_BINARY OUT_DIR
 
-For each of four plans built here (the default walk; the paper's `lq_servo` on it; a slow
-`lq_servo` gait; a robot too heavy for AX-12A servos) it runs `zmpwalk plan --out` and
+For each of five plans (built here: the default walk; the paper's `lq_servo` on it; a slow
+`lq_servo` gait; a robot too heavy for AX-12A servos; and examples/plans/quarter_turn.json, the
+12-DOF robot's 90° turn in place on its hip yaws) it runs `zmpwalk plan --out` and
 `zmpwalk simulate --out`, loads the plan's `robot.xml` with MuJoCo, checks the model against the
 plan (total mass, joint ranges, actuator gains and torque limits), replays `joints.csv` on the
 position actuators under the servo law of `zmpwalk simulate` (crate/src/physics/mod.rs), judges
@@ -27,11 +28,8 @@ from pathlib import Path
 import mujoco
 import numpy as np
 
-JOINTS = [
-    f"{side}_{j}"
-    for side in ("r", "l")
-    for j in ("hip_roll", "hip_pitch", "knee", "ankle_pitch", "ankle_roll")
-]
+LEG_JOINTS = ("hip_yaw", "hip_roll", "hip_pitch", "knee", "ankle_pitch", "ankle_roll")
+TURN_PLAN = Path(__file__).resolve().parents[2] / "examples" / "plans" / "quarter_turn.json"
 SIDES = ("right", "left")
 FEET = ("r_foot", "l_foot")
 SOLES = ("r_foot_sole", "l_foot_sole")
@@ -54,6 +52,13 @@ PRESETS = {
 EMPTY_LINK_MASS_FRACTION = 0.005
 
 
+def joints(plan):
+    """The robot's joint names in joints.csv's order: right leg then left, from the hip down (the
+    hip yaw first with `robot.hip_yaw`)."""
+    first = 0 if plan["robot"].get("hip_yaw", False) else 1
+    return [f"{side}_{j}" for side in ("r", "l") for j in LEG_JOINTS[first:]]
+
+
 def run(args):
     done = subprocess.run(args, capture_output=True, text=True)
     if done.returncode != 0:
@@ -62,7 +67,7 @@ def run(args):
 
 
 def plans(binary):
-    """The four plans of the cross-check, by name."""
+    """The five plans of the cross-check, by name."""
     default = json.loads(run([binary, "plan", "--example"]))
 
     def changed(edit):
@@ -88,6 +93,7 @@ def plans(binary):
         "lq_servo": changed(lq_servo),
         "slow_lq_servo": changed(slow_lq_servo),
         "heavy_ax12a": changed(heavy),
+        "quarter_turn": json.loads(TURN_PLAN.read_text()),
     }
 
 
@@ -103,15 +109,24 @@ def read_table(path, numeric=True):
     return {name: [r[i] for r in body] for i, name in enumerate(header)}, len(body)
 
 
-def check_model(model, plan):
+def schema_defaults(binary):
+    """The default of every plan setting by its dotted path (`zmpwalk schema --json`): a plan
+    leaves some out at their defaults (the hip yaws' limits)."""
+    groups = json.loads(run([binary, "schema", "--json"]))
+    return {f["path"]: f["default"] for g in groups for f in g["fields"]}
+
+
+def check_model(model, plan, defaults):
     """The loaded model against the plan: total mass, joint ranges and armatures, actuator kp, kv
     and torque limits. Returns the number of values compared."""
     robot = plan["robot"]
     m = robot["mass_kg"]
     total = m["pelvis"] + 2 * (m["hip"] + m["knee"] + m["ankle"])
-    # Per leg the ankle and foot links carry none of the point masses, and a zero mass leaves
-    # its link empty too.
-    empty_links = 4 + (m["pelvis"] == 0) + 2 * sum(m[k] == 0 for k in ("hip", "knee", "ankle"))
+    # Per leg the ankle and foot links (and with hip yaw the bracket between the hip's yaw and
+    # roll) carry none of the point masses, and a zero mass leaves its link empty too.
+    brackets = 2 * robot.get("hip_yaw", False)
+    empty_links = (4 + brackets + (m["pelvis"] == 0)
+                   + 2 * sum(m[k] == 0 for k in ("hip", "knee", "ankle")))
     expected_mass = total * (1 + EMPTY_LINK_MASS_FRACTION * empty_links)
     got_mass = float(np.sum(model.body_mass))
     assert abs(got_mass - expected_mass) <= 20 * WRITTEN_TOL, (got_mass, expected_mass)
@@ -119,9 +134,10 @@ def check_model(model, plan):
     stall, speed, saturation_deg, armature = PRESETS[robot["servo"]["preset"]]
     kp, kv = stall / math.radians(saturation_deg), stall / speed
     checked = 1
-    for name in JOINTS:
+    for name in joints(plan):
         joint = model.joint(name)
-        limits = robot["joint_limits_rad"][name[2:]]
+        path = f"robot.joint_limits_rad.{name[2:]}"
+        limits = robot["joint_limits_rad"].get(name[2:], [defaults[f"{path}.{i}"] for i in (0, 1)])
         assert joint.type[0] == mujoco.mjtJoint.mjJNT_HINGE, name
         assert model.jnt_limited[joint.id] == 1, name
         assert np.allclose(joint.range, limits, rtol=0, atol=WRITTEN_TOL), (name, joint.range)
@@ -149,14 +165,15 @@ class Replay:
         sim = plan["sim"]
         self.dt = sim["dt_s"]
         assert abs(model.opt.timestep - self.dt) <= WRITTEN_TOL
-        acts = [model.actuator(n) for n in JOINTS]
+        self.joints = joints(plan)
+        acts = [model.actuator(n) for n in self.joints]
         self.kp = np.array([a.gainprm[0] for a in acts])
         self.kv = np.array([-a.biasprm[2] for a in acts])
         self.stall = np.array([a.forcerange[1] for a in acts])
         # MJCF has no torque–speed line: ω₀ is the preset's.
-        self.speed = np.full(10, PRESETS[plan["robot"]["servo"]["preset"]][1])
-        self.qadr = np.array([model.joint(n).qposadr[0] for n in JOINTS])
-        self.vadr = np.array([model.joint(n).dofadr[0] for n in JOINTS])
+        self.speed = np.full(len(self.joints), PRESETS[plan["robot"]["servo"]["preset"]][1])
+        self.qadr = np.array([model.joint(n).qposadr[0] for n in self.joints])
+        self.vadr = np.array([model.joint(n).dofadr[0] for n in self.joints])
         self.act_ids = np.array([a.id for a in acts])
         self.feet = [model.body(f).id for f in FEET]
         self.soles = [model.geom(s).id for s in SOLES]
@@ -166,7 +183,7 @@ class Replay:
         self.pelvis = model.body("pelvis").id
 
     def angles(self, k):
-        return np.array([self.table[f"{n}_rad"][k] for n in JOINTS])
+        return np.array([self.table[f"{n}_rad"][k] for n in self.joints])
 
     def start(self):
         d = self.data
@@ -176,7 +193,7 @@ class Replay:
         d.qpos[self.qadr] = self.angles(0)
         d.qvel[:] = 0.0
         self.q_cmd = self.angles(0)
-        self.torque = np.zeros(10)
+        self.torque = np.zeros(len(self.joints))
         mujoco.mj_forward(self.model, d)
 
     def step(self, target):
@@ -227,8 +244,8 @@ def standing(table, n_rows, ankle_height_m):
 
 def mujoco_run(model, plan, table, n_rows):
     """Replays the table in MuJoCo and judges it as zmpwalk simulate does: the verdict, the first
-    failure of its kind, the final and the planned final pelvis, and the pelvis at every row
-    replayed."""
+    failure of its kind, the final pelvis and its heading, the planned final pelvis, and the
+    pelvis at every row replayed."""
     sim = plan["sim"]
     replay = Replay(model, plan, table)
     replay.start()
@@ -277,18 +294,21 @@ def mujoco_run(model, plan, table, n_rows):
         if fell:
             break
     final, _ = replay.pelvis_state()
+    rotation = replay.data.xmat[replay.pelvis].reshape(3, 3)
+    final_yaw = math.atan2(rotation[1, 0], rotation[0, 0])
     planned = np.array([table[f"pelvis_{a}_m"][last] for a in "xyz"])
     if "falls" not in failures:
         error = math.hypot(*(final[:2] - planned[:2]))
         check(table["t_s"][last], "final_error", "slips", error, sim["max_final_error_m"])
     verdict = next((v for v in ("falls", "rocks", "slips") if v in failures), "walks")
-    return verdict, failures.get(verdict), final, planned, np.array(path)
+    return verdict, failures.get(verdict), final, final_yaw, planned, np.array(path)
 
 
 def main():
     binary, out = sys.argv[1], Path(sys.argv[2])
     out.mkdir(parents=True, exist_ok=True)
     rows, problems = [], []
+    defaults = schema_defaults(binary)
     for name, plan in plans(binary).items():
         folder = out / name
         plan_path = out / f"{name}.json"
@@ -302,8 +322,8 @@ def main():
         used["sim"].update(rapier["settings"])
         table, n_rows = read_table(folder / "joints.csv")
         model = mujoco.MjModel.from_xml_path(str(folder / "robot.xml"))
-        checked = check_model(model, used)
-        verdict, failure, final, planned, path = mujoco_run(model, used, table, n_rows)
+        checked = check_model(model, used, defaults)
+        verdict, failure, final, final_yaw, planned, path = mujoco_run(model, used, table, n_rows)
         rapier_final = np.array(rapier["final_pelvis_m"])
         difference = float(np.linalg.norm(final - rapier_final))
         # The pelvis paths, row by row, up to the first simulator's fall.
@@ -311,8 +331,11 @@ def main():
         rapier_path = np.array([[float(v) for v in rapier_csv[f"pelvis_{a}_m"]] for a in "xyz"]).T
         common = min(len(path), len(rapier_path))
         path_difference = float(np.max(np.linalg.norm(path[:common] - rapier_path[:common], axis=1)))
+        # The headings at the end (the turn's; the planned one at the last row replayed).
+        planned_yaw = table["pelvis_yaw_rad"][n_rows - 1] if "pelvis_yaw_rad" in table else 0.0
+        headings = (float(rapier_csv["pelvis_yaw_rad"][-1]), final_yaw, planned_yaw)
         rows.append((name, rapier["verdict"], verdict, rapier_final, final, difference,
-                     path_difference, rapier.get("first_failure"), failure, checked))
+                     path_difference, headings, rapier.get("first_failure"), failure, checked))
         if (rapier["verdict"] == "walks") != (verdict == "walks"):
             problems.append(f"{name}: rapier {rapier['verdict']}, MuJoCo {verdict}")
         elif verdict == "walks" and difference > MAX_FINAL_DIFFERENCE_M:
@@ -320,14 +343,16 @@ def main():
                             f"(at most {MAX_FINAL_DIFFERENCE_M * 1e3:.0f} mm)")
 
     fmt = lambda p: "(" + ", ".join(f"{v:+.4f}" for v in p) + ")"
-    print(f"MuJoCo {mujoco.__version__}: the four cross-check plans in both simulators")
+    print(f"MuJoCo {mujoco.__version__}: the five cross-check plans in both simulators")
     print(f"{'plan':<14} {'rapier':<7} {'mujoco':<7} {'rapier final pelvis [m]':<28} "
-          f"{'mujoco final pelvis [m]':<28} {'|diff| mm':>9} {'path max mm':>11}")
-    for name, rv, mv, rf, mf, diff, path_diff, *_ in rows:
+          f"{'mujoco final pelvis [m]':<28} {'|diff| mm':>9} {'path max mm':>11} "
+          f"{'heading rapier/mujoco/plan':>27}")
+    for name, rv, mv, rf, mf, diff, path_diff, headings, *_ in rows:
+        heading = "/".join(f"{math.degrees(h):.1f}°" for h in headings)
         print(f"{name:<14} {rv:<7} {mv:<7} {fmt(rf):<28} {fmt(mf):<28} {diff * 1e3:>9.1f} "
-              f"{path_diff * 1e3:>11.1f}")
+              f"{path_diff * 1e3:>11.1f} {heading:>27}")
     print("(path max: the largest pelvis distance at the same row, up to the first fall)")
-    for name, _, _, _, _, _, _, rfail, mfail, checked in rows:
+    for name, _, _, _, _, _, _, _, rfail, mfail, checked in rows:
         rtext = "-" if rfail is None else f"{rfail['cause']} at t = {rfail['t_s']:.2f} s"
         mtext = "-" if mfail is None else f"{mfail[1]} at t = {mfail[0]:.2f} s ({mfail[2]:.4f} > {mfail[3]})"
         print(f"  {name}: first failure rapier {rtext}; MuJoCo {mtext}; model checks {checked}")
