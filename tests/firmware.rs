@@ -117,7 +117,7 @@ fn random_angles_round_trip_within_half_an_lsb_and_the_range_edges_hold() {
     let mut flipped = Plan::default();
     flipped.export.format = ExportFormat::Servo;
     flipped.export.servo.preset = ServoPreset::DynamixelAx;
-    flipped.export.servo.joints.l_knee = Some(ServoOverride {
+    *flipped.export.servo.joints.get_mut("l_knee").unwrap() = Some(ServoOverride {
         zero: Some(530.25),
         sign: Some(-1),
         ..ServoOverride::default()
@@ -240,7 +240,7 @@ fn servo_value_outside_its_min_max_is_an_error_never_clamped() {
     // The RC knee stands at 1500 + 636.6 · 1.11 ≈ 2206 µs at the start of the walk.
     let mut plan = Plan::default();
     plan.export.format = ExportFormat::Servo;
-    plan.export.servo.joints.r_knee = Some(ServoOverride {
+    *plan.export.servo.joints.get_mut("r_knee").unwrap() = Some(ServoOverride {
         max: Some(2000),
         ..ServoOverride::default()
     });
@@ -262,7 +262,7 @@ fn servo_value_outside_its_min_max_is_an_error_never_clamped() {
         other => panic!("{other}"),
     }
     // Flipped, the same knee goes below the minimum.
-    plan.export.servo.joints.r_knee = Some(ServoOverride {
+    *plan.export.servo.joints.get_mut("r_knee").unwrap() = Some(ServoOverride {
         sign: Some(-1),
         min: Some(900),
         ..ServoOverride::default()
@@ -309,7 +309,7 @@ fn servo_ranges_are_the_extremes_of_the_commands_whatever_the_format() {
     assert!(encode(&servo).is_ok());
     // The knee's zero 300 us up: its highest command goes over 2500 us, the end the servo
     // format refuses; the other joints keep theirs.
-    servo.export.servo.joints.r_knee = Some(ServoOverride {
+    *servo.export.servo.joints.get_mut("r_knee").unwrap() = Some(ServoOverride {
         zero: Some(1800.0),
         ..ServoOverride::default()
     });
@@ -367,7 +367,7 @@ fn export_section_defaults_and_round_trips() {
     assert_eq!(p.export.servo.preset, ServoPreset::RcPwmUs);
     let mut q = Plan::default();
     q.export.format = ExportFormat::Servo;
-    q.export.servo.joints.r_ankle_roll = Some(ServoOverride {
+    *q.export.servo.joints.get_mut("r_ankle_roll").unwrap() = Some(ServoOverride {
         zero: Some(1480.0),
         sign: Some(-1),
         units_per_rad: Some(600.0),
@@ -459,7 +459,7 @@ fn servo_units_per_rad_must_be_positive() {
 #[test]
 fn servo_zero_must_be_finite() {
     let mut p = Plan::default();
-    p.export.servo.joints.l_ankle_roll = Some(ServoOverride {
+    *p.export.servo.joints.get_mut("l_ankle_roll").unwrap() = Some(ServoOverride {
         zero: Some(f64::NAN),
         ..ServoOverride::default()
     });
@@ -585,7 +585,7 @@ fn gait_h_compiles_with_the_c_compiler_and_decodes_to_joints_csv() {
     let mut servo = Plan::default();
     servo.export.format = ExportFormat::Servo;
     servo.export.servo.preset = ServoPreset::DynamixelX;
-    servo.export.servo.joints.l_hip_pitch = Some(ServoOverride {
+    *servo.export.servo.joints.get_mut("l_hip_pitch").unwrap() = Some(ServoOverride {
         zero: Some(2100.0),
         sign: Some(-1),
         ..ServoOverride::default()
@@ -609,7 +609,7 @@ fn gait_h_compiles_with_the_c_compiler_and_decodes_to_joints_csv() {
     .unwrap();
     turn.export.format = ExportFormat::Servo;
     turn.export.servo.preset = ServoPreset::KondoIcs;
-    turn.export.servo.joints.r_hip_yaw = Some(ServoOverride {
+    *turn.export.servo.joints.get_mut("r_hip_yaw").unwrap() = Some(ServoOverride {
         zero: Some(7400.0),
         sign: Some(-1),
         ..ServoOverride::default()

@@ -192,7 +192,7 @@ fn agree(text: &str) -> Result<(), TestCaseError> {
 fn seeds() -> Vec<String> {
     let mut full = Plan::default();
     full.export.servo.preset = ServoPreset::DynamixelX;
-    full.export.servo.joints.r_knee = Some(ServoOverride {
+    *full.export.servo.joints.get_mut("r_knee").unwrap() = Some(ServoOverride {
         zero: Some(2000.0),
         sign: Some(-1),
         units_per_rad: None,

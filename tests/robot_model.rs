@@ -23,7 +23,7 @@ fn plans() -> [Plan; 2] {
     let mut other = Plan::default();
     let r = &mut other.robot;
     r.servo.preset = Preset::DynamixelAx12a;
-    r.servo.joints.l_knee = Some(zmpwalk::servo::Overrides {
+    *r.servo.joints.get_mut("l_knee").unwrap() = Some(zmpwalk::servo::Overrides {
         stall_torque_nm: Some(2.5),
         no_load_speed_rad_s: Some(3.0),
         ..Default::default()

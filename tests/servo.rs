@@ -127,7 +127,7 @@ fn ideal_servos_keep_todays_verdict() {
 #[test]
 fn a_per_joint_override_moves_the_failure_to_that_joint() {
     let mut p = short_plan();
-    p.robot.servo.joints.l_ankle_roll = Some(Overrides {
+    *p.robot.servo.joints.get_mut("l_ankle_roll").unwrap() = Some(Overrides {
         stall_torque_nm: Some(0.05),
         ..Overrides::default()
     });

@@ -823,7 +823,7 @@ fn servo_walk(edit: impl FnOnce(&mut Plan)) -> (Plan, PlannedWalk) {
 #[wasm_bindgen_test]
 fn calibration_rows_are_the_core_servo_ranges() {
     let (plan, planned) = servo_walk(|p| {
-        p.export.servo.joints.r_knee = Some(zmpwalk::plan::ServoOverride {
+        *p.export.servo.joints.get_mut("r_knee").unwrap() = Some(zmpwalk::plan::ServoOverride {
             zero: Some(1800.0),
             ..Default::default()
         })

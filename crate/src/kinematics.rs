@@ -240,6 +240,104 @@ impl<T: serde::Serialize> serde::Serialize for PerJoint<T> {
     }
 }
 
+/// A value, or none, for each joint of [`ALL_JOINT_NAMES`] (in that order): the plan's per-joint
+/// changes (`robot.servo.joints`, `export.servo.joints`). In JSON an object keyed by joint name,
+/// read and written as serde's derive reads and writes a struct of twelve `Option` fields with
+/// `#[serde(default, deny_unknown_fields)]`: an unknown or repeated name refused with serde's
+/// messages, `null` as none, an absent joint none and not written. One generic impl for both
+/// lists rather than a derived struct of twelve fields for each: the two derived structs cost
+/// 3.2 KB of the page's gzipped module (docs/engineering.md, Module size).
+#[derive(Debug, Clone, Copy, PartialEq, Default)]
+pub struct ByJoint<T>(pub [Option<T>; MAX_JOINTS]);
+
+impl<T> ByJoint<T> {
+    /// The entries in [`ALL_JOINT_NAMES`] order.
+    pub fn as_array(&self) -> [Option<&T>; MAX_JOINTS] {
+        self.0.each_ref().map(Option::as_ref)
+    }
+
+    /// The entry of joint `name`; `None` for a name not in [`ALL_JOINT_NAMES`].
+    pub fn get_mut(&mut self, name: &str) -> Option<&mut Option<T>> {
+        let i = ALL_JOINT_NAMES.iter().position(|n| *n == name)?;
+        Some(&mut self.0[i])
+    }
+}
+
+impl<T: serde::Serialize> serde::Serialize for ByJoint<T> {
+    fn serialize<S: serde::Serializer>(&self, s: S) -> Result<S::Ok, S::Error> {
+        use serde::ser::SerializeStruct;
+        let given = self.0.iter().filter(|v| v.is_some()).count();
+        let mut out = s.serialize_struct("ByJoint", given)?;
+        for (name, value) in ALL_JOINT_NAMES.iter().zip(&self.0) {
+            if let Some(value) = value {
+                out.serialize_field(name, value)?;
+            }
+        }
+        out.end()
+    }
+}
+
+impl<'de, T: serde::Deserialize<'de>> serde::Deserialize<'de> for ByJoint<T> {
+    fn deserialize<D: serde::Deserializer<'de>>(d: D) -> Result<Self, D::Error> {
+        use serde::de::{self, DeserializeSeed, MapAccess, SeqAccess, Visitor};
+        use std::marker::PhantomData;
+
+        /// A key: the index of its joint name.
+        struct Name;
+        impl<'de> DeserializeSeed<'de> for Name {
+            type Value = usize;
+            fn deserialize<D: serde::Deserializer<'de>>(self, d: D) -> Result<usize, D::Error> {
+                d.deserialize_identifier(self)
+            }
+        }
+        impl Visitor<'_> for Name {
+            type Value = usize;
+            fn expecting(&self, f: &mut std::fmt::Formatter) -> std::fmt::Result {
+                f.write_str("a joint name")
+            }
+            fn visit_str<E: de::Error>(self, name: &str) -> Result<usize, E> {
+                ALL_JOINT_NAMES
+                    .iter()
+                    .position(|n| *n == name)
+                    .ok_or_else(|| E::unknown_field(name, &ALL_JOINT_NAMES))
+            }
+        }
+
+        struct Entries<T>(PhantomData<T>);
+        impl<'de, T: serde::Deserialize<'de>> Visitor<'de> for Entries<T> {
+            type Value = ByJoint<T>;
+            fn expecting(&self, f: &mut std::fmt::Formatter) -> std::fmt::Result {
+                f.write_str("an object of joints by name")
+            }
+            fn visit_map<A: MapAccess<'de>>(self, mut map: A) -> Result<ByJoint<T>, A::Error> {
+                let mut out = ByJoint(std::array::from_fn(|_| None));
+                let mut seen = [false; MAX_JOINTS];
+                while let Some(i) = map.next_key_seed(Name)? {
+                    if seen[i] {
+                        return Err(de::Error::duplicate_field(ALL_JOINT_NAMES[i]));
+                    }
+                    seen[i] = true;
+                    out.0[i] = map.next_value()?;
+                }
+                Ok(out)
+            }
+            /// As serde's derive reads a struct from an array: the fields in order, the
+            /// missing last ones none.
+            fn visit_seq<A: SeqAccess<'de>>(self, mut seq: A) -> Result<ByJoint<T>, A::Error> {
+                let mut out = ByJoint(std::array::from_fn(|_| None));
+                for slot in &mut out.0 {
+                    match seq.next_element()? {
+                        Some(value) => *slot = value,
+                        None => break,
+                    }
+                }
+                Ok(out)
+            }
+        }
+        d.deserialize_struct("ByJoint", &ALL_JOINT_NAMES, Entries(PhantomData))
+    }
+}
+
 /// Link lengths of a leg.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct Leg {

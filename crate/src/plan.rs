@@ -6,7 +6,7 @@
 
 use crate::error::{FieldPath, InputError, PlanError, Segment};
 use crate::footsteps::{self, Direction, Footprint, Side, StepTiming};
-use crate::kinematics::{ALL_JOINT_NAMES, Joints, MAX_JOINTS, PerJoint};
+use crate::kinematics::{ALL_JOINT_NAMES, ByJoint, Joints, PerJoint};
 use crate::servo::Servos;
 use serde::de::{self, DeserializeSeed, Deserializer, MapAccess, SeqAccess, Visitor};
 use serde::{Deserialize, Serialize};
@@ -437,7 +437,7 @@ pub struct Servo {
     pub preset: ServoPreset,
     /// Per-joint changes to the preset: the zero offsets and sign flips a robot needs after
     /// assembly, or another servo on some joint.
-    pub joints: ServoJoints,
+    pub joints: ByJoint<ServoOverride>,
 }
 
 /// Common hobby servos, each a [`ServoMap`] (see [`ServoPreset::map`]).
@@ -541,57 +541,6 @@ impl ServoOverride {
             min: self.min.unwrap_or(base.min),
             max: self.max.unwrap_or(base.max),
         }
-    }
-}
-
-/// Per-joint servo overrides, by the names of [`crate::kinematics::ALL_JOINT_NAMES`] (a hip
-/// yaw's only on a robot that has one).
-#[derive(Debug, Clone, PartialEq, Default, Serialize, Deserialize)]
-#[serde(default, deny_unknown_fields)]
-pub struct ServoJoints {
-    #[serde(skip_serializing_if = "Option::is_none")]
-    pub r_hip_yaw: Option<ServoOverride>,
-    #[serde(skip_serializing_if = "Option::is_none")]
-    pub r_hip_roll: Option<ServoOverride>,
-    #[serde(skip_serializing_if = "Option::is_none")]
-    pub r_hip_pitch: Option<ServoOverride>,
-    #[serde(skip_serializing_if = "Option::is_none")]
-    pub r_knee: Option<ServoOverride>,
-    #[serde(skip_serializing_if = "Option::is_none")]
-    pub r_ankle_pitch: Option<ServoOverride>,
-    #[serde(skip_serializing_if = "Option::is_none")]
-    pub r_ankle_roll: Option<ServoOverride>,
-    #[serde(skip_serializing_if = "Option::is_none")]
-    pub l_hip_yaw: Option<ServoOverride>,
-    #[serde(skip_serializing_if = "Option::is_none")]
-    pub l_hip_roll: Option<ServoOverride>,
-    #[serde(skip_serializing_if = "Option::is_none")]
-    pub l_hip_pitch: Option<ServoOverride>,
-    #[serde(skip_serializing_if = "Option::is_none")]
-    pub l_knee: Option<ServoOverride>,
-    #[serde(skip_serializing_if = "Option::is_none")]
-    pub l_ankle_pitch: Option<ServoOverride>,
-    #[serde(skip_serializing_if = "Option::is_none")]
-    pub l_ankle_roll: Option<ServoOverride>,
-}
-
-impl ServoJoints {
-    /// Overrides in [`crate::kinematics::ALL_JOINT_NAMES`] order.
-    pub fn as_array(&self) -> [Option<&ServoOverride>; MAX_JOINTS] {
-        [
-            self.r_hip_yaw.as_ref(),
-            self.r_hip_roll.as_ref(),
-            self.r_hip_pitch.as_ref(),
-            self.r_knee.as_ref(),
-            self.r_ankle_pitch.as_ref(),
-            self.r_ankle_roll.as_ref(),
-            self.l_hip_yaw.as_ref(),
-            self.l_hip_roll.as_ref(),
-            self.l_hip_pitch.as_ref(),
-            self.l_knee.as_ref(),
-            self.l_ankle_pitch.as_ref(),
-            self.l_ankle_roll.as_ref(),
-        ]
     }
 }
 

@@ -46,7 +46,7 @@
 //! back EMF's damping of a motor driven at constant voltage).
 
 use crate::error::{FieldPath, InputError};
-use crate::kinematics::{ALL_JOINT_NAMES, Joints, MAX_JOINTS, PerJoint};
+use crate::kinematics::{ALL_JOINT_NAMES, ByJoint, Joints, MAX_JOINTS, PerJoint};
 use crate::plan::schema;
 use serde::{Deserialize, Serialize};
 
@@ -234,57 +234,6 @@ impl Overrides {
     }
 }
 
-/// Per-joint overrides, by the names of [`ALL_JOINT_NAMES`] (the form of
-/// `export.servo.joints`; a hip yaw's only on a robot that has one).
-#[derive(Debug, Clone, Copy, PartialEq, Default, Serialize, Deserialize)]
-#[serde(default, deny_unknown_fields)]
-pub struct JointOverrides {
-    #[serde(skip_serializing_if = "Option::is_none")]
-    pub r_hip_yaw: Option<Overrides>,
-    #[serde(skip_serializing_if = "Option::is_none")]
-    pub r_hip_roll: Option<Overrides>,
-    #[serde(skip_serializing_if = "Option::is_none")]
-    pub r_hip_pitch: Option<Overrides>,
-    #[serde(skip_serializing_if = "Option::is_none")]
-    pub r_knee: Option<Overrides>,
-    #[serde(skip_serializing_if = "Option::is_none")]
-    pub r_ankle_pitch: Option<Overrides>,
-    #[serde(skip_serializing_if = "Option::is_none")]
-    pub r_ankle_roll: Option<Overrides>,
-    #[serde(skip_serializing_if = "Option::is_none")]
-    pub l_hip_yaw: Option<Overrides>,
-    #[serde(skip_serializing_if = "Option::is_none")]
-    pub l_hip_roll: Option<Overrides>,
-    #[serde(skip_serializing_if = "Option::is_none")]
-    pub l_hip_pitch: Option<Overrides>,
-    #[serde(skip_serializing_if = "Option::is_none")]
-    pub l_knee: Option<Overrides>,
-    #[serde(skip_serializing_if = "Option::is_none")]
-    pub l_ankle_pitch: Option<Overrides>,
-    #[serde(skip_serializing_if = "Option::is_none")]
-    pub l_ankle_roll: Option<Overrides>,
-}
-
-impl JointOverrides {
-    /// Overrides in [`ALL_JOINT_NAMES`] order.
-    pub fn as_array(&self) -> [Option<Overrides>; MAX_JOINTS] {
-        [
-            self.r_hip_yaw,
-            self.r_hip_roll,
-            self.r_hip_pitch,
-            self.r_knee,
-            self.r_ankle_pitch,
-            self.r_ankle_roll,
-            self.l_hip_yaw,
-            self.l_hip_roll,
-            self.l_hip_pitch,
-            self.l_knee,
-            self.l_ankle_pitch,
-            self.l_ankle_roll,
-        ]
-    }
-}
-
 /// `robot.servo`: the servo of every joint.
 ///
 /// The six fields for all joints are [`Overrides`]' fields written out again: the plan puts them
@@ -306,7 +255,7 @@ pub struct Servos {
     pub damping_nm_s_per_rad: Option<f64>,
     #[serde(skip_serializing_if = "Option::is_none")]
     pub backlash_rad: Option<f64>,
-    pub joints: JointOverrides,
+    pub joints: ByJoint<Overrides>,
 }
 
 /// Largest stall torque \[N·m\], speed \[rad/s\], stiffness and damping a plan may give: far
@@ -356,7 +305,7 @@ impl Servos {
         };
         check(&FieldPath::new("robot.servo"), self.overrides())?;
         for (name, o) in ALL_JOINT_NAMES.iter().zip(self.joints.as_array()) {
-            if let Some(o) = o {
+            if let Some(&o) = o {
                 let field = FieldPath::new("robot.servo.joints").key(*name);
                 if joints.index(name).is_none() {
                     return Err(InputError::AbsentJoint { field, joint: name });
@@ -619,18 +568,15 @@ mod tests {
 
     #[test]
     fn overrides_apply_for_all_joints_then_per_joint() {
-        let servos = Servos {
+        let mut servos = Servos {
             preset: Preset::DynamixelAx12a,
             stall_torque_nm: Some(2.0),
-            joints: JointOverrides {
-                l_knee: Some(Overrides {
-                    no_load_speed_rad_s: Some(3.0),
-                    ..Overrides::default()
-                }),
-                ..JointOverrides::default()
-            },
             ..Servos::default()
         };
+        *servos.joints.get_mut("l_knee").unwrap() = Some(Overrides {
+            no_load_speed_rad_s: Some(3.0),
+            ..Overrides::default()
+        });
         let p = servos.params(TEN);
         assert_eq!(p[0].stall_torque_nm, 2.0);
         assert_eq!(
@@ -644,7 +590,7 @@ mod tests {
     #[test]
     fn validation_names_the_field() {
         let mut servos = Servos::default();
-        servos.joints.r_knee = Some(Overrides {
+        *servos.joints.get_mut("r_knee").unwrap() = Some(Overrides {
             stall_torque_nm: Some(0.0),
             ..Overrides::default()
         });
@@ -680,13 +626,8 @@ mod tests {
 
     #[test]
     fn a_hip_yaw_override_needs_the_hip_yaw() {
-        let servos = Servos {
-            joints: JointOverrides {
-                r_hip_yaw: Some(Overrides::default()),
-                ..JointOverrides::default()
-            },
-            ..Servos::default()
-        };
+        let mut servos = Servos::default();
+        *servos.joints.get_mut("r_hip_yaw").unwrap() = Some(Overrides::default());
         assert_eq!(
             servos.validate(TEN).unwrap_err().to_string(),
             "robot.servo.joints.r_hip_yaw: the robot has no joint r_hip_yaw (robot.hip_yaw is false)"
