@@ -246,7 +246,7 @@ impl<T: serde::Serialize> serde::Serialize for PerJoint<T> {
 /// `#[serde(default, deny_unknown_fields)]`: an unknown or repeated name refused with serde's
 /// messages, `null` as none, an absent joint none and not written. One generic impl for both
 /// lists rather than a derived struct of twelve fields for each: the two derived structs cost
-/// 3.2 KB of the page's gzipped module (docs/engineering.md, Module size).
+/// 2 030 bytes of the page's gzipped module (docs/engineering.md, Module size).
 #[derive(Debug, Clone, Copy, PartialEq, Default)]
 pub struct ByJoint<T>(pub [Option<T>; MAX_JOINTS]);
 
