@@ -5,6 +5,7 @@
 // (web/probes.js). Prints numbers; asserts nothing about time. Run by scripts/bench.sh after
 // scripts/build-web.sh.
 import fs from 'node:fs/promises';
+import os from 'node:os';
 import path from 'node:path';
 import zlib from 'node:zlib';
 import { WEB, launchChromium, serveWeb } from '../tests/e2e/harness.mjs';
@@ -26,7 +27,9 @@ const watch = (p) => {
 // The first drawn walk: the end of the first frame that paints the top view with a walk, from
 // the navigation's start, over fresh loads (a new browser context each: no cache, no compiled
 // code kept). Where the time went: main.js starts (its imports fetched and evaluated), the
-// .wasm has arrived, the module is instantiated, the top view is drawn (the frame's script).
+// .wasm has arrived, the module is instantiated, the settings forms are built, the first plan is
+// open (planned, its panels filled, the page laid out), the top view is drawn (the frame's
+// script).
 const loads = [];
 for (let i = 0; i < LOADS; i++) {
   const ctx = await browser.newContext({ viewport: { width: 1280, height: 800 } });
@@ -42,6 +45,8 @@ for (let i = 0; i < LOADS; i++) {
         script_ms: at('zmpwalk:script'),
         wasm_ms: wasm?.responseEnd,
         ready_ms: at('zmpwalk:ready'),
+        forms_ms: at('zmpwalk:forms'),
+        opened_ms: at('zmpwalk:opened'),
         top_ms: at('zmpwalk:top-view'),
       };
     }, FIRST_WALK),
@@ -144,11 +149,11 @@ console.log(`  from the event's timeStamp (adds the browser holding it until the
 console.log(`.wasm size: ${wasmBytes} bytes (${(wasmBytes / 1024).toFixed(1)} KiB)`);
 console.log(`download (gzip -9): zmpwalk_bg.wasm ${wasmGz} + zmpwalk.js ${glueGz} = ${wasmGz + glueGz} bytes`);
 console.log(`\nfirst drawn walk over ${LOADS} fresh loads (ms from navigation start):`);
-console.log('load   main.js starts   .wasm arrived   module ready   top view drawn   frame ended (first drawn walk)');
+console.log('load   main.js starts   .wasm arrived   module ready   forms built   plan opened   top view drawn   frame ended (first drawn walk)');
 const ms = (v) => (v === undefined ? '–' : v.toFixed(1));
 loads.forEach((l, i) =>
   console.log(
-    `${String(i + 1).padStart(4)} ${ms(l.script_ms).padStart(15)} ${ms(l.wasm_ms).padStart(15)} ${ms(l.ready_ms).padStart(14)} ${ms(l.top_ms).padStart(16)} ${ms(l.first_walk_ms).padStart(14)}`,
+    `${String(i + 1).padStart(4)} ${ms(l.script_ms).padStart(15)} ${ms(l.wasm_ms).padStart(15)} ${ms(l.ready_ms).padStart(14)} ${ms(l.forms_ms).padStart(13)} ${ms(l.opened_ms).padStart(13)} ${ms(l.top_ms).padStart(16)} ${ms(l.first_walk_ms).padStart(14)}`,
   ),
 );
 const firstWalk = [...loads.map((l) => l.first_walk_ms)].sort((a, b) => a - b)[Math.floor(LOADS / 2)];
@@ -161,6 +166,7 @@ goal('drag-to-repaint p95 (pointer handler → frame drawn)', pct(latency, 95).t
 goal('.wasm size', wasmBytes, 250000, 'bytes');
 goal('module + JS glue gzipped', wasmGz + glueGz, 170000, 'bytes');
 goal(`first drawn walk after navigation, median of ${LOADS} fresh loads`, firstWalk.toFixed(1), 300, 'ms');
+console.log(`load average at the end: ${os.loadavg().map((l) => l.toFixed(2)).join(' ')} (${os.cpus().length} cores)`);
 if (problems.length) {
   console.error(`page problems: ${problems.join('; ')}`);
   process.exitCode = 1;

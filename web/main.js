@@ -56,7 +56,9 @@ async function start() {
       app.sim.show();
     },
     loaded: () => editor.fit(app.walk.summary.bounds.ground_m),
-    committed: (json) => comparison.schedule(json),
+    // Not on the first view: the first comparison waits for the first walk to be drawn (its
+    // worker starting would take a core from the first frame).
+    committed: (json) => loop.firstWalk.then(() => comparison.schedule(json)),
     undoChanged: () => showUndo(app),
     draw: () => loop.request(),
     status: showStatus,
@@ -98,10 +100,15 @@ async function start() {
   wireGenerator(app, editor);
   wireImport(app);
   // The forms are the first step, at the top: built before the first plan opens, and the page
-  // shown once they are (style.css: nothing shown moves when they are built).
+  // shown once they are (style.css: nothing shown moves when they are built). Shown before the
+  // plan opens, in the same task (no frame between): the page's one layout before the first
+  // frame (the top view's fit) then includes it, where showing it after the fit made the first
+  // frame restyle the whole page.
   settings.build();
-  app.open(default_plan_json());
+  mark('forms');
   document.body.dataset.built = 'true';
+  app.open(default_plan_json());
+  mark('opened');
   showUndo(app);
   // A drawing is redrawn when its canvas changes size (not on every change of the page's height).
   const resized = new ResizeObserver(() => loop.request());

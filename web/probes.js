@@ -4,7 +4,8 @@
 // - The first drawn walk: the mark `zmpwalk:first-walk` at the end of the first frame that
 //   paints the top view with a walk (its style, layout and paint included); its startTime is
 //   measured from the navigation's start. `zmpwalk:top-view` marks when that frame's script
-//   has drawn the top view (main.js marks `zmpwalk:script` and `zmpwalk:ready` before).
+//   has drawn the top view (main.js marks `zmpwalk:script`, `zmpwalk:ready`, `zmpwalk:forms` and
+//   `zmpwalk:opened` before).
 // - Drag-to-repaint: from the oldest footprint-drag event not yet drawn to the end of the frame
 //   that draws it, measured from the handler's start (`latency_ms`) and from the event's
 //   timeStamp (`latency_from_event_ms`, which adds the time the browser held the event).
