@@ -19,8 +19,7 @@ use serde::{Deserialize, Serialize};
 use std::f64::consts::TAU;
 
 /// Which foot a footprint belongs to. Left is +y (REP-103: x forward, y left, z up).
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
-#[serde(rename_all = "lowercase")]
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
 pub enum Side {
     Left,
     Right,
@@ -45,6 +44,8 @@ impl Side {
         }
     }
 }
+
+crate::plan::by_name_serde!(Side);
 
 /// A foot centre on the ground and the sole's heading, optionally with its own step timing.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]

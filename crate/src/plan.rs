@@ -224,8 +224,7 @@ pub const MAX_SIM_DT_S: f64 = 0.001;
 pub const MAX_SIM_STEPS: usize = 10_000_000;
 
 /// How the physics replay plays the table's rows.
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Default, Serialize, Deserialize)]
-#[serde(rename_all = "snake_case")]
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
 pub enum SimCommand {
     /// Row k is commanded for `export_period_s` (zero-order hold, as the firmware's
     /// `gait_tick` plays it).
@@ -264,8 +263,7 @@ impl Default for Sim {
 }
 
 /// The three COM generators.
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
-#[serde(rename_all = "snake_case")]
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
 pub enum ControllerKind {
     /// Huy et al. 2013: continuous-time optimal tracking with integral action (no preview).
     LqServo,
@@ -309,10 +307,9 @@ pub struct Export {
     pub flash_budget_bytes: u64,
 }
 
-/// The boards a firmware bundle is made for; in JSON their [`BoardKind::name`]s (read as a
-/// string, as [`ExportFormat`] is: a smaller module than serde's derived enum).
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Default, Serialize, Deserialize)]
-#[serde(into = "&'static str", try_from = "String")]
+/// The boards a firmware bundle is made for; in JSON their [`BoardKind::name`]s
+/// (`by_name_serde`).
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
 pub enum BoardKind {
     /// Arduino Uno or Nano (ATmega328P): the sketch `examples/firmware/arduino/zmpwalk_servo`.
     #[default]
@@ -341,28 +338,6 @@ impl BoardKind {
             BoardKind::GenericC => "generic_c",
             BoardKind::Dspic30f6014 => "dspic30f6014",
         }
-    }
-}
-
-impl std::str::FromStr for BoardKind {
-    type Err = String;
-
-    fn from_str(s: &str) -> Result<Self, String> {
-        by_name(&BoardKind::ALL, BoardKind::name, s)
-    }
-}
-
-impl TryFrom<String> for BoardKind {
-    type Error = String;
-
-    fn try_from(s: String) -> Result<Self, String> {
-        s.parse()
-    }
-}
-
-impl From<BoardKind> for &'static str {
-    fn from(board: BoardKind) -> &'static str {
-        board.name()
     }
 }
 
@@ -441,8 +416,7 @@ pub struct Servo {
 }
 
 /// Common hobby servos, each a [`ServoMap`] (see [`ServoPreset::map`]).
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Default, Serialize, Deserialize)]
-#[serde(rename_all = "snake_case")]
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
 pub enum ServoPreset {
     /// RC servo pulse width \[µs\]: 1500 µs centre, 500–2500 µs over 180°.
     #[default]
@@ -489,14 +463,6 @@ impl ServoPreset {
             min,
             max,
         }
-    }
-}
-
-impl std::str::FromStr for ServoPreset {
-    type Err = String;
-
-    fn from_str(s: &str) -> Result<Self, String> {
-        by_name(&ServoPreset::ALL, ServoPreset::name, s)
     }
 }
 
@@ -833,6 +799,55 @@ pub(crate) fn by_name<T: Copy>(
             };
             Err(format!("unknown variant `{s}`, expected {expected}"))
         }
+    }
+}
+
+/// `FromStr` (by [`by_name`]), `Deserialize` and `Serialize` for enums of names (`ALL`, `name`):
+/// read from a JSON string, written as their name. The same JSON and the same messages ("unknown
+/// variant `x`, expected one of …", raised where the string is, so the path names it) as serde's
+/// derived enum, in a smaller module (serde's derived enums of `BoardKind`, `ControllerKind`,
+/// `SimCommand`, `ServoPreset`, `servo::Preset` and `footsteps::Side`, `BoardKind` read through
+/// a `String`, cost 1 871 bytes of the page's gzipped module; docs/engineering.md, Module size). A value of another type is "invalid
+/// type: …, expected a string".
+macro_rules! by_name_serde {
+    ($($t:ty),+) => {$(
+        impl std::str::FromStr for $t {
+            type Err = String;
+
+            fn from_str(s: &str) -> Result<Self, String> {
+                $crate::plan::by_name(&<$t>::ALL, <$t>::name, s)
+            }
+        }
+
+        impl<'de> serde::Deserialize<'de> for $t {
+            fn deserialize<D: serde::Deserializer<'de>>(d: D) -> Result<Self, D::Error> {
+                d.deserialize_str($crate::plan::Name(&<$t>::ALL, <$t>::name))
+            }
+        }
+
+        impl serde::Serialize for $t {
+            fn serialize<S: serde::Serializer>(&self, s: S) -> Result<S::Ok, S::Error> {
+                s.serialize_str(self.name())
+            }
+        }
+    )+};
+}
+pub(crate) use by_name_serde;
+
+by_name_serde!(BoardKind, ControllerKind, SimCommand, ServoPreset);
+
+/// The visitor of [`by_name_serde`]'s enums: one of `.0` by its `.1` name.
+pub(crate) struct Name<T: 'static>(pub &'static [T], pub fn(T) -> &'static str);
+
+impl<T: Copy> Visitor<'_> for Name<T> {
+    type Value = T;
+
+    fn expecting(&self, f: &mut fmt::Formatter) -> fmt::Result {
+        f.write_str("a string")
+    }
+
+    fn visit_str<E: de::Error>(self, s: &str) -> Result<T, E> {
+        by_name(self.0, self.1, s).map_err(E::custom)
     }
 }
 

@@ -47,7 +47,7 @@
 
 use crate::error::{FieldPath, InputError};
 use crate::kinematics::{ALL_JOINT_NAMES, ByJoint, Joints, MAX_JOINTS, PerJoint};
-use crate::plan::schema;
+use crate::plan::{by_name_serde, schema};
 use serde::{Deserialize, Serialize};
 
 /// kgf·cm in N·m (the unit of RC and Kondo servo datasheets).
@@ -87,8 +87,7 @@ impl Params {
 }
 
 /// Servo models from datasheets (see the module doc and the README for the sources).
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Default, Serialize, Deserialize)]
-#[serde(rename_all = "snake_case")]
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
 pub enum Preset {
     /// TowerPro MG996R, a standard-size metal-gear RC servo, at 6.0 V.
     Mg996r,
@@ -185,6 +184,8 @@ impl Preset {
         }
     }
 }
+
+by_name_serde!(Preset);
 
 /// Changes to the preset's numbers; an absent field keeps the preset's value.
 #[derive(Debug, Clone, Copy, PartialEq, Default, Serialize, Deserialize)]
