@@ -638,7 +638,18 @@ fn read_json(text: &str) -> Result<Plan, InputError> {
     let json_error = |path: FieldPath, e: serde_json::Error| {
         // A number left empty (the page sends an empty field as `null`) in a text that is
         // valid JSON (a syntax error elsewhere is the one to report) is said in words.
-        let valid = || serde_json::from_str::<serde::de::IgnoredAny>(text).is_ok();
+        // Read by `Trace`, the reader `path_at` has anyway (not a second one, serde's
+        // `IgnoredAny`: 873 bytes of the page's gzipped module).
+        let valid = || {
+            let mut de = serde_json::Deserializer::from_str(text);
+            let mut path = Vec::new();
+            let trace = Trace {
+                path: &mut path,
+                depth: 0,
+                segment: None,
+            };
+            trace.deserialize(&mut de).is_ok() && de.end().is_ok()
+        };
         if e.is_data() && e.to_string().starts_with("invalid type: null, expected") && valid() {
             return InputError::Empty { field: path };
         }
