@@ -345,9 +345,9 @@ impl BoardKind {
 /// that of `q15` (angle/π).
 pub const MAX_FRAC_BITS: u8 = 14;
 
-/// Number format of the firmware table; in JSON the strings `q15`, `q0` … `q14`, `servo`.
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
-#[serde(into = "String", try_from = "String")]
+/// Number format of the firmware table; in JSON the strings `q15`, `q0` … `q14`, `servo` (read
+/// by its `FromStr`, written by its `Display`).
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
 pub enum ExportFormat {
     /// `q15`: the angle divided by π as a signed Q15 fraction, 1 LSB = π/32768 rad ≈ 0.0055°.
     Q15,
@@ -391,17 +391,15 @@ impl std::str::FromStr for ExportFormat {
     }
 }
 
-impl TryFrom<String> for ExportFormat {
-    type Error = String;
-
-    fn try_from(s: String) -> Result<Self, String> {
-        s.parse()
+impl<'de> Deserialize<'de> for ExportFormat {
+    fn deserialize<D: Deserializer<'de>>(d: D) -> Result<Self, D::Error> {
+        d.deserialize_str(Parse(std::marker::PhantomData))
     }
 }
 
-impl From<ExportFormat> for String {
-    fn from(format: ExportFormat) -> String {
-        format.to_string()
+impl Serialize for ExportFormat {
+    fn serialize<S: serde::Serializer>(&self, s: S) -> Result<S::Ok, S::Error> {
+        s.serialize_str(&self.to_string())
     }
 }
 
@@ -832,7 +830,7 @@ macro_rules! by_name_serde {
 
         impl<'de> serde::Deserialize<'de> for $t {
             fn deserialize<D: serde::Deserializer<'de>>(d: D) -> Result<Self, D::Error> {
-                d.deserialize_str($crate::plan::Name(&<$t>::ALL, <$t>::name))
+                d.deserialize_str($crate::plan::Parse(std::marker::PhantomData))
             }
         }
 
@@ -847,10 +845,11 @@ pub(crate) use by_name_serde;
 
 by_name_serde!(BoardKind, ControllerKind, SimCommand, ServoPreset);
 
-/// The visitor of [`by_name_serde`]'s enums: one of `.0` by its `.1` name.
-pub(crate) struct Name<T: 'static>(pub &'static [T], pub fn(T) -> &'static str);
+/// The visitor of the plan's values written as a string ([`by_name_serde`]'s enums,
+/// [`ExportFormat`]): the string read by `T`'s `FromStr`, whose message is the error.
+pub(crate) struct Parse<T>(pub std::marker::PhantomData<T>);
 
-impl<T: Copy> Visitor<'_> for Name<T> {
+impl<T: std::str::FromStr<Err = String>> Visitor<'_> for Parse<T> {
     type Value = T;
 
     fn expecting(&self, f: &mut fmt::Formatter) -> fmt::Result {
@@ -858,7 +857,7 @@ impl<T: Copy> Visitor<'_> for Name<T> {
     }
 
     fn visit_str<E: de::Error>(self, s: &str) -> Result<T, E> {
-        by_name(self.0, self.1, s).map_err(E::custom)
+        s.parse().map_err(E::custom)
     }
 }
 
