@@ -6,7 +6,7 @@
 
 use crate::error::{FieldPath, InputError, PlanError, Segment};
 use crate::footsteps::{self, Direction, Footprint, Side, StepTiming};
-use crate::kinematics::{ALL_JOINT_NAMES, Joints, MAX_JOINTS, PerJoint};
+use crate::kinematics::{ALL_JOINT_NAMES, ByJoint, Joints, PerJoint};
 use crate::servo::Servos;
 use serde::de::{self, DeserializeSeed, Deserializer, MapAccess, SeqAccess, Visitor};
 use serde::{Deserialize, Serialize};
@@ -224,8 +224,7 @@ pub const MAX_SIM_DT_S: f64 = 0.001;
 pub const MAX_SIM_STEPS: usize = 10_000_000;
 
 /// How the physics replay plays the table's rows.
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Default, Serialize, Deserialize)]
-#[serde(rename_all = "snake_case")]
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
 pub enum SimCommand {
     /// Row k is commanded for `export_period_s` (zero-order hold, as the firmware's
     /// `gait_tick` plays it).
@@ -264,8 +263,7 @@ impl Default for Sim {
 }
 
 /// The three COM generators.
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
-#[serde(rename_all = "snake_case")]
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
 pub enum ControllerKind {
     /// Huy et al. 2013: continuous-time optimal tracking with integral action (no preview).
     LqServo,
@@ -309,10 +307,9 @@ pub struct Export {
     pub flash_budget_bytes: u64,
 }
 
-/// The boards a firmware bundle is made for; in JSON their [`BoardKind::name`]s (read as a
-/// string, as [`ExportFormat`] is: a smaller module than serde's derived enum).
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Default, Serialize, Deserialize)]
-#[serde(into = "&'static str", try_from = "String")]
+/// The boards a firmware bundle is made for; in JSON their [`BoardKind::name`]s
+/// (`by_name_serde`).
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
 pub enum BoardKind {
     /// Arduino Uno or Nano (ATmega328P): the sketch `examples/firmware/arduino/zmpwalk_servo`.
     #[default]
@@ -344,35 +341,13 @@ impl BoardKind {
     }
 }
 
-impl std::str::FromStr for BoardKind {
-    type Err = String;
-
-    fn from_str(s: &str) -> Result<Self, String> {
-        by_name(&BoardKind::ALL, BoardKind::name, s)
-    }
-}
-
-impl TryFrom<String> for BoardKind {
-    type Error = String;
-
-    fn try_from(s: String) -> Result<Self, String> {
-        s.parse()
-    }
-}
-
-impl From<BoardKind> for &'static str {
-    fn from(board: BoardKind) -> &'static str {
-        board.name()
-    }
-}
-
 /// Largest `N` of the `qN` format: Q0.15 radians would only span ±1 rad, and its name would be
 /// that of `q15` (angle/π).
 pub const MAX_FRAC_BITS: u8 = 14;
 
-/// Number format of the firmware table; in JSON the strings `q15`, `q0` … `q14`, `servo`.
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
-#[serde(into = "String", try_from = "String")]
+/// Number format of the firmware table; in JSON the strings `q15`, `q0` … `q14`, `servo` (read
+/// by its `FromStr`, written by its `Display`).
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
 pub enum ExportFormat {
     /// `q15`: the angle divided by π as a signed Q15 fraction, 1 LSB = π/32768 rad ≈ 0.0055°.
     Q15,
@@ -416,17 +391,15 @@ impl std::str::FromStr for ExportFormat {
     }
 }
 
-impl TryFrom<String> for ExportFormat {
-    type Error = String;
-
-    fn try_from(s: String) -> Result<Self, String> {
-        s.parse()
+impl<'de> Deserialize<'de> for ExportFormat {
+    fn deserialize<D: Deserializer<'de>>(d: D) -> Result<Self, D::Error> {
+        d.deserialize_str(Parse(std::marker::PhantomData))
     }
 }
 
-impl From<ExportFormat> for String {
-    fn from(format: ExportFormat) -> String {
-        format.to_string()
+impl Serialize for ExportFormat {
+    fn serialize<S: serde::Serializer>(&self, s: S) -> Result<S::Ok, S::Error> {
+        s.serialize_str(&self.to_string())
     }
 }
 
@@ -437,12 +410,11 @@ pub struct Servo {
     pub preset: ServoPreset,
     /// Per-joint changes to the preset: the zero offsets and sign flips a robot needs after
     /// assembly, or another servo on some joint.
-    pub joints: ServoJoints,
+    pub joints: ByJoint<ServoOverride>,
 }
 
 /// Common hobby servos, each a [`ServoMap`] (see [`ServoPreset::map`]).
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Default, Serialize, Deserialize)]
-#[serde(rename_all = "snake_case")]
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
 pub enum ServoPreset {
     /// RC servo pulse width \[µs\]: 1500 µs centre, 500–2500 µs over 180°.
     #[default]
@@ -492,14 +464,6 @@ impl ServoPreset {
     }
 }
 
-impl std::str::FromStr for ServoPreset {
-    type Err = String;
-
-    fn from_str(s: &str) -> Result<Self, String> {
-        by_name(&ServoPreset::ALL, ServoPreset::name, s)
-    }
-}
-
 /// How a servo turns a joint angle into its command:
 /// `value = zero + sign · units_per_rad · angle`, which must lie in `[min, max]`.
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -541,57 +505,6 @@ impl ServoOverride {
             min: self.min.unwrap_or(base.min),
             max: self.max.unwrap_or(base.max),
         }
-    }
-}
-
-/// Per-joint servo overrides, by the names of [`crate::kinematics::ALL_JOINT_NAMES`] (a hip
-/// yaw's only on a robot that has one).
-#[derive(Debug, Clone, PartialEq, Default, Serialize, Deserialize)]
-#[serde(default, deny_unknown_fields)]
-pub struct ServoJoints {
-    #[serde(skip_serializing_if = "Option::is_none")]
-    pub r_hip_yaw: Option<ServoOverride>,
-    #[serde(skip_serializing_if = "Option::is_none")]
-    pub r_hip_roll: Option<ServoOverride>,
-    #[serde(skip_serializing_if = "Option::is_none")]
-    pub r_hip_pitch: Option<ServoOverride>,
-    #[serde(skip_serializing_if = "Option::is_none")]
-    pub r_knee: Option<ServoOverride>,
-    #[serde(skip_serializing_if = "Option::is_none")]
-    pub r_ankle_pitch: Option<ServoOverride>,
-    #[serde(skip_serializing_if = "Option::is_none")]
-    pub r_ankle_roll: Option<ServoOverride>,
-    #[serde(skip_serializing_if = "Option::is_none")]
-    pub l_hip_yaw: Option<ServoOverride>,
-    #[serde(skip_serializing_if = "Option::is_none")]
-    pub l_hip_roll: Option<ServoOverride>,
-    #[serde(skip_serializing_if = "Option::is_none")]
-    pub l_hip_pitch: Option<ServoOverride>,
-    #[serde(skip_serializing_if = "Option::is_none")]
-    pub l_knee: Option<ServoOverride>,
-    #[serde(skip_serializing_if = "Option::is_none")]
-    pub l_ankle_pitch: Option<ServoOverride>,
-    #[serde(skip_serializing_if = "Option::is_none")]
-    pub l_ankle_roll: Option<ServoOverride>,
-}
-
-impl ServoJoints {
-    /// Overrides in [`crate::kinematics::ALL_JOINT_NAMES`] order.
-    pub fn as_array(&self) -> [Option<&ServoOverride>; MAX_JOINTS] {
-        [
-            self.r_hip_yaw.as_ref(),
-            self.r_hip_roll.as_ref(),
-            self.r_hip_pitch.as_ref(),
-            self.r_knee.as_ref(),
-            self.r_ankle_pitch.as_ref(),
-            self.r_ankle_roll.as_ref(),
-            self.l_hip_yaw.as_ref(),
-            self.l_hip_roll.as_ref(),
-            self.l_hip_pitch.as_ref(),
-            self.l_knee.as_ref(),
-            self.l_ankle_pitch.as_ref(),
-            self.l_ankle_roll.as_ref(),
-        ]
     }
 }
 
@@ -723,7 +636,18 @@ fn read_json(text: &str) -> Result<Plan, InputError> {
     let json_error = |path: FieldPath, e: serde_json::Error| {
         // A number left empty (the page sends an empty field as `null`) in a text that is
         // valid JSON (a syntax error elsewhere is the one to report) is said in words.
-        let valid = || serde_json::from_str::<serde::de::IgnoredAny>(text).is_ok();
+        // Read by `Trace`, the reader `path_at` has anyway (not a second one, serde's
+        // `IgnoredAny`: 873 bytes of the page's gzipped module).
+        let valid = || {
+            let mut de = serde_json::Deserializer::from_str(text);
+            let mut path = Vec::new();
+            let trace = Trace {
+                path: &mut path,
+                depth: 0,
+                segment: None,
+            };
+            trace.deserialize(&mut de).is_ok() && de.end().is_ok()
+        };
         if e.is_data() && e.to_string().starts_with("invalid type: null, expected") && valid() {
             return InputError::Empty { field: path };
         }
@@ -884,6 +808,56 @@ pub(crate) fn by_name<T: Copy>(
             };
             Err(format!("unknown variant `{s}`, expected {expected}"))
         }
+    }
+}
+
+/// `FromStr` (by [`by_name`]), `Deserialize` and `Serialize` for enums of names (`ALL`, `name`):
+/// read from a JSON string, written as their name. The same JSON and the same messages ("unknown
+/// variant `x`, expected one of …", raised where the string is, so the path names it) as serde's
+/// derived enum, in a smaller module (serde's derived enums of `BoardKind`, `ControllerKind`,
+/// `SimCommand`, `ServoPreset`, `servo::Preset` and `footsteps::Side`, `BoardKind` read through
+/// a `String`, cost 1 871 bytes of the page's gzipped module; docs/engineering.md, Module size). A value of another type is "invalid
+/// type: …, expected a string".
+macro_rules! by_name_serde {
+    ($($t:ty),+) => {$(
+        impl std::str::FromStr for $t {
+            type Err = String;
+
+            fn from_str(s: &str) -> Result<Self, String> {
+                $crate::plan::by_name(&<$t>::ALL, <$t>::name, s)
+            }
+        }
+
+        impl<'de> serde::Deserialize<'de> for $t {
+            fn deserialize<D: serde::Deserializer<'de>>(d: D) -> Result<Self, D::Error> {
+                d.deserialize_str($crate::plan::Parse(std::marker::PhantomData))
+            }
+        }
+
+        impl serde::Serialize for $t {
+            fn serialize<S: serde::Serializer>(&self, s: S) -> Result<S::Ok, S::Error> {
+                s.serialize_str(self.name())
+            }
+        }
+    )+};
+}
+pub(crate) use by_name_serde;
+
+by_name_serde!(BoardKind, ControllerKind, SimCommand, ServoPreset);
+
+/// The visitor of the plan's values written as a string ([`by_name_serde`]'s enums,
+/// [`ExportFormat`]): the string read by `T`'s `FromStr`, whose message is the error.
+pub(crate) struct Parse<T>(pub std::marker::PhantomData<T>);
+
+impl<T: std::str::FromStr<Err = String>> Visitor<'_> for Parse<T> {
+    type Value = T;
+
+    fn expecting(&self, f: &mut fmt::Formatter) -> fmt::Result {
+        f.write_str("a string")
+    }
+
+    fn visit_str<E: de::Error>(self, s: &str) -> Result<T, E> {
+        s.parse().map_err(E::custom)
     }
 }
 
