@@ -514,6 +514,39 @@ fn too_many_physics_steps() {
     }
 }
 
+#[cfg(feature = "physics")]
+#[test]
+fn a_rotor_inertia_below_the_replays_least_armature() {
+    use zmpwalk::body::MIN_ARMATURE_KG_M2;
+    // For all joints: the field for all joints, the first joint named.
+    let mut p = Plan::default();
+    p.robot.servo.rotor_inertia_kg_m2 = Some(0.0);
+    let e = sim_err(&p);
+    assert_eq!(
+        e,
+        PlanError::Input(InputError::SimArmature {
+            field: FieldPath::new("robot.servo.rotor_inertia_kg_m2"),
+            joint: "r_hip_roll",
+            value: 0.0,
+            limit: MIN_ARMATURE_KG_M2,
+        })
+    );
+    assert_eq!(e.field().unwrap(), "robot.servo.rotor_inertia_kg_m2");
+    assert!(e.to_string().contains("0.0005"), "{e}");
+    // One joint's override: that joint's field.
+    let mut p = Plan::default();
+    p.robot.servo.joints.l_knee = Some(zmpwalk::servo::Overrides {
+        rotor_inertia_kg_m2: Some(1e-4),
+        ..Default::default()
+    });
+    let e = sim_err(&p);
+    assert_eq!(
+        e.field().unwrap(),
+        "robot.servo.joints.l_knee.rotor_inertia_kg_m2"
+    );
+    assert!(e.to_string().contains("l_knee"), "{e}");
+}
+
 #[test]
 fn negative_floor_friction() {
     let mut p = Plan::default();

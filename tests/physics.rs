@@ -55,6 +55,30 @@ fn the_default_walk_walks() {
 }
 
 #[test]
+fn the_ideal_servos_walk_the_default_walk() {
+    // The ideal preset has no rotor inertia; its stand-in gets the default servo's as armature
+    // (crate/src/body.rs), where without it a sole flipped over at t = 0.
+    let mut p = Plan::default();
+    p.robot.servo.preset = Preset::Ideal;
+    let robot = zmpwalk::body::Robot::new(&p);
+    for j in &robot.joints {
+        assert_eq!(
+            j.position_servo().armature_kg_m2,
+            zmpwalk::body::IDEAL_ARMATURE_KG_M2
+        );
+    }
+    let (_, sim) = run(&p);
+    assert_eq!(sim.verdict, Verdict::Walks, "{:?}", sim.failures);
+    assert_eq!(sim.samples.len(), 751);
+    // No torque limit: no time at it.
+    assert!(
+        sim.joints
+            .iter()
+            .all(|j| j.limit_nm.is_none() && j.time_at_limit_s == 0.0)
+    );
+}
+
+#[test]
 fn the_papers_lq_servo_falls_on_the_default_walk() {
     let (walk, sim) = run(&lq_servo());
     assert_eq!(sim.verdict, Verdict::Falls);

@@ -39,7 +39,11 @@
 //! ([`Joint::position_servo`]): a spring–damper towards the commanded angle, its torque limited
 //! to the stall torque, and the rotor inertia as armature. The `ideal` preset's infinite numbers
 //! have no simulated counterpart; its stand-in is a loop ten times as stiff as the default
-//! servo's ([`IDEAL_STIFFNESS_NM_PER_RAD`], [`IDEAL_DAMPING_NM_S_PER_RAD`]) with no torque limit.
+//! servo's ([`IDEAL_STIFFNESS_NM_PER_RAD`], [`IDEAL_DAMPING_NM_S_PER_RAD`]) with no torque limit
+//! and the default servo's rotor inertia as armature ([`IDEAL_ARMATURE_KG_M2`]; the ideal
+//! servo's rotor inertia is zero, which the replay cannot step). A servo model's own rotor
+//! inertia below the least the replay steps ([`MIN_ARMATURE_KG_M2`]) is refused by
+//! [`crate::Plan::validate_sim`], not raised.
 
 use crate::plan::Plan;
 use crate::servo::Params;
@@ -58,6 +62,21 @@ pub const IDEAL_STIFFNESS_NM_PER_RAD: f64 = 200.0;
 /// The `ideal` servo's damping in a simulator \[N·m·s/rad\] (the default servo's 0.85, ×2.4,
 /// for the same damping ratio at ten times the stiffness, rounded).
 pub const IDEAL_DAMPING_NM_S_PER_RAD: f64 = 2.0;
+
+/// The least armature (rotor inertia at the output shaft) a joint of the physics replay may
+/// have \[kg·m²\]. rapier's multibody is f32 and solved with one iteration, and the foot and
+/// ankle links are light (7 g, 1.1·10⁻⁶ kg·m² about the ankle on the default robot): with an
+/// armature far below the robot's other inertias the solver no longer holds the light links.
+/// Measured on the default walk (docs/engineering.md, Physics replay), XM430-W350 and the ideal
+/// stand-in: armature 0 falls at t = 0 (a sole flips over), 10⁻⁴ and 2·10⁻⁴ slip, 5·10⁻⁴ walks
+/// (final pelvis 26 mm and 20 mm from the plan's), as do the presets' own rotor inertias
+/// (7.3·10⁻⁴ for KRS-2572HV and more).
+pub const MIN_ARMATURE_KG_M2: f64 = 5e-4;
+
+/// The `ideal` servo's armature in a simulator \[kg·m²\]: the default XM430-W350's rotor
+/// inertia (0.3 g·cm² × 353.5², rounded), as its stiffness is ten times that servo's. The ideal
+/// servo has no rotor inertia, which the replay cannot step ([`MIN_ARMATURE_KG_M2`]).
+pub const IDEAL_ARMATURE_KG_M2: f64 = 3.75e-3;
 
 /// Link names of one leg, in chain order: the link each of
 /// [`crate::kinematics::LEG_JOINT_NAMES`] moves (the first only with hip yaw).
@@ -128,21 +147,31 @@ pub struct PositionServo {
 
 impl Joint {
     /// The joint's servo as a position actuator: its own numbers where they are finite, the
-    /// `ideal` stand-in ([`IDEAL_STIFFNESS_NM_PER_RAD`]) where the stiffness is infinite.
+    /// `ideal` stand-in ([`IDEAL_STIFFNESS_NM_PER_RAD`], [`IDEAL_DAMPING_NM_S_PER_RAD`],
+    /// [`IDEAL_ARMATURE_KG_M2`]) where the stiffness is infinite.
     pub fn position_servo(&self) -> PositionServo {
         let s = &self.servo;
         let finite = |v: f64| v.is_finite().then_some(v);
-        let (stiffness_nm_per_rad, damping_nm_s_per_rad) = if s.stiffness_nm_per_rad.is_finite() {
-            (s.stiffness_nm_per_rad, s.damping_nm_s_per_rad)
-        } else {
-            (IDEAL_STIFFNESS_NM_PER_RAD, IDEAL_DAMPING_NM_S_PER_RAD)
-        };
+        let (stiffness_nm_per_rad, damping_nm_s_per_rad, armature_kg_m2) =
+            if s.stiffness_nm_per_rad.is_finite() {
+                (
+                    s.stiffness_nm_per_rad,
+                    s.damping_nm_s_per_rad,
+                    s.rotor_inertia_kg_m2,
+                )
+            } else {
+                (
+                    IDEAL_STIFFNESS_NM_PER_RAD,
+                    IDEAL_DAMPING_NM_S_PER_RAD,
+                    IDEAL_ARMATURE_KG_M2,
+                )
+            };
         PositionServo {
             stiffness_nm_per_rad,
             damping_nm_s_per_rad,
             max_torque_nm: finite(s.stall_torque_nm),
             no_load_speed_rad_s: finite(s.no_load_speed_rad_s),
-            armature_kg_m2: s.rotor_inertia_kg_m2,
+            armature_kg_m2,
         }
     }
 }
@@ -287,7 +316,7 @@ mod tests {
                 damping_nm_s_per_rad: IDEAL_DAMPING_NM_S_PER_RAD,
                 max_torque_nm: None,
                 no_load_speed_rad_s: None,
-                armature_kg_m2: 0.0,
+                armature_kg_m2: IDEAL_ARMATURE_KG_M2,
             }
         );
     }

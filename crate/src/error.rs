@@ -316,6 +316,15 @@ pub enum InputError {
     /// `export_period_s` is not an integer multiple of the physics step `sim.dt_s`.
     #[error("sim.dt_s: timing.export_period_s {} s is not an integer multiple of the physics step {} s", Num(*.export_period_s), Num(*.dt_s))]
     SimStep { export_period_s: f64, dt_s: f64 },
+    /// A servo's rotor inertia is below the least armature the physics replay steps
+    /// ([`crate::body::MIN_ARMATURE_KG_M2`]); `joint` is the first such joint.
+    #[error("{}: {} kg·m² on {joint} is below {} kg·m², the least armature the physics replay steps", Named(.field), Num(*.value), Num(*.limit))]
+    SimArmature {
+        field: FieldPath,
+        joint: &'static str,
+        value: f64,
+        limit: f64,
+    },
     /// The physics replay would need more steps than it allows.
     #[error("sim.dt_s: the replay needs {} physics steps (settle {} s + walk {} s at {} s), limit is {limit}", Num(*.steps), Num(*.settle_s), Num(*.duration_s), Num(*.dt_s))]
     TooManySimSteps {
@@ -569,6 +578,7 @@ impl InputError {
             | InputError::OutOfRange { field, .. }
             | InputError::EmptyRange { field, .. }
             | InputError::ServoSign { field, .. }
+            | InputError::SimArmature { field, .. }
             | InputError::AbsentJoint { field, .. } => Some(field.clone()),
             InputError::YawWithoutHipYaw { footprint, .. }
             | InputError::HipYawLimit { footprint, .. } => {

@@ -1121,6 +1121,7 @@ impl Plan {
     }
 
     /// What the physics replay needs beyond the `sim` fields' ranges (checked with the plan):
+    /// every servo model's rotor inertia at least [`crate::body::MIN_ARMATURE_KG_M2`],
     /// `timing.export_period_s` a whole number of physics steps, and at most [`MAX_SIM_STEPS`]
     /// of them. Checked when the replay runs ([`crate::physics::simulate`]), so that a plan
     /// that is never simulated is not refused for its table period. Call after
@@ -1133,6 +1134,33 @@ impl Plan {
                 export_period_s: period_s,
                 dt_s,
             });
+        }
+        // Each servo model's armature (the ideal stand-in has its own, crate::body).
+        let joints = self.robot.joints();
+        let servo = &self.robot.servo;
+        let overrides = servo.joints.as_array();
+        for (&joint, p) in joints.names().iter().zip(&servo.params(joints)) {
+            if p.stiffness_nm_per_rad.is_finite()
+                && p.rotor_inertia_kg_m2 < crate::body::MIN_ARMATURE_KG_M2
+            {
+                // The field that set it: the joint's own override, else the one for all joints.
+                let own = ALL_JOINT_NAMES
+                    .iter()
+                    .position(|&n| n == joint)
+                    .and_then(|i| overrides[i])
+                    .is_some_and(|o| o.rotor_inertia_kg_m2.is_some());
+                let field = if own {
+                    FieldPath::new("robot.servo.joints").key(joint)
+                } else {
+                    FieldPath::new("robot.servo")
+                };
+                return Err(InputError::SimArmature {
+                    field: field.key("rotor_inertia_kg_m2"),
+                    joint,
+                    value: p.rotor_inertia_kg_m2,
+                    limit: crate::body::MIN_ARMATURE_KG_M2,
+                });
+            }
         }
         let steps = ((self.sim.settle_s + self.duration_s()) / dt_s).ceil();
         if steps > MAX_SIM_STEPS as f64 {

@@ -3,8 +3,8 @@ in MuJoCo, this field's reference simulator, against `zmpwalk simulate` (rapier3
 
     .venv-mujoco/bin/python tests/mujoco/crosscheck.py ZMPWALK_BINARY OUT_DIR
 
-For each of four plans built here (the default walk; the paper's `lq_servo` on it; a slow
-`lq_servo` gait; a robot too heavy for AX-12A servos) it runs `zmpwalk plan --out` and
+For each of five plans built here (the default walk; the paper's `lq_servo` on it; a slow
+`lq_servo` gait; a robot too heavy for AX-12A servos; the default walk on the `ideal` servos) it runs `zmpwalk plan --out` and
 `zmpwalk simulate --out`, loads the plan's `robot.xml` with MuJoCo, checks the model against the
 plan (total mass, joint ranges, actuator gains and torque limits), replays `joints.csv` on the
 position actuators under the servo law of `zmpwalk simulate` (crate/src/physics/mod.rs), judges
@@ -50,6 +50,17 @@ PRESETS = {
     "dynamixel_xm430_w350": (4.1, 46.0 * math.tau / 60.0, 12.4, 0.3e-7 * 353.5**2),
     "dynamixel_ax12a": (1.5, 59.0 * math.tau / 60.0, 9.4, 1.0e-7 * 254.0**2),
 }
+# The ideal servo's stand-in in a simulator (crate/src/body.rs): kp [N m/rad], kv [N m s/rad],
+# no torque or speed limit, and the default servo's rotor inertia as armature [kg m²].
+IDEAL = (200.0, 2.0, math.inf, math.inf, 3.75e-3)
+
+
+def servo(preset):
+    """kp, kv, stall torque, no-load speed and armature of a preset as both simulators take it."""
+    if preset == "ideal":
+        return IDEAL
+    stall, speed, saturation_deg, armature = PRESETS[preset]
+    return stall / math.radians(saturation_deg), stall / speed, stall, speed, armature
 # The mass each link without one of the plan's point masses gets (crate/src/body.rs).
 EMPTY_LINK_MASS_FRACTION = 0.005
 
@@ -62,7 +73,7 @@ def run(args):
 
 
 def plans(binary):
-    """The four plans of the cross-check, by name."""
+    """The five plans of the cross-check, by name."""
     default = json.loads(run([binary, "plan", "--example"]))
 
     def changed(edit):
@@ -83,11 +94,15 @@ def plans(binary):
         plan["robot"]["servo"]["preset"] = "dynamixel_ax12a"
         plan["robot"]["mass_kg"]["pelvis"] = 3.0
 
+    def ideal(plan):
+        plan["robot"]["servo"]["preset"] = "ideal"
+
     return {
         "default": default,
         "lq_servo": changed(lq_servo),
         "slow_lq_servo": changed(slow_lq_servo),
         "heavy_ax12a": changed(heavy),
+        "ideal": changed(ideal),
     }
 
 
@@ -116,8 +131,7 @@ def check_model(model, plan):
     got_mass = float(np.sum(model.body_mass))
     assert abs(got_mass - expected_mass) <= 20 * WRITTEN_TOL, (got_mass, expected_mass)
     assert robot["servo"]["joints"] == {}, "the cross-check plans use one preset"
-    stall, speed, saturation_deg, armature = PRESETS[robot["servo"]["preset"]]
-    kp, kv = stall / math.radians(saturation_deg), stall / speed
+    kp, kv, stall, _, armature = servo(robot["servo"]["preset"])
     checked = 1
     for name in JOINTS:
         joint = model.joint(name)
@@ -131,8 +145,11 @@ def check_model(model, plan):
         # A position actuator: force = kp·ctrl − kp·q − kv·q̇.
         assert abs(act.gainprm[0] - kp) <= WRITTEN_TOL, (name, act.gainprm[0], kp)
         assert abs(act.biasprm[1] + kp) <= WRITTEN_TOL and abs(act.biasprm[2] + kv) <= WRITTEN_TOL
-        assert model.actuator_forcelimited[act.id] == 1, name
-        assert np.allclose(act.forcerange, [-stall, stall], rtol=0, atol=WRITTEN_TOL), name
+        if math.isinf(stall):
+            assert model.actuator_forcelimited[act.id] == 0, name
+        else:
+            assert model.actuator_forcelimited[act.id] == 1, name
+            assert np.allclose(act.forcerange, [-stall, stall], rtol=0, atol=WRITTEN_TOL), name
         checked += 7
     return checked
 
@@ -152,9 +169,11 @@ class Replay:
         acts = [model.actuator(n) for n in JOINTS]
         self.kp = np.array([a.gainprm[0] for a in acts])
         self.kv = np.array([-a.biasprm[2] for a in acts])
-        self.stall = np.array([a.forcerange[1] for a in acts])
+        # No torque limit where the actuator has none (the ideal stand-in).
+        self.stall = np.array([a.forcerange[1] if model.actuator_forcelimited[a.id] else np.inf
+                               for a in acts])
         # MJCF has no torque–speed line: ω₀ is the preset's.
-        self.speed = np.full(10, PRESETS[plan["robot"]["servo"]["preset"]][1])
+        self.speed = np.full(10, servo(plan["robot"]["servo"]["preset"])[3])
         self.qadr = np.array([model.joint(n).qposadr[0] for n in JOINTS])
         self.vadr = np.array([model.joint(n).dofadr[0] for n in JOINTS])
         self.act_ids = np.array([a.id for a in acts])
@@ -320,7 +339,7 @@ def main():
                             f"(at most {MAX_FINAL_DIFFERENCE_M * 1e3:.0f} mm)")
 
     fmt = lambda p: "(" + ", ".join(f"{v:+.4f}" for v in p) + ")"
-    print(f"MuJoCo {mujoco.__version__}: the four cross-check plans in both simulators")
+    print(f"MuJoCo {mujoco.__version__}: the five cross-check plans in both simulators")
     print(f"{'plan':<14} {'rapier':<7} {'mujoco':<7} {'rapier final pelvis [m]':<28} "
           f"{'mujoco final pelvis [m]':<28} {'|diff| mm':>9} {'path max mm':>11}")
     for name, rv, mv, rf, mf, diff, path_diff, *_ in rows:
