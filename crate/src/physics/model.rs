@@ -3,6 +3,15 @@
 //! above ([`super`]) plays the table and judges the result.
 
 use crate::body::{self, Inertial, PositionServo};
+use rapier3d::parry::query::details::{
+    NormalConstraints, contact_manifold_cuboid_cuboid_shapes, contact_manifold_halfspace_pfm,
+};
+use rapier3d::parry::query::{
+    ClosestPoints, Contact as ShapeContact, ContactManifoldsWorkspace, NonlinearRigidMotion,
+    PersistentQueryDispatcher, QueryDispatcher, ShapeCastHit, ShapeCastOptions, ShapeDistance,
+    ShapeIntersection, Unsupported,
+};
+use rapier3d::parry::shape::{Shape, ShapeType};
 use rapier3d::prelude::*;
 
 /// Rapier's length unit \[m\]: the size of the robot's parts (a 9 cm sole, 10 cm leg
@@ -20,6 +29,170 @@ const SOLVER_ITERATIONS: usize = 1;
 
 /// Standard gravity \[m/s²\] (the planner's `g`, [`crate::com`]).
 const GRAVITY_M_S2: f32 = 9.81;
+
+/// The narrow phase's contact generation for the only shapes the replay has: box soles on a
+/// half-space floor, and a sole against the other sole. Each pair calls the function parry's
+/// `DefaultQueryDispatcher` calls for it, so the contacts are the same to the bit; the default
+/// dispatcher handles every shape pair parry knows (meshes, height fields, voxels, compounds,
+/// and the shape casts of continuous collision detection), which the page's physics module
+/// then carries unused (docs/engineering.md, The page's physics module: measured bytes). No
+/// other query is made of it: the replay has no sensors and no CCD.
+struct SoleDispatcher;
+
+impl QueryDispatcher for SoleDispatcher {
+    fn intersection_test(
+        &self,
+        _: &Pose,
+        _: &dyn Shape,
+        _: &dyn Shape,
+    ) -> Result<ShapeIntersection, Unsupported> {
+        Err(Unsupported)
+    }
+
+    fn distance(
+        &self,
+        _: &Pose,
+        _: &dyn Shape,
+        _: &dyn Shape,
+    ) -> Result<ShapeDistance, Unsupported> {
+        Err(Unsupported)
+    }
+
+    fn contact(
+        &self,
+        _: &Pose,
+        _: &dyn Shape,
+        _: &dyn Shape,
+        _: Real,
+    ) -> Result<Option<ShapeContact>, Unsupported> {
+        Err(Unsupported)
+    }
+
+    fn closest_points(
+        &self,
+        _: &Pose,
+        _: &dyn Shape,
+        _: &dyn Shape,
+        _: Real,
+    ) -> Result<ClosestPoints, Unsupported> {
+        Err(Unsupported)
+    }
+
+    fn cast_shapes(
+        &self,
+        _: &Pose,
+        _: Vector,
+        _: &dyn Shape,
+        _: &dyn Shape,
+        _: ShapeCastOptions,
+    ) -> Result<Option<ShapeCastHit>, Unsupported> {
+        Err(Unsupported)
+    }
+
+    fn cast_shapes_nonlinear(
+        &self,
+        _: &NonlinearRigidMotion,
+        _: &dyn Shape,
+        _: &NonlinearRigidMotion,
+        _: &dyn Shape,
+        _: Real,
+        _: Real,
+        _: bool,
+    ) -> Result<Option<ShapeCastHit>, Unsupported> {
+        Err(Unsupported)
+    }
+}
+
+impl PersistentQueryDispatcher<ContactManifoldData, ContactData> for SoleDispatcher {
+    fn contact_manifolds(
+        &self,
+        pos12: &Pose,
+        shape1: &dyn Shape,
+        shape2: &dyn Shape,
+        prediction: Real,
+        manifolds: &mut Vec<ContactManifold>,
+        _: &mut Option<ContactManifoldsWorkspace>,
+    ) -> Result<(), Unsupported> {
+        // Two convex shapes: one manifold (the default dispatcher's last case).
+        if manifolds.is_empty() {
+            manifolds.push(ContactManifold::new());
+        }
+        self.contact_manifold_convex_convex(
+            pos12,
+            shape1,
+            shape2,
+            None,
+            None,
+            prediction,
+            &mut manifolds[0],
+        )
+    }
+
+    fn contact_manifold_convex_convex(
+        &self,
+        pos12: &Pose,
+        shape1: &dyn Shape,
+        shape2: &dyn Shape,
+        _: Option<&dyn NormalConstraints>,
+        _: Option<&dyn NormalConstraints>,
+        prediction: Real,
+        manifold: &mut ContactManifold,
+    ) -> Result<(), Unsupported> {
+        match (shape1.shape_type(), shape2.shape_type()) {
+            (ShapeType::Cuboid, ShapeType::Cuboid) => {
+                contact_manifold_cuboid_cuboid_shapes(pos12, shape1, shape2, prediction, manifold)
+            }
+            (ShapeType::HalfSpace, _) => {
+                let (Some(floor), Some((sole, radius))) =
+                    (shape1.as_halfspace(), shape2.as_polygonal_feature_map())
+                else {
+                    return Err(Unsupported);
+                };
+                contact_manifold_halfspace_pfm(
+                    pos12, floor, sole, radius, prediction, manifold, false,
+                )
+            }
+            (_, ShapeType::HalfSpace) => {
+                let (Some(floor), Some((sole, radius))) =
+                    (shape2.as_halfspace(), shape1.as_polygonal_feature_map())
+                else {
+                    return Err(Unsupported);
+                };
+                contact_manifold_halfspace_pfm(
+                    &pos12.inverse(),
+                    floor,
+                    sole,
+                    radius,
+                    prediction,
+                    manifold,
+                    true,
+                )
+            }
+            _ => return Err(Unsupported),
+        }
+        Ok(())
+    }
+}
+
+/// A world whose narrow phase is [`SoleDispatcher`]'s, the rest as `PhysicsWorld::new()`
+/// makes it (which would link parry's default dispatcher).
+fn world() -> PhysicsWorld {
+    PhysicsWorld {
+        gravity: Vector::new(0.0, 0.0, -GRAVITY_M_S2),
+        integration_parameters: IntegrationParameters::default(),
+        physics_pipeline: PhysicsPipeline::new(),
+        collision_pipeline: CollisionPipeline::new(),
+        islands: IslandManager::new(),
+        broad_phase: BroadPhaseBvh::default(),
+        narrow_phase: NarrowPhase::with_query_dispatcher(SoleDispatcher),
+        bodies: RigidBodySet::new(),
+        colliders: ColliderSet::new(),
+        impulse_joints: ImpulseJointSet::new(),
+        multibody_joints: MultibodyJointSet::new(),
+        soft_bodies: SoftBodySet::new(),
+        ccd_solver: CCDSolver::new(),
+    }
+}
 
 /// One sole's state after a step.
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -95,8 +268,7 @@ impl Model {
         friction: f64,
         dt_s: f64,
     ) -> Model {
-        let mut world = PhysicsWorld::new();
-        world.gravity = Vector::new(0.0, 0.0, -GRAVITY_M_S2);
+        let mut world = world();
         let p = &mut world.integration_parameters;
         p.dt = dt_s as f32;
         p.length_unit = LENGTH_UNIT_M;
