@@ -535,7 +535,7 @@ fn a_rotor_inertia_below_the_replays_least_armature() {
     assert!(e.to_string().contains("0.0005"), "{e}");
     // One joint's override: that joint's field.
     let mut p = Plan::default();
-    p.robot.servo.joints.l_knee = Some(zmpwalk::servo::Overrides {
+    *p.robot.servo.joints.get_mut("l_knee").unwrap() = Some(zmpwalk::servo::Overrides {
         rotor_inertia_kg_m2: Some(1e-4),
         ..Default::default()
     });
