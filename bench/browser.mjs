@@ -1,6 +1,6 @@
 // Browser benchmark: what the user downloads (the module and its glue, gzipped), the first
-// drawn walk after navigation over fresh loads, the planning pipeline timed inside headless
-// Chromium, and the playground's drag-to-repaint latency (pointer event → frame drawn) over 100
+// drawn walk after navigation over fresh loads, the planning pipeline and the physics replay
+// (web/pkg-physics) timed inside headless Chromium, and the playground's drag-to-repaint latency (pointer event → frame drawn) over 100
 // drags. The page is opened with the benchmark flag (?bench), which loads its latency probes
 // (web/probes.js). Prints numbers; asserts nothing about time. Run by scripts/bench.sh after
 // scripts/build-web.sh.
@@ -99,6 +99,30 @@ const pipeline = await page.evaluate(async (reps) => {
   return rows;
 }, REPS);
 
+// The physics replay (issue 12), called as the page's worker calls it (`simulate(plan_json)`:
+// the plan planned, replayed in rapier3d, its files written), on the page's thread here: the
+// fastest of 3 runs after one warm-up. The simulated time is the steps taken × sim.dt_s.
+const physicsRuns = await page.evaluate(async () => {
+  const wasm = await import('./pkg/zmpwalk.js');
+  const physics = await import('./pkg-physics/zmpwalk_physics_web.js');
+  await physics.default();
+  const base = JSON.parse(wasm.default_plan_json());
+  const twenty = { ...base, footprints: wasm.generate_footprints(20, 0.05, 0.08, 'forward') };
+  const rows = [];
+  for (const [name, plan] of [['default walk', base], ['20-step walk', twenty]]) {
+    const json = JSON.stringify(plan);
+    const { steps, verdict } = physics.simulate(json);
+    let best = Infinity;
+    for (let i = 0; i < 3; i++) {
+      const t0 = performance.now();
+      physics.simulate(json);
+      best = Math.min(best, performance.now() - t0);
+    }
+    rows.push({ name, steps, verdict, ms: best, simulated_s: steps * plan.sim.dt_s });
+  }
+  return rows;
+});
+
 // Drag-to-repaint: drag footprint 4 back and forth, one pointer move per frame.
 await page.evaluate(() => {
   const { probes } = window.playground;
@@ -127,6 +151,11 @@ const [wasmFile, glueFile] = await Promise.all(['zmpwalk_bg.wasm', 'zmpwalk.js']
 const wasmBytes = wasmFile.length;
 const gz = (b) => zlib.gzipSync(b, { level: 9 }).length;
 const [wasmGz, glueGz] = [gz(wasmFile), gz(glueFile)];
+const [physicsGz, physicsGlueGz] = (
+  await Promise.all(
+    ['zmpwalk_physics_web_bg.wasm', 'zmpwalk_physics_web.js'].map((f) => fs.readFile(path.join(WEB, 'pkg-physics', f))),
+  )
+).map(gz);
 await browser.close();
 server.close();
 
@@ -148,6 +177,14 @@ console.log(`\ndrag-to-repaint over ${latency.length} drags (pointer handler →
 console.log(`  from the event's timeStamp (adds the browser holding it until the frame): ${stats(fromEvent)}`);
 console.log(`.wasm size: ${wasmBytes} bytes (${(wasmBytes / 1024).toFixed(1)} KiB)`);
 console.log(`download (gzip -9): zmpwalk_bg.wasm ${wasmGz} + zmpwalk.js ${glueGz} = ${wasmGz + glueGz} bytes`);
+console.log(`physics module (gzip -9): zmpwalk_physics_web_bg.wasm ${physicsGz} + zmpwalk_physics_web.js ${physicsGlueGz} = ${physicsGz + physicsGlueGz} bytes`);
+console.log('\nChromium (headless), the physics replay as the page\'s worker calls it (plan, replay, files; fastest of 3)');
+console.log('walk            steps   simulated s   wall ms   µs/step   real-time factor   verdict');
+for (const r of physicsRuns) {
+  console.log(
+    `${r.name.padEnd(15)} ${String(r.steps).padStart(5)} ${r.simulated_s.toFixed(2).padStart(13)} ${r.ms.toFixed(1).padStart(9)} ${((r.ms * 1000) / r.steps).toFixed(1).padStart(9)} ${(r.simulated_s / (r.ms / 1000)).toFixed(1).padStart(18)}   ${r.verdict}`,
+  );
+}
 console.log(`\nfirst drawn walk over ${LOADS} fresh loads (ms from navigation start):`);
 console.log('load   main.js starts   .wasm arrived   module ready   forms built   plan opened   top view drawn   frame ended (first drawn walk)');
 const ms = (v) => (v === undefined ? '–' : v.toFixed(1));
@@ -166,6 +203,8 @@ goal('drag-to-repaint p95 (pointer handler → frame drawn)', pct(latency, 95).t
 goal('.wasm size', wasmBytes, 250000, 'bytes');
 goal('module + JS glue gzipped', wasmGz + glueGz, 170000, 'bytes');
 goal(`first drawn walk after navigation, median of ${LOADS} fresh loads`, firstWalk.toFixed(1), 300, 'ms');
+goal('physics module + JS glue gzipped', physicsGz + physicsGlueGz, 600000, 'bytes');
+goal('the default walk\'s physics replay in Chromium', (physicsRuns[0].ms / 1000).toFixed(3), 1, 's');
 console.log(`load average at the end: ${os.loadavg().map((l) => l.toFixed(2)).join(' ')} (${os.cpus().length} cores)`);
 if (problems.length) {
   console.error(`page problems: ${problems.join('; ')}`);
