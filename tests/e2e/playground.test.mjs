@@ -1051,7 +1051,7 @@ test('a robot its servos cannot carry: the failing joint named, marked in the pl
   const figure = await countColour(p, 'figure', FAILURE);
   assert.ok(figure > 60, `failing joint in the figure: ${figure} pixels`);
   // The comparison's worst torque ratio: over 1 for every controller, marked.
-  await p.waitForSelector('#compare tbody tr[data-controller="exact"]');
+  await p.waitForSelector('#compare tbody tr[data-controller="exact"]:not([data-pending])');
   const ratios = await p.$$eval('#compare tbody tr', (trs) => trs.map((tr) => [tr.cells[4].textContent, tr.cells[4].classList.contains('bad')]));
   const expected = await p.evaluate(async () => {
     const { compare_controllers } = await import('./pkg/zmpwalk.js');
@@ -1076,7 +1076,7 @@ test('the default walk and the overloaded robot at 390, 1280 and 1440 px: nothin
       const ctx = await browser.newContext({ viewport: { width, height: 900 } });
       const p = await watchedPage(ctx);
       await open(p, hash);
-      await p.waitForSelector('#compare tbody tr[data-controller="exact"]');
+      await p.waitForSelector('#compare tbody tr[data-controller="exact"]:not([data-pending])');
       await drawn(p);
       assert.equal(await p.evaluate(() => document.documentElement.scrollWidth), width, `${name} at ${width} px: no horizontal scroll`);
       const wide = await p.$$eval('section, fieldset, table', (els) =>
