@@ -435,6 +435,22 @@ impl Leg {
         )
     }
 
+    /// A hip–ankle distance `distance_m` the leg spans (a non-zero one, inside
+    /// [`Leg::reach_m`]), or the error that says by how much it does not.
+    #[inline]
+    fn within_reach(&self, distance_m: f64) -> Result<(), OutOfReach> {
+        let (min_m, max_m) = self.reach_m();
+        if distance_m >= min_m && distance_m <= max_m && distance_m > 0.0 {
+            Ok(())
+        } else {
+            Err(OutOfReach {
+                distance_m,
+                min_m,
+                max_m,
+            })
+        }
+    }
+
     /// Inverse kinematics for the hip→ankle vector `d` (pelvis frame, torso upright, foot flat).
     #[inline]
     pub fn ik(&self, d: [f64; 3]) -> Result<LegSolution, OutOfReach> {
@@ -442,14 +458,7 @@ impl Leg {
         let [dx, dy, dz] = d;
         let r2 = dx * dx + dy * dy + dz * dz;
         let r = r2.sqrt();
-        let (min_m, max_m) = self.reach_m();
-        if !(r >= min_m && r <= max_m && r > 0.0) {
-            return Err(OutOfReach {
-                distance_m: r,
-                min_m,
-                max_m,
-            });
-        }
+        self.within_reach(r)?;
         let rho = (dy * dy + dz * dz).sqrt();
         // Within reach the cosine is in [−1, 1] up to rounding; clamp only that rounding.
         let cos_knee = ((r2 - l1 * l1 - l2 * l2) * (0.5 / (l1 * l2))).clamp(-1.0, 1.0);
@@ -505,14 +514,7 @@ impl Leg {
         let r = transpose_apply(foot, [-d[0], -d[1], -d[2]]);
         let c2 = r[0] * r[0] + r[1] * r[1] + r[2] * r[2];
         let c = c2.sqrt();
-        let (min_m, max_m) = self.reach_m();
-        if !(c >= min_m && c <= max_m && c > 0.0) {
-            return Err(OutOfReach {
-                distance_m: c,
-                min_m,
-                max_m,
-            });
-        }
+        self.within_reach(c)?;
         // Within reach the cosine is in [−1, 1] up to rounding; clamp only that rounding.
         let cos_knee = ((c2 - a * a - b * b) * (0.5 / (a * b))).clamp(-1.0, 1.0);
         let sin_knee = ((1.0 - cos_knee) * (1.0 + cos_knee)).sqrt();
