@@ -595,17 +595,9 @@ fn gait_h_compiles_with_the_c_compiler_and_decodes_to_joints_csv() {
     let mut slow = Plan::default();
     slow.timing.single_support_s = 2.0;
     slow.timing.double_support_s = 0.4;
-    // Twelve joints: a turn in place with hip yaw, in servo units, a hip yaw mounted the other
-    // way.
-    let mut turn = Plan::default();
-    turn.robot.hip_yaw = true;
-    turn.footprints = zmpwalk::footsteps::turn_in_place(
-        std::f64::consts::FRAC_PI_2,
-        zmpwalk::footsteps::Turn::Left,
-        0.08,
-        &turn.robot,
-    )
-    .unwrap();
+    // Twelve joints: the quarter turn in place with hip yaw (examples/plans, the generator's:
+    // tests/turning.rs), in servo units, a hip yaw mounted the other way.
+    let mut turn = Plan::from_json(include_str!("../examples/plans/quarter_turn.json")).unwrap();
     turn.export.format = ExportFormat::Servo;
     turn.export.servo.preset = ServoPreset::KondoIcs;
     *turn.export.servo.joints.get_mut("r_hip_yaw").unwrap() = Some(ServoOverride {

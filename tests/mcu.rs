@@ -582,15 +582,8 @@ fn uno_plays_the_default_walk_as_rc_pulses() {
 
 #[test]
 fn uno_plays_a_quarter_turn_on_twelve_servos() {
-    let mut plan = Plan::default();
-    plan.robot.hip_yaw = true;
-    plan.footprints = zmpwalk::footsteps::turn_in_place(
-        std::f64::consts::FRAC_PI_2,
-        zmpwalk::footsteps::Turn::Left,
-        0.08,
-        &plan.robot,
-    )
-    .unwrap();
+    // examples/plans/quarter_turn.json: the generator's 90° turn in place (tests/turning.rs).
+    let plan = Plan::from_json(include_str!("../examples/plans/quarter_turn.json")).unwrap();
     play("uno-turn-12", &UNO, &rc_servo(plan), Program::Plain);
 }
 
