@@ -94,23 +94,20 @@ const pipeline = await page.evaluate(async (reps) => {
       w.export_file('joints.csv');
       w.free();
     });
-    rows.push({ name, samples, plan_us, arrays_us, csv_us });
+    rows.push({ name, json, dt_s: plan.sim.dt_s, samples, plan_us, arrays_us, csv_us });
   }
   return rows;
 }, REPS);
 
 // The physics replay (issue 12), called as the page's worker calls it (`simulate(plan_json)`:
 // the plan planned, replayed in rapier3d, its files written), on the page's thread here: the
-// fastest of 3 runs after one warm-up. The simulated time is the steps taken × sim.dt_s.
-const physicsRuns = await page.evaluate(async () => {
-  const wasm = await import('./pkg/zmpwalk.js');
+// fastest of 3 runs after one warm-up, on the pipeline's two walks. The simulated time is the
+// steps taken × sim.dt_s.
+const physicsRuns = await page.evaluate(async (walks) => {
   const physics = await import('./pkg-physics/zmpwalk_physics_web.js');
   await physics.default();
-  const base = JSON.parse(wasm.default_plan_json());
-  const twenty = { ...base, footprints: wasm.generate_footprints(20, 0.05, 0.08, 'forward') };
   const rows = [];
-  for (const [name, plan] of [['default walk', base], ['20-step walk', twenty]]) {
-    const json = JSON.stringify(plan);
+  for (const { name, json, dt_s } of walks) {
     const { steps, verdict } = physics.simulate(json);
     let best = Infinity;
     for (let i = 0; i < 3; i++) {
@@ -118,10 +115,10 @@ const physicsRuns = await page.evaluate(async () => {
       physics.simulate(json);
       best = Math.min(best, performance.now() - t0);
     }
-    rows.push({ name, steps, verdict, ms: best, simulated_s: steps * plan.sim.dt_s });
+    rows.push({ name, steps, verdict, ms: best, simulated_s: steps * dt_s });
   }
   return rows;
-});
+}, pipeline.map(({ name, json, dt_s }) => ({ name, json, dt_s })));
 
 // Drag-to-repaint: drag footprint 4 back and forth, one pointer move per frame.
 await page.evaluate(() => {
