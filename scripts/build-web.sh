@@ -44,11 +44,14 @@ mkdir -p web/examples
 cp -r examples/firmware web/examples/
 echo "web/pkg/zmpwalk_bg.wasm: $(wc -c <web/pkg/zmpwalk_bg.wasm) bytes"
 
-# The page's physics module, the same way: its own package (a workspace member), the same
-# profile and wasm-opt flags.
+# The page's physics module, the same way: its own workspace (rapier3d patched, without its soft
+# bodies: crate/physics-web/Cargo.toml), the same profile and wasm-opt flags but one -Oz pass:
+# --converge took 73 s of this machine's core against 37 s for 770 bytes more gzipped
+# (510 939 -> 510 169; docs/engineering.md, The page's physics module).
+bash scripts/patch-rapier.sh
 wasm-pack build crate/physics-web --target web --profile wasm-release --no-pack \
     --out-dir ../../web/pkg-physics -- --locked
-"$wasm_opt" -Oz --converge --strip-producers --enable-bulk-memory --enable-nontrapping-float-to-int \
+"$wasm_opt" -Oz --strip-producers --enable-bulk-memory --enable-nontrapping-float-to-int \
     --enable-sign-ext --enable-reference-types --enable-multivalue --enable-mutable-globals \
     web/pkg-physics/zmpwalk_physics_web_bg.wasm -o web/pkg-physics/zmpwalk_physics_web_bg.wasm
 for f in web/pkg-physics/zmpwalk_physics_web_bg.wasm web/pkg-physics/zmpwalk_physics_web.js; do

@@ -14,13 +14,18 @@ bash scripts/setup.sh
 
 step "cargo fmt --check (the package and the page's physics module)"
 cargo fmt --all --check
+(cd crate/physics-web && cargo fmt --check)
 
 step "cargo clippy (native, all targets)"
 cargo clippy --locked --all-targets -- -D warnings
 
 step "cargo clippy (wasm32 library and its browser test)"
 cargo clippy --locked --target wasm32-unknown-unknown --lib --test web -- -D warnings
-cargo clippy --locked -p zmpwalk-physics-web --target wasm32-unknown-unknown --all-targets -- -D warnings
+# The physics module is a workspace of its own, with rapier3d patched (scripts/patch-rapier.sh),
+# run from its folder (its .cargo/config.toml shares the root's target/).
+bash scripts/patch-rapier.sh
+(cd crate/physics-web &&
+    cargo clippy --locked --target wasm32-unknown-unknown --all-targets -- -D warnings)
 
 step "cargo doc"
 RUSTDOCFLAGS="-D warnings" cargo doc --locked --no-deps
