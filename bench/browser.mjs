@@ -61,6 +61,8 @@ await page.waitForSelector('body[data-ready="true"]');
 // The pipeline, called as the page calls it: plan JSON in, typed arrays out.
 const pipeline = await page.evaluate(async (reps) => {
   const wasm = await import('./pkg/zmpwalk.js'); // the page's module, already initialised
+  const { files } = await import('./controls.js'); // the second module, for the export files
+  const second = await files();
   const base = JSON.parse(wasm.default_plan_json());
   const twenty = { ...base, footprints: wasm.generate_footprints(20, 0.05, 0.08, 'forward') };
   // µs per run: the fastest of 5 batches, after a warm-up long enough for the engine to
@@ -89,11 +91,8 @@ const pipeline = await page.evaluate(async (reps) => {
       w.margins();
       w.free();
     });
-    const csv_us = time(() => {
-      const w = wasm.plan_walk(json);
-      w.export_file('joints.csv');
-      w.free();
-    });
+    // A download: the second module plans the walk from the JSON and writes joints.csv.
+    const csv_us = time(() => second.export_file(json, 'joints.csv'));
     rows.push({ name, json, dt_s: plan.sim.dt_s, samples, plan_us, arrays_us, csv_us });
   }
   return rows;
@@ -161,7 +160,7 @@ const pct = (v, p) => {
   return s[Math.min(s.length - 1, Math.floor((p / 100) * s.length))];
 };
 console.log('\nChromium (headless), the pipeline as the page calls it');
-console.log('walk            samples   plan_walk µs   +typed arrays µs   +joints.csv µs   ns/sample (plan_walk)');
+console.log('walk            samples   plan_walk µs   +typed arrays µs   joints.csv µs   ns/sample (plan_walk)');
 for (const r of pipeline) {
   console.log(
     `${r.name.padEnd(15)} ${String(r.samples).padStart(7)} ${r.plan_us.toFixed(1).padStart(14)} ${r.arrays_us

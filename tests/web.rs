@@ -137,19 +137,15 @@ fn figure_margins_phases_and_polygons_have_their_documented_layout() {
     }
 }
 
+/// The files themselves come from the physics module (crate/physics-web/tests/web.rs checks
+/// their bytes); this module names them and gives the plan back.
 #[wasm_bindgen_test]
-fn export_files_are_the_cli_bytes() {
-    let walk = zmpwalk::plan(&Plan::default()).unwrap();
-    let table = JointTable::new(&walk);
-    let exports = Exports::new(&walk, &table).unwrap();
-    let planned = default_walk();
-    let names = strings(wasm::export_file_names());
-    assert_eq!(names, File::ALL.map(File::name));
-    for (name, file) in names.iter().zip(File::ALL) {
-        assert_eq!(planned.export_file(name).unwrap(), exports.file(file));
-    }
-    assert!(planned.export_file("gait.c").is_err());
-    assert_eq!(planned.plan_json(), Plan::default().to_json());
+fn export_file_names_are_the_cli_files_and_the_plan_comes_back() {
+    assert_eq!(
+        strings(wasm::export_file_names()),
+        File::ALL.map(File::name)
+    );
+    assert_eq!(default_walk().plan_json(), Plan::default().to_json());
 }
 
 #[wasm_bindgen_test]
@@ -726,7 +722,8 @@ fn loads_are_loads_csv_with_the_speed_line() {
         let n = plan.robot.joints().count();
         assert_eq!(loads.len(), walk.metrics.export_samples * 3 * n);
         // The first 2n values of a row are loads.csv's columns after t_s, to the printed digit.
-        let csv = planned.export_file("loads.csv").unwrap();
+        let table = JointTable::new(&walk);
+        let csv = Exports::new(&walk, &table).unwrap().file(File::LoadsCsv);
         let params = plan.robot.servo.params(plan.robot.joints());
         for ((row, k), line) in loads
             .chunks_exact(3 * n)
@@ -869,43 +866,20 @@ fn calibration_rows_are_the_core_servo_ranges() {
     let core = Exports::new(&zmpwalk::plan(&plan).unwrap(), &table).unwrap_err();
     assert_eq!(String::from(error.message()), core.to_string());
     assert_eq!(get(&error, "field").as_string().unwrap(), "export.format");
-    assert!(planned.firmware_bundle("").is_err());
     // Without the override nothing is refused.
     assert!(servo_walk(|_| {}).1.export_error().is_none());
 }
 
 #[wasm_bindgen_test]
-fn firmware_bundle_is_the_core_zip_and_refuses_bad_input() {
+fn firmware_examples_are_the_boards_and_exports_are_refused_by_field() {
     let mut plan = Plan::default();
     plan.export.board = zmpwalk::plan::BoardKind::GenericC;
     let planned = wasm::plan_walk(&plan.to_json()).unwrap();
-    let examples = zmpwalk::export::bundle::examples(plan.export.board);
     assert_eq!(
         strings(planned.firmware_examples()),
-        examples.paths().collect::<Vec<_>>()
-    );
-    // Any texts, one per file, each ended by a NUL.
-    let texts: Vec<String> = examples
-        .names
-        .iter()
-        .map(|n| format!("the text of {n}"))
-        .collect();
-    let joined: String = texts.iter().map(|t| format!("{t}\0")).collect();
-    let walk = zmpwalk::plan(&plan).unwrap();
-    let table = JointTable::new(&walk);
-    let exports = Exports::new(&walk, &table).unwrap();
-    let refs: Vec<&str> = texts.iter().map(String::as_str).collect();
-    assert_eq!(
-        planned.firmware_bundle(&joined).unwrap(),
-        zmpwalk::export::bundle::firmware_zip(&exports, &refs).unwrap()
-    );
-    // One text short: refused with the counts.
-    let short: String = texts[1..].iter().map(|t| format!("{t}\0")).collect();
-    let e = planned.firmware_bundle(&short).unwrap_err();
-    assert_eq!(String::from(e.name()), "PlanError");
-    assert_eq!(
-        String::from(e.message()),
-        "firmware bundle for generic_c: 3 example files given, the board takes 4"
+        zmpwalk::export::bundle::examples(plan.export.board)
+            .paths()
+            .collect::<Vec<_>>()
     );
     // Dynamixel servos for the Arduino sketch: refused, naming the preset's field.
     let (_, dynamixel) =

@@ -6,6 +6,26 @@ import { readNumber } from './state.js';
 
 const $ = (id) => document.getElementById(id);
 
+let filesModule;
+
+/** The page's second module (web/pkg-physics, crate/physics-web), instantiated on this thread on
+ * the first download: the export files' code (`export_file`, `firmware_bundle`, each from the
+ * plan JSON, the CLI's bytes) lives there, not in the planner's module the first load fetches.
+ * (The physics replay's worker instantiates the same module for itself.) A failed fetch is
+ * tried again on the next download. */
+export function files() {
+  filesModule ??= import('./pkg-physics/zmpwalk_physics_web.js')
+    .then(async (m) => {
+      await m.default();
+      return m;
+    })
+    .catch((e) => {
+      filesModule = undefined;
+      throw e;
+    });
+  return filesModule;
+}
+
 /** Offers `data` (text or bytes) as a file named `name`. */
 export function download(name, data, type) {
   const url = URL.createObjectURL(new Blob([data], { type }));
@@ -43,13 +63,15 @@ export function buildDownloads(app) {
     button.type = 'button';
     button.textContent = `Download ${name}`;
     button.dataset.file = name;
-    button.addEventListener('click', () => {
+    button.addEventListener('click', async () => {
       const type = name.endsWith('.json') ? 'application/json' : name.endsWith('.csv') ? 'text/csv' : 'text/plain';
+      // The walk shown when the button is pressed, whatever is edited while the module comes.
+      const plan = app.walk.planned.plan_json();
       let text;
       try {
         // The firmware files can be refused (a value outside the format's range, a table over
         // the flash budget): say why instead of downloading.
-        text = app.walk.planned.export_file(name);
+        text = (await files()).export_file(plan, name);
       } catch (e) {
         showStatus(`${name}: ${e.message}`, true);
         return;

@@ -4,11 +4,11 @@
 // sign and limits of the `servo` format (export.servo.joints.NAME: plan fields, through the
 // settings' inputs, so undo, storage and the refused-field marks are theirs); below each joint
 // the core says what the walk commands it (PlannedWalk.calibration), the value that fails when
-// one does. The bundle is made by the core (PlannedWalk.firmware_bundle, the CLI's --bundle)
-// from the example files it names, fetched from examples/ beside the page (build-web.sh copies
-// them there).
+// one does. The bundle is made by the core (the second module's firmware_bundle, the CLI's
+// --bundle; controls.js files()) from the example files it names, fetched from examples/ beside
+// the page (build-web.sh copies them there).
 import { allJointNames, jointWords } from './adapter.js';
-import { download } from './controls.js';
+import { download, files } from './controls.js';
 import { fieldMessage } from './state.js';
 import { showStatus } from './panels.js';
 
@@ -144,14 +144,18 @@ export class ExportPanel {
   async downloadBundle() {
     const app = this.app;
     let bytes;
+    let plan;
     try {
+      const module = await files();
       const texts = await this.examples();
-      bytes = app.walk.planned.firmware_bundle(texts.map((t) => `${t}\0`).join(''));
+      // The walk whose board those texts are for (read in the same task).
+      plan = app.walk.planned.plan_json();
+      bytes = module.firmware_bundle(plan, texts.map((t) => `${t}\0`).join(''));
     } catch (e) {
       showStatus(`Firmware bundle: ${e.message}`, true);
       return;
     }
-    const board = JSON.parse(app.walk.planned.plan_json()).export.board;
+    const board = JSON.parse(plan).export.board;
     download(`zmpwalk-${board}.zip`, bytes, 'application/zip');
     showStatus(`Downloaded the firmware bundle for ${board} (${bytes.length} bytes).`);
   }

@@ -212,7 +212,8 @@ pub fn figure_points() -> js_sys::Array {
     strings(&FIGURE_POINTS)
 }
 
-/// Names of the files `export_file` writes, as the CLI writes them.
+/// Names of the files the physics module's `export_file` writes (the page's second module,
+/// crate/physics-web, which carries the export files' code), as the CLI writes them.
 #[wasm_bindgen]
 pub fn export_file_names() -> js_sys::Array {
     strings(&File::ALL.map(File::name))
@@ -656,27 +657,10 @@ impl PlannedWalk {
     }
 
     /// The repository paths (under `examples/firmware/`) of the example files the firmware
-    /// bundle of the plan's board takes, in the order `firmware_bundle` wants their texts.
+    /// bundle of the plan's board takes, in the order the physics module's `firmware_bundle`
+    /// wants their texts.
     pub fn firmware_examples(&self) -> js_sys::Array {
         let examples = bundle::examples(self.walk.plan.export.board);
         examples.paths().map(|p| JsValue::from_str(&p)).collect()
-    }
-
-    /// The firmware bundle, a `.zip` byte for byte the CLI's `--bundle`. `examples`: the texts
-    /// of `firmware_examples()` in order, each ended by a NUL character (one string crosses
-    /// into the module; no text file holds a NUL). Throws a `PlanError` when it cannot be made.
-    pub fn firmware_bundle(&self, examples: &str) -> Result<Vec<u8>, js_sys::Error> {
-        let texts: Vec<&str> = examples.split_terminator('\0').collect();
-        Exports::new(&self.walk, &self.table)
-            .and_then(|exports| bundle::firmware_zip(&exports, &texts))
-            .map_err(|e| plan_error(&e))
-    }
-
-    /// The text of an export file (one of [`export_file_names`]), byte for byte the CLI's.
-    pub fn export_file(&self, name: &str) -> Result<String, js_sys::Error> {
-        let file = File::from_name(name)
-            .ok_or_else(|| js_sys::Error::new(&format!("no export file named \"{name}\"")))?;
-        let exports = Exports::new(&self.walk, &self.table).map_err(|e| plan_error(&e))?;
-        Ok(exports.file(file))
     }
 }

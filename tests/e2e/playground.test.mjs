@@ -998,9 +998,10 @@ test('the torque and speed plots: the loads of loads.csv, with the usable torque
   const p = await watchedPage(ctx);
   await open(p);
   // The series the plots draw are loads.csv's columns.
-  const { csv, series } = await p.evaluate(() => {
+  const { csv, series } = await p.evaluate(async () => {
     const walk = window.playground.app.walk;
-    const csv = walk.planned.export_file('loads.csv');
+    const { files } = await import('./controls.js');
+    const csv = (await files()).export_file(walk.planned.plan_json(), 'loads.csv');
     const names = csv.split('\n')[0].split(',').slice(1);
     return { csv, series: Object.fromEntries(names.map((n) => [n, Array.from(walk.series(n))])) };
   });

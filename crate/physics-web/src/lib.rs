@@ -1,7 +1,14 @@
-//! The page's physics module: [`zmpwalk::physics`] (rapier3d) for the browser, every
-//! `#[wasm_bindgen]` item of this artifact in this one file (built for `wasm32` only).
+//! The page's second module: [`zmpwalk::physics`] (rapier3d) and the export files for the
+//! browser, every `#[wasm_bindgen]` item of this artifact in this one file (built for `wasm32`
+//! only). The page fetches it on the first Simulate or the first download, never on its first
+//! load, which only needs the planner's module.
 //!
-//! One call, [`simulate`], run in a Web Worker: the plan goes in as the plan JSON text the CLI
+//! The export files: [`export_file`] (`joints.csv`, `gait.h`, … as `zmpwalk plan --out` writes
+//! them) and [`firmware_bundle`] (the CLI's `--bundle`), each from the plan JSON text, called on
+//! the page's main thread. Their code is 14.6 KB of the planner module gzipped, which it no
+//! longer carries (docs/engineering.md, Module size).
+//!
+//! The replay: [`simulate`], run in a Web Worker: the plan goes in as the plan JSON text the CLI
 //! reads; the result comes back once, as a plain object (serde-wasm-bindgen) whose bulk numbers
 //! are one `Float64Array`:
 //!
@@ -30,9 +37,10 @@
 use serde::Serialize;
 use wasm_bindgen::JsCast;
 use wasm_bindgen::prelude::*;
-use zmpwalk::Plan;
+use zmpwalk::export::{Exports, File, bundle};
 use zmpwalk::physics::{self, Failure, JointLoad};
 use zmpwalk::table::JointTable;
+use zmpwalk::{Plan, PlanError, Walk};
 
 /// talc, as the planner's module (smaller than the standard library's dlmalloc).
 #[global_allocator]
@@ -58,12 +66,48 @@ struct Summary<'a> {
     robot_urdf: String,
 }
 
+/// A JS `Error` with the CLI's text of a refused plan or export.
+fn error(e: PlanError) -> JsError {
+    JsError::new(&e.to_string())
+}
+
+/// The plan read from its JSON text, its walk and the walk's joint table, as the CLI makes them.
+fn planned(plan_json: &str) -> Result<(Plan, Walk, JointTable), JsError> {
+    let plan = Plan::from_json(plan_json).map_err(error)?;
+    let walk = zmpwalk::plan(&plan).map_err(error)?;
+    let table = JointTable::new(&walk);
+    Ok((plan, walk, table))
+}
+
+/// The text of the export file `name` (one of the planner module's `export_file_names()`) of
+/// the plan's walk, byte for byte `zmpwalk plan --out`'s. Throws the CLI's message when the plan
+/// is refused, the firmware table cannot be encoded, or no file has that name.
+#[wasm_bindgen]
+pub fn export_file(plan_json: &str, name: &str) -> Result<String, JsError> {
+    let file = File::from_name(name)
+        .ok_or_else(|| JsError::new(&format!("no export file named \"{name}\"")))?;
+    let (_, walk, table) = planned(plan_json)?;
+    let exports = Exports::new(&walk, &table).map_err(error)?;
+    Ok(exports.file(file))
+}
+
+/// The firmware bundle of the plan's walk, a `.zip` byte for byte the CLI's `--bundle`.
+/// `examples`: the texts of the planner module's `firmware_examples()` in order, each ended by
+/// a NUL character (one string crosses into the module; no text file holds a NUL). Throws the
+/// CLI's message when it cannot be made.
+#[wasm_bindgen]
+pub fn firmware_bundle(plan_json: &str, examples: &str) -> Result<Vec<u8>, JsError> {
+    let texts: Vec<&str> = examples.split_terminator('\0').collect();
+    let (_, walk, table) = planned(plan_json)?;
+    Exports::new(&walk, &table)
+        .and_then(|exports| bundle::firmware_zip(&exports, &texts))
+        .map_err(error)
+}
+
 /// Replays the plan's joint table (`zmpwalk simulate`): see the module doc for the result.
 #[wasm_bindgen]
 pub fn simulate(plan_json: &str) -> Result<JsValue, JsError> {
-    let plan = Plan::from_json(plan_json).map_err(|e| JsError::new(&e.to_string()))?;
-    let walk = zmpwalk::plan(&plan).map_err(|e| JsError::new(&e.to_string()))?;
-    let table = JointTable::new(&walk);
+    let (plan, walk, table) = planned(plan_json)?;
     let worker = js_sys::global()
         .dyn_into::<web_sys::DedicatedWorkerGlobalScope>()
         .ok();

@@ -1,13 +1,18 @@
-//! The page's physics module in headless Chromium (`wasm-pack test --headless --chrome
+//! The page's second module in headless Chromium (`wasm-pack test --headless --chrome
 //! crate/physics-web`): the default walk's `sim.csv` has the digest the native test pins
-//! (tests/physics.rs: the same numbers on both targets), and bad input throws.
+//! (tests/physics.rs: the same numbers on both targets), the export files and the firmware
+//! bundle are the core's bytes, and bad input throws.
 
 #![cfg(target_arch = "wasm32")]
 
 use sha2::{Digest, Sha256};
 use wasm_bindgen::JsValue;
 use wasm_bindgen_test::*;
-use zmpwalk_physics_web::simulate;
+use zmpwalk::Plan;
+use zmpwalk::export::{Exports, File, bundle};
+use zmpwalk::plan::BoardKind;
+use zmpwalk::table::JointTable;
+use zmpwalk_physics_web::{export_file, firmware_bundle, simulate};
 
 wasm_bindgen_test_configure!(run_in_browser);
 
@@ -43,4 +48,57 @@ fn a_bad_plan_and_a_step_the_replay_cannot_take_throw() {
     let e = simulate(r#"{"sim": {"dt_s": 0.0003}}"#).unwrap_err();
     let message = String::from(js_sys::Error::from(JsValue::from(e)).message());
     assert!(message.contains("integer multiple"), "{message}");
+}
+
+/// The message of a thrown `JsError`.
+fn message(e: wasm_bindgen::JsError) -> String {
+    String::from(js_sys::Error::from(JsValue::from(e)).message())
+}
+
+#[wasm_bindgen_test]
+fn export_files_are_the_cli_bytes() {
+    let plan = Plan::default();
+    let walk = zmpwalk::plan(&plan).unwrap();
+    let table = JointTable::new(&walk);
+    let exports = Exports::new(&walk, &table).unwrap();
+    for file in File::ALL {
+        assert_eq!(
+            export_file(&plan.to_json(), file.name()).unwrap(),
+            exports.file(file)
+        );
+    }
+    assert_eq!(
+        message(export_file("{}", "gait.c").unwrap_err()),
+        "no export file named \"gait.c\""
+    );
+    let e = export_file(r#"{"timing": {"dt_s": -1}}"#, "gait.h").unwrap_err();
+    assert!(message(e).contains("timing.dt_s"));
+}
+
+#[wasm_bindgen_test]
+fn firmware_bundle_is_the_core_zip_and_refuses_bad_input() {
+    let mut plan = Plan::default();
+    plan.export.board = BoardKind::GenericC;
+    let examples = bundle::examples(plan.export.board);
+    // Any texts, one per file, each ended by a NUL.
+    let texts: Vec<String> = examples
+        .names
+        .iter()
+        .map(|n| format!("the text of {n}"))
+        .collect();
+    let joined: String = texts.iter().map(|t| format!("{t}\0")).collect();
+    let walk = zmpwalk::plan(&plan).unwrap();
+    let table = JointTable::new(&walk);
+    let exports = Exports::new(&walk, &table).unwrap();
+    let refs: Vec<&str> = texts.iter().map(String::as_str).collect();
+    assert_eq!(
+        firmware_bundle(&plan.to_json(), &joined).unwrap(),
+        bundle::firmware_zip(&exports, &refs).unwrap()
+    );
+    // One text short: refused with the counts.
+    let short: String = texts[1..].iter().map(|t| format!("{t}\0")).collect();
+    assert_eq!(
+        message(firmware_bundle(&plan.to_json(), &short).unwrap_err()),
+        "firmware bundle for generic_c: 3 example files given, the board takes 4"
+    );
 }
