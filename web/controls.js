@@ -11,18 +11,24 @@ let filesModule;
 /** The page's second module (web/pkg-physics, crate/physics-web), instantiated on this thread on
  * the first download: the export files' code (`export_file`, `firmware_bundle`, each from the
  * plan JSON, the CLI's bytes) lives there, not in the planner's module the first load fetches.
- * (The physics replay's worker instantiates the same module for itself.) A failed fetch is
- * tried again on the next download. */
-export function files() {
-  filesModule ??= import('./pkg-physics/zmpwalk_physics_web.js')
-    .then(async (m) => {
-      await m.default();
-      return m;
-    })
-    .catch((e) => {
-      filesModule = undefined;
-      throw e;
-    });
+ * (The physics replay's worker instantiates the same module for itself.) While it comes, the
+ * status line says so for `what` (the file asked for). A failed fetch is tried again on the
+ * next download. */
+export function files(what = 'Export') {
+  if (!filesModule) {
+    const note = `${what}: fetching the module that writes the files (once)…`;
+    showStatus(note);
+    filesModule = import('./pkg-physics/zmpwalk_physics_web.js')
+      .then(async (m) => {
+        await m.default();
+        if ($('status').textContent === note) showStatus('');
+        return m;
+      })
+      .catch((e) => {
+        filesModule = undefined;
+        throw e;
+      });
+  }
   return filesModule;
 }
 
@@ -71,7 +77,7 @@ export function buildDownloads(app) {
       try {
         // The firmware files can be refused (a value outside the format's range, a table over
         // the flash budget): say why instead of downloading.
-        text = (await files()).export_file(plan, name);
+        text = (await files(name)).export_file(plan, name);
       } catch (e) {
         showStatus(`${name}: ${e.message}`, true);
         return;

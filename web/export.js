@@ -146,7 +146,7 @@ export class ExportPanel {
     let bytes;
     let plan;
     try {
-      const module = await files();
+      const module = await files('Firmware bundle');
       const texts = await this.examples();
       // The walk whose board those texts are for (read in the same task).
       plan = app.walk.planned.plan_json();
