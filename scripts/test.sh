@@ -21,8 +21,7 @@ cargo clippy --locked --all-targets -- -D warnings
 
 step "cargo clippy (wasm32 library and its browser test)"
 cargo clippy --locked --target wasm32-unknown-unknown --lib --test web -- -D warnings
-# The physics module is a workspace of its own, with rapier3d patched (scripts/patch-rapier.sh),
-# run from its folder (its .cargo/config.toml shares the root's target/).
+# The physics module is a workspace of its own, with rapier3d patched (scripts/patch-rapier.sh).
 bash scripts/patch-rapier.sh
 (cd crate/physics-web &&
     cargo clippy --locked --target wasm32-unknown-unknown --all-targets -- -D warnings)
