@@ -16,6 +16,28 @@ step "cargo fmt --check (the package and the page's physics module)"
 cargo fmt --all --check
 (cd crate/physics-web && cargo fmt --check)
 
+step "the physics module's Cargo.lock pins the root's versions (the CLI and the page replay the same code)"
+node -e '
+const fs = require("fs");
+const versions = (file) => {
+  const m = new Map();
+  for (const block of fs.readFileSync(file, "utf8").split("[[package]]").slice(1)) {
+    const [, name] = /name = "([^"]+)"/.exec(block);
+    const [, version] = /version = "([^"]+)"/.exec(block);
+    m.set(name, [...(m.get(name) ?? []), version]);
+  }
+  return m;
+};
+const root = versions("Cargo.lock");
+const stray = [...versions("crate/physics-web/Cargo.lock")]
+  .filter(([name, vs]) => root.has(name) && vs.some((v) => !root.get(name).includes(v)))
+  .map(([name, vs]) => `${name} ${vs} (root: ${root.get(name)})`);
+if (stray.length) {
+  console.error(`crate/physics-web/Cargo.lock differs from Cargo.lock: ${stray.join("; ")}`);
+  process.exit(1);
+}
+'
+
 step "cargo clippy (native, all targets)"
 cargo clippy --locked --all-targets -- -D warnings
 
