@@ -10,7 +10,7 @@ use wasm_bindgen::JsValue;
 use wasm_bindgen_test::*;
 use zmpwalk::Plan;
 use zmpwalk::export::{Exports, File, bundle};
-use zmpwalk::plan::BoardKind;
+use zmpwalk::plan::{BoardKind, ExportFormat, ServoOverride};
 use zmpwalk::table::JointTable;
 use zmpwalk_physics_web::{export_file, firmware_bundle, simulate};
 
@@ -22,6 +22,11 @@ const DEFAULT_SIM_CSV_SHA256: &str =
 
 fn get(v: &JsValue, key: &str) -> JsValue {
     js_sys::Reflect::get(v, &key.into()).unwrap()
+}
+
+/// The message of a thrown `JsError`.
+fn message(e: wasm_bindgen::JsError) -> String {
+    String::from(js_sys::Error::from(JsValue::from(e)).message())
 }
 
 #[wasm_bindgen_test]
@@ -43,16 +48,9 @@ fn the_default_walk_walks_with_the_native_digest() {
 #[wasm_bindgen_test]
 fn a_bad_plan_and_a_step_the_replay_cannot_take_throw() {
     let e = simulate(r#"{"sim": {"dt_s": 0.002}}"#).unwrap_err();
-    let message = js_sys::Error::from(JsValue::from(e)).message();
-    assert!(String::from(message).contains("sim.dt_s"));
-    let e = simulate(r#"{"sim": {"dt_s": 0.0003}}"#).unwrap_err();
-    let message = String::from(js_sys::Error::from(JsValue::from(e)).message());
-    assert!(message.contains("integer multiple"), "{message}");
-}
-
-/// The message of a thrown `JsError`.
-fn message(e: wasm_bindgen::JsError) -> String {
-    String::from(js_sys::Error::from(JsValue::from(e)).message())
+    assert!(message(e).contains("sim.dt_s"));
+    let e = message(simulate(r#"{"sim": {"dt_s": 0.0003}}"#).unwrap_err());
+    assert!(e.contains("integer multiple"), "{e}");
 }
 
 #[wasm_bindgen_test]
@@ -100,5 +98,28 @@ fn firmware_bundle_is_the_core_zip_and_refuses_bad_input() {
     assert_eq!(
         message(firmware_bundle(&plan.to_json(), &short).unwrap_err()),
         "firmware bundle for generic_c: 3 example files given, the board takes 4"
+    );
+}
+
+/// A walk the export refuses (the right knee's servo zero at 1800 µs takes its highest command
+/// past the servo's max): both calls throw the core's message.
+#[wasm_bindgen_test]
+fn a_refused_export_throws_the_cores_message() {
+    let mut plan = Plan::default();
+    plan.export.format = ExportFormat::Servo;
+    *plan.export.servo.joints.get_mut("r_knee").unwrap() = Some(ServoOverride {
+        zero: Some(1800.0),
+        ..Default::default()
+    });
+    let walk = zmpwalk::plan(&plan).unwrap();
+    let table = JointTable::new(&walk);
+    let core = Exports::new(&walk, &table).unwrap_err().to_string();
+    assert_eq!(
+        message(export_file(&plan.to_json(), "gait.h").unwrap_err()),
+        core
+    );
+    assert_eq!(
+        message(firmware_bundle(&plan.to_json(), "").unwrap_err()),
+        core
     );
 }
