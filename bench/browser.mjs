@@ -12,7 +12,7 @@ import { WEB, launchChromium, serveWeb } from '../tests/e2e/harness.mjs';
 
 const DRAGS = 100;
 const REPS = 200;
-const LOADS = 5;
+const LOADS = 9;
 const FIRST_WALK = 'zmpwalk:first-walk'; // web/probes.js
 
 const { server, origin } = await serveWeb();
@@ -26,7 +26,8 @@ const watch = (p) => {
 
 // The first drawn walk: the end of the first frame that paints the top view with a walk, from
 // the navigation's start, over fresh loads (a new browser context each: no cache, no compiled
-// code kept). Where the time went: main.js starts (its imports fetched and evaluated), the
+// code kept); the median of 9 (5 until session 9; the loads of one run spread over 100 ms on
+// this machine). Where the time went: the page's script starts (app.js fetched and evaluated), the
 // .wasm has arrived, the module is instantiated, the settings forms are built, the first plan is
 // open (planned, its panels filled, the page laid out), the top view is drawn (the frame's
 // script).
@@ -35,7 +36,14 @@ for (let i = 0; i < LOADS; i++) {
   const ctx = await browser.newContext({ viewport: { width: 1280, height: 800 } });
   const p = watch(await ctx.newPage());
   await p.goto(`${origin}/?bench`);
-  await p.waitForFunction((name) => performance.getEntriesByName(name).length > 0, FIRST_WALK);
+  // Waited for with a plain expression (no function: playwright would first inject its own
+  // script, about 200 KB, into the page, and compile it on the page's thread inside the interval
+  // measured).
+  await p.evaluate(`new Promise((resolve) => {
+    const drawn = () => performance.getEntriesByName('${FIRST_WALK}').length > 0;
+    if (drawn()) resolve();
+    else new PerformanceObserver((_, o) => drawn() && (o.disconnect(), resolve())).observe({ type: 'mark' });
+  })`);
   loads.push(
     await p.evaluate((name) => {
       const at = (n) => performance.getEntriesByName(n)[0]?.startTime;
@@ -60,9 +68,8 @@ await page.waitForSelector('body[data-ready="true"]');
 
 // The pipeline, called as the page calls it: plan JSON in, typed arrays out.
 const pipeline = await page.evaluate(async (reps) => {
-  const wasm = await import('./pkg/zmpwalk.js'); // the page's module, already initialised
-  const { files } = await import('./controls.js'); // the second module, for the export files
-  const second = await files();
+  const wasm = window.playground.core; // the page's module, initialised
+  const second = await window.playground.files(); // the second module, for the export files
   const base = JSON.parse(wasm.default_plan_json());
   const twenty = { ...base, footprints: wasm.generate_footprints(20, 0.05, 0.08, 'forward') };
   // µs per run: the fastest of 5 batches, after a warm-up long enough for the engine to
@@ -147,6 +154,9 @@ const [wasmFile, glueFile] = await Promise.all(['zmpwalk_bg.wasm', 'zmpwalk.js']
 const wasmBytes = wasmFile.length;
 const gz = (b) => zlib.gzipSync(b, { level: 9 }).length;
 const [wasmGz, glueGz] = [gz(wasmFile), gz(glueFile)];
+// The page's script: its modules and the glue, bundled and minified (scripts/build-web.sh). The
+// budget counts the glue as wasm-bindgen writes it (pkg/zmpwalk.js), not its minified copy.
+const appGz = gz(await fs.readFile(path.join(WEB, 'app.js')));
 const [physicsGz, physicsGlueGz] = (
   await Promise.all(
     ['zmpwalk_physics_web_bg.wasm', 'zmpwalk_physics_web.js'].map((f) => fs.readFile(path.join(WEB, 'pkg-physics', f))),
@@ -173,6 +183,7 @@ console.log(`\ndrag-to-repaint over ${latency.length} drags (pointer handler →
 console.log(`  from the event's timeStamp (adds the browser holding it until the frame): ${stats(fromEvent)}`);
 console.log(`.wasm size: ${wasmBytes} bytes (${(wasmBytes / 1024).toFixed(1)} KiB)`);
 console.log(`download (gzip -9): zmpwalk_bg.wasm ${wasmGz} + zmpwalk.js ${glueGz} = ${wasmGz + glueGz} bytes`);
+console.log(`the page's script (gzip -9): app.js ${appGz} bytes (its modules and the glue, minified)`);
 console.log(`physics module (gzip -9): zmpwalk_physics_web_bg.wasm ${physicsGz} + zmpwalk_physics_web.js ${physicsGlueGz} = ${physicsGz + physicsGlueGz} bytes`);
 console.log('\nChromium (headless), the physics replay as the page\'s worker calls it (plan, replay, files; fastest of 3)');
 console.log('walk            steps   simulated s   wall ms   µs/step   real-time factor   verdict');
@@ -182,7 +193,7 @@ for (const r of physicsRuns) {
   );
 }
 console.log(`\nfirst drawn walk over ${LOADS} fresh loads (ms from navigation start):`);
-console.log('load   main.js starts   .wasm arrived   module ready   forms built   plan opened   top view drawn   frame ended (first drawn walk)');
+console.log('load   app.js starts    .wasm arrived   module ready   forms built   plan opened   top view drawn   frame ended (first drawn walk)');
 const ms = (v) => (v === undefined ? '–' : v.toFixed(1));
 loads.forEach((l, i) =>
   console.log(

@@ -4,16 +4,19 @@
 # (the library for wasm32 and wasm-bindgen's ES-module glue for a page without a bundler, the
 # command README "Using the module from another page" gives), at the size-tuned `wasm-release`
 # profile, then binaryen's wasm-opt -Oz over the module (from npm, `scripts/setup.sh node`;
-# wasm-pack's own wasm-opt is off in Cargo.toml, it would download binaryen). Used by serve.sh,
+# wasm-pack's own wasm-opt is off in Cargo.toml, it would download binaryen); and the page's
+# modules bundled into web/app.js (esbuild, from npm). Used by serve.sh,
 # test.sh and bench.sh.
 set -euo pipefail
 cd "$(dirname "$0")/.."
 
 wasm_opt=node_modules/.bin/wasm-opt
-if [ ! -x "$wasm_opt" ]; then
-    echo "build-web.sh: $wasm_opt is missing; run scripts/setup.sh node" >&2
-    exit 1
-fi
+for tool in "$wasm_opt" node_modules/.bin/esbuild; do
+    if [ ! -x "$tool" ]; then
+        echo "build-web.sh: $tool is missing; run scripts/setup.sh node" >&2
+        exit 1
+    fi
+done
 if ! command -v wasm-pack >/dev/null; then
     echo "build-web.sh: wasm-pack is missing; run scripts/setup.sh wasm-pack" >&2
     exit 1
@@ -37,6 +40,15 @@ wasm-pack build --target web --profile wasm-release --no-pack --out-dir web/pkg 
 # (crate/src/wasm.rs keeps them, rustdoc shows them), 2.9 KB of its 7.1 KB gzipped.
 node -e 'const fs = require("fs"); const f = process.argv[1];
 fs.writeFileSync(f, fs.readFileSync(f, "utf8").replace(/^[ \t]*\/\*\*[\s\S]*?\*\/[ \t]*\n/gm, ""));' web/pkg/zmpwalk.js
+# The page's script: its ES modules (web/*.js, main.js first) and the glue bundled by esbuild
+# into web/app.js (git-ignored), minified, with a source map for the browser's developer tools.
+# One request instead of nineteen: over HTTP/1.1 (python's http.server, scripts/serve.sh) the
+# browser fetches six at a time, and the modules came in four waves; bundled and minified, the
+# first drawn walk came 126 ms sooner (docs/engineering.md, First drawn walk). The workers
+# (worker.js, sim-worker.js) and the physics module stay files of their own, loaded when used.
+node_modules/.bin/esbuild web/main.js --bundle --minify --sourcemap --format=esm \
+    '--external:./pkg-physics/*' --outfile=web/app.js --log-level=warning
+echo "web/app.js: $(wc -c <web/app.js) bytes, $(gzip -9 -c web/app.js | wc -c) gzipped"
 # The example programs the page puts into the firmware bundle (crate/src/export/bundle.rs),
 # at their repository paths under web/.
 rm -rf web/examples

@@ -9,7 +9,8 @@
 # Parts: toolchain (Rust components, wasm32 target, C compiler, python3), wasm-bindgen (the CLI
 # of the exact version in Cargo.lock), wasm-pack (builds the page's module, runs the binding's
 # browser tests), browser (Debian chromium + chromium-driver), node (node_modules from
-# package-lock.json: playwright-core for the page's tests, binaryen's wasm-opt for its .wasm),
+# package-lock.json: playwright-core for the page's tests, binaryen's wasm-opt for its .wasm,
+# esbuild for its one script),
 # firmware (Debian gcc-avr, avr-libc, simavr with libsimavr-dev, arduino-core-avr and
 # arduino-mk, gcc-arm-none-eabi with newlib, qemu-system-arm: the microcontroller tests,
 # tests/mcu.rs), mujoco (MuJoCo from PyPI in the venv .venv-mujoco: the physics cross-check,
@@ -77,13 +78,13 @@ browser() {
 }
 
 node_modules() {
-    step "node packages (npm ci: playwright-core, binaryen)"
+    step "node packages (npm ci: playwright-core, binaryen, esbuild)"
     local missing=()
     command -v node >/dev/null || missing+=(nodejs)
     command -v npm >/dev/null || missing+=(npm)
     if [ ${#missing[@]} -gt 0 ]; then apt_install "${missing[@]}"; fi
     local pkg want have stale=false
-    for pkg in playwright-core binaryen; do
+    for pkg in playwright-core binaryen esbuild; do
         want=$(node -p "require('./package.json').devDependencies['$pkg']")
         have=$(node -p "require('./node_modules/$pkg/package.json').version" 2>/dev/null || true)
         [ "$have" = "$want" ] || stale=true
@@ -91,7 +92,7 @@ node_modules() {
     if [ "$stale" = true ]; then
         npm ci --no-audit --no-fund
     fi
-    node -p "['playwright-core', 'binaryen'].map((p) => p + ' ' + require('./node_modules/' + p + '/package.json').version).join(', ')"
+    node -p "['playwright-core', 'binaryen', 'esbuild'].map((p) => p + ' ' + require('./node_modules/' + p + '/package.json').version).join(', ')"
 }
 
 firmware() {

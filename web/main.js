@@ -1,6 +1,7 @@
 // The playground's start and wiring. JS owns the DOM, events and animation frames; every number
-// comes from the Rust core through ./pkg/zmpwalk.js (crate/src/wasm.rs). The modules:
-//   boot.js      starts compiling the WebAssembly before the rest has arrived
+// comes from the Rust core through ./pkg/zmpwalk.js (crate/src/wasm.rs). The page loads them as
+// one script, app.js, which scripts/build-web.sh bundles from this module and its imports. The
+// modules:
 //   adapter.js   the typed-array layouts of the binding, read through named accessors
 //   state.js     the plan, its walk, undo / redo, persistence (localStorage and the URL)
 //   panels.js    status, summary and verdict, the selection, comparison, fastest stable gait
@@ -13,14 +14,13 @@
 //   probes.js    latency probes, installed only with the benchmark flag (?bench)
 //   sim.js       the physics replay: Simulate, its worker (sim-worker.js, the second module,
 //                web/pkg-physics, fetched on the first run), the verdict and the result drawn
-import { compiling } from './boot.js';
-import init, { default_plan_json } from './pkg/zmpwalk.js';
+import * as core from './pkg/zmpwalk.js';
 import { readLayouts } from './adapter.js';
 import { State } from './state.js';
 import { Comparison, Frontier, showError, showSelection, showStatus, showSummary, showUnopened, wireSelection, wireUnopened } from './panels.js';
 import { Jobs } from './jobs.js';
 import { FrameLoop } from './frame.js';
-import { buildDownloads, showDownloads, showTime, showUndo, wireGenerator, wireImport, wireKeys, wirePath, wirePlayer } from './controls.js';
+import { buildDownloads, files, showDownloads, showTime, showUndo, wireGenerator, wireImport, wireKeys, wirePath, wirePlayer } from './controls.js';
 import { Editor } from './editor.js';
 import { Figure } from './figure.js';
 import { Plots } from './plots.js';
@@ -37,8 +37,9 @@ mark('script');
 const $ = (id) => document.getElementById(id);
 
 async function start() {
-  const module = await compiling;
-  await init({ module_or_path: module });
+  // The .wasm's bytes are preloaded by index.html; the workers (jobs.js) get this compiled module.
+  const module = await WebAssembly.compileStreaming(fetch(new URL('./pkg/zmpwalk_bg.wasm', import.meta.url)));
+  await core.default({ module_or_path: module });
   mark('ready');
   readLayouts();
 
@@ -107,7 +108,7 @@ async function start() {
   settings.build();
   mark('forms');
   document.body.dataset.built = 'true';
-  app.open(default_plan_json());
+  app.open(core.default_plan_json());
   mark('opened');
   showUndo(app);
   // A drawing is redrawn when its canvas changes size (not on every change of the page's height).
@@ -121,6 +122,10 @@ async function start() {
     app,
     editor,
     probes,
+    /** The page's binding (./pkg/zmpwalk.js), initialised: the page is one bundled script. */
+    core,
+    /** The second module, for the export files (controls.js). */
+    files,
     /** Client (page) coordinates of a ground point, for driving the editor with a mouse. */
     clientPoint(x, y) {
       const [px, py] = editor.toScreen(x, y);

@@ -830,7 +830,7 @@ test('the settings form is the core\'s schema; a refused field is marked from it
   // One fieldset per schema group and one input per field, in the schema's order, labelled with
   // its unit, an enum's options and a number's bounds from the schema.
   const { schema, form } = await p.evaluate(async () => {
-    const schema = (await import('./pkg/zmpwalk.js')).plan_schema();
+    const schema = window.playground.core.plan_schema();
     const form = [...document.querySelectorAll('.settings fieldset')].map((fs) => ({
       id: fs.dataset.group,
       legend: fs.querySelector('legend').textContent,
@@ -931,7 +931,7 @@ test('the Servo settings: a field re-plans, empty is the preset; a per-joint ove
   const p = await watchedPage(ctx);
   await open(p);
   const preset = await p.evaluate(async () => {
-    const { servo_preset } = await import('./pkg/zmpwalk.js');
+    const { servo_preset } = window.playground.core;
     return servo_preset(window.playground.app.plan.robot.servo.preset);
   });
   // An empty field shows the preset's value (from the core) and is absent from the plan.
@@ -955,7 +955,7 @@ test('the Servo settings: a field re-plans, empty is the preset; a per-joint ove
   // The per-joint table: a row per joint a robot may have, in the joint table's order; the hip
   // yaws' cells are off while the robot has none.
   const joints = await p.$$eval('#servo-joints tbody tr', (rows) => rows.map((r) => r.dataset.joint));
-  const all = await p.evaluate(async () => (await import('./pkg/zmpwalk.js')).all_joint_names());
+  const all = await p.evaluate(() => window.playground.core.all_joint_names());
   assert.deepEqual(joints, all);
   const walkJoints = await p.evaluate(() => window.playground.app.walk.joints);
   assert.deepEqual(walkJoints, all.filter((j) => !j.endsWith('_hip_yaw')));
@@ -1000,8 +1000,7 @@ test('the torque and speed plots: the loads of loads.csv, with the usable torque
   // The series the plots draw are loads.csv's columns.
   const { csv, series } = await p.evaluate(async () => {
     const walk = window.playground.app.walk;
-    const { files } = await import('./controls.js');
-    const csv = (await files()).export_file(walk.planned.plan_json(), 'loads.csv');
+    const csv = (await window.playground.files()).export_file(walk.planned.plan_json(), 'loads.csv');
     const names = csv.split('\n')[0].split(',').slice(1);
     return { csv, series: Object.fromEntries(names.map((n) => [n, Array.from(walk.series(n))])) };
   });
@@ -1055,7 +1054,7 @@ test('a robot its servos cannot carry: the failing joint named, marked in the pl
   await p.waitForSelector('#compare tbody tr[data-controller="exact"]:not([data-pending])');
   const ratios = await p.$$eval('#compare tbody tr', (trs) => trs.map((tr) => [tr.cells[4].textContent, tr.cells[4].classList.contains('bad')]));
   const expected = await p.evaluate(async () => {
-    const { compare_controllers } = await import('./pkg/zmpwalk.js');
+    const { compare_controllers } = window.playground.core;
     return compare_controllers(window.playground.planJson()).map((r) => r.worst_torque_ratio.toFixed(2));
   });
   assert.deepEqual(ratios.map(([t]) => t), expected);
