@@ -37,8 +37,8 @@ mark('script');
 const $ = (id) => document.getElementById(id);
 
 async function start() {
-  // The .wasm's bytes are preloaded by index.html; the workers (jobs.js) get this compiled module.
-  const module = await WebAssembly.compileStreaming(fetch(new URL('./pkg/zmpwalk_bg.wasm', import.meta.url)));
+  // Compiling since boot.js ran; the workers (jobs.js) get this compiled module.
+  const module = await self.zmpwalkCompiling;
   await core.default({ module_or_path: module });
   mark('ready');
   readLayouts();
