@@ -117,6 +117,7 @@ async function start() {
   const probes = BENCH ? installProbes(app, loop) : null;
   loop.start();
   await loop.firstWalk;
+  document.body.dataset.below = 'true';
   // A handle for the console, the end-to-end tests and the benchmark.
   window.playground = {
     app,
