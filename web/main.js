@@ -1,7 +1,7 @@
 // The playground's start and wiring. JS owns the DOM, events and animation frames; every number
 // comes from the Rust core through ./pkg/zmpwalk.js (crate/src/wasm.rs). The page loads them as
-// one script, app.js, which scripts/build-web.sh bundles from this module and its imports. The
-// modules:
+// one script, app.js, which scripts/build-web.sh bundles from this module and its imports, after
+// boot.js (a script of its own: it starts compiling the .wasm before app.js runs). The modules:
 //   adapter.js   the typed-array layouts of the binding, read through named accessors
 //   state.js     the plan, its walk, undo / redo, persistence (localStorage and the URL)
 //   panels.js    status, summary and verdict, the selection, comparison, fastest stable gait
