@@ -666,7 +666,7 @@ fn golden_default_walk_gait_h() {
         (h.len(), digest.as_str()),
         (
             69_350,
-            "92d75d7b8ee453ae20384356541a3678566b93a97ea04512ae317fd418f0084c"
+            "8909752058f7a8f3f30a6d92314536c1469933dab15dd42c4272a2ef87bcc85e"
         )
     );
 }

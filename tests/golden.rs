@@ -10,6 +10,8 @@
 //! Pinned before the hip yaw (b2da9bd); pinned again on main at d7c5fc1, whose plan JSON gained
 //! the `sim` section and `export.board` (every plan.json, result.json and gait.h changed with
 //! them, nothing else): with the hip yaw merged the 42 outputs equal main's there, byte for byte.
+//! Pinned again when the plan gained `sim.max_final_heading_error_rad`: every plan.json (+40
+//! bytes), result.json (+42) and gait.h (its plan digest) changed, nothing else.
 
 #![cfg(not(target_arch = "wasm32"))]
 
@@ -83,8 +85,8 @@ fn ten_dof_outputs_are_unchanged() {
         (
             "default",
             "plan.json",
-            2_442,
-            "8288f6456e1e22bbfd9f6407283856f9bf3332ef43c69965a0205f23e088dc5d",
+            2_482,
+            "c580dd034b798d052a3c5df9aac4ec05231f331e67dc3c4d71f0d4ed88f2a966",
         ),
         (
             "default",
@@ -95,14 +97,14 @@ fn ten_dof_outputs_are_unchanged() {
         (
             "default",
             "result.json",
-            463_176,
-            "4f9b5e948281a135593ca07b6e3302779c46f98bf2b97e73579c9d92e2b43082",
+            463_218,
+            "e10968fb1570aefdf5e067012b26306c5a4276855385944742c1b72444e8d0ca",
         ),
         (
             "default",
             "gait.h",
             69_350,
-            "92d75d7b8ee453ae20384356541a3678566b93a97ea04512ae317fd418f0084c",
+            "8909752058f7a8f3f30a6d92314536c1469933dab15dd42c4272a2ef87bcc85e",
         ),
         (
             "default",
@@ -119,8 +121,8 @@ fn ten_dof_outputs_are_unchanged() {
         (
             "q12",
             "plan.json",
-            2_442,
-            "f6818b256f27a8438cd2c82e7d2d2b344b104372c97a948c233d3815ab58576f",
+            2_482,
+            "f5c7c7b1c289a226d34bdad6adb43c6270d5c91eb9cd4ecc8ceb359670180d5a",
         ),
         (
             "q12",
@@ -131,14 +133,14 @@ fn ten_dof_outputs_are_unchanged() {
         (
             "q12",
             "result.json",
-            463_176,
-            "5b7f5337909405140c9edd0a539be24403992629208c0679a23be9c1cdbe1f21",
+            463_218,
+            "633fd8f42b1d545f5117001f3b155c92bf37000670791202463fce0b9744baba",
         ),
         (
             "q12",
             "gait.h",
             69_399,
-            "886d4003f6a5b76909a32886bff7683806d699fe3355ce5b785df6422421e34f",
+            "ad04624c5f4871d6b3ed238a6ebb6746b698f8c59bc24f983b4efd5b9d9fd5da",
         ),
         (
             "q12",
@@ -155,8 +157,8 @@ fn ten_dof_outputs_are_unchanged() {
         (
             "servo",
             "plan.json",
-            2_530,
-            "bf552c6a035d9efa002bc6fb4cfcbe5675580104f46a185932ea50a420487b08",
+            2_570,
+            "55188355257f0c5227f962e08604ce5a5b69dd50cb85ef435446f7c35b5ed1e6",
         ),
         (
             "servo",
@@ -167,14 +169,14 @@ fn ten_dof_outputs_are_unchanged() {
         (
             "servo",
             "result.json",
-            463_274,
-            "146021b4794ca64854edd75d9be115cc80d385fa5366e74fe551a7d21d82ea3b",
+            463_316,
+            "6ef4dfb293f4807a98bd7bfc19c56bea70ad40f49a5633f6c2381441dc3337cb",
         ),
         (
             "servo",
             "gait.h",
             71_474,
-            "9fef23531112a8c4a9c1cbe53a697f6e256a87b54248d19a5c66ceeeb278efbb",
+            "eb4f2e856b6d08029d94dd2e765309b1f3593f720804a7a4a88460e99597b7a0",
         ),
         (
             "servo",
@@ -191,8 +193,8 @@ fn ten_dof_outputs_are_unchanged() {
         (
             "lq_servo_corrected",
             "plan.json",
-            2_443,
-            "2bac6a7afac35a3cbfeee0d108ae07ee0df12fb9e61f6f9e9c938f037c7815d6",
+            2_483,
+            "72f140b897ab352dfd6873450b2034eec0c9519fd3be6167d209dca98d997b92",
         ),
         (
             "lq_servo_corrected",
@@ -203,14 +205,14 @@ fn ten_dof_outputs_are_unchanged() {
         (
             "lq_servo_corrected",
             "result.json",
-            446_356,
-            "fe303bc5c7a2bfb02741020615d42f828bc19979c0438f106ad56a71ed45dd11",
+            446_398,
+            "ac623a9b4d6618c26ae3d54b448c8609ddf99a9dfa40b11c3099619e4e10026c",
         ),
         (
             "lq_servo_corrected",
             "gait.h",
             69_354,
-            "ebf1cf86372b595407ad2bda32e0cb1d8b5d48836c04719d70297ad7064d8782",
+            "54f484d755a491c462f5d6e8b7750d614020345275383bd9b123837e287aabeb",
         ),
         (
             "lq_servo_corrected",
@@ -227,8 +229,8 @@ fn ten_dof_outputs_are_unchanged() {
         (
             "exact_sideways_own_timing",
             "plan.json",
-            2_088,
-            "7fe7c78dc5ad02d58b0b58004df1fb71d3f18de78f3e8699be5b29c17f445e58",
+            2_128,
+            "ef38650458386ec49ff928f9fef9e0c1c9ed9a4a50213220da40aaf2a8e1db4f",
         ),
         (
             "exact_sideways_own_timing",
@@ -239,14 +241,14 @@ fn ten_dof_outputs_are_unchanged() {
         (
             "exact_sideways_own_timing",
             "result.json",
-            268_115,
-            "8dbad8009f95cde4dfaefe775ee090407ed3ff79542f3bf88938042d9f75265c",
+            268_157,
+            "b1be0646d0400985126462cd4bd77e292c4a570bc873802a5bccc70e30706292",
         ),
         (
             "exact_sideways_own_timing",
             "gait.h",
             45_611,
-            "2a9ede815b79a48929cbfd6108c06e579a92612b29403534ee002090f3154361",
+            "381a959a9f6a1b1523f7ae6b6503847e2df06c86e2ecd98e9d26b0840ce4cfa3",
         ),
         (
             "exact_sideways_own_timing",
@@ -263,8 +265,8 @@ fn ten_dof_outputs_are_unchanged() {
         (
             "unstable_fast",
             "plan.json",
-            2_441,
-            "f9e05d8766ccdea62b70a2d9feaebcc7fb2269a2682f9e18eabff975d0bcc0d7",
+            2_481,
+            "5f57f060ed6f9f7695a8a774d2a258a68b385673338ba768c92d566b232464fb",
         ),
         (
             "unstable_fast",
@@ -275,14 +277,14 @@ fn ten_dof_outputs_are_unchanged() {
         (
             "unstable_fast",
             "result.json",
-            271_323,
-            "3e30ad4f64aaa2496ddeb27e9f2ef295e99994ff3c4bdac6154e952e131d9e59",
+            271_365,
+            "e32b75c92b1a3b11398d23554a3d5a19ef5841507773c8a76216601bc7eea32e",
         ),
         (
             "unstable_fast",
             "gait.h",
             41_190,
-            "c90d854beaebef85ef43c1eea31d23a9567637aea9d2f353b1b6cf4111c93c6d",
+            "1f43f834fceeecb732caeeb4c904dc887e47db9b3fc6533c5e710e6b3f018a15",
         ),
         (
             "unstable_fast",
@@ -299,8 +301,8 @@ fn ten_dof_outputs_are_unchanged() {
         (
             "ideal_servos",
             "plan.json",
-            2_426,
-            "331de843bb9cce9efe0f9fe91e499f9c57d0c862e526e5dfee47312af2f828e0",
+            2_466,
+            "70b8465676dcd78e01e9f83bd48f3ba5b0f1dc7232bad9558f8adbadd11bffa2",
         ),
         (
             "ideal_servos",
@@ -311,14 +313,14 @@ fn ten_dof_outputs_are_unchanged() {
         (
             "ideal_servos",
             "result.json",
-            463_035,
-            "e51eb4eab0b2c9a8bf0a73957f75842e8a839ee90e54e8a54aa7bc2eb48f1765",
+            463_077,
+            "c4fe26033b7a0a6ca725771ecdb581dc070fb16ea5eec606a3f0830901c8f3d8",
         ),
         (
             "ideal_servos",
             "gait.h",
             69_395,
-            "04b2e7236aa1f6dd9366edb7d530fc11c15cf47eceb03f8116ae6d800c8fe333",
+            "fb2d34d477440af9efc35d825c7f4df15a71048c6ee651f2c8a0b3c26fda37ea",
         ),
         (
             "ideal_servos",

@@ -315,9 +315,35 @@ fn the_quarter_turn_in_place_walks_in_the_physics_replay() {
     assert_eq!(sim.verdict, zmpwalk::physics::Verdict::Walks);
     assert_eq!(sim.joints[0].name, "r_hip_yaw");
     // The robot turns, but less than planned: its standing soles twist on the floor under the
-    // yaw moment of the turn (measured 84.4° of 90°). The replay's verdict does not judge the
-    // heading; 10° is asserted here.
+    // yaw moment of the turn (measured 84.4° of 90°), within the verdict's default
+    // `sim.max_final_heading_error_rad` (0.2 rad, 11.5°); 10° is asserted here.
     assert!((last.pelvis_rpy_rad[2] - planned).abs() < 10f64.to_radians());
+}
+
+#[test]
+fn a_turn_the_soles_did_not_follow_slips_on_its_final_heading() {
+    // The quarter turn judged against a heading error of 0.05 rad (2.9°): it ends about 5.6°
+    // short, which is a slip at the last row, with the measured error against that limit.
+    let mut plan = quarter_turn();
+    plan.sim.max_final_heading_error_rad = 0.05;
+    let walk = zmpwalk::plan(&plan).unwrap();
+    let sim = zmpwalk::physics::simulate(&walk, &JointTable::new(&walk)).unwrap();
+    let last = sim.samples.last().unwrap();
+    let short = walk.poses.last().unwrap().pelvis_yaw_rad - last.pelvis_rpy_rad[2];
+    assert_eq!(sim.verdict, zmpwalk::physics::Verdict::Slips);
+    let failure = sim.first_failure.unwrap();
+    assert_eq!(failure.cause, zmpwalk::physics::Cause::FinalHeading);
+    assert_eq!(
+        failure.cause.threshold_field(),
+        "sim.max_final_heading_error_rad"
+    );
+    assert_eq!(failure.t_s, last.t_s);
+    assert_eq!(failure.limit, 0.05);
+    assert!(
+        (failure.value - short.abs()).abs() < 1e-12,
+        "{failure:?}, short by {short}"
+    );
+    assert!(short > 0.05 && short < 10f64.to_radians(), "{short}");
 }
 
 /// The 90° left turn in place, as the generator makes it for the default robot with hip yaw.

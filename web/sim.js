@@ -19,6 +19,7 @@ const CAUSES = {
   sole_tilt: ['a standing sole tilted', 'rad'],
   sole_slip: ['a standing sole slid', 'm'],
   final_error: ['the final pelvis is away from the plan\'s', 'm'],
+  final_heading: ['the final heading is away from the plan\'s', 'rad'],
 };
 
 /** A failure's value against its threshold, in its unit: `0.612 rad (35.1°) > 0.500 rad`. */

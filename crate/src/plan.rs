@@ -215,6 +215,9 @@ pub struct Sim {
     pub max_sole_slip_m: f64,
     /// `slips` when the final pelvis lies this far (horizontally) from the plan's \[m\].
     pub max_final_error_m: f64,
+    /// `slips` when the final pelvis heading is this far from the plan's \[rad\] (a turn the
+    /// soles did not follow: they twisted on the floor).
+    pub max_final_heading_error_rad: f64,
 }
 
 /// Largest physics step \[s\] (1 kHz: the servos' position loops run at about that rate).
@@ -258,6 +261,7 @@ impl Default for Sim {
             max_sole_tilt_rad: 0.1,
             max_sole_slip_m: 0.01,
             max_final_error_m: 0.05,
+            max_final_heading_error_rad: 0.2,
         }
     }
 }

@@ -320,6 +320,11 @@ def mujoco_run(model, plan, table, n_rows):
     if "falls" not in failures:
         error = math.hypot(*(final[:2] - planned[:2]))
         check(table["t_s"][last], "final_error", "slips", error, sim["max_final_error_m"])
+        planned_yaw = table["pelvis_yaw_rad"][last] if "pelvis_yaw_rad" in table else 0.0
+        turned = final_yaw - planned_yaw
+        heading_error = abs(turned - math.tau * round(turned / math.tau))
+        check(table["t_s"][last], "final_heading", "slips", heading_error,
+              sim["max_final_heading_error_rad"])
     verdict = next((v for v in ("falls", "rocks", "slips") if v in failures), "walks")
     return verdict, failures.get(verdict), final, final_yaw, planned, np.array(path)
 

@@ -69,7 +69,8 @@
 //! - `rocks`: a sole that the plan has on the ground tilts more than `max_sole_tilt_rad`.
 //! - `slips`: such a sole slides more than `max_sole_slip_m` from where it stood when it first
 //!   carried load in that stance, or the final pelvis lies more than `max_final_error_m`
-//!   (horizontally) from the plan's.
+//!   (horizontally) from the plan's, or its heading more than `max_final_heading_error_rad`
+//!   from the plan's (a turn the soles did not follow: they twisted on the floor).
 //! - `walks` otherwise.
 //!
 //! The verdict is the most severe kind that occurred (falls, then rocks, then slips);
@@ -90,7 +91,7 @@ mod report;
 
 use crate::body;
 use crate::error::InputError;
-use crate::footsteps::Side;
+use crate::footsteps::{Side, wrap_angle};
 use crate::plan::SimCommand;
 use crate::table::{FIRST_JOINT, JointTable};
 use crate::walk::Walk;
@@ -199,6 +200,8 @@ pub enum Cause {
     SoleSlip,
     /// `sim.max_final_error_m`.
     FinalError,
+    /// `sim.max_final_heading_error_rad`.
+    FinalHeading,
 }
 
 impl Cause {
@@ -207,7 +210,7 @@ impl Cause {
         match self {
             Cause::PelvisDrop | Cause::PelvisTilt => Verdict::Falls,
             Cause::SoleTilt => Verdict::Rocks,
-            Cause::SoleSlip | Cause::FinalError => Verdict::Slips,
+            Cause::SoleSlip | Cause::FinalError | Cause::FinalHeading => Verdict::Slips,
         }
     }
 
@@ -219,6 +222,7 @@ impl Cause {
             Cause::SoleTilt => "sim.max_sole_tilt_rad",
             Cause::SoleSlip => "sim.max_sole_slip_m",
             Cause::FinalError => "sim.max_final_error_m",
+            Cause::FinalHeading => "sim.max_final_heading_error_rad",
         }
     }
 
@@ -230,6 +234,7 @@ impl Cause {
             Cause::SoleTilt => "a standing sole tilted",
             Cause::SoleSlip => "a standing sole slid",
             Cause::FinalError => "the final pelvis is away from the plan's",
+            Cause::FinalHeading => "the final heading is away from the plan's",
         }
     }
 }
@@ -367,6 +372,16 @@ pub fn simulate_with_progress(
             Cause::FinalError,
             error,
             sim.max_final_error_m,
+            None,
+        );
+        // The table's last row is the walk's last pose (it ends standing).
+        let planned_yaw = walk.poses[walk.poses.len() - 1].pelvis_yaw_rad;
+        let turned = samples[last].pelvis_rpy_rad[2] - planned_yaw;
+        judge.check(
+            samples[last].t_s,
+            Cause::FinalHeading,
+            wrap_angle(turned).abs(),
+            sim.max_final_heading_error_rad,
             None,
         );
     }

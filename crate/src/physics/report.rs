@@ -99,6 +99,7 @@ struct Thresholds {
     max_sole_tilt_rad: f64,
     max_sole_slip_m: f64,
     max_final_error_m: f64,
+    max_final_heading_error_rad: f64,
 }
 
 #[derive(Serialize)]
@@ -143,6 +144,7 @@ pub fn sim_json(plan: &Plan, sim: &Simulation) -> String {
             max_sole_tilt_rad: p.max_sole_tilt_rad,
             max_sole_slip_m: p.max_sole_slip_m,
             max_final_error_m: p.max_final_error_m,
+            max_final_heading_error_rad: p.max_final_heading_error_rad,
         },
         settings: Settings {
             dt_s: p.dt_s,
