@@ -40,14 +40,8 @@ wasm-pack build --target web --profile wasm-release --no-pack --out-dir web/pkg 
 # (crate/src/wasm.rs keeps them, rustdoc shows them), 2.9 KB of its 7.1 KB gzipped.
 node -e 'const fs = require("fs"); const f = process.argv[1];
 fs.writeFileSync(f, fs.readFileSync(f, "utf8").replace(/^[ \t]*\/\*\*[\s\S]*?\*\/[ \t]*\n/gm, ""));' web/pkg/zmpwalk.js
-# The page's script: its ES modules (web/*.js, main.js first) and the glue bundled by esbuild
-# into web/app.js (git-ignored), minified, with a source map for the browser's developer tools.
-# One request instead of nineteen: over HTTP/1.1 (python's http.server, scripts/serve.sh) the
-# browser fetches six at a time, and the modules came in four waves; bundled and minified, the
-# first drawn walk came 126 ms sooner (docs/engineering.md, First drawn walk). The workers
-# (worker.js, sim-worker.js) and the physics module stay files of their own, loaded when used.
-node_modules/.bin/esbuild web/main.js --bundle --minify --sourcemap --format=esm \
-    '--external:./pkg-physics/*' --outfile=web/app.js --log-level=warning
+# The page's script: its modules and the glue bundled into web/app.js (scripts/bundle.mjs, esbuild).
+node scripts/bundle.mjs
 echo "web/app.js: $(wc -c <web/app.js) bytes, $(gzip -9 -c web/app.js | wc -c) gzipped"
 # The example programs the page puts into the firmware bundle (crate/src/export/bundle.rs),
 # at their repository paths under web/.

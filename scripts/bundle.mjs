@@ -1,0 +1,28 @@
+// The page's script: web/main.js, its imports and wasm-bindgen's glue bundled by esbuild into
+// web/app.js (git-ignored), minified, with a source map for the browser's developer tools.
+//   node scripts/bundle.mjs              writes web/app.js (scripts/build-web.sh)
+//   node scripts/bundle.mjs --serve PORT serves web/ at 127.0.0.1:PORT, app.js rebuilt from the
+//                                        modules on each request after an edit (scripts/serve.sh)
+// One request instead of nineteen: over HTTP/1.1 the browser fetches six at a time, and the
+// modules came in four waves (docs/engineering.md, First drawn walk). The workers (worker.js,
+// sim-worker.js), boot.js and the physics module stay files of their own, loaded when used.
+import * as esbuild from 'esbuild';
+
+const options = {
+  entryPoints: ['web/main.js'],
+  bundle: true,
+  minify: true,
+  sourcemap: true,
+  format: 'esm',
+  external: ['./pkg-physics/*'],
+  outfile: 'web/app.js',
+  logLevel: 'warning',
+};
+
+if (process.argv[2] === '--serve') {
+  const ctx = await esbuild.context(options);
+  const { port } = await ctx.serve({ servedir: 'web', host: '127.0.0.1', port: Number(process.argv[3]) });
+  console.log(`serving the playground at http://127.0.0.1:${port}/ (Ctrl+C to stop)`);
+} else {
+  await esbuild.build(options);
+}
