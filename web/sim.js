@@ -11,17 +11,6 @@ import { download } from './controls.js';
 
 const $ = (id) => document.getElementById(id);
 
-/** A failure's cause in words (crate/src/physics Cause::description, the CLI's summary) and the
- * unit of its value and threshold. */
-const CAUSES = {
-  pelvis_drop: ['the pelvis dropped below the plan\'s height', 'm'],
-  pelvis_tilt: ['the pelvis tilted', 'rad'],
-  sole_tilt: ['a standing sole tilted', 'rad'],
-  sole_slip: ['a standing sole slid', 'm'],
-  final_error: ['the final pelvis is away from the plan\'s', 'm'],
-  final_heading: ['the final heading is away from the plan\'s', 'rad'],
-};
-
 /** A failure's value against its threshold, in its unit: `0.612 rad (35.1°) > 0.500 rad`. */
 function quantity(v, unit) {
   return unit === 'm' ? `${(v * 1e3).toFixed(1)} mm` : `${v.toFixed(3)} rad (${((v * 180) / Math.PI).toFixed(1)}°)`;
@@ -31,10 +20,10 @@ function quantity(v, unit) {
 export function physicsVerdictText(result) {
   const f = result.first_failure;
   if (!f) return 'WALKS';
-  const [words, unit] = CAUSES[f.cause];
+  // The cause in words and the unit of its numbers, as the core's Cause gives them (sim.json).
   const sole = f.sole ? ` (${f.sole} sole)` : '';
-  return `${result.verdict.toUpperCase()} at t = ${f.t_s.toFixed(3)} s: ${words}${sole}, ` +
-    `${quantity(f.value, unit)} > ${quantity(f.limit, unit)}`;
+  return `${result.verdict.toUpperCase()} at t = ${f.t_s.toFixed(3)} s: ${f.description}${sole}, ` +
+    `${quantity(f.value, f.unit)} > ${quantity(f.limit, f.unit)}`;
 }
 
 /** One replay's result: the module's summary and its samples, read by column name (the columns

@@ -15,7 +15,7 @@
 //! | key | value |
 //! |---|---|
 //! | `verdict` | `"walks"`, `"falls"`, `"rocks"` or `"slips"` |
-//! | `first_failure`, `failures` | `{ t_s, cause, value, limit, sole }` (`null` / `[]` when it walks) |
+//! | `first_failure`, `failures` | `{ t_s, cause, description, unit, value, limit, sole }` (`null` / `[]` when it walks) |
 //! | `final_pelvis_m`, `planned_pelvis_m` | `[x, y, z]` |
 //! | `joints` | per joint `{ name, peak_torque_nm, time_at_limit_s, limit_nm }` |
 //! | `steps` | physics steps taken |

@@ -226,7 +226,15 @@ impl Cause {
         }
     }
 
-    /// In words, for the CLI's summary.
+    /// The unit of the measured value and of its threshold: `m` or `rad`.
+    pub fn unit(self) -> &'static str {
+        match self {
+            Cause::PelvisDrop | Cause::SoleSlip | Cause::FinalError => "m",
+            Cause::PelvisTilt | Cause::SoleTilt | Cause::FinalHeading => "rad",
+        }
+    }
+
+    /// In words, for the CLI's summary, sim.json and the page.
     pub fn description(self) -> &'static str {
         match self {
             Cause::PelvisDrop => "the pelvis dropped below the plan's height",
@@ -244,6 +252,10 @@ impl Cause {
 pub struct Failure {
     pub t_s: f64,
     pub cause: Cause,
+    /// The cause in words ([`Cause::description`]: sim.json, the page's verdict).
+    pub description: &'static str,
+    /// The unit of `value` and `limit` ([`Cause::unit`]).
+    pub unit: &'static str,
     /// The measured quantity (m or rad, as its threshold).
     pub value: f64,
     pub limit: f64,
@@ -552,6 +564,8 @@ impl<'a> Judge<'a> {
             self.failures.push(Failure {
                 t_s,
                 cause,
+                description: cause.description(),
+                unit: cause.unit(),
                 value,
                 limit,
                 sole,
@@ -612,6 +626,28 @@ mod tests {
     use super::*;
     use crate::Plan;
     use crate::kinematics::Joints;
+
+    #[test]
+    fn each_cause_is_in_the_unit_of_its_threshold_and_slips_falls_or_rocks() {
+        let causes = [
+            Cause::PelvisDrop,
+            Cause::PelvisTilt,
+            Cause::SoleTilt,
+            Cause::SoleSlip,
+            Cause::FinalError,
+            Cause::FinalHeading,
+        ];
+        for cause in causes {
+            let field = cause.threshold_field();
+            assert!(
+                field.ends_with(&format!("_{}", cause.unit())),
+                "{cause:?}: {field}"
+            );
+            assert!(field.starts_with("sim.max_"), "{field}");
+            assert_ne!(cause.verdict(), Verdict::Walks);
+            assert!(!cause.description().is_empty());
+        }
+    }
 
     #[test]
     fn the_pelvis_columns_follow_the_joints() {
