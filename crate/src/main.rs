@@ -510,11 +510,13 @@ fn run_simulate(plan: &Plan, out: Option<PathBuf>) -> Result<(), String> {
     let mm = |v: f64| format!("{:.1} mm", v * 1e3);
     let at = |p: [f64; 3]| format!("({:.4}, {:.4}, {:.4}) m", p[0], p[1], p[2]);
     println!(
-        "final pelvis      {} (plan {}), {} off horizontally",
+        "final pelvis      {} (plan {}), {} off horizontally, heading {:.1}° (plan {:.1}°)",
         at(sim.final_pelvis_m),
         at(sim.planned_pelvis_m),
         mm((sim.final_pelvis_m[0] - sim.planned_pelvis_m[0])
-            .hypot(sim.final_pelvis_m[1] - sim.planned_pelvis_m[1]))
+            .hypot(sim.final_pelvis_m[1] - sim.planned_pelvis_m[1])),
+        sim.final_pelvis_yaw_rad.to_degrees(),
+        sim.planned_pelvis_yaw_rad.to_degrees()
     );
     let failure_text = |f: &physics::Failure| {
         let sole = f.sole.map_or(String::new(), |s| format!(" ({s})"));

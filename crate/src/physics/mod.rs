@@ -288,6 +288,10 @@ pub struct Simulation {
     /// The last sample's pelvis and the plan's at that time \[m\].
     pub final_pelvis_m: [f64; 3],
     pub planned_pelvis_m: [f64; 3],
+    /// The last sample's pelvis heading (in \[−π, π\]) and the plan's at that time (the
+    /// planner's, which runs on past ±π through a turn) \[rad\].
+    pub final_pelvis_yaw_rad: f64,
+    pub planned_pelvis_yaw_rad: f64,
     pub joints: Vec<JointLoad>,
     /// Physics steps taken (settle and walk).
     pub steps: usize,
@@ -376,6 +380,8 @@ pub fn simulate_with_progress(
     let last = samples.len() - 1;
     let final_pelvis_m = samples[last].pelvis_m;
     let planned_pelvis_m = pelvis(rows[last]);
+    let final_pelvis_yaw_rad = samples[last].pelvis_rpy_rad[2];
+    let planned_pelvis_yaw_rad = walk.poses[last * plan.export_stride()].pelvis_yaw_rad;
     if judge.failure(Verdict::Falls).is_none() {
         let error = (final_pelvis_m[0] - planned_pelvis_m[0])
             .hypot(final_pelvis_m[1] - planned_pelvis_m[1]);
@@ -386,13 +392,10 @@ pub fn simulate_with_progress(
             sim.max_final_error_m,
             None,
         );
-        // The table's last row is the walk's last pose (it ends standing).
-        let planned_yaw = walk.poses[walk.poses.len() - 1].pelvis_yaw_rad;
-        let turned = samples[last].pelvis_rpy_rad[2] - planned_yaw;
         judge.check(
             samples[last].t_s,
             Cause::FinalHeading,
-            wrap_angle(turned).abs(),
+            wrap_angle(final_pelvis_yaw_rad - planned_pelvis_yaw_rad).abs(),
             sim.max_final_heading_error_rad,
             None,
         );
@@ -421,6 +424,8 @@ pub fn simulate_with_progress(
         failures,
         final_pelvis_m,
         planned_pelvis_m,
+        final_pelvis_yaw_rad,
+        planned_pelvis_yaw_rad,
         joints,
         steps,
     })

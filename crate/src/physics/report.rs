@@ -118,6 +118,8 @@ struct SimJson<'a> {
     failures: &'a [Failure],
     final_pelvis_m: [f64; 3],
     planned_pelvis_m: [f64; 3],
+    final_pelvis_yaw_rad: f64,
+    planned_pelvis_yaw_rad: f64,
     joints: &'a [JointLoad],
     thresholds: Thresholds,
     settings: Settings,
@@ -126,7 +128,7 @@ struct SimJson<'a> {
 }
 
 /// `sim.json` (format [`SIM_FORMAT`]): the verdict and its first failure, the first failure
-/// of each kind, final and planned pelvis, per joint the peak torque and the time at the
+/// of each kind, final and planned pelvis (position and heading), per joint the peak torque and the time at the
 /// torque limit, and the plan's `sim` thresholds and settings used.
 pub fn sim_json(plan: &Plan, sim: &Simulation) -> String {
     let p = &plan.sim;
@@ -137,6 +139,8 @@ pub fn sim_json(plan: &Plan, sim: &Simulation) -> String {
         failures: &sim.failures,
         final_pelvis_m: sim.final_pelvis_m,
         planned_pelvis_m: sim.planned_pelvis_m,
+        final_pelvis_yaw_rad: sim.final_pelvis_yaw_rad,
+        planned_pelvis_yaw_rad: sim.planned_pelvis_yaw_rad,
         joints: &sim.joints,
         thresholds: Thresholds {
             max_pelvis_drop_m: p.max_pelvis_drop_m,
