@@ -97,6 +97,7 @@ use crate::table::{FIRST_JOINT, JointTable};
 use crate::walk::Walk;
 use model::Model;
 use serde::Serialize;
+use serde::ser::{SerializeStruct, Serializer};
 
 pub use figure::{SIM_FIGURE_POINTS, figure};
 pub use report::{SIM_FORMAT, sample_columns, sample_values, sim_csv, sim_json};
@@ -248,19 +249,32 @@ impl Cause {
 }
 
 /// A failure: when, why, the value against its threshold, and which sole.
-#[derive(Debug, Clone, Copy, PartialEq, Serialize)]
+#[derive(Debug, Clone, Copy, PartialEq)]
 pub struct Failure {
     pub t_s: f64,
     pub cause: Cause,
-    /// The cause in words ([`Cause::description`]: sim.json, the page's verdict).
-    pub description: &'static str,
-    /// The unit of `value` and `limit` ([`Cause::unit`]).
-    pub unit: &'static str,
     /// The measured quantity (m or rad, as its threshold).
     pub value: f64,
     pub limit: f64,
     /// `right` or `left` for a sole's failure.
     pub sole: Option<&'static str>,
+}
+
+/// As sim.json and the page's worker result hold it: `{ t_s, cause, description, unit, value,
+/// limit, sole }`, the cause's words and unit ([`Cause::description`], [`Cause::unit`]) for the
+/// reader and the page's verdict text.
+impl Serialize for Failure {
+    fn serialize<S: Serializer>(&self, serializer: S) -> Result<S::Ok, S::Error> {
+        let mut s = serializer.serialize_struct("Failure", 7)?;
+        s.serialize_field("t_s", &self.t_s)?;
+        s.serialize_field("cause", &self.cause)?;
+        s.serialize_field("description", self.cause.description())?;
+        s.serialize_field("unit", self.cause.unit())?;
+        s.serialize_field("value", &self.value)?;
+        s.serialize_field("limit", &self.limit)?;
+        s.serialize_field("sole", &self.sole)?;
+        s.end()
+    }
 }
 
 /// One joint's load over the walk.
@@ -569,8 +583,6 @@ impl<'a> Judge<'a> {
             self.failures.push(Failure {
                 t_s,
                 cause,
-                description: cause.description(),
-                unit: cause.unit(),
                 value,
                 limit,
                 sole,

@@ -128,8 +128,8 @@ struct SimJson<'a> {
 }
 
 /// `sim.json` (format [`SIM_FORMAT`]): the verdict and its first failure, the first failure
-/// of each kind, final and planned pelvis (position and heading), per joint the peak torque and the time at the
-/// torque limit, and the plan's `sim` thresholds and settings used.
+/// of each kind, final and planned pelvis (position and heading), per joint the peak torque
+/// and the time at the torque limit, and the plan's `sim` thresholds and settings used.
 pub fn sim_json(plan: &Plan, sim: &Simulation) -> String {
     let p = &plan.sim;
     let json = SimJson {
