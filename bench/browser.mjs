@@ -35,7 +35,10 @@ const loads = [];
 for (let i = 0; i < LOADS; i++) {
   const ctx = await browser.newContext({ viewport: { width: 1280, height: 800 } });
   const p = watch(await ctx.newPage());
-  await p.goto(`${origin}/?bench`);
+  // Not waiting for the load event: the evaluate below, sent then, ran between the first frame
+  // and its end-of-frame message (4-5 ms inside the interval measured). Sent at the commit, it
+  // runs while the page waits for its files.
+  await p.goto(`${origin}/?bench`, { waitUntil: 'commit' });
   // Waited for with a plain expression (no function: playwright would first inject its own
   // script, about 200 KB, into the page, and compile it on the page's thread inside the interval
   // measured).

@@ -17,6 +17,11 @@ const options = {
   external: ['./pkg-physics/*'],
   outfile: 'web/app.js',
   logLevel: 'warning',
+  // V8's explicit compile hint (Chrome 136 and later): every function of the file compiled on
+  // a background thread while the script streams in, not one by one on the page's thread when
+  // first called (most of the page's functions run before its first frame; docs/engineering.md,
+  // First drawn walk). It must be the file's first line.
+  banner: { js: '//# allFunctionsCalledOnLoad' },
 };
 
 if (process.argv[2] === '--serve') {

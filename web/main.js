@@ -118,6 +118,8 @@ async function start() {
   loop.start();
   await loop.firstWalk;
   document.body.dataset.below = 'true';
+  // The plan opened is saved (localStorage, the URL) once it is on screen, not before.
+  app.commit();
   // A handle for the console, the end-to-end tests and the benchmark.
   window.playground = {
     app,

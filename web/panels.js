@@ -2,11 +2,12 @@
 // footprint's fields, the controller comparison and the fastest stable gait. The comparison and
 // the frontier search run in a Web Worker (jobs.js): the page stays responsive and shows their
 // progress; a result is shown only for the plan it was computed for.
-import { frontier_plan, plan_schema } from './pkg/zmpwalk.js';
+import { frontier_plan } from './pkg/zmpwalk.js';
 import { frontierBracket, jointWords } from './adapter.js';
 import { Cancelled } from './jobs.js';
 import { degrees } from './draw.js';
 import { fieldMessage, readNumber } from './state.js';
+import { schema } from './settings.js';
 
 const $ = (id) => document.getElementById(id);
 const mm = (m) => `${(m * 1e3).toFixed(3)} mm`;
@@ -269,7 +270,7 @@ export class Comparison {
     this.shownFor = null; // the plan JSON of the rows shown
     // A row per controller from the start (the controllers the schema lists), so that the
     // results, when they come, move nothing below the table.
-    const kind = plan_schema().flatMap((g) => g.fields).find((f) => f.path === 'controller.kind');
+    const kind = schema().flatMap((g) => g.fields).find((f) => f.path === 'controller.kind');
     this.show(kind.options.map((controller) => ({ controller, pending: true })));
   }
 

@@ -20,6 +20,13 @@ import { degrees } from './draw.js';
 const JOINT_FIELDS = ['stall_torque_nm', 'no_load_speed_rad_s'];
 const SERVO = 'robot.servo';
 
+let planSchema = null;
+/** The core's schema of the plan (plan_schema()), read once: the groups, each with its fields. */
+export function schema() {
+  planSchema ??= plan_schema();
+  return planSchema;
+}
+
 export function get(obj, path) {
   return path.split('.').reduce((o, key) => o?.[key], obj);
 }
@@ -107,7 +114,7 @@ export class Settings {
 
   /** Builds the forms (until then `show` has nothing to show). */
   build() {
-    for (const group of plan_schema()) {
+    for (const group of schema()) {
       const form = this.forms[group.id] ?? this.forms.default;
       const fieldset = document.createElement('fieldset');
       fieldset.dataset.group = group.id;

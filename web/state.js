@@ -170,7 +170,7 @@ export class State {
     this.walk = new Walk(planned);
   }
 
-  /** Opens a planned walk as the plan being edited (at start, on import). */
+  /** Opens a planned walk as the plan being edited (at start, on import); the caller commits it. */
   load(planned) {
     this.plan = JSON.parse(planned.plan_json());
     this.adopt(planned);
@@ -180,7 +180,6 @@ export class State {
     this.view.shown();
     this.view.loaded(); // after shown(): the view's layout is then done once
     this.requestDraw();
-    this.commit();
   }
 
   /** Opens plan JSON from a file or a link; a refused one leaves the plan alone, says why and
@@ -195,6 +194,7 @@ export class State {
     }
     this.pushUndo();
     this.load(planned);
+    this.commit();
     this.view.status(`Imported ${name}.`);
     return null;
   }
@@ -202,7 +202,8 @@ export class State {
   /** The plan to open at start: the link's, else the stored one, else the default walk. A link
    * that cannot be opened leaves the stored plan to open; a stored plan that cannot be opened is
    * kept aside (UNOPENED_KEY); either way the text is offered to copy and the status says why.
-   * A link that opens is an edit: the stored plan goes on the undo stack. */
+   * A link that opens is an edit: the stored plan goes on the undo stack. The caller commits
+   * the plan opened (main.js: once it is drawn). */
   open(defaultJson) {
     const messages = [];
     this.readUndo(messages);
