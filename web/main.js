@@ -50,7 +50,7 @@ async function start() {
       comparison.showState();
       frontier.showState();
       settings.show(app.plan, app.error);
-      exportPanel.show();
+      exportPanel?.show(); // built after the first frame
       showSelection(app);
       showSummary(app);
       showDownloads(app);
@@ -79,7 +79,6 @@ async function start() {
     export: $('export-settings'),
     default: $('walk-settings'),
   }, app);
-  exportPanel = new ExportPanel(app, settings);
   comparison = new Comparison(app, new Jobs(module));
   frontier = new Frontier(app, new Jobs(module));
   loop = new FrameLoop(
@@ -100,12 +99,15 @@ async function start() {
   wireKeys(app);
   wireGenerator(app, editor);
   wireImport(app);
-  // The forms are the first step, at the top: built before the first plan opens, and the page
-  // shown once they are (style.css: nothing shown moves when they are built). Shown before the
-  // plan opens, in the same task (no frame between): the page's one layout before the first
-  // frame (the top view's fit) then includes it, where showing it after the fit made the first
-  // frame restyle the whole page.
-  settings.build();
+  // The forms of the first two steps (the first screen): built before the first plan opens, and
+  // the page shown once they are (style.css: nothing shown moves when they are built). Shown
+  // before the plan opens, in the same task (no frame between): the page's one layout before the
+  // first frame (the top view's fit) then includes it, where showing it after the fit made the
+  // first frame restyle the whole page. Steps 3 and 4 (below the first screen, not laid out until
+  // then: style.css) get theirs after the first frame: half the page's fields, which Chromium's
+  // autofill also reads in a task of its own 100 ms after fields are added.
+  const firstSteps = (form) => form.closest('#step-robot, #step-steps') !== null;
+  settings.build(firstSteps);
   mark('forms');
   document.body.dataset.built = 'true';
   app.open(core.default_plan_json());
@@ -117,6 +119,9 @@ async function start() {
   const probes = BENCH ? installProbes(app, loop) : null;
   loop.start();
   await loop.firstWalk;
+  settings.build((form) => !firstSteps(form));
+  exportPanel = new ExportPanel(app, settings);
+  app.view.shown();
   document.body.dataset.below = 'true';
   // The plan opened is saved (localStorage, the URL) once it is on screen, not before.
   app.commit();

@@ -110,12 +110,15 @@ export class Settings {
     this.app = app;
     this.fields = []; // { field, input }, once built
     this.typing = false; // an undo step is open for the field being typed in
+    for (const form of new Set(Object.values(forms))) form.addEventListener('submit', (e) => e.preventDefault());
   }
 
-  /** Builds the forms (until then `show` has nothing to show). */
-  build() {
+  /** Builds the groups whose form `now(form)` accepts (until then `show` has nothing to show of
+   * them): the page builds the first steps' before its first frame, the others after it. */
+  build(now) {
     for (const group of schema()) {
       const form = this.forms[group.id] ?? this.forms.default;
+      if (!now(form)) continue;
       const fieldset = document.createElement('fieldset');
       fieldset.dataset.group = group.id;
       const legend = document.createElement('legend');
@@ -149,7 +152,6 @@ export class Settings {
       }
       form.append(fieldset);
     }
-    for (const form of new Set(Object.values(this.forms))) form.addEventListener('submit', (e) => e.preventDefault());
   }
 
   /** Listens to an input; `entry`: { field (a schema field: path, kind, optional), input, msg
