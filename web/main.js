@@ -44,14 +44,16 @@ async function start() {
   readLayouts();
 
   let editor, plots, figure, settings, exportPanel, comparison, frontier, loop;
+  let below = false; // steps 3 and 4 are built and shown (after the first frame)
   const app = new State({
     shown() {
       showError(app.error);
+      settings.show(app.plan, app.error);
+      showSelection(app);
+      if (!below) return;
       comparison.showState();
       frontier.showState();
-      settings.show(app.plan, app.error);
-      exportPanel?.show(); // built after the first frame
-      showSelection(app);
+      exportPanel.show();
       showSummary(app);
       showDownloads(app);
       app.sim.show();
@@ -104,8 +106,9 @@ async function start() {
   // before the plan opens, in the same task (no frame between): the page's one layout before the
   // first frame (the top view's fit) then includes it, where showing it after the fit made the
   // first frame restyle the whole page. Steps 3 and 4 (below the first screen, not laid out until
-  // then: style.css) get theirs after the first frame: half the page's fields, which Chromium's
-  // autofill also reads in a task of its own 100 ms after fields are added.
+  // then: style.css) get theirs after the first frame, and their panels are filled from then on:
+  // half the page's fields, which Chromium's autofill also reads in a task of its own 100 ms
+  // after fields are added.
   const firstSteps = (form) => form.closest('#step-robot, #step-steps') !== null;
   settings.build(firstSteps);
   mark('forms');
@@ -121,6 +124,7 @@ async function start() {
   await loop.firstWalk;
   settings.build((form) => !firstSteps(form));
   exportPanel = new ExportPanel(app, settings);
+  below = true;
   app.view.shown();
   document.body.dataset.below = 'true';
   // The plan opened is saved (localStorage, the URL) once it is on screen, not before.

@@ -72,22 +72,31 @@ function inherited(plan, path) {
 }
 const presets = new Map(); // name → servo_preset(name)
 
-/** The input of a schema field. */
+/** A field's value as its input shows it. */
+function valueText(v) {
+  return v === null || v === undefined || Number.isNaN(v) ? '' : String(v);
+}
+
+/** The input of a schema field, showing the field's default until a plan is shown (`show`
+ * then writes only what differs: a value written into a field on the page is work for the
+ * browser's autofill too). */
 function input(field) {
   if (field.kind === 'enum') {
     const select = document.createElement('select');
-    for (const option of field.options) select.add(new Option(option, option));
+    for (const option of field.options) select.add(new Option(option, option, option === field.default, option === field.default));
     return select;
   }
   const el = document.createElement('input');
   if (field.kind === 'boolean') {
     el.type = 'checkbox';
+    el.checked = field.default === true;
     return el;
   }
   // Text, not type="number": a number input drops "0,12" (or reads it as 12); the core says
   // what is out of range.
   el.type = 'text';
   el.inputMode = 'decimal';
+  el.value = valueText(field.default);
   return el;
 }
 
@@ -243,9 +252,10 @@ export class Settings {
       const { field, input, msg } = entry;
       // A field the plan leaves out is at its default (the hip yaw's are written only when not).
       const v = get(plan, field.path) ?? field.default;
-      if (field.kind === 'boolean') input.checked = v === true;
-      else if (document.activeElement !== input) {
-        input.value = v === null || v === undefined || Number.isNaN(v) ? '' : String(v);
+      if (field.kind === 'boolean') {
+        if (input.checked !== (v === true)) input.checked = v === true;
+      } else if (document.activeElement !== input) {
+        if (input.value !== valueText(v)) input.value = valueText(v);
         entry.typo = null;
       }
       if (field.optional) input.placeholder = shown(entry.placeholder ? entry.placeholder(plan) : inherited(plan, field.path));
