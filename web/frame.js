@@ -4,9 +4,16 @@
 // top view, which follows the pointer within the frame, and the rest waits for a frame without
 // new input.
 
-/** Runs `f` after the current frame has been rendered: a message posted from the frame callback
- * is delivered after that frame's style, layout and paint. */
+/** Runs `f` after the current frame has been rendered: a task posted from the frame callback
+ * runs after that frame's style, layout and paint. A user-blocking task where the browser has
+ * them (scheduler.postTask): it runs before the tasks of lower priority that fell due meanwhile
+ * (Chromium's autofill reading the page's fields, 10-20 ms, often lands there), which a message
+ * waits behind. */
 export function afterFrame(f) {
+  if (globalThis.scheduler?.postTask) {
+    scheduler.postTask(f, { priority: 'user-blocking' });
+    return;
+  }
   const channel = new MessageChannel();
   channel.port1.onmessage = () => {
     channel.port1.close();

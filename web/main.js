@@ -113,6 +113,10 @@ async function start() {
   settings.build(firstSteps);
   mark('forms');
   document.body.dataset.built = 'true';
+  // The first frame asked for before the plan opens: the frame then starts as soon as this task
+  // ends, ahead of the tasks that fell due meanwhile (Chromium's autofill reading the new fields)
+  // and without waiting for the next vsync.
+  loop.start();
   app.open(core.default_plan_json());
   mark('opened');
   showUndo(app);
@@ -120,7 +124,6 @@ async function start() {
   const resized = new ResizeObserver(() => loop.request());
   for (const canvas of [editor.canvas, plots.canvas, figure.canvas]) resized.observe(canvas);
   const probes = BENCH ? installProbes(app, loop) : null;
-  loop.start();
   await loop.firstWalk;
   settings.build((form) => !firstSteps(form));
   exportPanel = new ExportPanel(app, settings);

@@ -10,8 +10,9 @@
 //   that draws it, measured from the handler's start (`latency_ms`) and from the event's
 //   timeStamp (`latency_from_event_ms`, which adds the time the browser held the event).
 //
-// "The end of a frame": frame.js afterFrame, a message posted from the frame callback, delivered
-// after that frame's style, layout and paint.
+// "The end of a frame": frame.js afterFrame, a user-blocking task posted from the frame callback,
+// run after that frame's style, layout and paint (until session 10 a message, which also waited
+// behind any task that fell due meanwhile).
 
 import { afterFrame } from './frame.js';
 
