@@ -900,6 +900,51 @@ test('the settings form is the core\'s schema; a refused field is marked from it
   assertNoProblems();
 });
 
+test('a stored plan unlike the default opens with every setting showing its value, in all four steps', async () => {
+  // The inputs are built showing their fields' defaults, the settings of steps 3 and 4 after the
+  // first frame, and a value is written only where the plan's differs: every field must still
+  // show the plan's value (or be empty where the plan leaves an optional field out).
+  const ctx = await browser.newContext({ viewport: { width: 1280, height: 800 } });
+  const p = await watchedPage(ctx);
+  await open(p);
+  const stored = await p.evaluate(() => {
+    const plan = JSON.parse(window.playground.core.default_plan_json());
+    plan.robot.shank_m = 0.11; // step 1: a number
+    plan.robot.hip_yaw = true; // a boolean, which enables the hip yaws' fields
+    plan.robot.servo.joints = { r_knee: { stall_torque_nm: 5 } }; // a per-joint override
+    plan.timing.single_support_s = 0.55; // step 2
+    plan.controller.kind = 'exact'; // step 3: an enum
+    plan.verify.multibody_correction = true;
+    plan.export.board = 'arduino_mega'; // step 4
+    plan.export.servo.joints = { l_knee: { zero: 1520 } }; // the calibration table
+    return JSON.stringify(plan);
+  });
+  await p.evaluate((json) => localStorage.setItem('zmpwalk.plan', json), stored);
+  await open(p); // without the link (the default walk's, which would open instead)
+  assert.deepEqual(JSON.parse(await planJson(p)), JSON.parse(stored));
+  const { checked, wrong } = await p.evaluate(() => {
+    const plan = window.playground.app.plan;
+    const get = (path) => path.split('.').reduce((o, key) => o?.[key], plan);
+    const schema = new Map(window.playground.core.plan_schema().flatMap((g) => g.fields).map((f) => [f.path, f]));
+    const inputs = [...document.querySelectorAll('.settings [data-path], #calibration [data-path]')];
+    const wrong = inputs.flatMap((el) => {
+      const v = get(el.dataset.path) ?? schema.get(el.dataset.path)?.default ?? null;
+      const shown = el.type === 'checkbox' ? el.checked : el.value;
+      const want = el.type === 'checkbox' ? v === true : v === null ? '' : String(v);
+      return shown === want ? [] : [`${el.dataset.path} shows ${JSON.stringify(shown)}, the plan has ${JSON.stringify(want)}`];
+    });
+    return { checked: inputs.map((el) => el.dataset.path), wrong };
+  });
+  assert.deepEqual(wrong, []);
+  for (const path of ['robot.shank_m', 'robot.hip_yaw', 'robot.servo.joints.r_knee.stall_torque_nm', 'timing.single_support_s',
+    'controller.kind', 'verify.multibody_correction', 'export.board', 'export.servo.joints.l_knee.zero']) {
+    assert.ok(checked.includes(path), `${path} is among the fields checked`);
+  }
+  assert.equal(await p.inputValue('#set-export-servo-joints-l_knee-zero'), '1520');
+  await ctx.close();
+  assertNoProblems();
+});
+
 test('the page at 390, 1280 and 1440 px wide: one column on a phone, nothing wider than the screen', async () => {
   for (const width of [390, 1280, 1440]) {
     const ctx = await browser.newContext({ viewport: { width, height: 900 } });
