@@ -40,6 +40,11 @@ async function start() {
   // Compiling since boot.js ran; the workers (jobs.js) get this compiled module.
   const module = await self.zmpwalkCompiling;
   await core.default({ module_or_path: module });
+  // The fields are added in a task after DOMContentLoaded's (boot.js): Chromium's autofill reads
+  // the page's fields in that task, after its listeners (18-50 ms for the first screen's fields,
+  // traced, often before the first frame), and fields added later 100 ms after them, in a task of
+  // its own. The event comes after this module has run; the module is often ready before it.
+  await self.zmpwalkParsed;
   mark('ready');
   readLayouts();
 
