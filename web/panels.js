@@ -7,7 +7,7 @@ import { frontierBracket, jointWords } from './adapter.js';
 import { Cancelled } from './jobs.js';
 import { degrees } from './draw.js';
 import { fieldMessage, readNumber } from './state.js';
-import { schema } from './settings.js';
+import { schema, showValue } from './settings.js';
 
 const $ = (id) => document.getElementById(id);
 const mm = (m) => `${(m * 1e3).toFixed(3)} mm`;
@@ -205,7 +205,7 @@ export function showSelection(app, typo = null) {
     // A footprint turns only on a robot with hip yaw joints.
     input.disabled = !f || (key === 'yaw_rad' && app.plan.robot.hip_yaw !== true);
     const v = f ? shownValue(key, f[key]) : undefined;
-    if (document.activeElement !== input) input.value = v === undefined || v === null || Number.isNaN(v) ? '' : String(v);
+    if (document.activeElement !== input) showValue(input, v);
   }
   $('sel-delete').disabled = !f;
   const error = app.error;

@@ -77,6 +77,13 @@ function valueText(v) {
   return v === null || v === undefined || Number.isNaN(v) ? '' : String(v);
 }
 
+/** Shows `v` in a text input or select, writing it only where it differs: a value written into
+ * a field on the page is work for the browser's autofill too. */
+export function showValue(input, v) {
+  const text = valueText(v);
+  if (input.value !== text) input.value = text;
+}
+
 /** The input of a schema field, showing the field's default until a plan is shown (`show`
  * then writes only what differs: a value written into a field on the page is work for the
  * browser's autofill too). */
@@ -255,7 +262,7 @@ export class Settings {
       if (field.kind === 'boolean') {
         if (input.checked !== (v === true)) input.checked = v === true;
       } else if (document.activeElement !== input) {
-        if (input.value !== valueText(v)) input.value = valueText(v);
+        showValue(input, v);
         entry.typo = null;
       }
       if (field.optional) input.placeholder = shown(entry.placeholder ? entry.placeholder(plan) : inherited(plan, field.path));
