@@ -10,7 +10,7 @@
 // is typed with a decimal point or a decimal comma (state.js readNumber). An optional field
 // (a change to a preset: the servo's numbers) left empty is absent from the plan, and shows the
 // value it then takes as its placeholder. The servo group adds a table of per-joint overrides
-// (robot.servo.joints.NAME.FIELD) of the fields in JOINT_FIELDS.
+// (robot.servo.joints.NAME.FIELD) of the fields in JOINT_FIELDS, folded while the plan has none.
 import { plan_schema, servo_preset } from './pkg/zmpwalk.js';
 import { allJointNames, jointWords } from './adapter.js';
 import { fieldMessage, readNumber } from './state.js';
@@ -125,6 +125,7 @@ export class Settings {
     this.forms = forms;
     this.app = app;
     this.fields = []; // { field, input }, once built
+    this.joints = null; // the per-joint table's { box, summary, set: overrides shown }, once built
     this.typing = false; // an undo step is open for the field being typed in
     for (const form of new Set(Object.values(forms))) form.addEventListener('submit', (e) => e.preventDefault());
   }
@@ -191,9 +192,8 @@ export class Settings {
   jointTable(group) {
     const table = document.createElement('table');
     table.id = 'servo-joints';
+    table.setAttribute('aria-label', 'Per-joint servo values');
     const columns = JOINT_FIELDS.map((key) => group.fields.find((f) => f.path === `${SERVO}.${key}`));
-    const caption = table.createCaption();
-    caption.textContent = 'Per joint (empty: the value above)';
     const head = table.createTHead().insertRow();
     const th = (row, text) => {
       const cell = document.createElement('th');
@@ -224,7 +224,28 @@ export class Settings {
         row.insertCell().append(el);
       }
     }
-    return table;
+    // Closed while the plan has no override (most robots have one servo model): the first
+    // screen is then shorter, and its first layout does without the table's 24 fields.
+    const box = document.createElement('details');
+    box.id = 'servo-joints-box';
+    const summary = document.createElement('summary');
+    box.append(summary, table);
+    this.joints = { box, summary, set: 0 };
+    return box;
+  }
+
+  /** The per-joint table's line: how many overrides the plan has; opened when the plan comes to
+   * have some (a plan opened with them, the first one typed), left as the user put it otherwise;
+   * marked when the error names one of its fields (opening it then would move the page). */
+  showJoints(plan, bad) {
+    const joints = get(plan, `${SERVO}.joints`) ?? {};
+    const set = Object.values(joints).reduce((n, j) => n + JOINT_FIELDS.filter((key) => j[key] !== undefined).length, 0);
+    const { box, summary } = this.joints;
+    if (set > 0 && this.joints.set === 0) box.open = true;
+    this.joints.set = set;
+    const text = `Per joint: ${set === 0 ? 'none' : set} set (empty: the value above)`;
+    if (summary.textContent !== text) summary.textContent = text;
+    summary.classList.toggle('bad', bad?.startsWith(`${SERVO}.joints.`) ?? false);
   }
 
   edit(entry) {
@@ -281,5 +302,6 @@ export class Settings {
         input.title = text || input.dataset.hint;
       }
     }
+    if (this.joints) this.showJoints(plan, bad);
   }
 }

@@ -941,6 +941,9 @@ test('a stored plan unlike the default opens with every setting showing its valu
     assert.ok(checked.includes(path), `${path} is among the fields checked`);
   }
   assert.equal(await p.inputValue('#set-export-servo-joints-l_knee-zero'), '1520');
+  // The per-joint table, folded for a plan without overrides, is open for this one.
+  assert.equal(await p.$eval('#servo-joints-box', (d) => d.open), true);
+  assert.equal(await p.textContent('#servo-joints-box summary'), 'Per joint: 1 set (empty: the value above)');
   await ctx.close();
   assertNoProblems();
 });
@@ -997,8 +1000,13 @@ test('the Servo settings: a field re-plans, empty is the preset; a per-joint ove
   assert.equal('stall_torque_nm' in (await servoPlan(p)), false);
   assert.equal(await summary(p, 'verdict'), 'STABLE');
 
-  // The per-joint table: a row per joint a robot may have, in the joint table's order; the hip
-  // yaws' cells are off while the robot has none.
+  // The per-joint table: folded while the plan has no override, its line says so.
+  assert.equal(await p.$eval('#servo-joints-box', (d) => d.open), false);
+  assert.equal(await p.isVisible('#servo-joints'), false);
+  assert.equal(await p.textContent('#servo-joints-box summary'), 'Per joint: none set (empty: the value above)');
+  await p.click('#servo-joints-box summary');
+  // A row per joint a robot may have, in the joint table's order; the hip yaws' cells are off
+  // while the robot has none.
   const joints = await p.$$eval('#servo-joints tbody tr', (rows) => rows.map((r) => r.dataset.joint));
   const all = await p.evaluate(() => window.playground.core.all_joint_names());
   assert.deepEqual(joints, all);
@@ -1013,6 +1021,7 @@ test('the Servo settings: a field re-plans, empty is the preset; a per-joint ove
   await p.fill(cell, '10');
   await p.press(cell, 'Tab');
   assert.deepEqual((await servoPlan(p)).joints, { [worst]: { stall_torque_nm: 10 } });
+  assert.equal(await p.textContent('#servo-joints-box summary'), 'Per joint: 1 set (empty: the value above)');
   const row = await p.$eval(`#servo-loads tr[data-joint="${worst}"]`, (tr) => tr.cells[1].textContent);
   assert.match(row, / \/ 2\.000$/);
   // The CLI reads the same plan to the same usable torque.
@@ -1023,10 +1032,14 @@ test('the Servo settings: a field re-plans, empty is the preset; a per-joint ove
   await p.fill(cell, '');
   await p.press(cell, 'Tab');
   assert.deepEqual((await servoPlan(p)).joints ?? {}, {});
-  // A refused override marks its cell, from the error's path.
+  // The table stays as the user left it (open), its line back to none.
+  assert.equal(await p.$eval('#servo-joints-box', (d) => d.open), true);
+  assert.equal(await p.textContent('#servo-joints-box summary'), 'Per joint: none set (empty: the value above)');
+  // A refused override marks its cell, from the error's path, and the table's line.
   await p.fill(cell, '-1');
   await p.waitForSelector('#error:not([hidden])');
-  assert.deepEqual(await p.$$eval('.settings .bad', (els) => els.map((el) => el.dataset.path)), [`robot.servo.joints.${worst}.stall_torque_nm`]);
+  assert.deepEqual(await p.$$eval('.settings input.bad', (els) => els.map((el) => el.dataset.path)), [`robot.servo.joints.${worst}.stall_torque_nm`]);
+  assert.equal(await p.$eval('#servo-joints-box summary', (el) => el.classList.contains('bad')), true);
   await p.fill(cell, '');
   await p.waitForSelector('#error[hidden]', { state: 'attached' });
   // The preset: ideal has no limits (∞ as the placeholder, no ratios).
