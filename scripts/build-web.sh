@@ -33,7 +33,16 @@ wasm-pack build --target web --profile wasm-release --no-pack --out-dir web/pkg 
 # (docs/engineering.md, Module size). --low-memory-unused lets it fold constant addresses into
 # the loads and stores: nothing lives in the lowest 1 KB (rustc puts the 1 MB stack first, below
 # the data at 1 MB, and the stack never grows down to its last kilobyte).
-"$wasm_opt" -Oz --converge --low-memory-unused --strip-producers --enable-bulk-memory --enable-nontrapping-float-to-int \
+# --one-caller-inline-max-function-size=0: no function is inlined into its only caller for being
+# called once (binaryen's default inlines every such function, whatever its size, loops and all).
+# That inlining made one function of each stage: the controllers, both IKs and the margins in
+# one of 25.8 KB. The browser compiles a function whole on its first call, and its optimising
+# tier recompiles it whole once hot, so the first walk compiled the controllers and the 12-DOF IK
+# it does not run, and recompiled 25.8 KB in the background while the page drew. Without it the
+# largest function is 5.8 KB, the module gzips 9.9 KB smaller (the inlined copies compressed
+# worse), and the first drawn walk comes ~50 ms sooner (docs/engineering.md, First drawn walk).
+"$wasm_opt" -Oz --converge --one-caller-inline-max-function-size=0 --low-memory-unused --strip-producers \
+    --enable-bulk-memory --enable-nontrapping-float-to-int \
     --enable-sign-ext --enable-reference-types --enable-multivalue --enable-mutable-globals \
     web/pkg/zmpwalk_bg.wasm -o web/pkg/zmpwalk_bg.wasm
 # The glue without its JSDoc blocks: wasm-bindgen copies the binding's doc comments into it
