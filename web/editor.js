@@ -144,6 +144,11 @@ export class Editor {
     }
   }
 
+  /** Whether a footprint is being dragged (main.js then paints only the drawings on screen). */
+  get dragging() {
+    return this.gesture?.editing === true;
+  }
+
   up(e) {
     const g = this.gesture;
     if (!g) return;
@@ -153,6 +158,7 @@ export class Editor {
     this.clickAt = g.moved ? null : [e.offsetX, e.offsetY];
     if (g.editing) {
       this.app.commit();
+      this.app.requestDraw(); // the drawings off screen, left behind by the drag
     } else if (!g.moved && g.index === null && this.app.selected !== null) {
       this.app.select(null);
     }
@@ -165,7 +171,10 @@ export class Editor {
   }
 
   cancel() {
-    if (this.gesture?.editing) this.app.commit();
+    if (this.gesture?.editing) {
+      this.app.commit();
+      this.app.requestDraw();
+    }
     this.gesture = null;
     this.canvas.classList.remove('dragging');
   }

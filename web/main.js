@@ -88,13 +88,25 @@ async function start() {
   }, app);
   comparison = new Comparison(app, new Jobs(module));
   frontier = new Frontier(app, new Jobs(module));
+  // While a footprint is dragged, the plots and the stick figure are painted only while on
+  // screen: the frames between two moves of a drag in the top view (the second step) repainted
+  // the third step's plots, off screen, 20-50 ms each, and the next move waited behind them
+  // (docs/engineering.md, Performance, session 11). All are painted once the drag ends
+  // (editor.js); one coming into view meanwhile in the next frames. Both count as on screen
+  // until the observer's first report.
+  const drawings = [plots, figure];
+  const onScreen = new Set(drawings.map((d) => d.canvas));
+  const seen = new IntersectionObserver((entries) => {
+    for (const e of entries) e.isIntersecting ? onScreen.add(e.target) : onScreen.delete(e.target);
+    if (entries.some((e) => e.isIntersecting)) loop.request();
+  });
+  for (const d of drawings) seen.observe(d.canvas);
   loop = new FrameLoop(
     app,
     () => editor.draw(),
     (afterDrag) => {
       if (afterDrag) app.view.shown();
-      plots.draw();
-      figure.draw();
+      for (const d of drawings) if (!editor.dragging || onScreen.has(d.canvas)) d.draw();
       showTime(app);
     },
   );

@@ -211,6 +211,45 @@ test('add, drag and delete a footprint by mouse; undo and redo', async () => {
   assertNoProblems();
 });
 
+test('while a footprint is dragged the plots off screen are left as they were; the drag\'s end repaints them', async () => {
+  // 600 px high: with the top view in the middle, the plots (the next step) start below the screen.
+  const ctx = await browser.newContext({ viewport: { width: 1280, height: 600 } });
+  const p = await watchedPage(ctx);
+  await open(p);
+  const frames = (n) => p.evaluate((n) => new Promise((resolve) => {
+    const next = () => (--n ? requestAnimationFrame(next) : resolve());
+    requestAnimationFrame(next);
+  }), n);
+  // A digest of the plots' pixels, and whether the canvas is on screen.
+  const plots = () => p.evaluate(() => {
+    const c = document.getElementById('plots');
+    const d = c.getContext('2d').getImageData(0, 0, c.width, c.height).data;
+    let h = 0;
+    for (let i = 0; i < d.length; i += 4) h = (h * 31 + d[i] + 7 * d[i + 1] + 13 * d[i + 2]) >>> 0;
+    const r = c.getBoundingClientRect();
+    return { h, onScreen: r.bottom > 0 && r.top < innerHeight };
+  });
+  const fp = await p.evaluate(() => window.playground.app.plan.footprints[4]);
+  const [x, y] = await at(p, fp.x_m, fp.y_m);
+  await frames(4);
+  const before = await plots();
+  assert.equal(before.onScreen, false, 'the plots are below the top view');
+  await p.mouse.move(x, y);
+  await p.mouse.down();
+  // Moves with frames between them: each frame without a move is one the rest may use.
+  for (const dx of [8, 16, 24, 32]) {
+    await p.mouse.move(x + dx, y);
+    await frames(3);
+  }
+  assert.notEqual(JSON.parse(await planJson(p)).footprints[4].x_m, fp.x_m, 'the footprint moved');
+  assert.equal((await plots()).h, before.h, 'the plots off screen wait for the drag to end');
+  await p.mouse.up();
+  await frames(4);
+  assert.notEqual((await plots()).h, before.h, 'the drag\'s end repaints the plots for the walk dragged to');
+  await ctx.close();
+  assertNoProblems();
+});
+
 test('a refused edit highlights the footprint and keeps the last valid walk', async () => {
   const before = await planJson(page);
   // Select footprint 3 (left, at x 0.1, y 0.04) and move it right of the right foot.
