@@ -93,14 +93,9 @@ async function start() {
   // the third step's plots, off screen, 20-50 ms each, and the next move waited behind them
   // (docs/engineering.md, Performance, session 11). All are painted once the drag ends
   // (editor.js); one coming into view meanwhile in the next frames. Both count as on screen
-  // until the observer's first report.
+  // until the observer (below) first reports.
   const drawings = [plots, figure];
   const onScreen = new Set(drawings.map((d) => d.canvas));
-  const seen = new IntersectionObserver((entries) => {
-    for (const e of entries) e.isIntersecting ? onScreen.add(e.target) : onScreen.delete(e.target);
-    if (entries.some((e) => e.isIntersecting)) loop.request();
-  });
-  for (const d of drawings) seen.observe(d.canvas);
   loop = new FrameLoop(
     app,
     () => editor.draw(),
@@ -142,6 +137,13 @@ async function start() {
   for (const canvas of [editor.canvas, plots.canvas, figure.canvas]) resized.observe(canvas);
   const probes = BENCH ? installProbes(app, loop) : null;
   await loop.firstWalk;
+  // Set up once the first frame has laid the page out: the status line, fixed at the bottom and
+  // opaque, hides what is behind it.
+  const seen = new IntersectionObserver((entries) => {
+    for (const e of entries) e.isIntersecting ? onScreen.add(e.target) : onScreen.delete(e.target);
+    if (entries.some((e) => e.isIntersecting)) loop.request();
+  }, { rootMargin: `0px 0px -${$('messages').offsetHeight}px 0px` });
+  for (const d of drawings) seen.observe(d.canvas);
   settings.build((form) => !firstSteps(form));
   exportPanel = new ExportPanel(app, settings);
   below = true;

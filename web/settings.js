@@ -80,8 +80,14 @@ function valueText(v) {
 /** Shows `v` in a text input or select, writing it only where it differs: a value written into
  * a field on the page is work for the browser's autofill too. */
 export function showValue(input, v) {
-  const text = valueText(v);
-  if (input.value !== text) input.value = text;
+  write(input, 'value', valueText(v));
+}
+
+/** Sets `el[key]` only where it differs: the page shows every plan (each edit, each pause of a
+ * drag), and a write, even of the same text, makes the browser style and lay the element out again
+ * (and, into a field, run its autofill's tracker). */
+function write(el, key, v) {
+  if (el[key] !== v) el[key] = v;
 }
 
 /** The input of a schema field, showing the field's default until a plan is shown (`show`
@@ -286,20 +292,20 @@ export class Settings {
         showValue(input, v);
         entry.typo = null;
       }
-      if (field.optional) input.placeholder = shown(entry.placeholder ? entry.placeholder(plan) : inherited(plan, field.path));
+      if (field.optional) write(input, 'placeholder', shown(entry.placeholder ? entry.placeholder(plan) : inherited(plan, field.path)));
       const applies = field.applies;
-      input.disabled = applies !== null && !applies.values.includes(get(plan, applies.path));
+      write(input, 'disabled', applies !== null && !applies.values.includes(get(plan, applies.path)));
       const named = bad !== null && (field.path === bad || field.path.startsWith(`${bad}.`));
       const text = entry.typo ?? (named ? fieldMessage(error) : field.unit === 'rad' && Number.isFinite(v) ? `= ${degrees(v)}` : '');
       input.classList.toggle('bad', named || entry.typo !== null);
       if (msg) {
-        msg.textContent = text;
-        msg.title = text;
+        write(msg, 'textContent', text);
+        write(msg, 'title', text);
         msg.classList.toggle('bad', named || entry.typo !== null);
       } else {
         // A table cell has no line of its own: its tooltip says it.
         input.dataset.hint ??= input.title;
-        input.title = text || input.dataset.hint;
+        write(input, 'title', text || input.dataset.hint);
       }
     }
     if (this.joints) this.showJoints(plan, bad);
