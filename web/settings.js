@@ -250,7 +250,7 @@ export class Settings {
     if (set > 0 && this.joints.set === 0) box.open = true;
     this.joints.set = set;
     const text = `Per joint: ${set === 0 ? 'none' : set} set (empty: the value above)`;
-    if (summary.textContent !== text) summary.textContent = text;
+    write(summary, 'textContent', text);
     summary.classList.toggle('bad', bad?.startsWith(`${SERVO}.joints.`) ?? false);
   }
 
