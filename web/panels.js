@@ -7,7 +7,7 @@ import { frontierBracket, jointWords } from './adapter.js';
 import { Cancelled } from './jobs.js';
 import { degrees } from './draw.js';
 import { fieldMessage, readNumber } from './state.js';
-import { schema, showValue } from './settings.js';
+import { schema, showValue, write } from './settings.js';
 
 const $ = (id) => document.getElementById(id);
 const mm = (m) => `${(m * 1e3).toFixed(3)} mm`;
@@ -199,20 +199,21 @@ const shownValue = (key, v) => (key === 'yaw_rad' ? Number(((v ?? 0) * DEGREES).
  * about this footprint, else what a typo was. */
 export function showSelection(app, typo = null) {
   const f = app.selected === null ? null : app.plan.footprints[app.selected];
-  $('selection-title').textContent = f ? `footprint ${app.selected} (${f.side})` : 'no footprint selected';
+  write($('selection-title'), 'textContent', f ? `footprint ${app.selected} (${f.side})` : 'no footprint selected');
   for (const [id, key] of Object.entries(SELECTION_FIELDS)) {
     const input = $(id);
     // A footprint turns only on a robot with hip yaw joints.
-    input.disabled = !f || (key === 'yaw_rad' && app.plan.robot.hip_yaw !== true);
+    write(input, 'disabled', !f || (key === 'yaw_rad' && app.plan.robot.hip_yaw !== true));
     const v = f ? shownValue(key, f[key]) : undefined;
     if (document.activeElement !== input) showValue(input, v);
   }
-  $('sel-delete').disabled = !f;
+  write($('sel-delete'), 'disabled', !f);
   const error = app.error;
   const about = f && error && error.footprint === app.selected;
   const msg = $('selection-msg');
-  msg.textContent = typo ?? (about ? fieldMessage(error) : f ? '' : 'click a footprint to edit it here');
-  msg.title = msg.textContent;
+  const text = typo ?? (about ? fieldMessage(error) : f ? '' : 'click a footprint to edit it here');
+  write(msg, 'textContent', text);
+  write(msg, 'title', text);
   msg.classList.toggle('bad', Boolean(typo || about));
   for (const id of Object.keys(SELECTION_FIELDS)) {
     const named = about && error.field?.endsWith(`.${SELECTION_FIELDS[id]}`);

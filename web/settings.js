@@ -86,7 +86,7 @@ export function showValue(input, v) {
 /** Sets `el[key]` only where it differs: the page shows every plan (each edit, each pause of a
  * drag), and a write, even of the same text, makes the browser style and lay the element out again
  * (and, into a field, run its autofill's tracker). */
-function write(el, key, v) {
+export function write(el, key, v) {
   if (el[key] !== v) el[key] = v;
 }
 
