@@ -138,10 +138,11 @@ async function start() {
   const probes = BENCH ? installProbes(app, loop) : null;
   await loop.firstWalk;
   // Set up once the first frame has laid the page out: the status line, fixed at the bottom and
-  // opaque, hides what is behind it.
+  // opaque, hides what is behind it. Only a drawing that comes into view during a drag can be
+  // behind the plan (outside a drag every one is painted), so only then is a frame asked for.
   const seen = new IntersectionObserver((entries) => {
     for (const e of entries) e.isIntersecting ? onScreen.add(e.target) : onScreen.delete(e.target);
-    if (entries.some((e) => e.isIntersecting)) loop.request();
+    if (editor.dragging && entries.some((e) => e.isIntersecting)) loop.request();
   }, { rootMargin: `0px 0px -${$('messages').offsetHeight}px 0px` });
   for (const d of drawings) seen.observe(d.canvas);
   settings.build((form) => !firstSteps(form));
