@@ -5,7 +5,7 @@
 //                                        modules on each request after an edit (scripts/serve.sh)
 // One request instead of nineteen: over HTTP/1.1 the browser fetches six at a time, and the
 // modules came in four waves (docs/engineering.md, First drawn walk). The workers (worker.js,
-// sim-worker.js), boot.js and the physics module stay files of their own, loaded when used.
+// sim-worker.js) and the physics module stay files of their own, loaded when used.
 import * as esbuild from 'esbuild';
 
 const options = {

@@ -1,7 +1,7 @@
 // The playground's start and wiring. JS owns the DOM, events and animation frames; every number
 // comes from the Rust core through ./pkg/zmpwalk.js (crate/src/wasm.rs). The page loads them as
 // one script, app.js, which scripts/build-web.sh bundles from this module and its imports, after
-// boot.js (a script of its own: it starts compiling the .wasm before app.js runs). The modules:
+// index.html's inline script (it starts compiling the .wasm before app.js arrives). The modules:
 //   adapter.js   the typed-array layouts of the binding, read through named accessors
 //   state.js     the plan, its walk, undo / redo, persistence (localStorage and the URL)
 //   panels.js    status, summary and verdict, the selection, comparison, fastest stable gait
@@ -37,10 +37,10 @@ mark('script');
 const $ = (id) => document.getElementById(id);
 
 async function start() {
-  // Compiling since boot.js ran; the workers (jobs.js) get this compiled module.
+  // Compiling since index.html's inline script ran; the workers (jobs.js) get this compiled module.
   const module = await self.zmpwalkCompiling;
   await core.default({ module_or_path: module });
-  // The fields are added in a task after DOMContentLoaded's (boot.js): Chromium's autofill reads
+  // The fields are added in a task after DOMContentLoaded's (index.html): Chromium's autofill reads
   // the page's fields in that task, after its listeners (18-50 ms for the first screen's fields,
   // traced, often before the first frame), and fields added later 100 ms after them, in a task of
   // its own. The event comes after this module has run; the module is often ready before it.

@@ -6,6 +6,7 @@
 import { after, before, test } from 'node:test';
 import assert from 'node:assert/strict';
 import { execFileSync, spawnSync } from 'node:child_process';
+import { createHash } from 'node:crypto';
 import fs from 'node:fs/promises';
 import os from 'node:os';
 import path from 'node:path';
@@ -133,6 +134,15 @@ function assertNoProblems() {
   problems = [];
   assert.deepEqual(found, []);
 }
+
+test("index.html's inline script is the one its Content-Security-Policy allows", async () => {
+  const html = await fs.readFile(path.join(ROOT, 'web', 'index.html'), 'utf8');
+  const scripts = [...html.matchAll(/<script>([\s\S]*?)<\/script>/g)].map((m) => m[1]);
+  assert.equal(scripts.length, 1);
+  const hash = createHash('sha256').update(scripts[0]).digest('base64');
+  const csp = html.match(/http-equiv="Content-Security-Policy"\s+content="([^"]*)"/)[1];
+  assert.ok(csp.includes(`'sha256-${hash}'`), `the CSP's script-src must name 'sha256-${hash}': ${csp}`);
+});
 
 test('the default walk loads and is drawn', async () => {
   await open(page);
