@@ -271,7 +271,7 @@ export class Comparison {
     this.shownFor = null; // the plan JSON of the rows shown
     // A row per controller from the start (the controllers the schema lists), so that the
     // results, when they come, move nothing below the table.
-    const kind = schema().flatMap((g) => g.fields).find((f) => f.path === 'controller.kind');
+    const kind = schema.flatMap((g) => g.fields).find((f) => f.path === 'controller.kind');
     this.show(kind.options.map((controller) => ({ controller, pending: true })));
   }
 

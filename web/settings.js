@@ -1,5 +1,6 @@
 // The settings forms, built from the core's schema of the plan (plan_schema(): crate/src/plan/
-// schema.rs), so a setting added there appears here by itself: one fieldset per group, in the
+// schema.rs, read from the module at build time into schema.json: scripts/schema.mjs), so a
+// setting added there appears here by itself: one fieldset per group, in the
 // form of the group's step (the robot's groups first, the timing with the footprints, …), one
 // labelled input per field (a text input for a number, a select for an enum, a checkbox for a
 // boolean). Other panels add inputs of their own plan fields through `wire` (export.js: the
@@ -11,7 +12,8 @@
 // (a change to a preset: the servo's numbers) left empty is absent from the plan, and shows the
 // value it then takes as its placeholder. The servo group adds a table of per-joint overrides
 // (robot.servo.joints.NAME.FIELD) of the fields in JOINT_FIELDS, folded while the plan has none.
-import { plan_schema, servo_preset } from './pkg/zmpwalk.js';
+import { servo_preset } from './pkg/zmpwalk.js';
+import schema from './schema.json' with { type: 'json' };
 import { allJointNames, jointWords } from './adapter.js';
 import { fieldMessage, readNumber } from './state.js';
 import { degrees } from './draw.js';
@@ -20,12 +22,8 @@ import { degrees } from './draw.js';
 const JOINT_FIELDS = ['stall_torque_nm', 'no_load_speed_rad_s'];
 const SERVO = 'robot.servo';
 
-let planSchema = null;
-/** The core's schema of the plan (plan_schema()), read once: the groups, each with its fields. */
-export function schema() {
-  planSchema ??= plan_schema();
-  return planSchema;
-}
+/** The core's schema of the plan (plan_schema()): the groups, each with its fields. */
+export { schema };
 
 export function get(obj, path) {
   return path.split('.').reduce((o, key) => o?.[key], obj);
@@ -139,7 +137,7 @@ export class Settings {
   /** Builds the groups whose form `now(form)` accepts (until then `show` has nothing to show of
    * them): the page builds the first steps' before its first frame, the others after it. */
   build(now) {
-    for (const group of schema()) {
+    for (const group of schema) {
       const form = this.forms[group.id] ?? this.forms.default;
       if (!now(form)) continue;
       const fieldset = document.createElement('fieldset');
