@@ -9,4 +9,4 @@ import fs from 'node:fs';
 import { initSync, plan_schema } from '../web/pkg/zmpwalk.js';
 
 initSync({ module: fs.readFileSync(new URL('../web/pkg/zmpwalk_bg.wasm', import.meta.url)) });
-fs.writeFileSync(new URL('../web/schema.json', import.meta.url), `${JSON.stringify(plan_schema(), null, 1)}\n`);
+fs.writeFileSync(new URL('../web/schema.json', import.meta.url), JSON.stringify(plan_schema()));
