@@ -13,8 +13,9 @@
 // value it then takes as its placeholder. The servo group adds a table of per-joint overrides
 // (robot.servo.joints.NAME.FIELD) of the fields in JOINT_FIELDS, folded while the plan has none.
 import { servo_preset } from './pkg/zmpwalk.js';
-// Bundled as text and parsed when the script runs: as an object literal, its thousand properties
-// were compiled with the rest of app.js before the script could start (7 ms later, measured).
+// Bundled as text and parsed when the script runs: as an object literal its thousand properties
+// would be code, compiled with the rest of app.js before the script runs (its compile hint), and
+// JSON text parses faster than the same literal.
 import schemaText from './schema.json' with { type: 'text' };
 import { allJointNames, jointWords } from './adapter.js';
 import { fieldMessage, readNumber } from './state.js';
