@@ -144,6 +144,13 @@ export class Editor {
     }
   }
 
+  /** The end of a footprint's drag: the plan saved (the drag is one undo step), and the drawings
+   * it left behind off screen painted. */
+  endEdit() {
+    this.app.commit();
+    this.app.requestDraw();
+  }
+
   /** Whether a footprint is being dragged (main.js then paints only the drawings on screen). */
   get dragging() {
     return this.gesture?.editing === true;
@@ -157,8 +164,7 @@ export class Editor {
     // Where a click ended, to the fraction of a pixel (a dblclick event's offsets are whole).
     this.clickAt = g.moved ? null : [e.offsetX, e.offsetY];
     if (g.editing) {
-      this.app.commit();
-      this.app.requestDraw(); // the drawings off screen, left behind by the drag
+      this.endEdit();
     } else if (!g.moved && g.index === null && this.app.selected !== null) {
       this.app.select(null);
     }
@@ -171,10 +177,7 @@ export class Editor {
   }
 
   cancel() {
-    if (this.gesture?.editing) {
-      this.app.commit();
-      this.app.requestDraw();
-    }
+    if (this.gesture?.editing) this.endEdit();
     this.gesture = null;
     this.canvas.classList.remove('dragging');
   }
