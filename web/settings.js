@@ -288,7 +288,7 @@ export class Settings {
       // A field the plan leaves out is at its default (the hip yaw's are written only when not).
       const v = get(plan, field.path) ?? field.default;
       if (field.kind === 'boolean') {
-        if (input.checked !== (v === true)) input.checked = v === true;
+        write(input, 'checked', v === true);
       } else if (document.activeElement !== input) {
         showValue(input, v);
         entry.typo = null;
