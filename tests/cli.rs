@@ -53,6 +53,7 @@ fn example_walk_writes_table_result_and_summary() {
     let summary = String::from_utf8(out.stdout).unwrap();
     for needle in [
         "duration          7.500 s",
+        "walk              9 steps, 0.400 m in 7.500 s",
         "max |ZMP - ref|",
         "support margin",
         "inside the support area",

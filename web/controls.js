@@ -1,6 +1,6 @@
 // The page's controls outside the drawings and the panels: the steps' bar, the downloads, import
 // (file picker, drop, a plan in the link), the keyboard, the footprint generator and the player.
-import { arc_footprints, export_file_names, generate_footprints, read_number, turn_footprints } from './pkg/zmpwalk.js';
+import { arc_footprints, export_file_names, generate_footprints, generated_distance_m, generator_texts, read_number, shown_number, steps_for_distance, turn_footprints } from './pkg/zmpwalk.js';
 import { showStatus } from './panels.js';
 
 const $ = (id) => document.getElementById(id);
@@ -157,34 +157,85 @@ export function showUndo(app) {
   $('redo').disabled = app.redoStack.length === 0;
 }
 
-/** The generator's fields that the direction uses: a turn in place its angle (not the steps or
- * the stride), an arc its radius; the others are disabled. */
+/** The generator's fields that the direction uses: a turn in place its angle (not the steps, the
+ * stride or the distance), an arc its radius; the others are disabled. */
 function showGenerator() {
   const value = $('gen-direction').value;
   const kind = value.includes('-') ? value.split('-')[0] : null;
   $('gen-angle').disabled = kind !== 'turn';
   $('gen-radius').disabled = kind !== 'arc';
-  $('gen-steps').disabled = kind === 'turn';
-  $('gen-stride').disabled = kind === 'turn';
+  for (const id of ['gen-steps', 'gen-stride', 'gen-distance']) $(id).disabled = kind === 'turn';
 }
 
 /** The generator's steps as the plan walks them (the summary's): a plan opened (a reload, an
  * import) shows its own count, not the page's default. */
 export function showGeneratorSteps(app) {
-  if (app.walk) $('gen-steps').value = String(app.walk.summary.steps);
+  if (!app.walk) return;
+  $('gen-steps').value = String(app.walk.summary.steps);
+  $('generator').dataset.by = 'steps';
+  showGeneratedDistance();
+}
+
+/** How far, how long and how many steps the plan on screen walks (the core's words). */
+export function showWalked(app) {
+  if (app.walk) $('walked').textContent = app.walk.summary.walked;
+}
+
+// As the settings read a number (the core's read_number: "5 cm" is 0.05 in a field in m).
+const number = (id, unit) => read_number($(id).value, unit);
+/** A straight walk's direction of the generator's: an arc's is forward, bent afterwards. */
+const straight = () => ($('gen-direction').value.startsWith('arc') ? 'forward' : $('gen-direction').value);
+
+/** The distance field shows what the steps and stride give (it is the generator's input only once
+ * typed in); a value the core cannot read leaves it as it was. */
+function showGeneratedDistance() {
+  if ($('gen-direction').value.startsWith('turn')) return;
+  try {
+    const d = generated_distance_m(Number($('gen-steps').value), number('gen-stride', 'm'), number('gen-width', 'm'), straight());
+    $('gen-distance').value = shown_number(d, 'm');
+  } catch {
+    // Said at "Replace footprints", where the generator reads its fields.
+  }
+}
+
+/** Typed in, the distance sets the steps: the fewest of at most the stride that walk it. */
+function showDistanceSteps() {
+  try {
+    const [steps] = steps_for_distance(number('gen-distance', 'm'), number('gen-stride', 'm'), number('gen-width', 'm'), straight());
+    $('gen-steps').value = String(steps);
+  } catch {
+    // As above.
+  }
 }
 
 export function wireGenerator(app, editor) {
-  $('gen-direction').addEventListener('change', showGenerator);
+  const form = $('generator');
+  const texts = generator_texts();
+  $('gen-stride').title = texts.stride;
+  $('gen-distance').title = texts.distance;
+  $('gen-direction').addEventListener('change', () => {
+    showGenerator();
+    form.dataset.by === 'distance' ? showDistanceSteps() : showGeneratedDistance();
+  });
   showGenerator();
-  $('generator').addEventListener('submit', (e) => {
+  for (const id of ['gen-steps', 'gen-stride', 'gen-width']) {
+    $(id).addEventListener('input', () => {
+      if (id === 'gen-steps') form.dataset.by = 'steps';
+      form.dataset.by === 'distance' ? showDistanceSteps() : showGeneratedDistance();
+    });
+  }
+  $('gen-distance').addEventListener('input', () => {
+    form.dataset.by = 'distance';
+    showDistanceSteps();
+  });
+  form.addEventListener('submit', (e) => {
     e.preventDefault();
     let footprints;
     try {
-      // As the settings read a number (the core's read_number: "5 cm" is 0.05 in a field in m).
-      const number = (id, unit) => read_number($(id).value, unit);
-      const [stride, width] = [number('gen-stride', 'm'), number('gen-width', 'm')];
-      const steps = Number($('gen-steps').value);
+      const width = number('gen-width', 'm');
+      let [steps, stride] = [Number($('gen-steps').value), number('gen-stride', 'm')];
+      // A typed distance: its steps, with the stride that walks it exactly.
+      if (form.dataset.by === 'distance') [steps, stride] = steps_for_distance(number('gen-distance', 'm'), stride, width, straight());
       const direction = $('gen-direction').value;
       const [kind, turn] = direction.split('-');
       // The robot of the plan (the generators check its soles and hip yaw limits), without the

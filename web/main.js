@@ -22,7 +22,7 @@ import { State } from './state.js';
 import { Comparison, Frontier, showError, showSelection, showStatus, showSummary, showUnopened, wireSelection, wireUnopened } from './panels.js';
 import { Jobs } from './jobs.js';
 import { FrameLoop } from './frame.js';
-import { buildDownloads, files, showDownloads, showGeneratorSteps, showTime, showUndo, wireGenerator, wireImport, wireKeys, wirePath, wirePlayer } from './controls.js';
+import { buildDownloads, files, showDownloads, showGeneratorSteps, showTime, showUndo, showWalked, wireGenerator, wireImport, wireKeys, wirePath, wirePlayer } from './controls.js';
 import { Editor } from './editor.js';
 import { Figure } from './figure.js';
 import { Plots } from './plots.js';
@@ -62,6 +62,7 @@ async function start() {
       showSelection(app);
       // After the fields, which drop a typo they no longer show.
       showError(app.typo ?? app.error);
+      showWalked(app);
       answer?.show();
       if (!below) return;
       comparison.showState();

@@ -236,6 +236,58 @@ pub fn generate(
     out
 }
 
+/// How far a walk on `footprints` carries the robot \[m\]: from the midpoint of its initial
+/// stance (the first two footprints) to the midpoint of its last (the last two), in a straight
+/// line. 0 with fewer than two footprints.
+pub fn walked_m(footprints: &[Footprint]) -> f64 {
+    let mid = |a: &Footprint, b: &Footprint| [(a.x_m + b.x_m) / 2.0, (a.y_m + b.y_m) / 2.0];
+    match footprints {
+        [a, b, .., c, d] => {
+            let ([x0, y0], [x1, y1]) = (mid(a, b), mid(c, d));
+            libm::hypot(x1 - x0, y1 - y0)
+        }
+        _ => 0.0,
+    }
+}
+
+/// The straight walk of [`generate`] that covers `distance_m` ([`walked_m`]) in the fewest
+/// steps of at most `stride_m`: those steps, and the stride that makes the distance exact (the
+/// steps share it, so it may be shorter than `stride_m`). The distance of a generated walk is
+/// its stride times a count the direction sets (forward, one per step but the closing one;
+/// sideways, a half per step), which a walk of unit stride gives. Errors: a distance or a
+/// stride not above 0, or a distance past the farthest a plan's most footprints walk.
+pub fn steps_for_distance(
+    distance_m: f64,
+    stride_m: f64,
+    step_width_m: f64,
+    direction: Direction,
+) -> Result<(usize, f64), InputError> {
+    schema::POSITIVE.check(&|| FieldPath::new("generator.stride_m"), stride_m)?;
+    // A walk's distance in strides grows with its steps: the fewest that reach the distance by
+    // bisection (a walk of 10 000 footprints is long to generate at each of them).
+    let per_stride = |steps: usize| walked_m(&generate(steps, 1.0, step_width_m, direction));
+    let most = crate::plan::MAX_FOOTPRINTS - 2;
+    let farthest = schema::Range {
+        min: Some(0.0),
+        min_exclusive: true,
+        max: Some(per_stride(most) * stride_m),
+    };
+    farthest.check(&|| FieldPath::new("generator.distance_m"), distance_m)?;
+    // The strides the distance takes, less a rounding error of the division (0.3 / 0.05 is
+    // 5.999…).
+    let strides = distance_m / stride_m * (1.0 - 1e-12);
+    let (mut short, mut enough) = (0, most);
+    while enough - short > 1 {
+        let mid = (short + enough) / 2;
+        if per_stride(mid) >= strides {
+            enough = mid;
+        } else {
+            short = mid;
+        }
+    }
+    Ok((enough, distance_m / per_stride(enough)))
+}
+
 /// `a` wrapped into \[−π, π\] \[rad\].
 pub fn wrap_angle(a: f64) -> f64 {
     a - TAU * libm::round(a / TAU)
@@ -644,6 +696,68 @@ mod tests {
         let (a, b) = (&f[9], &f[10]);
         assert_eq!(a.x_m, b.x_m);
         assert!(((a.y_m - b.y_m).abs() - 0.08).abs() < 1e-12);
+    }
+
+    #[test]
+    fn a_walk_goes_its_strides_forward_and_half_a_stride_a_step_sideways() {
+        // Forward: every step a stride but the closing one (6 steps of 5 cm go 25 cm, issue 27).
+        assert!((walked_m(&generate(6, 0.05, 0.08, Direction::Forward)) - 0.25).abs() < 1e-12);
+        assert!((walked_m(&generate(6, 0.05, 0.08, Direction::Backward)) - 0.25).abs() < 1e-12);
+        assert!((walked_m(&generate(6, 0.05, 0.08, Direction::Left)) - 0.15).abs() < 1e-12);
+        assert_eq!(walked_m(&generate(0, 0.05, 0.08, Direction::Forward)), 0.0);
+    }
+
+    #[test]
+    fn a_distance_gives_the_fewest_steps_of_at_most_the_stride_and_is_walked_exactly() {
+        for direction in Direction::ALL {
+            for (distance, stride) in [(0.3, 0.05), (0.3, 0.045), (0.01, 0.05), (1.234, 0.06)] {
+                let (steps, used) = steps_for_distance(distance, stride, 0.08, direction).unwrap();
+                assert!(
+                    used <= stride * (1.0 + 1e-12),
+                    "{direction:?} {distance} {stride}"
+                );
+                let walked = walked_m(&generate(steps, used, 0.08, direction));
+                assert!((walked - distance).abs() < 1e-12, "{direction:?}: {walked}");
+                // One step fewer at the longest stride falls short.
+                let fewer = walked_m(&generate(steps - 1, stride, 0.08, direction));
+                assert!(
+                    fewer < distance - 1e-12,
+                    "{direction:?} {distance} {stride}"
+                );
+            }
+        }
+        // The user's walk: 30 cm in steps of 5 cm forward is 7 steps.
+        assert_eq!(
+            steps_for_distance(0.3, 0.05, 0.08, Direction::Forward)
+                .unwrap()
+                .0,
+            7
+        );
+    }
+
+    #[test]
+    fn a_distance_or_stride_not_above_zero_is_named() {
+        let e = steps_for_distance(0.0, 0.05, 0.08, Direction::Forward).unwrap_err();
+        assert!(
+            matches!(&e, InputError::NotPositive { field, value } if field == "generator.distance_m" && *value == 0.0),
+            "{e:?}"
+        );
+        let e = steps_for_distance(0.3, -0.05, 0.08, Direction::Forward).unwrap_err();
+        assert!(
+            matches!(&e, InputError::NotPositive { field, .. } if field == "generator.stride_m"),
+            "{e:?}"
+        );
+    }
+
+    #[test]
+    fn a_distance_past_the_longest_plan_is_out_of_range_with_that_distance() {
+        // 10 000 footprints: 9 998 steps, 9 997 strides of 5 cm forward.
+        let e = steps_for_distance(1000.0, 0.05, 0.08, Direction::Forward).unwrap_err();
+        assert!(
+            matches!(&e, InputError::OutOfRange { field, value, max, .. }
+                if field == "generator.distance_m" && *value == 1000.0 && (max - 499.85).abs() < 1e-9),
+            "{e:?}"
+        );
     }
 
     #[test]

@@ -645,6 +645,7 @@ fn print_summary(walk: &Walk, firmware: &Firmware, out: Option<&Path>, files: &[
     println!("plan sha256       {}", firmware.plan_sha256);
     println!("controller        {}", walk.plan.controller.kind.name());
     println!("duration          {:.3} s", m.duration_s);
+    println!("walk              {}", walk.walked());
     println!(
         "samples           {} at dt {} s, {} exported every {} s",
         m.samples, walk.plan.timing.dt_s, m.export_samples, walk.plan.timing.export_period_s

@@ -8,7 +8,7 @@ use crate::com::{self, CartTable, ComAxis, Gains};
 use crate::compliance;
 use crate::dynamics::{self, Body, Loads};
 use crate::error::PlanError;
-use crate::footsteps::{Side, Support, Timeline};
+use crate::footsteps::{self, Side, Support, Timeline};
 use crate::kinematics::{MAX_JOINTS, PerJoint};
 use crate::plan::{ControllerKind, Plan};
 use crate::pose::{Pose, solve_poses};
@@ -76,7 +76,52 @@ pub struct Walk {
     pub metrics: Metrics,
 }
 
+/// How far, how long and how many steps a walk goes: what the page shows beside the footprint
+/// generator and the CLI's summary prints (`7 steps, 0.300 m in 5.000 s`, and the turn when it
+/// turns).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Walked {
+    pub steps: usize,
+    /// [`footsteps::walked_m`] \[m\].
+    pub distance_m: f64,
+    /// The heading of the last stance less the first's, counter-clockwise \[rad\].
+    pub turn_rad: f64,
+    pub duration_s: f64,
+}
+
+impl std::fmt::Display for Walked {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        let steps = if self.steps == 1 { "step" } else { "steps" };
+        write!(
+            f,
+            "{} {steps}, {:.3} m in {:.3} s",
+            self.steps, self.distance_m, self.duration_s
+        )?;
+        // A turn shown as 0.0° is no turn.
+        let degrees = self.turn_rad.to_degrees();
+        if degrees.abs() >= 0.05 {
+            let toward = if degrees > 0.0 { "left" } else { "right" };
+            write!(f, ", turning {:.1}° {toward}", degrees.abs())?;
+        }
+        Ok(())
+    }
+}
+
 impl Walk {
+    /// How far and how long this walk goes.
+    pub fn walked(&self) -> Walked {
+        let f = &self.plan.footprints;
+        let headings = footsteps::headings(f);
+        let stance = |h: &[f64]| (h[0] + h[1]) / 2.0;
+        Walked {
+            steps: footsteps::steps_of(f.len()),
+            distance_m: footsteps::walked_m(f),
+            // A plan has at least two footprints (the initial stance).
+            turn_rad: stance(&headings[headings.len() - 2..]) - stance(&headings),
+            duration_s: self.metrics.duration_s,
+        }
+    }
+
     /// Indices of the samples that go into the exported table (every `export_period_s`).
     pub fn export_indices(&self) -> std::iter::StepBy<std::ops::Range<usize>> {
         (0..self.t_s.len()).step_by(self.plan.export_stride())
@@ -395,6 +440,29 @@ pub fn support_margins(
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    #[test]
+    fn walked_says_the_steps_distance_time_and_a_turn() {
+        let walk = plan(&Plan::default()).unwrap();
+        assert_eq!(walk.walked().to_string(), "9 steps, 0.400 m in 7.500 s");
+        let mut turned = Plan::default();
+        turned.robot.hip_yaw = true;
+        turned.footprints = footsteps::turn_in_place(
+            std::f64::consts::FRAC_PI_2,
+            footsteps::Turn::Right,
+            0.08,
+            &turned.robot,
+        )
+        .unwrap();
+        let walked = plan(&turned).unwrap().walked();
+        assert!((walked.turn_rad + std::f64::consts::FRAC_PI_2).abs() < 1e-12);
+        assert!(
+            walked.to_string().ends_with(", turning 90.0° right"),
+            "{walked}"
+        );
+        let one = Walked { steps: 1, ..walked };
+        assert!(one.to_string().starts_with("1 step, "), "{one}");
+    }
 
     #[test]
     fn support_polygons_follow_the_timeline() {

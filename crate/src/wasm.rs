@@ -114,16 +114,77 @@ pub fn generate_footprints(
     step_width_m: f64,
     direction: &str,
 ) -> Result<JsValue, js_sys::Error> {
-    // Read as the plan JSON reads a name, with its message.
-    let direction = by_name(&Direction::ALL, Direction::name, direction)
-        .map_err(|e| js_sys::Error::new(&format!("direction: {e}")))?;
     let steps = step_count(steps)?;
     to_js(&footsteps::generate(
         steps,
         stride_m,
         step_width_m,
-        direction,
+        direction_named(direction)?,
     ))
+}
+
+/// A generator's direction read as the plan JSON reads a name, with its message.
+fn direction_named(name: &str) -> Result<Direction, js_sys::Error> {
+    by_name(&Direction::ALL, Direction::name, name)
+        .map_err(|e| js_sys::Error::new(&format!("direction: {e}")))
+}
+
+/// How far the straight walk of `generate_footprints` with these arguments goes \[m\]
+/// (`footsteps::walked_m`): the generator shows it beside its steps and stride.
+#[wasm_bindgen]
+pub fn generated_distance_m(
+    steps: u32,
+    stride_m: f64,
+    step_width_m: f64,
+    direction: &str,
+) -> Result<f64, js_sys::Error> {
+    let footprints = footsteps::generate(
+        step_count(steps)?,
+        stride_m,
+        step_width_m,
+        direction_named(direction)?,
+    );
+    Ok(footsteps::walked_m(&footprints))
+}
+
+/// The footprint generator's words: what its stride and distance mean (`{ stride, distance }`,
+/// the fields' titles).
+#[derive(Serialize)]
+struct GeneratorTexts {
+    stride: &'static str,
+    distance: &'static str,
+}
+
+/// [`GeneratorTexts`].
+#[wasm_bindgen]
+pub fn generator_texts() -> Result<JsValue, js_sys::Error> {
+    to_js(&GeneratorTexts {
+        stride: "the longest step: forward, from one foot to the other; sideways, each foot's \
+                 move",
+        distance: "how far the walk goes, from the middle of the first stance to the middle of \
+                   the last; typed in, it sets the steps: the fewest of at most the stride, \
+                   which shrinks to make the distance exact",
+    })
+}
+
+/// `[steps, stride_m]`: the fewest steps of at most `stride_m` whose straight walk covers
+/// `distance_m`, and the stride that makes it exact (`footsteps::steps_for_distance`); throws
+/// a `PlanError` for a distance or stride not above 0 or a walk too long for a plan.
+#[wasm_bindgen]
+pub fn steps_for_distance(
+    distance_m: f64,
+    stride_m: f64,
+    step_width_m: f64,
+    direction: &str,
+) -> Result<Vec<f64>, js_sys::Error> {
+    let (steps, stride_m) = footsteps::steps_for_distance(
+        distance_m,
+        stride_m,
+        step_width_m,
+        direction_named(direction)?,
+    )
+    .map_err(|e| plan_error(&PlanError::Input(e)))?;
+    Ok(vec![steps as f64, stride_m])
 }
 
 /// Footprints that turn in place (see `footsteps::turn_in_place`) by `angle_rad` toward `turn`
@@ -517,6 +578,10 @@ struct Summary<'a> {
     footprints: usize,
     /// The steps the footprints walk ([`footsteps::steps_of`]).
     steps: usize,
+    /// How far the walk goes \[m\] ([`footsteps::walked_m`]), and its steps, distance, time and
+    /// turn in words ([`walk::Walked`]).
+    walked_m: f64,
+    walked: String,
     dt_s: f64,
     export_period_s: f64,
     #[serde(flatten)]
@@ -577,17 +642,20 @@ impl ServoRow {
 
 #[wasm_bindgen]
 impl PlannedWalk {
-    /// `{ controller, footprints, steps, dt_s, export_period_s, duration_s, samples, export_samples,
-    /// max_zmp_error_m, min_support_margin_m, min_support_margin_t_s, peak_joint_speed_rad_s,
-    /// fk_max_error_m, bounds: { ground_m, x_m, y_m, margin_m, joints_rad, height_m },
+    /// `{ controller, footprints, steps, walked_m, walked, dt_s, export_period_s, duration_s,
+    /// samples, export_samples, max_zmp_error_m, min_support_margin_m, min_support_margin_t_s,
+    /// peak_joint_speed_rad_s, fk_max_error_m, bounds: { ground_m, x_m, y_m, margin_m, joints_rad, height_m },
     /// table_bytes, flash: [{ board, table_flash_bytes, free_bytes, fits }], board_flash }`
     /// (`board_flash`: the index in `flash` of the plan's board, `null` for generic C).
     pub fn summary(&self) -> Result<JsValue, js_sys::Error> {
         let plan = &self.walk.plan;
+        let walked = self.walk.walked();
         to_js(&Summary {
             controller: plan.controller.kind.name(),
             footprints: plan.footprints.len(),
             steps: footsteps::steps_of(plan.footprints.len()),
+            walked_m: walked.distance_m,
+            walked: walked.to_string(),
             dt_s: plan.timing.dt_s,
             export_period_s: plan.timing.export_period_s,
             metrics: &self.walk.metrics,

@@ -526,6 +526,41 @@ test('the generator\'s steps are the steps the summary counts', async () => {
   assertNoProblems();
 });
 
+test('beside the generator: the distance and time of the walk, as the CLI says; the generator takes a distance', async () => {
+  const ctx = await browser.newContext({ viewport: { width: 1280, height: 800 } });
+  const p = await watchedPage(ctx);
+  await open(p);
+  const walked = () => p.textContent('#walked');
+  assert.equal(await walked(), '9 steps, 0.400 m in 7.500 s');
+  assert.equal(await walked(), cliLine(cli(['plan', await planFile(p, 'walked.json')]), 'walk'));
+  // The user's walk (issue 27): 6 steps of 5 cm go 25 cm, and the field says so before Replace.
+  await p.fill('#gen-steps', '6');
+  assert.equal(await p.inputValue('#gen-distance'), '0.25');
+  // 30 cm wanted: typed with its unit, the distance sets the steps.
+  await p.fill('#gen-distance', '30 cm');
+  assert.equal(await p.inputValue('#gen-steps'), '7');
+  await p.click('#generator button[type="submit"]');
+  assert.match(await walked(), /^7 steps, 0\.300 m in \d+\.\d{3} s$/);
+  // A stride that does not divide it: the fewest steps of at most 4.5 cm, shrunk to walk it exactly.
+  await p.fill('#gen-stride', '0.045');
+  await p.fill('#gen-distance', '0.3');
+  assert.equal(await p.inputValue('#gen-steps'), '8');
+  await p.click('#generator button[type="submit"]');
+  const footprints = JSON.parse(await planJson(p)).footprints;
+  assert.ok(Math.abs(footprints.at(-1).x_m - 0.3) < 1e-9, footprints.at(-1).x_m);
+  assert.ok(Math.abs(footprints[3].x_m - footprints[2].x_m - 0.3 / 7) < 1e-9);
+  assert.match(await walked(), /^8 steps, 0\.300 m in /);
+  assert.equal(await walked(), cliLine(cli(['plan', await planFile(p, 'walked-8.json')]), 'walk'));
+  // A distance of 0 is refused with its field, and the plan stays.
+  const before = await planJson(p);
+  await p.fill('#gen-distance', '0');
+  await p.click('#generator button[type="submit"]');
+  assert.match(await p.textContent('#status'), /^Generator: generator\.distance_m: .*got 0$/);
+  assert.equal(await planJson(p), before);
+  await ctx.close();
+  assertNoProblems();
+});
+
 test('clicks: empty ground deselects (adds nothing), a double-click adds; the hint names every gesture', async () => {
   const ctx = await browser.newContext({ viewport: { width: 1280, height: 800 } });
   const p = await watchedPage(ctx);
