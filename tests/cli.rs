@@ -182,7 +182,7 @@ fn unreachable_step_is_refused_with_footprint_and_time() {
     assert_refused(
         "reach",
         &plan.to_json(),
-        "footprints[2] (right leg) at t = 1.",
+        "footprint 3 (right leg) at t = 1.",
     );
 }
 
@@ -296,7 +296,10 @@ fn fix_writes_the_nearest_plan_that_walks() {
     )
     .unwrap();
     assert_eq!(Some(&plan), result.plan.as_ref());
-    assert!(found.contains("robot.com_height_m 0.2 → "), "{found}");
+    assert!(
+        found.starts_with("found pelvis height (the centre of mass), zc: 0.2 → "),
+        "{found}"
+    );
     // --json: every candidate tried, the last the one found.
     let o = zmpwalk(&["fix", path, "--json"]);
     let json: serde_json::Value = serde_json::from_str(&stdout(&o)).unwrap();
@@ -570,7 +573,7 @@ fn a_servo_failure_names_the_joint_and_the_limit() {
     assert!(o.status.success());
     let text = stdout(&o);
     assert!(
-        text.contains("verdict           UNSTABLE: servo torque above the usable torque: r_knee at t = 0.000 s, footprints[0] (right), torque 0.724 N m > usable 0.300 N m"),
+        text.contains("verdict           UNSTABLE: servo torque above the usable torque: the right knee at t = 0.000 s, footprint 1 (right), torque 0.724 N m > usable 0.300 N m"),
         "{text}"
     );
     assert!(
@@ -856,7 +859,8 @@ fn a_calibration_the_sketch_cannot_play_is_refused_and_nothing_written() {
     assert_eq!(run.status.code(), Some(1));
     let stderr = String::from_utf8_lossy(&run.stderr);
     assert!(
-        stderr.starts_with("error: export.servo.joints.r_knee.units_per_rad: the Arduino sketch plays q15 and qN angles as RC pulses"),
+        stderr.starts_with("error: right knee units_per_rad: the Arduino sketch plays angle number formats (q15, qN) as RC pulses")
+            && stderr.trim_end().ends_with(" [export.servo.joints.r_knee.units_per_rad]"),
         "{stderr}"
     );
     assert!(!zip.exists());
@@ -880,7 +884,8 @@ fn bundle_of_dynamixel_servos_for_an_arduino_is_refused_and_nothing_written() {
     assert_eq!(run.status.code(), Some(1));
     let stderr = String::from_utf8_lossy(&run.stderr);
     assert!(
-        stderr.starts_with("error: export.servo.preset: dynamixel_ax servos take positions over their serial bus, and the Arduino Uno (ATmega328P) sketch drives RC servos"),
+        stderr.starts_with("error: servo units: dynamixel_ax servos take positions over their serial bus, and the Arduino Uno (ATmega328P) sketch drives RC servos")
+            && stderr.trim_end().ends_with(" [export.servo.preset]"),
         "{stderr}"
     );
     assert!(!zip.exists() && !out.exists());

@@ -358,8 +358,8 @@ fn com_height_beyond_the_legs_names_the_robot() {
     assert_eq!(e.footprint(), None);
     let msg = e.to_string();
     assert!(
-        msg.starts_with("robot.com_height_m: the robot cannot stand")
-            && msg.contains("robot.thigh_m 0.1 m, robot.shank_m 0.1 m")
+        msg.starts_with("the robot cannot stand: at a pelvis height of 0.5 m")
+            && msg.contains("(thigh 0.1 m, shank 0.1 m)")
             && !msg.contains("footprints"),
         "{msg}"
     );
@@ -370,12 +370,12 @@ fn a_field_error_says_the_label_the_unit_and_the_range() {
     let e = parse_err(&edited(|v| v["robot"]["shank_m"] = 0.0.into()));
     assert_eq!(
         e.to_string(),
-        "robot.shank_m: shank l1 must be more than 0 m and at most 100 m, got 0"
+        "shank length (ankle to knee), l1 must be more than 0 m and at most 100 m, got 0"
     );
     let e = parse_err(&edited(|v| v["verify"]["correction_passes"] = 0.into()));
     assert_eq!(
         e.to_string(),
-        "verify.correction_passes: correction passes must be between 1 and 10, got 0"
+        "correction passes must be between 1 and 10, got 0"
     );
     // A field the schema does not list: the unit of its name.
     let e = parse_err(&edited(|v| {
@@ -383,7 +383,7 @@ fn a_field_error_says_the_label_the_unit_and_the_range() {
     }));
     assert_eq!(
         e.to_string(),
-        "footprints[3].single_support_s: value must be more than 0 s, got 0"
+        "footprint 4, single support must be more than 0 s, got 0"
     );
 }
 
@@ -399,7 +399,7 @@ fn empty_number_is_said_in_words() {
     );
     assert_eq!(
         e.to_string(),
-        "robot.shank_m: shank l1 is empty; type a number, which must be more than 0 m and at most 100 m"
+        "shank length (ankle to knee), l1 is empty; type a number, which must be more than 0 m and at most 100 m"
     );
 }
 
@@ -589,7 +589,8 @@ fn command_outside_its_limit() {
                 "{text}"
             );
             assert!(
-                text.contains(joint) && text.contains(&format!("{t_s:.3} s")),
+                text.contains(&zmpwalk::kinematics::joint_words(joint))
+                    && text.contains(&format!("{t_s:.3} s")),
                 "{text}"
             );
             // The page outlines the joint's limit pair.
@@ -724,7 +725,10 @@ fn a_rotor_inertia_below_the_replays_least_armature() {
         e.field().unwrap(),
         "robot.servo.joints.l_knee.rotor_inertia_kg_m2"
     );
-    assert!(e.to_string().contains("l_knee"), "{e}");
+    assert!(
+        e.to_string().starts_with("left knee rotor inertia: "),
+        "{e}"
+    );
 }
 
 #[test]
@@ -739,11 +743,7 @@ fn negative_servo_friction() {
             value: -0.01,
         })
     );
-    assert!(
-        e.to_string()
-            .starts_with("robot.servo.coulomb_friction_nm: Coulomb friction must be"),
-        "{e}"
-    );
+    assert!(e.to_string().starts_with("Coulomb friction must be"), "{e}");
 }
 
 #[test]
@@ -802,7 +802,7 @@ fn a_turned_footprint_needs_hip_yaw_joints() {
     assert_eq!(e.footprint(), Some(4));
     assert_eq!(
         e.to_string(),
-        "footprints[4].yaw_rad: 0.2 rad turns the sole, which needs hip yaw joints; robot.hip_yaw is false (the 10-DOF robot cannot turn its feet)"
+        "footprint 5: a heading of 0.2 rad turns the sole, which needs hip yaw joints, and the robot has none (without them, 10 joints, it cannot turn its feet)"
     );
     // With them the same footprint plans.
     let text = with_hip_yaw(|v| v["footprints"][4]["yaw_rad"] = 0.2.into());

@@ -203,7 +203,7 @@ fn q15_angle_of_pi_is_out_of_range() {
     }
     let msg = e.to_string();
     assert!(
-        msg.contains("r_knee") && msg.contains("t = 1.000 s") && msg.contains("32767"),
+        msg.contains("the right knee") && msg.contains("t = 1.000 s") && msg.contains("32767"),
         "{msg}"
     );
 }
@@ -718,8 +718,8 @@ fn golden_default_walk_gait_h() {
     assert_eq!(
         (h.len(), digest.as_str()),
         (
-            69_588,
-            "76cf1f266f7baa933ba73fc65fccf9d40cfde5d7d8960a9a2eb0d71084d2da59"
+            69_657,
+            "f3273783d60da451c09922873ba0c236269d647cbcaa6bc9688d3cbcbc8b13c9"
         )
     );
 }

@@ -69,7 +69,7 @@ fn a_change_says_its_field_and_values() {
     };
     assert_eq!(
         com.describe(&plan),
-        "robot.com_height_m 0.2 → 0.22 (+10.0 %)"
+        "pelvis height (the centre of mass), zc: 0.2 → 0.22 (+10.0 %)"
     );
     assert!((com.size() - 0.1).abs() < 1e-12);
     let stride = Change::Scale {
@@ -79,6 +79,14 @@ fn a_change_says_its_field_and_values() {
     assert_eq!(
         stride.describe(&plan),
         "every step of the footprints -25.0 %"
+    );
+    let controller = Change::Controller {
+        from: zmpwalk::plan::ControllerKind::Preview,
+        to: zmpwalk::plan::ControllerKind::Exact,
+    };
+    assert_eq!(
+        controller.describe(&plan),
+        "body path generator (COM): look-ahead, preview → exact solution, exact"
     );
 }
 
@@ -199,5 +207,9 @@ fn an_invalid_plan_is_refused() {
     let mut plan = Plan::default();
     plan.robot.thigh_m = -0.1;
     let e = fix::fix(&plan, |_, _| {}).unwrap_err();
-    assert!(e.to_string().contains("robot.thigh_m"), "{e}");
+    assert!(
+        e.to_string().starts_with("thigh length (knee to hip), l2 "),
+        "{e}"
+    );
+    assert_eq!(e.field().unwrap(), "robot.thigh_m");
 }

@@ -106,8 +106,8 @@ fn ten_dof_outputs_are_unchanged() {
         (
             "default",
             "gait.h",
-            69_588,
-            "76cf1f266f7baa933ba73fc65fccf9d40cfde5d7d8960a9a2eb0d71084d2da59",
+            69_657,
+            "f3273783d60da451c09922873ba0c236269d647cbcaa6bc9688d3cbcbc8b13c9",
         ),
         (
             "default",
@@ -142,8 +142,8 @@ fn ten_dof_outputs_are_unchanged() {
         (
             "q12",
             "gait.h",
-            69_637,
-            "183e27266a5839e5bee4bb8757d61e1875e894922b86377bcca585cf99c5de8a",
+            69_706,
+            "4e9f36a58e678adec6a8fe4fe514505d606c134ed3e239a88dfedab778999c44",
         ),
         (
             "q12",
@@ -178,8 +178,8 @@ fn ten_dof_outputs_are_unchanged() {
         (
             "servo",
             "gait.h",
-            71_712,
-            "cac280d5471b8e061fda221fbf97d135b291960c0c1708939b38298ca2fca4a3",
+            71_781,
+            "b3b6ea290e4da1f3b5e03720ba9ad4ca2bba7ea20426c9253722c8e1ed839808",
         ),
         (
             "servo",
@@ -214,8 +214,8 @@ fn ten_dof_outputs_are_unchanged() {
         (
             "lq_servo_corrected",
             "gait.h",
-            69_592,
-            "72ea9b735d96fbde2e32201fb8407b32a976c66122c8121633f79f5a9672a0d2",
+            69_661,
+            "89a1c65cfe8a29d4058708d20cddd3e3741defa32ab33d91f68da156eb84edab",
         ),
         (
             "lq_servo_corrected",
@@ -250,8 +250,8 @@ fn ten_dof_outputs_are_unchanged() {
         (
             "exact_sideways_own_timing",
             "gait.h",
-            45_849,
-            "bedbbba5e97bfa2476423f927c08b4637326ddfd3e578b009a7dab5b7fcf860c",
+            45_918,
+            "0c5123a47ec3db0ffa80ed8e68a0c7aaf49e87da87def4556035e8b367fc8e99",
         ),
         (
             "exact_sideways_own_timing",
@@ -286,8 +286,8 @@ fn ten_dof_outputs_are_unchanged() {
         (
             "unstable_fast",
             "gait.h",
-            41_428,
-            "3fcbe00eacde113b8165c3d83ddea6598a4be3a3d8ff99e5715e490128a0f68d",
+            41_497,
+            "3dd3bbba6456c7bfc15e6bf39c7a6e9c03462ba1969a388ccbabf1f6f956bffb",
         ),
         (
             "unstable_fast",
@@ -322,8 +322,8 @@ fn ten_dof_outputs_are_unchanged() {
         (
             "ideal_servos",
             "gait.h",
-            69_633,
-            "a60ad722cc69be00b084b005fc26e84fae955c560753e8b4124a12ad9970cdff",
+            69_702,
+            "bf74e82420a5da320c15806e6f62314cb8b7f78b9547e4880abdf361423f5efd",
         ),
         (
             "ideal_servos",

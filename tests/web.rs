@@ -304,11 +304,37 @@ fn turn_and_arc_generators_return_the_core_footprints_for_the_plans_robot() {
     let e = wasm::turn_footprints(&text, 1.0, "up", 0.08).unwrap_err();
     assert!(String::from(e.message()).starts_with("turn:"));
     let e = wasm::turn_footprints(&text, -1.0, "left", 0.08).unwrap_err();
-    assert!(String::from(e.message()).contains("generator.angle_rad"));
+    assert_eq!(get(&e, "field").as_string().unwrap(), "generator.angle_rad");
     let e = wasm::turn_footprints(&Plan::default().to_json(), 1.0, "left", 0.08).unwrap_err();
     assert_eq!(get(&e, "name").as_string().unwrap(), "PlanError");
     assert_eq!(number(&e, "footprint"), 2.0);
-    assert!(String::from(e.message()).contains("robot.hip_yaw is false"));
+    assert!(String::from(e.message()).contains("needs hip yaw joints, and the robot has none"));
+}
+
+#[wasm_bindgen_test]
+fn the_generator_takes_a_distance_and_says_what_it_walks() {
+    // 6 steps of 5 cm forward go 25 cm; 30 cm takes 7 (issue 27).
+    let d = wasm::generated_distance_m(6, 0.05, 0.08, "forward").unwrap();
+    assert!((d - 0.25).abs() < 1e-12, "{d}");
+    assert_eq!(
+        wasm::steps_for_distance(0.3, 0.05, 0.08, "forward").unwrap(),
+        vec![7.0, 0.3 / 6.0]
+    );
+    let e = wasm::steps_for_distance(0.0, 0.05, 0.08, "forward").unwrap_err();
+    assert_eq!(get(&e, "name").as_string().unwrap(), "PlanError");
+    assert_eq!(
+        get(&e, "field").as_string().unwrap(),
+        "generator.distance_m"
+    );
+    let e = wasm::generated_distance_m(6, 0.05, 0.08, "up").unwrap_err();
+    assert!(String::from(e.message()).starts_with("direction:"));
+    let walk = wasm::plan_walk(&Plan::default().to_json()).unwrap();
+    let summary = walk.summary().unwrap();
+    assert_eq!(
+        get(&summary, "walked").as_string().unwrap(),
+        "9 steps, 0.400 m in 7.500 s"
+    );
+    assert!((get(&summary, "walked_m").as_f64().unwrap() - 0.4).abs() < 1e-12);
 }
 
 #[wasm_bindgen_test]

@@ -239,7 +239,7 @@ export class Editor {
       const entries = [
         { color: COLORS.zmpRef, label: 'ZMP reference', dash: [5, 3] },
         { color: COLORS.zmp, label: 'model ZMP' },
-        { color: COLORS.multibody, label: 'multi-mass ZMP' },
+        { color: COLORS.multibody, label: 'ZMP of all masses (multi-mass)' },
         { color: COLORS.com, label: 'COM' },
         { color: COLORS.supportEdge, label: 'support area now' },
         { color: COLORS.text, label: 'hips, heading now' },
@@ -429,8 +429,9 @@ export class Editor {
       const [cx, cy] = this.toScreen(f.x_m, f.y_m);
       const dy = f.side === 'left' ? 12 : -12; // beside the ZMP point at the foot's centre
       ctx.fillStyle = f.side === 'left' ? COLORS.left : COLORS.right;
-      ctx.strokeText(String(i), cx, cy + dy);
-      ctx.fillText(String(i), cx, cy + dy);
+      // Numbered from 1, as the core's messages name footprints ("footprint 1").
+      ctx.strokeText(String(i + 1), cx, cy + dy);
+      ctx.fillText(String(i + 1), cx, cy + dy);
     });
     ctx.restore();
   }

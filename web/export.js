@@ -9,7 +9,6 @@
 // the page (build-web.sh copies them there).
 import { allJointNames, jointWords } from './adapter.js';
 import { download, files } from './controls.js';
-import { fieldMessage } from './state.js';
 import { showStatus } from './panels.js';
 
 const $ = (id) => document.getElementById(id);
@@ -100,9 +99,8 @@ export class ExportPanel {
       const own = error?.field?.startsWith(`export.servo.joints.${joint}`);
       let text;
       if (own) {
-        // Which of the row's fields, when it is one of them (a min above the max names the joint).
-        const key = error.field.split('.').at(-1);
-        text = COLUMNS.some((c) => c.key === key) ? `${key}: ${fieldMessage(error)}` : fieldMessage(error);
+        // The core's message names the joint and which of its fields.
+        text = error.message;
       } else {
         const fails = [
           c.lowest_fits ? '' : `${code(c.lowest)} at t = ${c.lowest_t_s.toFixed(3)} s, below min ${c.min}`,

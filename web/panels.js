@@ -6,7 +6,7 @@ import { frontier_plan, shown_number } from './pkg/zmpwalk.js';
 import { frontierBracket, jointWords } from './adapter.js';
 import { Cancelled } from './jobs.js';
 import { degrees } from './draw.js';
-import { fieldMessage, readNumber } from './state.js';
+import { readNumber } from './state.js';
 import { schema, showValue, write } from './settings.js';
 
 const $ = (id) => document.getElementById(id);
@@ -47,13 +47,24 @@ export function showStatus(message, bad = false) {
 export function showError(error) {
   const err = $('error');
   if (error) {
-    const which = error.footprint === null ? '' : ` (footprint ${error.footprint} highlighted)`;
+    const which = error.footprint === null ? '' : ` (footprint ${error.footprint + 1} highlighted)`;
     err.textContent = `${error.message}${which}`;
+    // The field's path in the plan JSON, on hover (the message names it in words).
+    err.title = error.field ?? '';
     err.hidden = false;
   } else {
     err.hidden = true;
     err.textContent = '';
+    err.title = '';
   }
+}
+
+/** The schema's field of the controller: its names, and their words. */
+const controllerKind = () => schema.flatMap((g) => g.fields).find((f) => f.path === 'controller.kind');
+/** A controller's name as the controller choice shows it (the core's words). */
+function controllerWords(name) {
+  const kind = controllerKind();
+  return kind.option_words[kind.options.indexOf(name)];
 }
 
 // ---- summary and verdict ----
@@ -69,7 +80,7 @@ export function showSummary(app) {
   const inside = s.min_support_margin_m >= 0;
   const [comX, comY] = walk.track('com').map((s) => s.at(-1));
   const rows = [
-    ['controller', 'controller', s.controller],
+    ['controller', 'controller', controllerWords(s.controller)],
     ['footprints', 'footprints', `${s.footprints} (${s.steps} steps)`],
     ['duration', 'duration', `${s.duration_s.toFixed(3)} s`],
     ['samples', 'samples', `${s.samples} at dt ${s.dt_s} s, ${s.export_samples} every ${s.export_period_s} s`],
@@ -137,7 +148,7 @@ function showServoLoads(v) {
 /** The verdict in words; a servo failure names its joint and what it asked of the servo. */
 function verdictText(v) {
   const f = v.first_failure;
-  const where = `at t = ${f.t_s.toFixed(3)} s, footprints[${f.footprint}] (${f.side})`;
+  const where = `at t = ${f.t_s.toFixed(3)} s, footprint ${f.footprint + 1} (${f.side})`;
   if (f.cause === 'torque_limit') {
     return `UNSTABLE: the ${jointWords(f.joint)} needs ${Math.abs(f.torque_nm).toFixed(3)} N·m, more than its servo's ` +
       `usable ${f.usable_torque_nm.toFixed(3)} N·m (${v.cause_text}) ${where}`;
@@ -167,10 +178,10 @@ function verificationRows(v, refused) {
   const stable = v.verdict === 'stable';
   const f = v.first_failure;
   const rows = [
-    ['mb-error', 'multi-mass ZMP', `max |ZMP − ref| x ${mm(mb.max_zmp_error_m[0])}, y ${mm(mb.max_zmp_error_m[1])}; ` +
+    ['mb-error', 'ZMP of all masses (multi-mass)', `max |ZMP − ref| x ${mm(mb.max_zmp_error_m[0])}, y ${mm(mb.max_zmp_error_m[1])}; ` +
       `off the model ZMP by up to x ${mm(mb.max_model_error_m[0])}, y ${mm(mb.max_model_error_m[1])}`],
     // Marked when it is the ZMP that fails, not a servo.
-    ['mb-margin', 'multi-mass margin', `${mm(mb.min_margin_m)} at t = ${mb.min_margin_t_s.toFixed(3)} s (required ${mm(v.min_margin_m)})`, !stable && !f.joint],
+    ['mb-margin', 'its margin', `${mm(mb.min_margin_m)} at t = ${mb.min_margin_t_s.toFixed(3)} s (required ${mm(v.min_margin_m)})`, !stable && !f.joint],
     refused
       ? ['verdict', 'verdict', `REFUSED: the edited plan cannot be planned (see the status line); the last valid walk was ${stable ? 'stable' : 'unstable'}`, true]
       : ['verdict', 'verdict', stable ? 'STABLE' : verdictText(v), !stable, stable],
@@ -207,7 +218,7 @@ const footprintPath = (i, key) => `footprints[${i}].${key}`;
  * (app.typo), else the refused plan's message when it is about this footprint. */
 export function showSelection(app) {
   const f = app.selected === null ? null : app.plan.footprints[app.selected];
-  write($('selection-title'), 'textContent', f ? `footprint ${app.selected} (${f.side})` : 'no footprint selected');
+  write($('selection-title'), 'textContent', f ? `footprint ${app.selected + 1} (${f.side})` : 'no footprint selected');
   let typo = null;
   for (const [id, key] of Object.entries(SELECTION_FIELDS)) {
     const input = $(id);
@@ -227,7 +238,7 @@ export function showSelection(app) {
   const error = app.error;
   const about = f && error && error.footprint === app.selected;
   const msg = $('selection-msg');
-  const text = typo ?? (about ? fieldMessage(error) : f ? '' : 'click a footprint to edit it here');
+  const text = typo ?? (about ? error.message : f ? '' : 'click a footprint to edit it here');
   write(msg, 'textContent', text);
   write(msg, 'title', text);
   msg.classList.toggle('bad', Boolean(typo || about));
@@ -292,8 +303,7 @@ export class Comparison {
     this.shownFor = null; // the plan JSON of the rows shown
     // A row per controller from the start (the controllers the schema lists), so that the
     // results, when they come, move nothing below the table.
-    const kind = schema.flatMap((g) => g.fields).find((f) => f.path === 'controller.kind');
-    this.show(kind.options.map((controller) => ({ controller, pending: true })));
+    this.show(controllerKind().options.map((controller) => ({ controller, pending: true })));
   }
 
   /** Compares the plan `json` after a short delay (a newer plan replaces it). */
@@ -329,7 +339,7 @@ export class Comparison {
     for (const r of rows) {
       const tr = body.insertRow();
       tr.dataset.controller = r.controller;
-      tr.insertCell().textContent = r.controller;
+      tr.insertCell().textContent = controllerWords(r.controller);
       if (r.error || r.pending) {
         const td = tr.insertCell();
         td.colSpan = 5;
@@ -440,7 +450,7 @@ export class Frontier {
     for (const r of rows) {
       const tr = body.insertRow();
       tr.dataset.controller = r.controller;
-      tr.insertCell().textContent = r.controller;
+      tr.insertCell().textContent = controllerWords(r.controller);
       const p = r.fastest;
       const cells = p ? [p.single_support_s.toFixed(3), p.double_support_s.toFixed(3), (p.min_margin_m * 1e3).toFixed(3)] : ['–', '–', '–'];
       for (const text of cells) tr.insertCell().textContent = text;

@@ -143,13 +143,13 @@ export class Plots {
         return [
           { color: COLORS.zmpRef, label: `ZMP reference ${p.axis}`, dash: [5, 3] },
           { color: COLORS.zmp, label: `model ZMP ${p.axis}` },
-          { color: COLORS.multibody, label: `multi-mass ZMP ${p.axis}` },
+          { color: COLORS.multibody, label: `ZMP of all masses (multi-mass) ${p.axis}` },
           { color: COLORS.com, label: `COM ${p.axis}` },
         ];
       } else if (p.margins) {
         return [
           { color: COLORS.zmp, label: 'model ZMP margin' },
-          { color: COLORS.multibody, label: 'multi-mass ZMP margin' },
+          { color: COLORS.multibody, label: 'margin of the ZMP of all masses' },
           { color: COLORS.bad, label: 'required margin', dash: [4, 3] },
           ...(failure ? [{ color: COLORS.bad, label: `first failure, t = ${failure.t_s.toFixed(3)} s`, dash: [6, 3] }] : []),
         ];

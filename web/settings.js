@@ -20,7 +20,7 @@ import { servo_preset } from './pkg/zmpwalk.js';
 // JSON text parses faster than the same literal.
 import schemaText from './schema.json' with { type: 'text' };
 import { allJointNames, jointWords } from './adapter.js';
-import { fieldMessage, readNumber } from './state.js';
+import { readNumber } from './state.js';
 import { degrees } from './draw.js';
 
 /** The servo fields the per-joint table has a column for (the ones that decide the checks). */
@@ -99,7 +99,7 @@ export function write(el, key, v) {
 function input(field) {
   if (field.kind === 'enum') {
     const select = document.createElement('select');
-    for (const option of field.options) select.add(new Option(option, option, option === field.default, option === field.default));
+    field.options.forEach((option, i) => select.add(new Option(field.option_words[i], option, option === field.default, option === field.default)));
     return select;
   }
   const el = document.createElement('input');
@@ -318,7 +318,7 @@ export class Settings {
       const applies = field.applies;
       write(input, 'disabled', applies !== null && !applies.values.includes(get(plan, applies.path)));
       const named = bad !== null && (field.path === bad || field.path.startsWith(`${bad}.`));
-      const text = entry.typo ?? (named ? fieldMessage(error) : field.unit === 'rad' && Number.isFinite(v) ? `= ${degrees(v)}` : '');
+      const text = entry.typo ?? (named ? error.message : field.unit === 'rad' && Number.isFinite(v) ? `= ${degrees(v)}` : '');
       input.classList.toggle('bad', named || entry.typo !== null);
       if (msg) {
         write(msg, 'textContent', text);

@@ -28,13 +28,6 @@ export function readNumber(text, unit) {
   return text.trim() === '' ? NaN : read_number(text, unit);
 }
 
-/** A refused plan's message as its field shows it: without the field's path in front. */
-export function fieldMessage(error) {
-  const m = error.message;
-  const [head, ...rest] = m.split(': ');
-  return error.field && head.replace(/\[(\d+)\]/g, '.$1') === error.field.replace(/\[(\d+)\]/g, '.$1') ? rest.join(': ') : m;
-}
-
 /** Footprints are placed to the millimetre. */
 function snap(v) {
   return Math.round(v * 1000) / 1000;

@@ -40,15 +40,102 @@ pub(crate) fn one_line(text: &str) -> String {
     out
 }
 
-/// A field as an error names it: its path, then its label from the schema when the schema has
-/// it (`robot.shank_m: shank l1`), else `value` (`footprints[3].x_m: value`). The path comes first
-/// so that a script can read it; the label is the user's word for it.
+/// A field as a message names it, in the user's words (issue 27): its label from the schema
+/// (`thigh length (knee to hip), l2`), a footprint's field by the footprint's number from 1
+/// (`footprint 4, x (forward)`), a joint's setting by the joint (`right knee zero`), a pair of
+/// joint limits by its joint (`knee limits`), else its last key in words. The path itself is
+/// the error's [`PlanError::field`]: the page shows it on hover, the CLI after the message.
 struct Named<'a>(&'a FieldPath);
 
 impl fmt::Display for Named<'_> {
     fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
-        let label = schema_field(self.0).map_or("value", |s| s.label);
-        write!(f, "{}: {label}", self.0)
+        if let Some(s) = schema_field(self.0).filter(|s| !is_limit_pair(self.0, s)) {
+            return f.write_str(s.label);
+        }
+        let key = |s: &Segment| match s {
+            Segment::Key(k) => Some(k.to_string()),
+            Segment::Index(_) => None,
+        };
+        match self.0.segments() {
+            [Segment::Key(k), Segment::Index(i)] if k == "footprints" => write!(f, "{}", Foot(*i)),
+            [Segment::Key(k), Segment::Index(i), Segment::Key(field)] if k == "footprints" => {
+                write!(f, "{}, {}", Foot(*i), footprint_words(field))
+            }
+            [.., Segment::Key(j), Segment::Key(k)] if j == "joint_limits_rad" => {
+                write!(f, "{} limits", crate::kinematics::joint_words(k))
+            }
+            [
+                ..,
+                Segment::Key(joints),
+                Segment::Key(joint),
+                Segment::Key(setting),
+            ] if joints == "joints" => {
+                let servo = format!("robot.servo.{setting}");
+                let setting = crate::plan::schema::field(&servo)
+                    .map_or_else(|| words(setting), |s| s.label.to_string());
+                write!(f, "{} {setting}", crate::kinematics::joint_words(joint))
+            }
+            [.., Segment::Key(joints), Segment::Key(joint)] if joints == "joints" => {
+                f.write_str(&crate::kinematics::joint_words(joint))
+            }
+            [.., last] => f.write_str(&key(last).map_or_else(|| "value".into(), |k| words(&k))),
+            [] => f.write_str("the plan"),
+        }
+    }
+}
+
+/// Whether `path` is a pair of joint limits (`robot.joint_limits_rad.knee`), which the schema
+/// finds by its lower limit (`s`).
+fn is_limit_pair(path: &FieldPath, s: &crate::plan::schema::Field) -> bool {
+    s.path.ends_with(".0") && matches!(path.segments().last(), Some(Segment::Key(_)))
+}
+
+/// A key in words: its unit's suffix dropped, underscores as spaces (`max_pelvis_tilt_rad` →
+/// `max pelvis tilt`).
+fn words(key: &str) -> String {
+    let suffixes = ["_rad_s", "_nm", "_rad", "_kg", "_m", "_s"];
+    let bare = suffixes
+        .iter()
+        .find_map(|s| key.strip_suffix(s))
+        .unwrap_or(key);
+    bare.replace('_', " ")
+}
+
+/// A footprint's field in words.
+fn footprint_words(key: &str) -> String {
+    match key {
+        "x_m" => "x (forward)".into(),
+        "y_m" => "y (left)".into(),
+        "yaw_rad" => "heading".into(),
+        other => words(other),
+    }
+}
+
+/// A footprint as messages name it: by its number from 1, as the top view labels it
+/// (`footprint 1` is `footprints[0]`).
+struct Foot(usize);
+
+impl fmt::Display for Foot {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        write!(f, "footprint {}", self.0 + 1)
+    }
+}
+
+/// A joint as messages name it (`the right knee` for `r_knee`).
+struct Joint<'a>(&'a str);
+
+impl fmt::Display for Joint<'_> {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        write!(f, "the {}", crate::kinematics::joint_words(self.0))
+    }
+}
+
+/// A field of the schema by its label (`Label("robot.ankle_height_m")` is `ankle height`).
+struct Label(&'static str);
+
+impl fmt::Display for Label {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        f.write_str(crate::plan::schema::field(self.0).map_or(self.0, |s| s.label))
     }
 }
 
@@ -393,27 +480,27 @@ pub enum InputError {
         max: f64,
     },
     /// A limit pair is empty.
-    #[error("{field}: lower limit {} must be below upper limit {}", Num(*.min), Num(*.max))]
+    #[error("{}: the lower limit {} must be below the upper limit {}", Named(.field), Num(*.min), Num(*.max))]
     EmptyRange {
         field: FieldPath,
         min: f64,
         max: f64,
     },
     /// The pelvis is not above the ankle joints.
-    #[error("robot.com_height_m: {} m must be above robot.ankle_height_m {} m", Num(*.com_height_m), Num(*.ankle_height_m))]
+    #[error("{} {} m must be above the {} {} m", Label("robot.com_height_m"), Num(*.com_height_m), Label("robot.ankle_height_m"), Num(*.ankle_height_m))]
     ComBelowAnkle {
         com_height_m: f64,
         ankle_height_m: f64,
     },
     /// `export_period_s` is not an integer multiple of `dt_s`.
-    #[error("timing.export_period_s: {} s is not an integer multiple of timing.dt_s {} s", Num(*.export_period_s), Num(*.dt_s))]
+    #[error("{} {} s is not a whole number of {} steps of {} s", Label("timing.export_period_s"), Num(*.export_period_s), Label("timing.dt_s"), Num(*.dt_s))]
     ExportPeriod { export_period_s: f64, dt_s: f64 },
     /// `export_period_s` is not an integer multiple of the physics step `sim.dt_s`.
-    #[error("sim.dt_s: timing.export_period_s {} s is not an integer multiple of the physics step {} s", Num(*.export_period_s), Num(*.dt_s))]
+    #[error("{} {} s does not divide the {} {} s", Label("sim.dt_s"), Num(*.dt_s), Label("timing.export_period_s"), Num(*.export_period_s))]
     SimStep { export_period_s: f64, dt_s: f64 },
     /// A servo's rotor inertia is below the least armature the physics replay steps
     /// ([`crate::body::MIN_ARMATURE_KG_M2`]); `joint` is the first such joint.
-    #[error("{}: {} kg·m² on {joint} is below {} kg·m², the least armature the physics replay steps", Named(.field), Num(*.value), Num(*.limit))]
+    #[error("{}: {} kg·m² on {} is below {} kg·m², the least rotor inertia the physics replay steps", Named(.field), Num(*.value), Joint(.joint), Num(*.limit))]
     SimArmature {
         field: FieldPath,
         joint: &'static str,
@@ -421,7 +508,7 @@ pub enum InputError {
         limit: f64,
     },
     /// The physics replay would need more steps than it allows.
-    #[error("sim.dt_s: the replay needs {} physics steps (settle {} s + walk {} s at {} s), limit is {limit}", Num(*.steps), Num(*.settle_s), Num(*.duration_s), Num(*.dt_s))]
+    #[error("{}: the replay needs {} physics steps (settle {} s + walk {} s at {} s), more than the {limit} it takes", Label("sim.dt_s"), Num(*.steps), Num(*.settle_s), Num(*.duration_s), Num(*.dt_s))]
     TooManySimSteps {
         steps: f64,
         settle_s: f64,
@@ -430,7 +517,7 @@ pub enum InputError {
         limit: usize,
     },
     /// The walk would need more samples than the planner allows.
-    #[error("plan implies {} samples (duration {} s / dt {} s), limit is {limit}", Num(*.samples), Num(*.duration_s), Num(*.dt_s))]
+    #[error("the walk needs {} samples (its {} s at a {} of {} s), more than the {limit} the planner takes", Num(*.samples), Num(*.duration_s), Label("timing.dt_s"), Num(*.dt_s))]
     TooManySamples {
         samples: f64,
         duration_s: f64,
@@ -438,14 +525,14 @@ pub enum InputError {
         limit: usize,
     },
     /// Fewer footprints than the initial stance needs.
-    #[error("footprints: need at least 2 (the initial stance), got {count}")]
+    #[error("footprints: a plan needs at least 2 (the initial stance), and this one has {count}")]
     TooFewFootprints { count: usize },
     /// More footprints than the planner allows.
-    #[error("footprints: {count} footprints, limit is {limit}")]
+    #[error("footprints: {count}, more than the {limit} a plan takes")]
     TooManyFootprints { count: usize, limit: usize },
     /// Two consecutive footprints are on the same side.
     #[error(
-        "footprints[{index}]: side \"{side}\" repeats footprints[{previous}]; sides must alternate"
+        "{}: a {side} foot after the {side} foot of {}; left and right must alternate", Foot(*.index), Foot(*.previous)
     )]
     SidesNotAlternating {
         index: usize,
@@ -453,7 +540,7 @@ pub enum InputError {
         side: &'static str,
     },
     /// In a stance (two consecutive footprints) the left sole is not left of the right sole.
-    #[error("footprints[{left}] (left, y {} m) must be left of footprints[{right}] (right, y {} m) by at least the foot width {} m (soles would overlap)", Num(*.left_y_m), Num(*.right_y_m), Num(*.min_gap_m))]
+    #[error("{} (left, y {} m) must be left of {} (right, y {} m) by at least the foot width {} m (the soles would overlap)", Foot(*.left), Num(*.left_y_m), Foot(*.right), Num(*.right_y_m), Num(*.min_gap_m))]
     FeetCrossed {
         left: usize,
         right: usize,
@@ -462,25 +549,25 @@ pub enum InputError {
         min_gap_m: f64,
     },
     /// A servo map's `sign` is neither 1 nor −1.
-    #[error("{field}: must be 1 or -1, got {value}")]
+    #[error("{}: must be 1 or -1, got {value}", Named(.field))]
     ServoSign { field: FieldPath, value: i8 },
     /// A footprint is turned (`yaw_rad` not 0) on a robot without hip yaw joints.
-    #[error("footprints[{footprint}].yaw_rad: {} rad turns the sole, which needs hip yaw joints; robot.hip_yaw is false (the 10-DOF robot cannot turn its feet)", Num(*.yaw_rad))]
+    #[error("{}: a heading of {} rad turns the sole, which needs hip yaw joints, and the robot has none (without them, 10 joints, it cannot turn its feet)", Foot(*.footprint), Num(*.yaw_rad))]
     YawWithoutHipYaw { footprint: usize, yaw_rad: f64 },
     /// A per-joint servo setting names a joint the robot does not have (a hip yaw, with
     /// `robot.hip_yaw` false).
-    #[error("{field}: the robot has no joint {joint} (robot.hip_yaw is false)")]
+    #[error("{}: the robot has no such joint (it has no hip yaw joints)", Named(.field))]
     AbsentJoint {
         field: FieldPath,
         joint: &'static str,
     },
     /// The two soles of a stance (consecutive footprints) overlap.
     #[error(
-        "footprints[{a}] and footprints[{b}] (a stance): the soles overlap by {depth_m:.4} m; move or turn them apart"
+        "{} and {} (a stance): the soles overlap by {depth_m:.4} m; move or turn them apart", Foot(*.a), Foot(*.b)
     )]
     SolesOverlap { a: usize, b: usize, depth_m: f64 },
     /// The swinging sole passes through the sole of the stance foot it steps past.
-    #[error("footprints[{from}] -> footprints[{to}]: the swinging sole passes through the sole on footprints[{stance}] (overlap {depth_m:.4} m at {:.0} % of the step); move or turn them apart", 100.0 * .progress)]
+    #[error("the step from {} to {}: the swinging sole passes through the sole on {} (overlap {depth_m:.4} m at {:.0} % of the step); move or turn them apart", Foot(*.from), Foot(*.to), Foot(*.stance), 100.0 * .progress)]
     SwingCollision {
         from: usize,
         to: usize,
@@ -491,7 +578,7 @@ pub enum InputError {
     },
     /// In a stance the soles' headings differ so much that the hip yaw (half the difference:
     /// the pelvis turns to the mean heading) leaves its limit.
-    #[error("footprints[{footprint}]: its heading differs from footprints[{previous}]'s by {relative_rad:.4} rad, which turns the hip yaws by ±{:.4} rad, outside their limit [{}, {}] rad", .relative_rad.abs() / 2.0, Num(*.min_rad), Num(*.max_rad))]
+    #[error("{}: its heading differs from {}'s by {relative_rad:.4} rad, which turns the hip yaws by ±{:.4} rad, outside their limit [{}, {}] rad", Foot(*.footprint), Foot(*.previous), .relative_rad.abs() / 2.0, Num(*.min_rad), Num(*.max_rad))]
     HipYawLimit {
         footprint: usize,
         previous: usize,
@@ -507,7 +594,7 @@ pub enum WalkError {
     /// The robot cannot stand at t = 0: the hips at the COM height are further above the ankles
     /// than the legs reach (or closer than the folded leg), wherever the feet are.
     #[error(
-        "robot.com_height_m: the robot cannot stand: the hips at COM height {com_height_m} m are {height_m:.4} m above the ankles (robot.ankle_height_m {ankle_height_m} m), outside the legs' reach [{min_m:.4}, {max_m:.4}] m (robot.thigh_m {thigh_m} m, robot.shank_m {shank_m} m); a COM height from {:.4} m to {:.4} m can stand",
+        "the robot cannot stand: at a pelvis height of {com_height_m} m the hips are {height_m:.4} m above the ankles (ankle height {ankle_height_m} m), outside the legs' reach [{min_m:.4}, {max_m:.4}] m (thigh {thigh_m} m, shank {shank_m} m); a pelvis height from {:.4} m to {:.4} m can stand",
         .ankle_height_m + .min_m, .ankle_height_m + .max_m
     )]
     CannotStand {
@@ -522,7 +609,7 @@ pub enum WalkError {
     },
     /// The leg cannot reach the ankle target: the hip–ankle distance is outside [|l1 − l2|, l1 + l2].
     #[error(
-        "footprints[{footprint}] ({side} leg) at t = {t_s:.3} s: hip-ankle distance {distance_m:.6} m is outside the leg's reach [{min_m:.6}, {max_m:.6}] m"
+        "{} ({side} leg) at t = {t_s:.3} s: the hip is {distance_m:.6} m from the ankle, outside the leg's reach [{min_m:.6}, {max_m:.6}] m", Foot(*.footprint)
     )]
     Unreachable {
         footprint: usize,
@@ -533,7 +620,7 @@ pub enum WalkError {
         max_m: f64,
     },
     /// The Riccati equation of a controller has no usable solution for these weights.
-    #[error("controller ({controller}): no stabilising Riccati solution for qe {}, r {}, dt {} s; choose weights closer to qe 1, r 1e-6", Num(*.qe), Num(*.r), Num(*.dt_s))]
+    #[error("the controller ({controller}) has no stabilising solution (Riccati) for the ZMP error weight qe {}, the input weight r {} and a time step of {} s; choose weights closer to qe 1, r 1e-6", Num(*.qe), Num(*.r), Num(*.dt_s))]
     RiccatiFailed {
         controller: &'static str,
         qe: f64,
@@ -541,7 +628,7 @@ pub enum WalkError {
         dt_s: f64,
     },
     /// A joint angle leaves its limit.
-    #[error("joint {joint} at t = {t_s:.3} s: {value_rad:.4} rad is outside its limit [{}, {}] rad", Num(*.min_rad), Num(*.max_rad))]
+    #[error("{} at t = {t_s:.3} s: {value_rad:.4} rad is outside its limit [{}, {}] rad", Joint(.joint), Num(*.min_rad), Num(*.max_rad))]
     JointLimit {
         joint: &'static str,
         t_s: f64,
@@ -551,7 +638,7 @@ pub enum WalkError {
     },
     /// A joint's command, its planned angle plus what its servo gives way under the load
     /// ([`crate::compliance`]), leaves the joint's limit.
-    #[error("joint {joint} at t = {t_s:.3} s: the command {value_rad:.4} rad (the planned {planned_rad:.4} rad plus {:.4} rad that its servo gives way under {load_nm:.3} N·m) is outside its limit [{}, {}] rad; widen the limit, use a stiffer servo, or set export.compensate_compliance to false", .value_rad - .planned_rad, Num(*.min_rad), Num(*.max_rad))]
+    #[error("{} at t = {t_s:.3} s: the command {value_rad:.4} rad (the planned {planned_rad:.4} rad plus {:.4} rad that its servo gives way under {load_nm:.3} N·m) is outside its limit [{}, {}] rad; widen the limit, use a stiffer servo, or turn off {}", Joint(.joint), .value_rad - .planned_rad, Num(*.min_rad), Num(*.max_rad), Label("export.compensate_compliance"))]
     CommandLimit {
         joint: &'static str,
         t_s: f64,
@@ -569,12 +656,12 @@ pub enum WalkError {
 pub enum ExportError {
     /// `export_period_s` is not a whole number of microseconds, which `gait.h` needs for
     /// `ZMPWALK_PERIOD_US`.
-    #[error("timing.export_period_s: {} s is not a whole number of microseconds (gait.h gives the period as ZMPWALK_PERIOD_US)", Num(*.export_period_s))]
+    #[error("{} {} s is not a whole number of microseconds (gait.h gives the period in microseconds)", Label("timing.export_period_s"), Num(*.export_period_s))]
     PeriodMicroseconds { export_period_s: f64 },
     /// A joint angle does not fit the firmware format: its integer code is outside the format's
     /// range or the servo's `[min, max]`. Never clamped or wrapped.
     #[error(
-        "export format {format}: joint {joint} at t = {t_s:.3} s: {value_rad:.4} rad gives {code:.1}, outside [{min}, {max}]"
+        "{} {format}: {} at t = {t_s:.3} s: {value_rad:.4} rad gives {code:.1}, outside [{min}, {max}]", Label("export.format"), Joint(.joint)
     )]
     Range {
         format: String,
@@ -588,7 +675,8 @@ pub enum ExportError {
     },
     /// The firmware table is larger than `export.flash_budget_bytes`.
     #[error(
-        "gait.h: the table takes {bytes} bytes of flash ({samples} rows x {joints} joints x 2 bytes), more than export.flash_budget_bytes {budget_bytes}"
+        "gait.h: the table takes {bytes} bytes of flash ({samples} rows x {joints} joints x 2 bytes), more than the {} of {budget_bytes} bytes",
+        Label("export.flash_budget_bytes")
     )]
     FlashBudget {
         bytes: u64,
@@ -598,7 +686,8 @@ pub enum ExportError {
     },
     /// The board's example cannot play this servo format: the Arduino sketch sends RC pulses.
     #[error(
-        "export.servo.preset: {preset} servos take positions over their serial bus, and the {board} sketch drives RC servos: choose rc_pwm_us, an angle format (q15), or the board generic_c"
+        "{}: {preset} servos take positions over their serial bus, and the {board} sketch drives RC servos: choose the RC pulse units (rc_pwm_us), an angle number format (q15), or the board generic C (generic_c)",
+        Label("export.servo.preset")
     )]
     BoardServo {
         board: &'static str,
@@ -607,7 +696,7 @@ pub enum ExportError {
     /// A calibration the Arduino sketch cannot apply to an angle format: it plays angles as RC
     /// pulses of 2000 µs per π rad, trimmed and signed.
     #[error(
-        "export.servo.joints.{joint}.{field}: the Arduino sketch plays q15 and qN angles as RC pulses (2000 us per pi rad, the trim and sign of each joint), so it cannot apply a {field} in {preset} units; choose the format servo with the preset rc_pwm_us, where gait.h holds the calibrated pulse widths"
+        "{} {field}: the Arduino sketch plays angle number formats (q15, qN) as RC pulses (2000 us per pi rad, the trim and sign of each joint), so it cannot apply a {field} in {preset} units; choose the number format servo with the RC pulse units (rc_pwm_us), where gait.h holds the calibrated pulse widths", crate::kinematics::joint_words(.joint)
     )]
     SketchCalibration {
         joint: &'static str,
@@ -737,6 +826,25 @@ impl InputError {
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    #[test]
+    fn a_field_is_named_in_words() {
+        let named = |path: &'static str| Named(&FieldPath::new(path)).to_string();
+        assert_eq!(named("robot.thigh_m"), "thigh length (knee to hip), l2");
+        assert_eq!(named("robot.joint_limits_rad.knee.0"), "knee lower");
+        assert_eq!(named("robot.joint_limits_rad.knee"), "knee limits");
+        assert_eq!(named("footprints[0]"), "footprint 1");
+        assert_eq!(named("footprints[3].x_m"), "footprint 4, x (forward)");
+        assert_eq!(named("footprints[3].yaw_rad"), "footprint 4, heading");
+        assert_eq!(named("robot.servo.joints.r_knee"), "right knee");
+        assert_eq!(
+            named("robot.servo.joints.l_knee.stall_torque_nm"),
+            "left knee stall torque"
+        );
+        assert_eq!(named("export.servo.joints.r_knee.zero"), "right knee zero");
+        assert_eq!(named("generator.distance_m"), "distance");
+        assert_eq!(Named(&FieldPath::root()).to_string(), "the plan");
+    }
     use crate::Plan;
 
     #[test]

@@ -37,7 +37,7 @@
 use crate::error::PlanError;
 use crate::frontier::on_time_step;
 use crate::physics::{self, Cause, Verdict};
-use crate::plan::{ControllerKind, Plan};
+use crate::plan::{ControllerKind, Plan, schema};
 use crate::table::JointTable;
 use crate::verify;
 use serde::Serialize;
@@ -173,8 +173,9 @@ impl Change {
         }
     }
 
-    /// The change in words, with its values in `plan` (the plan before any change):
-    /// `robot.com_height_m 0.2 → 0.22 (+10.0 %)`, `controller.kind preview → exact`.
+    /// The change in words, the setting by its label, with its values in `plan` (the plan
+    /// before any change): `pelvis height (the centre of mass), zc: 0.2 → 0.22 (+10.0 %)`,
+    /// `body path generator (COM): look-ahead, preview → exact solution, exact`.
     pub fn describe(&self, plan: &Plan) -> String {
         match *self {
             Change::Scale { setting, factor } => {
@@ -189,8 +190,8 @@ impl Change {
                 };
                 match value {
                     Some(v) => format!(
-                        "{} {} → {} ({percent:+.1} %)",
-                        setting.field(),
+                        "{}: {} → {} ({percent:+.1} %)",
+                        label(setting.field()),
                         round(v),
                         round(v * factor)
                     ),
@@ -198,10 +199,17 @@ impl Change {
                 }
             }
             Change::Controller { from, to } => {
-                format!("controller.kind {} → {}", from.name(), to.name())
+                let path = "controller.kind";
+                let words = |kind: ControllerKind| schema::option_words(path, kind.name());
+                format!("{}: {} → {}", label(path), words(from), words(to))
             }
         }
     }
+}
+
+/// A setting's label in the schema (the page's words for it).
+fn label(path: &str) -> &'static str {
+    schema::field(path).map_or_else(|| unreachable!("{path} is in the schema"), |f| f.label)
 }
 
 /// A value to four decimals: a tenth of a millimetre, as the changes write and show it.
@@ -251,7 +259,12 @@ impl fmt::Display for Outcome {
             Outcome::Unstable { cause, t_s, joint } => {
                 write!(f, "the planner's checks fail at t = {t_s:.3} s: ")?;
                 match joint {
-                    Some(joint) => write!(f, "{} ({joint})", cause.description()),
+                    Some(joint) => write!(
+                        f,
+                        "{} (the {})",
+                        cause.description(),
+                        crate::kinematics::joint_words(joint)
+                    ),
                     None => f.write_str(cause.description()),
                 }
             }
@@ -304,13 +317,13 @@ pub struct Candidate {
 
 impl Candidate {
     /// The candidate's changes in words, with their values in `plan` (the plan searched):
-    /// `as planned`, or each [`Change::describe`] joined by commas.
+    /// `as planned`, or each [`Change::describe`] joined by semicolons.
     pub fn describe(&self, plan: &Plan) -> String {
         if self.changes.is_empty() {
             return "as planned".to_string();
         }
         let words: Vec<String> = self.changes.iter().map(|c| c.describe(plan)).collect();
-        words.join(", ")
+        words.join("; ")
     }
 
     /// The candidate in one line, as the CLI lists it and the page shows it: its changes, their

@@ -119,8 +119,13 @@ impl fmt::Display for Trial {
             } => {
                 write!(f, "unstable from t = {first_failure_t_s:.3} s")?;
                 match joint {
-                    Some(joint) => write!(f, " ({}: {joint})", cause.name())?,
-                    None => write!(f, " ({})", cause.name())?,
+                    Some(joint) => write!(
+                        f,
+                        " (the {}: {})",
+                        crate::kinematics::joint_words(joint),
+                        cause.description()
+                    )?,
+                    None => write!(f, " ({})", cause.description())?,
                 }
                 write!(f, ", min margin {:.3} mm", min_margin_m * 1e3)
             }

@@ -176,7 +176,7 @@ impl ExportArgs {
         if let Some(bytes) = self.flash_budget {
             plan.export.flash_budget_bytes = bytes;
         }
-        plan.validate().map_err(|e| e.to_string())
+        plan.validate().map_err(refused)
     }
 }
 
@@ -188,6 +188,18 @@ fn main() -> ExitCode {
             eprintln!("error: {message}");
             ExitCode::FAILURE
         }
+    }
+}
+
+/// A refusal as the CLI prints it, one line: the core's message in words, then the field of the
+/// plan JSON it is about in brackets, unless the message names it (the page shows that path on
+/// hover).
+fn refused(e: impl Into<zmpwalk::error::PlanError>) -> String {
+    let e = e.into();
+    let message = e.to_string();
+    match e.field().map(|f| f.to_string()) {
+        Some(field) if !message.contains(&field) => format!("{message} [{field}]"),
+        _ => message,
     }
 }
 
@@ -245,7 +257,7 @@ fn read_plan(path: Option<PathBuf>, example: bool) -> Result<Plan, String> {
         Some(path) => {
             let text =
                 std::fs::read_to_string(&path).map_err(|e| format!("{}: {e}", path.display()))?;
-            Plan::from_json(&text).map_err(|e| e.to_string())
+            Plan::from_json(&text).map_err(refused)
         }
         None => {
             debug_assert!(example);
@@ -307,14 +319,14 @@ fn firmware_zip(exports: &Exports) -> Result<Vec<u8>, String> {
                 .ok_or_else(|| format!("{p}: not compiled into this zmpwalk"))
         })
         .collect::<Result<Vec<_>, _>>()?;
-    bundle::firmware_zip(exports, &texts).map_err(|e| e.to_string())
+    bundle::firmware_zip(exports, &texts).map_err(refused)
 }
 
 fn run_plan(plan: &Plan, out: Option<PathBuf>, bundle: Option<PathBuf>) -> Result<(), String> {
-    let walk = zmpwalk::plan(plan).map_err(|e| e.to_string())?;
+    let walk = zmpwalk::plan(plan).map_err(refused)?;
     let table = JointTable::new(&walk);
     // Every file is made before any is written: an export error leaves nothing behind.
-    let exports = Exports::new(&walk, &table).map_err(|e| e.to_string())?;
+    let exports = Exports::new(&walk, &table).map_err(refused)?;
     let files: Vec<(&str, String)> = File::ALL
         .map(|f| (f.name(), exports.file(f)))
         .into_iter()
@@ -366,19 +378,19 @@ fn print_verification(walk: &Walk) {
         Verdict::Stable => println!("verdict           STABLE"),
         Verdict::Unstable(f) => match &f.servo {
             None => println!(
-                "verdict           UNSTABLE: {} at t = {:.3} s, footprints[{}] ({}), margin {}",
+                "verdict           UNSTABLE: {} at t = {:.3} s, footprint {} ({}), margin {}",
                 f.cause.description(),
                 f.t_s,
-                f.footprint,
+                f.footprint + 1,
                 f.side.name(),
                 mm(f.margin_m)
             ),
             Some(o) => println!(
-                "verdict           UNSTABLE: {}: {} at t = {:.3} s, footprints[{}] ({}), {}",
+                "verdict           UNSTABLE: {}: the {} at t = {:.3} s, footprint {} ({}), {}",
                 f.cause.description(),
-                o.joint,
+                zmpwalk::kinematics::joint_words(o.joint),
                 f.t_s,
-                f.footprint,
+                f.footprint + 1,
                 f.side.name(),
                 overload_text(f.cause, o)
             ),
@@ -453,8 +465,8 @@ fn print_servos(walk: &Walk) {
 }
 
 fn run_frontier(plan: &Plan, min_s: f64, max_s: f64, json: bool) -> Result<(), String> {
-    let bracket = Bracket::new(min_s, max_s).map_err(|e| e.to_string())?;
-    let rows = frontier::frontier(plan, bracket, |_, _| {}).map_err(|e| e.to_string())?;
+    let bracket = Bracket::new(min_s, max_s).map_err(refused)?;
+    let rows = frontier::frontier(plan, bracket, |_, _| {}).map_err(refused)?;
     if json {
         let text = serde_json::to_string_pretty(&rows).expect("frontier results serialise");
         println!("{text}");
@@ -504,9 +516,9 @@ fn run_frontier(plan: &Plan, min_s: f64, max_s: f64, json: bool) -> Result<(), S
 }
 
 fn run_simulate(plan: &Plan, out: Option<PathBuf>) -> Result<(), String> {
-    let walk = zmpwalk::plan(plan).map_err(|e| e.to_string())?;
+    let walk = zmpwalk::plan(plan).map_err(refused)?;
     let table = JointTable::new(&walk);
-    let sim = physics::simulate(&walk, &table).map_err(|e| e.to_string())?;
+    let sim = physics::simulate(&walk, &table).map_err(refused)?;
     let files = [
         ("sim.csv", physics::sim_csv(&sim)),
         ("sim.json", physics::sim_json(plan, &sim)),
@@ -600,7 +612,7 @@ fn run_fix(plan: &Plan, out: Option<PathBuf>, json: bool) -> Result<(), String> 
             println!("{n:>4}/{total} {}", c.line(plan));
         }
     })
-    .map_err(|e| e.to_string())?;
+    .map_err(refused)?;
     if let (Some(path), Some(found)) = (&out, &result.plan) {
         std::fs::write(path, found.to_json()).map_err(|e| format!("{}: {e}", path.display()))?;
     }

@@ -872,9 +872,15 @@ mod tests {
             stall_torque_nm: Some(0.0),
             ..Overrides::default()
         });
+        let e = servos.validate(TEN).unwrap_err();
+        // In words; the path is the error's field (the CLI prints it, the page on hover).
         assert_eq!(
-            servos.validate(TEN).unwrap_err().to_string(),
-            "robot.servo.joints.r_knee.stall_torque_nm: value must be more than 0 N·m, got 0"
+            e.to_string(),
+            "right knee stall torque must be more than 0 N·m, got 0"
+        );
+        assert_eq!(
+            e.field().unwrap(),
+            "robot.servo.joints.r_knee.stall_torque_nm"
         );
         let servos = Servos {
             backlash_rad: Some(4.0),
@@ -906,10 +912,12 @@ mod tests {
     fn a_hip_yaw_override_needs_the_hip_yaw() {
         let mut servos = Servos::default();
         *servos.joints.get_mut("r_hip_yaw").unwrap() = Some(Overrides::default());
+        let e = servos.validate(TEN).unwrap_err();
         assert_eq!(
-            servos.validate(TEN).unwrap_err().to_string(),
-            "robot.servo.joints.r_hip_yaw: the robot has no joint r_hip_yaw (robot.hip_yaw is false)"
+            e.to_string(),
+            "right hip yaw: the robot has no such joint (it has no hip yaw joints)"
         );
+        assert_eq!(e.field().unwrap(), "robot.servo.joints.r_hip_yaw");
         assert_eq!(servos.validate(Joints { hip_yaw: true }), Ok(()));
     }
 

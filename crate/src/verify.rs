@@ -107,8 +107,8 @@ impl Cause {
     /// The cause in words, as the CLI summary and the page print it.
     pub fn description(self) -> &'static str {
         match self {
-            Cause::Outside => "multi-mass ZMP outside the support area",
-            Cause::NearEdge => "multi-mass ZMP too close to the edge",
+            Cause::Outside => "the ZMP of all the masses outside the feet's support area",
+            Cause::NearEdge => "the ZMP of all the masses too close to the support area's edge",
             Cause::LiftOff => "vertical ground force not positive (the feet lift off)",
             Cause::TorqueLimit => "servo torque above the usable torque",
             Cause::SpeedLimit => "joint faster than its servo's torque-speed line",

@@ -83,12 +83,13 @@ function cli(args) {
   return execFileSync(cliBinary, args, { cwd: ROOT, encoding: 'utf8' });
 }
 
-/** The CLI's error line (without `error: `) for `args`, which it must refuse. */
+/** The CLI's error line for `args`, which it must refuse: the message, without `error: ` and the
+ * field's path the CLI writes after it in brackets (the page has that path on hover). */
 function cliRefusal(args) {
   cli(['schema']); // (built)
   const run = spawnSync(cliBinary, args, { cwd: ROOT, encoding: 'utf8' });
   assert.equal(run.status, 1, run.stdout);
-  return run.stderr.trim().replace(/^error: /, '');
+  return run.stderr.trim().replace(/^error: /, '').replace(/ \[[^\]]+\]$/, '');
 }
 
 /** Writes the page's plan (every default written out) to a file for the CLI. */
@@ -106,6 +107,12 @@ function cliLine(summaryText, label) {
 }
 
 const numbers = (text) => text.match(/-?\d+\.\d+/g).map(Number);
+
+/** A controller as the page names it: the CLI schema's words for it (`look-ahead, preview`). */
+function controllerWords(name) {
+  const kind = JSON.parse(cli(['schema', '--json'])).flatMap((g) => g.fields).find((f) => f.path === 'controller.kind');
+  return kind.option_words[kind.options.indexOf(name)];
+}
 
 // Colours of web/draw.js (COLORS): the multi-mass ZMP and the first failure.
 const MULTIBODY = [0x00, 0x97, 0xa7];
@@ -282,15 +289,15 @@ test('while a footprint is dragged the plots off screen are left as they were; t
 
 test('a refused edit highlights the footprint and keeps the last valid walk', async () => {
   const before = await planJson(page);
-  // Select footprint 3 (left, at x 0.1, y 0.04) and move it right of the right foot.
+  // Select footprint 4 (left, at x 0.1, y 0.04) and move it right of the right foot.
   const [x, y] = await at(page, 0.1, 0.055);
   await page.mouse.click(x, y);
-  assert.equal(await page.textContent('#selection-title'), 'footprint 3 (left)');
+  assert.equal(await page.textContent('#selection-title'), 'footprint 4 (left)');
   await page.fill('#sel-y', '-0.06');
   await page.waitForSelector('#error:not([hidden])');
   const error = await page.textContent('#error');
-  assert.match(error, /^footprints\[3\] \(left, y -0\.06 m\) must be left of footprints\[2\]/);
-  assert.match(error, /footprint 3 highlighted/);
+  assert.match(error, /^footprint 4 \(left, y -0\.06 m\) must be left of footprint 3/);
+  assert.match(error, /footprint 4 highlighted/);
   assert.match(await summary(page, 'stale'), /last valid walk/);
   await drawn(page);
   // The refused footprint is drawn in the error red, at its new place.
@@ -307,7 +314,7 @@ test('a refused edit highlights the footprint and keeps the last valid walk', as
 
 test('every setting re-plans at once', async () => {
   await page.selectOption('#set-controller-kind', 'exact');
-  assert.equal(await summary(page, 'controller'), 'exact');
+  assert.equal(await summary(page, 'controller'), 'exact solution, exact');
   assert.match(await summary(page, 'zmp-error'), /^x 0\.000 mm, y 0\.000 mm$/);
   await page.waitForSelector('#compare tbody tr.current[data-controller="exact"]:not([data-pending])');
   await page.fill('#set-timing-single_support_s', '0.6');
@@ -315,7 +322,7 @@ test('every setting re-plans at once', async () => {
   await page.fill('#set-timing-single_support_s', '0.5');
   await page.selectOption('#set-controller-kind', 'preview');
   assert.equal(await summary(page, 'duration'), '8.100 s');
-  assert.equal(await summary(page, 'controller'), 'preview');
+  assert.equal(await summary(page, 'controller'), 'look-ahead, preview');
   assertNoProblems();
 });
 
@@ -454,13 +461,16 @@ test('a refused plan disables the downloads and the verdict says REFUSED, not ST
   const disabled = await p.$$eval('#downloads button', (bs) => bs.map((b) => b.disabled));
   assert.ok(disabled.length >= 6 && disabled.every(Boolean), `downloads disabled: ${disabled}`);
   assert.match(await p.textContent('#downloads-note'), /^Downloads are off: the edited plan is refused/);
-  // The field says it in words, with the unit and the range, under the input.
-  assert.equal(await p.textContent('#set-robot-shank_m-msg'), 'shank l1 must be more than 0 m and at most 100 m, got 0');
-  assert.equal(await p.textContent('#error'), 'robot.shank_m: shank l1 must be more than 0 m and at most 100 m, got 0');
+  // The field says it in words, with the unit and the range, under the input; the status line
+  // says the same, the field's path on hover (issue 27: keys like `robot.shank_m:` were jargon).
+  const words = 'shank length (ankle to knee), l1 must be more than 0 m and at most 100 m, got 0';
+  assert.equal(await p.textContent('#set-robot-shank_m-msg'), words);
+  assert.equal(await p.textContent('#error'), words);
+  assert.equal(await p.getAttribute('#error', 'title'), 'robot.shank_m');
   // An empty field is said to be empty.
   await p.fill('#set-robot-shank_m', '');
   await p.waitForFunction(() => /is empty/.test(document.getElementById('error').textContent));
-  assert.equal(await p.textContent('#set-robot-shank_m-msg'), 'shank l1 is empty; type a number, which must be more than 0 m and at most 100 m');
+  assert.equal(await p.textContent('#set-robot-shank_m-msg'), 'shank length (ankle to knee), l1 is empty; type a number, which must be more than 0 m and at most 100 m');
   await p.fill('#set-robot-shank_m', '0.1');
   await p.waitForSelector('#error[hidden]', { state: 'attached' });
   assert.equal(await p.isDisabled('#downloads button[data-file="gait.h"]'), false);
@@ -502,7 +512,7 @@ test('a COM height the legs cannot reach names the robot, not a footprint', asyn
   await p.fill('#set-robot-com_height_m', '0.5');
   await p.waitForSelector('#error:not([hidden])');
   const error = await p.textContent('#error');
-  assert.match(error, /^robot\.com_height_m: the robot cannot stand: the hips at COM height 0\.5 m are 0\.4\d+ m above the ankles/);
+  assert.match(error, /^the robot cannot stand: at a pelvis height of 0\.5 m the hips are 0\.4\d+ m above the ankles/);
   assert.doesNotMatch(error, /footprint/);
   assert.equal(await p.evaluate(() => window.playground.app.error.footprint), null);
   assert.match(await p.textContent('#set-robot-com_height_m-msg'), /^the robot cannot stand/);
@@ -555,8 +565,53 @@ test('beside the generator: the distance and time of the walk, as the CLI says; 
   const before = await planJson(p);
   await p.fill('#gen-distance', '0');
   await p.click('#generator button[type="submit"]');
-  assert.match(await p.textContent('#status'), /^Generator: generator\.distance_m: .*got 0$/);
+  assert.equal(await p.textContent('#status'), 'Generator: distance must be more than 0 m, got 0');
   assert.equal(await planJson(p), before);
+  await ctx.close();
+  assertNoProblems();
+});
+
+test('plain words first, the symbol after: labels, choices, messages; the plan JSON key on hover', async () => {
+  const ctx = await browser.newContext({ viewport: { width: 1280, height: 800 } });
+  const p = await watchedPage(ctx);
+  await open(p);
+  const schema = JSON.parse(cli(['schema', '--json'])).flatMap((g) => g.fields);
+  const field = (path) => schema.find((f) => f.path === path);
+  // Issue 27: "zc, l1/l2/l3, qe, r" were labels of their own.
+  for (const [path, words] of [
+    ['robot.shank_m', 'shank length (ankle to knee), l1 [m]'],
+    ['robot.thigh_m', 'thigh length (knee to hip), l2 [m]'],
+    ['robot.hip_width_m', 'hip width (hip joint to hip joint), l3 [m]'],
+    ['robot.com_height_m', 'pelvis height (the centre of mass), zc [m]'],
+    ['controller.qe', 'ZMP error weight, qe'],
+    ['controller.r', 'input weight (jerk), r'],
+  ]) {
+    const id = `set-${path.replaceAll('.', '-')}`;
+    assert.equal(await p.textContent(`label[for="${id}"]`), words);
+    assert.ok((await p.getAttribute(`#${id}`, 'title')).startsWith(`${path}: `), path);
+  }
+  // Choices in words, the plan's name after, as the core says them ("lq_servo, preview, exact,
+  // q15/qN, rc_pwm_us" were bare names).
+  for (const path of ['controller.kind', 'export.format', 'export.servo.preset']) {
+    const id = `#set-${path.replaceAll('.', '-')}`;
+    const shown = await p.$$eval(`${id} option`, (os) => os.map((o) => [o.value, o.textContent]));
+    assert.deepEqual(shown, field(path).options.map((o, i) => [o, field(path).option_words[i]]));
+  }
+  assert.equal(field('controller.kind').option_words[1], 'look-ahead, preview');
+  assert.equal(field('export.format').option_words[0], 'fraction of π, q15');
+  assert.equal(field('export.servo.preset').option_words[0], 'RC pulse µs, rc_pwm_us');
+  assert.equal(await summary(p, 'controller'), 'look-ahead, preview');
+  // A message names the field in words, the footprint by its number from 1; the key on hover.
+  await p.fill('#set-robot-thigh_m', '-0.1');
+  await p.waitForSelector('#error:not([hidden])');
+  assert.equal(await p.textContent('#error'), 'thigh length (knee to hip), l2 must be more than 0 m and at most 100 m, got -0.1');
+  assert.equal(await p.getAttribute('#error', 'title'), 'robot.thigh_m');
+  await p.fill('#set-robot-thigh_m', '0.1');
+  await p.waitForSelector('#error[hidden]', { state: 'attached' });
+  await p.evaluate(() => window.playground.app.change((plan) => (plan.footprints[2].x_m = 0.3)));
+  await p.waitForSelector('#error:not([hidden])');
+  assert.match(await p.textContent('#error'), /^footprint 3 \(right leg\) at t = [\d.]+ s: the hip is [\d.]+ m from the ankle/);
+  assert.equal(await p.getAttribute('#error', 'title'), 'footprints[2].x_m');
   await ctx.close();
   assertNoProblems();
 });
@@ -676,7 +731,7 @@ test('heavy legs: UNSTABLE with the failure marked; the multi-body correction ma
   // The verdict says what the CLI says for the same plan, to the digit.
   const uncorrected = cli(['plan', await planFile(p, 'heavy.json')]);
   const verdict = await summary(p, 'verdict');
-  assert.match(verdict, /^UNSTABLE: multi-mass ZMP too close to the edge at t = \d+\.\d{3} s, footprints\[1\] \(left\)/);
+  assert.match(verdict, /^UNSTABLE: the ZMP of all the masses too close to the support area's edge at t = \d+\.\d{3} s, footprint 2 \(left\)/);
   assert.equal(verdict, cliLine(uncorrected, 'verdict'));
   assert.deepEqual(numbers(await summary(p, 'mb-margin')), numbers(cliLine(uncorrected, 'multi-mass margin')));
   assert.match(await summary(p, 'hint'), /multi-body correction/);
@@ -729,7 +784,7 @@ test('the fastest stable gait panel: one row per controller, as the CLI finds it
   for (const row of expected) {
     const cells = await p.locator(`#frontier tr[data-controller="${row.controller}"] td`).allTextContents();
     const fastest = row.outcome.fastest;
-    assert.deepEqual(cells.slice(0, 3), [row.controller, fastest.single_support_s.toFixed(3), fastest.double_support_s.toFixed(3)]);
+    assert.deepEqual(cells.slice(0, 3), [controllerWords(row.controller), fastest.single_support_s.toFixed(3), fastest.double_support_s.toFixed(3)]);
   }
   // The search leaves the plan alone; Apply puts a row's controller and timing into it.
   assert.deepEqual(JSON.parse(await planJson(p)), before);
@@ -984,7 +1039,7 @@ test('the settings form is the core\'s schema; a refused field is marked from it
   await p.waitForSelector('#error:not([hidden])');
   assert.equal(await p.evaluate(() => window.playground.app.error.field), 'robot.shank_m');
   assert.deepEqual(await marked(), ['robot.shank_m']);
-  assert.match(await p.textContent('#error'), /robot\.shank_m/);
+  assert.match(await p.textContent('#error'), /^shank length \(ankle to knee\), l1 /);
   await p.fill('#set-robot-shank_m', '0.1');
   await p.waitForSelector('#error[hidden]', { state: 'attached' });
   assert.deepEqual(await marked(), []);
@@ -1192,12 +1247,12 @@ test('a robot its servos cannot carry: the failing joint named, marked in the pl
   const cliVerdict = cliLine(text, 'verdict');
   const failure = await p.evaluate(() => window.playground.app.walk.verification.first_failure);
   assert.match(failure.cause, /^(torque|speed)_limit$/);
-  // The CLI names the same joint at the same time; the page says it in words.
-  assert.ok(cliVerdict.includes(`${failure.joint} at t = ${failure.t_s.toFixed(3)} s`), cliVerdict);
+  // The CLI names the same joint at the same time, both in words (issue 27: `r_knee` was jargon).
   const words = failure.joint.replace(/^r_/, 'right ').replace(/^l_/, 'left ').replaceAll('_', ' ');
+  assert.ok(cliVerdict.includes(`the ${words} at t = ${failure.t_s.toFixed(3)} s`), cliVerdict);
   const verdict = await summary(p, 'verdict');
   assert.ok(verdict.startsWith(`UNSTABLE: the ${words} `), verdict);
-  assert.ok(verdict.includes(`at t = ${failure.t_s.toFixed(3)} s, footprints[${failure.footprint}]`), verdict);
+  assert.ok(verdict.includes(`at t = ${failure.t_s.toFixed(3)} s, footprint ${failure.footprint + 1} `), verdict);
   assert.match(await summary(p, 'hint'), /stronger servo/);
   // The ZMP itself stays inside: it is the servos that fail.
   assert.match(await summary(p, 'margin'), /inside the support area/);
@@ -1261,7 +1316,7 @@ test('turning: hip yaw joints, a turn in place from the generator, a rotate hand
   assert.equal(await p.isDisabled('#gen-angle'), false);
   assert.equal(await p.isDisabled('#gen-steps'), true);
   await p.click('#generator button[type="submit"]');
-  assert.match(await p.textContent('#status'), /^Generator: footprints\[2\]\.yaw_rad: 1\.5707963267948966 rad turns the sole, which needs hip yaw joints; robot\.hip_yaw is false/);
+  assert.match(await p.textContent('#status'), /^Generator: footprint 3: a heading of 1\.5707963267948966 rad turns the sole, which needs hip yaw joints, and the robot has none/);
   // The robot gets its hip yaws (Settings): the same turn now plans, stable.
   await p.check('#set-robot-hip_yaw');
   assert.equal(JSON.parse(await planJson(p)).robot.hip_yaw, true);
@@ -1323,7 +1378,7 @@ test('turning: hip yaw joints, a turn in place from the generator, a rotate hand
   // Soles that overlap are refused with the core's words, the footprint highlighted.
   await p.fill('#sel-x', '0.03');
   await p.press('#sel-x', 'Tab');
-  assert.match(await p.textContent('#error'), /^footprints\[3\] and footprints\[4\] \(a stance\): the soles overlap by .* \(footprint 4 highlighted\)$/);
+  assert.match(await p.textContent('#error'), /^footprint 4 and footprint 5 \(a stance\): the soles overlap by .* \(footprint 5 highlighted\)$/);
   await ctx.close();
   assertNoProblems();
 });
@@ -1472,7 +1527,7 @@ test('the calibration table: an out-of-range zero shows the failing value in its
     assert.equal(await p.getAttribute('#calibration tr[data-joint="r_knee"]:not(.check)', 'class'), 'failing');
     // The panel says why gait.h cannot be made, as the CLI does; nothing to download.
     assert.equal(await p.textContent('#export-msg'), cliRefusal(['plan', await planFile(p, 'knee.json')]));
-    assert.match(await p.textContent('#export-msg'), /joint r_knee at t = /);
+    assert.match(await p.textContent('#export-msg'), /the right knee at t = /);
     assert.equal(await p.isDisabled('#bundle'), true);
     // Fixed: the row is clear, the bundle back.
     await p.fill(zero, '');
@@ -1489,7 +1544,7 @@ test('the calibration table: an out-of-range zero shows the failing value in its
     assert.equal(await p.evaluate(() => window.playground.app.error.field), 'export.servo.joints.l_knee.sign');
     assert.equal(await p.getAttribute(sign, 'class'), 'bad');
     assert.deepEqual(await failing(), ['l_knee']);
-    assert.equal(await p.textContent('#calibration tr.check[data-joint="l_knee"] td'), 'sign: must be 1 or -1, got 2');
+    assert.equal(await p.textContent('#calibration tr.check[data-joint="l_knee"] td'), 'left knee sign: must be 1 or -1, got 2');
     await p.fill(sign, '-1');
     await p.press(sign, 'Tab');
     await p.waitForSelector('#error[hidden]', { state: 'attached' });
@@ -1934,7 +1989,7 @@ test('Make it walk on the MG996R build: Cancel stops the search; the change foun
       .split('\n').find((l) => l.startsWith('found '));
     assert.equal(await p.textContent('#fix-status'), cliFound);
     const line = await p.textContent('#fix-line');
-    assert.match(line, /robot\.com_height_m 0\.2 → [\d.]+ \([+\d.]+ %\), verify\.torque_fraction 0\.2 → [\d.]+ .*: walks/);
+    assert.match(line, /pelvis height \(the centre of mass\), zc: 0\.2 → [\d.]+ \([+\d.]+ %\); usable torque: 0\.2 → [\d.]+ .*: walks/);
     assert.equal(await planJson(p), imported, 'nothing changes before Apply');
     await p.evaluate(() => window.scrollTo(0, 0));
     await p.screenshot({ path: path.join(OUTPUT, `playground-fix-found-${width}.png`) });

@@ -481,24 +481,22 @@ impl Firmware {
                 }
             }
         }
-        if self.joints.hip_yaw {
-            lines.push(
-                "Joints   REP-103 signs: hip yaws about +z (up), rolls about +x (forward), pitches and"
-                    .to_string(),
-            );
-            lines.push(
-                "         knees about +y (left); zero is the straight leg with the foot flat, facing"
-                    .to_string(),
-            );
-            lines.push("         the pelvis's way. Columns in ZMPWALK_J_* order.".to_string());
+        // The signs in plain words (the right-hand rule), not by the name of ROS's REP-103.
+        let signs: &[&str] = if self.joints.hip_yaw {
+            &[
+                "Joints   a positive angle turns counter-clockwise seen from the tip of its axis:",
+                "         hip yaws about +z (up), rolls about +x (forward), pitches and knees about",
+                "         +y (left); zero is the straight leg with the foot flat, facing the pelvis's",
+                "         way. Columns in ZMPWALK_J_* order.",
+            ]
         } else {
-            lines.extend([
-                "Joints   REP-103 signs: rolls about +x (forward), pitches and knees about +y (left);"
-                    .to_string(),
-                "         zero is the straight leg with the foot flat. Columns in ZMPWALK_J_* order."
-                    .to_string(),
-            ]);
-        }
+            &[
+                "Joints   a positive angle turns counter-clockwise seen from the tip of its axis:",
+                "         rolls about +x (forward), pitches and knees about +y (left); zero is the",
+                "         straight leg with the foot flat. Columns in ZMPWALK_J_* order.",
+            ]
+        };
+        lines.extend(signs.iter().map(|l| l.to_string()));
         lines.extend([
             String::new(),
             "Use: include this file in one .c file only. Every ZMPWALK_PERIOD_US microseconds"

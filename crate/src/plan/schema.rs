@@ -412,7 +412,7 @@ pub const FIELDS: &[Field] = &{
         number(
             "robot.shank_m",
             Geometry,
-            "shank l1",
+            "shank length (ankle to knee), l1",
             "m",
             LENGTH,
             0.005,
@@ -422,7 +422,7 @@ pub const FIELDS: &[Field] = &{
         number(
             "robot.thigh_m",
             Geometry,
-            "thigh l2",
+            "thigh length (knee to hip), l2",
             "m",
             LENGTH,
             0.005,
@@ -432,7 +432,7 @@ pub const FIELDS: &[Field] = &{
         number(
             "robot.hip_width_m",
             Geometry,
-            "hip width l3",
+            "hip width (hip joint to hip joint), l3",
             "m",
             LENGTH,
             0.005,
@@ -472,7 +472,7 @@ pub const FIELDS: &[Field] = &{
         number(
             "robot.com_height_m",
             Geometry,
-            "COM height zc",
+            "pelvis height (the centre of mass), zc",
             "m",
             LENGTH,
             0.005,
@@ -581,7 +581,7 @@ pub const FIELDS: &[Field] = &{
         number(
             "timing.dt_s",
             Timing,
-            "planner dt",
+            "planner time step, dt",
             "s",
             POSITIVE,
             0.001,
@@ -591,7 +591,7 @@ pub const FIELDS: &[Field] = &{
         number(
             "timing.export_period_s",
             Timing,
-            "table period Tc",
+            "table period, Tc",
             "s",
             POSITIVE,
             0.005,
@@ -601,7 +601,7 @@ pub const FIELDS: &[Field] = &{
         choice(
             "controller.kind",
             Controller,
-            "COM generator",
+            "body path generator (COM)",
             Kind::Enum,
             CONTROLLERS,
             "lq_servo (the paper), preview (Kajita 2003) or exact",
@@ -611,7 +611,7 @@ pub const FIELDS: &[Field] = &{
             number(
                 "controller.qe",
                 Controller,
-                "qe (ZMP error weight)",
+                "ZMP error weight, qe",
                 "",
                 POSITIVE,
                 0.1,
@@ -625,7 +625,7 @@ pub const FIELDS: &[Field] = &{
             number(
                 "controller.r",
                 Controller,
-                "r (input weight)",
+                "input weight (jerk), r",
                 "",
                 POSITIVE,
                 1e-7,
@@ -968,6 +968,30 @@ pub fn check(plan: &Plan) -> Result<(), InputError> {
     Ok(())
 }
 
+/// An option of the field at `path` as the page's choice shows it: in plain words first, the
+/// name the plan JSON takes after (`look-ahead, preview`); a name that is
+/// a part's name already (a servo, a board) as it is.
+pub fn option_words(path: &str, name: &str) -> String {
+    let words = match (path, name) {
+        ("controller.kind", "lq_servo") => "the paper's tracking",
+        ("controller.kind", "preview") => "look-ahead",
+        ("controller.kind", "exact") => "exact solution",
+        ("export.format", "q15") => "fraction of π",
+        ("export.format", "servo") => "servo units",
+        ("export.format", q) if q.starts_with('q') => {
+            return format!("radians, {} fraction bits, {q}", &q[1..]);
+        }
+        ("export.servo.preset", "rc_pwm_us") => "RC pulse µs",
+        ("export.servo.preset", "dynamixel_ax") => "Dynamixel AX units",
+        ("export.servo.preset", "dynamixel_x") => "Dynamixel X units",
+        ("export.servo.preset", "kondo_ics") => "Kondo ICS units",
+        ("sim.command", "hold") => "hold each row",
+        ("sim.command", "linear") => "ramp between rows",
+        _ => return name.to_string(),
+    };
+    format!("{words}, {name}")
+}
+
 /// A field as the page reads it: the table's entry with the default plan's value.
 #[derive(Debug, Clone, Serialize)]
 pub struct FieldInfo {
@@ -976,6 +1000,8 @@ pub struct FieldInfo {
     pub unit: &'static str,
     pub kind: Kind,
     pub options: Option<&'static [&'static str]>,
+    /// Each option in the user's words, in `options` order ([`option_words`]).
+    pub option_words: Option<Vec<String>>,
     pub default: Value,
     pub min: Option<f64>,
     pub min_exclusive: bool,
@@ -1012,6 +1038,8 @@ pub fn groups() -> Vec<GroupInfo> {
                     unit: f.unit,
                     kind: f.kind,
                     options: (f.kind == Kind::Enum).then_some(f.options),
+                    option_words: (f.kind == Kind::Enum)
+                        .then(|| f.options.iter().map(|o| option_words(f.path, o)).collect()),
                     default: f.value_in(&defaults),
                     min: f.range.min,
                     min_exclusive: f.range.min_exclusive,
