@@ -20,6 +20,9 @@ const ARROW = 0.75;
 /** The rotate handle's radius and the distance a press may miss it by [px]. */
 const HANDLE_PX = 5;
 const HANDLE_HIT_PX = 9;
+/** The least room between a sole and the top view's sides and bottom when the view follows the
+ * plan [px]; at the top the legend's lines come first. */
+const FOLLOW_MARGIN_PX = 16;
 
 export class Editor {
   constructor(canvas, app) {
@@ -43,6 +46,40 @@ export class Editor {
     this.view.cx = (x0 + x1) / 2;
     this.view.cy = (y0 + y1) / 2;
     this.view.scale = Math.min(w / (x1 - x0 + 2 * margin), h / (y1 - y0 + 2 * margin));
+  }
+
+  /** After an edit (never during a gesture: a dragged foot stays under the pointer), the view
+   * follows the plan: when a sole reaches outside it, the view pans the least that brings every
+   * sole in with room around it, and zooms out only when they do not fit at the user's scale.
+   * An edit that leaves every sole in view moves nothing. `top` is the room the legend takes
+   * [px]. */
+  follow(top) {
+    const { footprints, robot } = this.app.plan;
+    const key = JSON.stringify([footprints, robot.foot_length_m, robot.foot_width_m]);
+    if (this.gesture || key === this.followed) return;
+    this.followed = key;
+    const corners = this.soles().flat();
+    const [w, h] = [this.canvas.clientWidth, this.canvas.clientHeight];
+    const out = ([x, y]) => {
+      const [sx, sy] = this.toScreen(x, y);
+      return sx < 0 || sx > w || sy < 0 || sy > h;
+    };
+    if (!corners.some(out)) return;
+    const m = FOLLOW_MARGIN_PX;
+    // Per axis: the soles' extent [lo, hi] (m), the view's size and the room at each end [px].
+    const axes = [
+      { lo: Math.min(...corners.map((c) => c[0])), hi: Math.max(...corners.map((c) => c[0])), size: w, room: [m, m] },
+      { lo: Math.min(...corners.map((c) => c[1])), hi: Math.max(...corners.map((c) => c[1])), size: h, room: [m, top] },
+    ];
+    const scale = Math.min(this.view.scale, ...axes.map((a) => (a.size - a.room[0] - a.room[1]) / (a.hi - a.lo)));
+    // The centre within the span that shows [lo, hi] with its room at each end (screen y points
+    // down: the top of the view is the y axis's high end).
+    const centre = (c, a) => {
+      const least = a.hi - (a.size / 2 - a.room[1]) / scale;
+      const most = a.lo + (a.size / 2 - a.room[0]) / scale;
+      return Math.min(most, Math.max(least, c));
+    };
+    this.view = { cx: centre(this.view.cx, axes[0]), cy: centre(this.view.cy, axes[1]), scale };
   }
 
   toScreen(x, y) {
@@ -197,6 +234,7 @@ export class Editor {
   draw() {
     const { ctx, w, h } = fitCanvas(this.canvas);
     ctx.clearRect(0, 0, w, h);
+    this.follow((this.legendY ?? 12) + FOLLOW_MARGIN_PX);
     // The grid (below) and the legend and scale bar (on top) change only with the view; they are
     // drawn once into off-screen layers, so that a drag repaints only what moves.
     const { under, over } = this.layers(w, h);

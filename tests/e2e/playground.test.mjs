@@ -589,6 +589,89 @@ test('clicks: empty ground deselects (adds nothing), a double-click adds; the hi
   assertNoProblems();
 });
 
+/** The least distance of a sole's corner to the top view's edges [px] (negative: outside). */
+const solesInside = (p) => p.evaluate(() => {
+  const { editor } = window.playground;
+  const [w, h] = [editor.canvas.clientWidth, editor.canvas.clientHeight];
+  const corners = editor.soles().flat().map(([x, y]) => editor.toScreen(x, y));
+  return Math.min(...corners.map(([sx, sy]) => Math.min(sx, w - sx, sy, h - sy)));
+});
+const editorView = (p) => p.evaluate(() => ({ ...window.playground.editor.view }));
+
+test('the view follows the plan: a footprint added, dragged, typed or brought back outside the top view is brought in; the user\'s zoom is kept', async () => {
+  // Issue 27: a double-clicked new footprint was drawn half outside the canvas.
+  const ctx = await browser.newContext({ viewport: { width: 1280, height: 800 } });
+  const p = await watchedPage(ctx);
+  await open(p);
+  const MARGIN_PX = 8;
+  // A double-click near the right edge: the new sole reaches past it; the view pans, at the same
+  // scale (the soles fit at it).
+  const v0 = await editorView(p);
+  const [ax, ay] = await at(p, 0.48, 0.04);
+  await p.mouse.dblclick(ax, ay);
+  assert.equal(await summary(p, 'footprints'), '12 (10 steps)');
+  await drawn(p);
+  assert.ok((await solesInside(p)) >= MARGIN_PX, `after the double-click a sole is ${await solesInside(p)} px from the edge`);
+  const v1 = await editorView(p);
+  assert.equal(v1.scale, v0.scale, 'panned, not zoomed');
+  assert.ok(v1.cx > v0.cx, `panned toward the new footprint: ${v0.cx} → ${v1.cx}`);
+
+  // A drag to the top edge: the view stays while the foot is dragged (it stays under the
+  // pointer), and follows once the drag ends.
+  const edge = await p.evaluate(() => {
+    const { editor } = window.playground;
+    return editor.canvas.getBoundingClientRect().top + editor.canvas.clientTop + 4;
+  });
+  const [fx, fy] = await at(p, 0.48, 0.04);
+  await p.mouse.move(fx, fy);
+  await p.mouse.down();
+  await p.mouse.move(fx, edge, { steps: 6 });
+  await drawn(p);
+  assert.deepEqual(await editorView(p), v1, 'the view stays during the drag');
+  assert.ok((await solesInside(p)) < 0, 'the dragged sole reaches past the edge');
+  await p.mouse.up();
+  await drawn(p);
+  assert.ok((await solesInside(p)) >= MARGIN_PX, `after the drag a sole is ${await solesInside(p)} px from the edge`);
+  const v2 = await editorView(p);
+  assert.equal(v2.scale, v1.scale, 'panned, not zoomed');
+
+  // A typed coordinate far ahead: the view zooms out to take it in.
+  assert.equal(await p.evaluate(() => window.playground.app.selected), 11);
+  await p.fill('#sel-x', '1.5');
+  await drawn(p);
+  assert.ok((await solesInside(p)) >= MARGIN_PX, `after typing x a sole is ${await solesInside(p)} px from the edge`);
+  const v3 = await editorView(p);
+  assert.ok(v3.scale < v2.scale, `zoomed out: ${v2.scale} → ${v3.scale}`);
+
+  // Undo brings the footprint back inside the view: nothing moves (no zoom in against the user's
+  // view while every sole is in it).
+  await p.click('#undo');
+  await drawn(p);
+  assert.ok((await solesInside(p)) >= MARGIN_PX);
+  assert.deepEqual(await editorView(p), v3, 'the view stays when every sole is in it');
+
+  // The ground dragged to pan the plan out of view, then Undo: the view comes back to the soles.
+  // From the ground near the view's top right corner, 700 px to the left.
+  const [gx, gy] = await p.evaluate(() => {
+    const { editor } = window.playground;
+    const r = editor.canvas.getBoundingClientRect();
+    return [r.left + editor.canvas.clientLeft + editor.canvas.clientWidth - 10, r.top + editor.canvas.clientTop + 40];
+  });
+  await p.mouse.move(gx, gy);
+  await p.mouse.down();
+  await p.mouse.move(gx - 700, gy, { steps: 6 });
+  await p.mouse.up();
+  await drawn(p);
+  assert.ok((await solesInside(p)) < 0, 'panned away from the plan');
+  const panned = await editorView(p);
+  await p.click('#undo');
+  await drawn(p);
+  assert.ok((await solesInside(p)) >= MARGIN_PX, `after undo a sole is ${await solesInside(p)} px from the edge`);
+  assert.ok((await editorView(p)).scale <= panned.scale, 'not zoomed in');
+  await ctx.close();
+  assertNoProblems();
+});
+
 /** A context whose pages record every layout shift from the start (buffered into window.shifts). */
 async function shiftContext(width) {
   const ctx = await browser.newContext({ viewport: { width, height: 900 } });
