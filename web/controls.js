@@ -263,19 +263,27 @@ export function wireGenerator(app, editor) {
   });
 }
 
+/** The players (step 1's under the figure, step 3's under the physics replay): each plays and
+ * scrubs the page's one time. */
 export function wirePlayer(app) {
-  const play = $('play');
-  play.addEventListener('click', () => {
-    app.playing = !app.playing;
-    play.textContent = app.playing ? 'Pause' : 'Play';
-  });
-  $('scrub').addEventListener('input', (e) => app.setTime(Number(e.target.value) * app.walk.summary.export_period_s));
+  const plays = document.querySelectorAll('.player .play');
+  for (const play of plays) {
+    play.addEventListener('click', () => {
+      app.playing = !app.playing;
+      for (const b of plays) b.textContent = app.playing ? 'Pause' : 'Play';
+    });
+  }
+  for (const scrub of document.querySelectorAll('.player .scrub')) {
+    scrub.addEventListener('input', (e) => app.setTime(Number(e.target.value) * app.walk.summary.export_period_s));
+  }
   $('speed').addEventListener('change', (e) => (app.speed = Number(e.target.value)));
 }
 
-/** The time control of the player, at the current time. */
+/** The time controls of the players, at the current time. */
 export function showTime(app) {
-  $('scrub').max = String(app.walk ? app.walk.rows - 1 : 0);
-  $('scrub').value = String(app.row());
-  $('time').value = `${app.t.toFixed(2)} s`;
+  for (const scrub of document.querySelectorAll('.player .scrub')) {
+    scrub.max = String(app.walk ? app.walk.rows - 1 : 0);
+    scrub.value = String(app.row());
+  }
+  for (const time of document.querySelectorAll('.player .time')) time.value = `${app.t.toFixed(2)} s`;
 }

@@ -1,7 +1,8 @@
 // The stick figure: side (x–z, seen from the robot's right) and front (y–z, seen from ahead)
 // views of the pelvis, hips, knees, ankles and soles as the IK solves them, and the model ZMP
 // on the ground, at the current time. Each view follows the pelvis; both share one scale. The
-// joint whose servo fails first is ringed in red. With a physics replay of the plan (sim.js) the
+// joint whose servo fails first is ringed in red. Drawn twice (main.js): in step 1 beside the
+// robot's fields and in step 3 under Simulate. With a physics replay of the plan (sim.js) the
 // simulated robot (its points from Rust, crate/src/physics/figure.rs) is drawn over a ghost of
 // the planned one, at the same time. The views are the world's axes: a robot with hip yaw that
 // turns shows its hips and soles turning in them, and its heading in words.

@@ -51,7 +51,7 @@ async function start() {
   mark('ready');
   readLayouts();
 
-  let editor, plots, figure, settings, exportPanel, comparison, frontier, loop, answer;
+  let editor, plots, figure, simFigure, settings, exportPanel, comparison, frontier, loop, answer;
   let below = false; // steps 3 and 4 are built and shown (after the first frame)
   // The plan opened at start is not an edit: its replay waits for the first edit (or a button),
   // so the first load fetches no physics.
@@ -93,6 +93,8 @@ async function start() {
   editor = new Editor($('editor'), app);
   plots = new Plots($('plots'), app);
   figure = new Figure($('figure'), app);
+  // The same figure under Simulate (step 3), where the physics replay is asked for.
+  simFigure = new Figure($('sim-figure'), app);
   // Each group of the schema in the form of its step (a group not named here: the third step's).
   settings = new Settings({
     geometry: $('robot-body'),
@@ -111,7 +113,7 @@ async function start() {
   // (docs/engineering.md, Performance, session 11). All are painted once the drag ends
   // (editor.js); one coming into view meanwhile in the next frames. Both count as on screen
   // until the observer (below) first reports.
-  const drawings = [plots, figure];
+  const drawings = [plots, figure, simFigure];
   const onScreen = new Set(drawings.map((d) => d.canvas));
   loop = new FrameLoop(
     app,
@@ -151,7 +153,7 @@ async function start() {
   showUndo(app);
   // A drawing is redrawn when its canvas changes size (not on every change of the page's height).
   const resized = new ResizeObserver(() => loop.request());
-  for (const canvas of [editor.canvas, plots.canvas, figure.canvas]) resized.observe(canvas);
+  for (const d of [editor, ...drawings]) resized.observe(d.canvas);
   const probes = BENCH ? installProbes(app, loop) : null;
   await loop.firstWalk;
   // Set up once the first frame has laid the page out: the status line, fixed at the bottom and

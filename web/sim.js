@@ -155,7 +155,10 @@ export class Simulation {
     this.stored = storedAnswers(); // as in localStorage
     /** Called when a replay starts, ends or fails (answer.js shows the answer). */
     this.changed = () => {};
-    $('sim-run').addEventListener('click', () => this.run());
+    $('sim-run').addEventListener('click', () => {
+      this.run();
+      this.reveal();
+    });
     $('sim-cancel').addEventListener('click', () => this.cancel());
     for (const b of $('sim-downloads').querySelectorAll('button')) {
       b.addEventListener('click', () => this.download(b.dataset.file));
@@ -263,6 +266,14 @@ export class Simulation {
     });
     worker.postMessage({ job: 'simulate', plan });
     this.changed();
+  }
+
+  /** Simulate pressed: the replay's figure and player under the button are scrolled into view
+   * when the status line hides them, by the least that shows them, the button kept in view. */
+  reveal() {
+    const hidden = $('sim-player').getBoundingClientRect().bottom + 6 - $('messages').getBoundingClientRect().top;
+    const above = $('sim-run').getBoundingClientRect().top - $('path').getBoundingClientRect().bottom;
+    if (hidden > 0) window.scrollBy(0, Math.min(hidden, above));
   }
 
   /** The replay in `worker` has ended. */

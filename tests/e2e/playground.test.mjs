@@ -1676,6 +1676,59 @@ test('the physics module is not fetched on the first load; Simulate runs it in a
   assertNoProblems();
 });
 
+/** A digest of a canvas's pixels, to tell two drawings apart. */
+const canvasDigest = (p, id) => p.evaluate((id) => {
+  const c = document.getElementById(id);
+  const d = c.getContext('2d').getImageData(0, 0, c.width, c.height).data;
+  let hash = 0;
+  for (let i = 0; i < d.length; i += 4) hash = (hash * 31 + d[i] + 7 * d[i + 1] + 13 * d[i + 2]) >>> 0;
+  return hash;
+}, id);
+
+test('the physics replay is watched where it is asked for: a figure under Simulate draws the simulated robot, its time follows Play', async () => {
+  // Issue 27: the replay played only in step 1's figure, 1 200 px above the Simulate button.
+  for (const [width, height] of [[1280, 800], [390, 844]]) {
+    const ctx = await browser.newContext({ viewport: { width, height } });
+    const p = await watchedPage(ctx);
+    await open(p);
+    // The Simulate button just above the status line: the least scroll that shows it.
+    await p.evaluate(() => {
+      document.getElementById('sim-run').scrollIntoView({ block: 'end' });
+      window.scrollBy(0, document.getElementById('messages').offsetHeight + 4);
+    });
+    // What shows between the steps' bar and the status line, in page pixels.
+    const shown = (id) => p.evaluate((id) => {
+      const r = document.getElementById(id).getBoundingClientRect();
+      return { top: r.top, bottom: r.bottom, from: document.getElementById('path').getBoundingClientRect().bottom, to: document.getElementById('messages').getBoundingClientRect().top };
+    }, id);
+    const button = await shown('sim-run');
+    assert.ok(button.top >= button.from && button.bottom <= button.to, `${width} px: the button in view ${JSON.stringify(button)}`);
+    assert.equal(await simulated(p), 'WALKS');
+    await drawn(p);
+    const figure = await shown('sim-figure');
+    assert.ok(figure.top >= figure.from - 1 && figure.bottom <= figure.to + 1, `${width} px: the replay's figure in view ${JSON.stringify(figure)}`);
+    // The simulated robot is drawn (its caption, in the replay's colour), over the planned one.
+    const FALL = [0x7b, 0x1f, 0xa2];
+    assert.ok((await countColour(p, 'sim-figure', FALL)) > 20, `${width} px: the simulated robot's caption drawn`);
+    assert.ok((await countColour(p, 'sim-figure', [0xc0, 0x39, 0x2b])) > 100, `${width} px: a right leg drawn`);
+    // Its Play plays the page's time: the figure moves, both players show the time.
+    const before = await canvasDigest(p, 'sim-figure');
+    await p.click('#sim-player .play');
+    await p.waitForFunction(() => window.playground.app.t > 1);
+    await p.click('#sim-player .play');
+    assert.equal(await p.evaluate(() => window.playground.app.playing), false);
+    await drawn(p);
+    assert.notEqual(await canvasDigest(p, 'sim-figure'), before, `${width} px: the figure follows the time`);
+    const t = await p.evaluate(() => window.playground.app.t.toFixed(2));
+    assert.equal(await p.textContent('#sim-player .time'), `${t} s`);
+    assert.equal(await p.textContent('#time'), `${t} s`);
+    assert.equal(await p.textContent('#play'), 'Play');
+    assert.equal(await p.inputValue('#sim-player .scrub'), String(await p.evaluate(() => window.playground.app.row())));
+    await ctx.close();
+  }
+  assertNoProblems();
+});
+
 test('Cancel ends the simulation and leaves the page usable; the next Simulate starts anew', async () => {
   const ctx = await browser.newContext({ viewport: { width: 1280, height: 800 } });
   const p = await watchedPage(ctx);
