@@ -9,8 +9,10 @@
 // of its own, a double-click on the ground: it works with a mouse, a touchpad and a touch screen
 // alike (no key to hold), and a stray click cannot add a footprint the plan then refuses. With
 // hip yaw joints (robot.hip_yaw) each footprint has a rotate handle at its arrow's tip: dragging
-// it turns the footprint to face the pointer.
+// it turns the footprint to face the pointer. On a touch screen the same gestures are taps and
+// one finger's drags, and two fingers pinch to zoom (and pan with their midpoint).
 // World frame: x forward to the right of the screen, y left upwards; view = centre + px per metre.
+import { editor_hints } from './pkg/zmpwalk.js';
 import { soles } from './adapter.js';
 import { COLORS, LEGEND_LINE, axis, ticks, tickLabel, fitCanvas, legend, legendLines } from './draw.js';
 
@@ -23,6 +25,28 @@ const HANDLE_HIT_PX = 9;
 /** The least room between a sole and the top view's sides and bottom when the view follows the
  * plan [px]; at the top the legend's lines come first. */
 const FOLLOW_MARGIN_PX = 16;
+/** The view's scale range [px per m]. */
+const MIN_SCALE = 40;
+const MAX_SCALE = 20000;
+
+/** The editor's hint (the core's words) in `el`, for the pointer the page has: a touch screen's
+ * gestures where the primary pointer is coarse, else the mouse's and the keyboard's. */
+export function showEditorHint(el) {
+  const coarse = matchMedia('(pointer: coarse)');
+  const show = () => {
+    const hints = editor_hints();
+    // `*…*` in bold, `[…]` a key.
+    const parts = (coarse.matches ? hints.touch : hints.mouse).split(/(\*[^*]+\*|\[[^\]]+\])/);
+    el.replaceChildren(...parts.map((part) => {
+      if (!/^[*[]/.test(part)) return part;
+      const b = document.createElement(part[0] === '*' ? 'b' : 'kbd');
+      b.textContent = part.slice(1, -1);
+      return b;
+    }));
+  };
+  show();
+  coarse.addEventListener('change', show);
+}
 
 export class Editor {
   constructor(canvas, app) {
@@ -30,10 +54,12 @@ export class Editor {
     this.app = app;
     this.view = { cx: 0.2, cy: 0, scale: 1200 };
     this.gesture = null;
+    /** The pointers on the canvas (pointerId → [x, y] px): a second one starts a pinch. */
+    this.pointers = new Map();
     canvas.addEventListener('pointerdown', (e) => this.down(e));
     canvas.addEventListener('pointermove', (e) => this.move(e));
     canvas.addEventListener('pointerup', (e) => this.up(e));
-    canvas.addEventListener('pointercancel', () => this.cancel());
+    canvas.addEventListener('pointercancel', (e) => this.cancel(e));
     canvas.addEventListener('dblclick', (e) => this.doubleClick(e));
     canvas.addEventListener('wheel', (e) => this.wheel(e), { passive: false });
   }
@@ -136,6 +162,12 @@ export class Editor {
     if (e.button !== 0) return;
     this.canvas.focus();
     this.canvas.setPointerCapture(e.pointerId);
+    this.pointers.set(e.pointerId, [e.offsetX, e.offsetY]);
+    if (this.pointers.size === 2) {
+      this.pinch();
+      return;
+    }
+    if (this.pointers.size > 2) return;
     const [x, y] = this.toWorld(e.offsetX, e.offsetY);
     const handle = this.hitHandle(e.offsetX, e.offsetY);
     const index = handle ?? this.hit(x, y);
@@ -152,8 +184,26 @@ export class Editor {
     if (index !== null) this.app.select(index);
   }
 
+  /** A second finger down: the gesture becomes a pinch (a drag of the first ends here, as it
+   * was). The ground point under the fingers' midpoint stays under it; their spread zooms. */
+  pinch() {
+    if (this.gesture?.editing) this.endEdit();
+    this.canvas.classList.remove('dragging');
+    const [a, b] = [...this.pointers.values()];
+    const mid = [(a[0] + b[0]) / 2, (a[1] + b[1]) / 2];
+    this.gesture = { pinch: { at: this.toWorld(...mid), spread: Math.hypot(a[0] - b[0], a[1] - b[1]), scale: this.view.scale } };
+  }
+
   move(e) {
+    if (this.pointers.has(e.pointerId)) this.pointers.set(e.pointerId, [e.offsetX, e.offsetY]);
     const g = this.gesture;
+    if (g?.pinch) {
+      if (this.pointers.size !== 2) return;
+      const [a, b] = [...this.pointers.values()];
+      const spread = Math.hypot(a[0] - b[0], a[1] - b[1]);
+      this.zoom(g.pinch.scale * (spread / Math.max(1, g.pinch.spread)), g.pinch.at, (a[0] + b[0]) / 2, (a[1] + b[1]) / 2);
+      return;
+    }
     if (!g) {
       const [x, y] = this.toWorld(e.offsetX, e.offsetY);
       const cursor = this.hitHandle(e.offsetX, e.offsetY) !== null ? 'alias' : this.hit(x, y) === null ? '' : 'grab';
@@ -194,9 +244,12 @@ export class Editor {
   }
 
   up(e) {
+    this.pointers.delete(e.pointerId);
     const g = this.gesture;
     if (!g) return;
     this.gesture = null;
+    // A pinch ends with its first finger up; the other's drag does nothing.
+    if (g.pinch) return;
     this.canvas.classList.remove('dragging');
     // Where a click ended, to the fraction of a pixel (a dblclick event's offsets are whole).
     this.clickAt = g.moved ? null : [e.offsetX, e.offsetY];
@@ -213,7 +266,8 @@ export class Editor {
     if (this.hit(x, y) === null) this.app.addFootprint(x, y);
   }
 
-  cancel() {
+  cancel(e) {
+    this.pointers.delete(e.pointerId);
     if (this.gesture?.editing) this.endEdit();
     this.gesture = null;
     this.canvas.classList.remove('dragging');
@@ -221,13 +275,16 @@ export class Editor {
 
   wheel(e) {
     e.preventDefault();
-    const [x, y] = this.toWorld(e.offsetX, e.offsetY);
     const factor = Math.exp(-e.deltaY * 0.0015);
-    this.view.scale = Math.min(20000, Math.max(40, this.view.scale * factor));
-    // Keep the point under the cursor in place.
-    const [px, py] = this.toScreen(x, y);
-    this.view.cx += (px - e.offsetX) / this.view.scale;
-    this.view.cy -= (py - e.offsetY) / this.view.scale;
+    this.zoom(this.view.scale * factor, this.toWorld(e.offsetX, e.offsetY), e.offsetX, e.offsetY);
+  }
+
+  /** The view at `scale` (within its range) with the ground point `at` at the screen point
+   * (px, py). */
+  zoom(scale, [x, y], px, py) {
+    this.view.scale = Math.min(MAX_SCALE, Math.max(MIN_SCALE, scale));
+    this.view.cx = x - (px - this.canvas.clientWidth / 2) / this.view.scale;
+    this.view.cy = y + (py - this.canvas.clientHeight / 2) / this.view.scale;
     this.app.requestDraw();
   }
 

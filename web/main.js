@@ -23,7 +23,7 @@ import { Comparison, Frontier, showError, showSelection, showStatus, showSummary
 import { Jobs } from './jobs.js';
 import { FrameLoop } from './frame.js';
 import { buildDownloads, files, showDownloads, showGeneratorSteps, showTime, showUndo, showWalked, wireGenerator, wireImport, wireKeys, wirePath, wirePlayer } from './controls.js';
-import { Editor } from './editor.js';
+import { Editor, showEditorHint } from './editor.js';
 import { Figure } from './figure.js';
 import { Plots } from './plots.js';
 import { Settings } from './settings.js';
@@ -142,6 +142,7 @@ async function start() {
   // after fields are added.
   const firstSteps = (form) => form.closest('#step-robot, #step-steps') !== null;
   settings.build(firstSteps);
+  showEditorHint($('editor-hint'));
   mark('forms');
   document.body.dataset.built = 'true';
   // The first frame asked for before the plan opens: the frame then starts as soon as this task

@@ -19,7 +19,8 @@
 //! The verification ([`PlannedWalk::verification`]) and the fastest stable gait ([`frontier`],
 //! [`frontier_plan`]) come back as small plain objects, from the same core functions as the
 //! CLI's summary and its `frontier` subcommand. The answer panel's words for the times it has no
-//! answer of the physics module to show are [`answer_texts`].
+//! answer of the physics module to show are [`answer_texts`], the footprint editor's hints
+//! [`editor_hints`].
 
 use crate::compare;
 use crate::error::{InputError, PlanError};
@@ -448,6 +449,31 @@ pub fn answer_texts() -> Result<JsValue, js_sys::Error> {
         fix_cancelled: "Search cancelled; the plan is unchanged.",
         fix_applied: "Applied the change found; Undo brings back the plan as it was.",
         fix_tried: "Every candidate tried, with what it gave",
+    })
+}
+
+/// The footprint editor's hint (web/editor.js puts it under the top view's title), in the
+/// gestures of the pointer the page has: `*…*` is shown in bold, `[…]` as a key.
+#[derive(Serialize)]
+struct EditorHints {
+    /// A mouse or a touchpad: clicks, the keyboard, the wheel.
+    mouse: &'static str,
+    /// A touch screen (a coarse pointer): taps, one finger dragging, two pinching, the buttons.
+    touch: &'static str,
+}
+
+/// The footprint editor's hints ([`EditorHints`]): `{ mouse, touch }`.
+#[wasm_bindgen]
+pub fn editor_hints() -> Result<JsValue, js_sys::Error> {
+    to_js(&EditorHints {
+        mouse: "*Double-click* the ground to add a footprint · click a foot to select it, drag it \
+                to move it · click the ground or [Esc] to deselect · [Delete] removes the selected \
+                one · [Ctrl]+[Z] undo, [Ctrl]+[Shift]+[Z] redo · drag the ground to pan, wheel to \
+                zoom",
+        touch: "*Double-tap* the ground to add a footprint · tap a foot to select it, drag it to \
+                move it · tap the ground to deselect · the Delete button under the view removes the \
+                selected one · the Undo and Redo buttons above the view · drag the ground with one finger to \
+                pan, pinch with two to zoom",
     })
 }
 

@@ -672,6 +672,85 @@ test('the view follows the plan: a footprint added, dragged, typed or brought ba
   assertNoProblems();
 });
 
+/** Touches on the page through the DevTools protocol: `points` [[x, y], …] in page pixels (none:
+ * every finger lifted). */
+async function touch(session, type, points) {
+  await session.send('Input.dispatchTouchEvent', { type, touchPoints: points.map(([x, y], id) => ({ x, y, id })) });
+}
+
+test('on a touch screen the editor\'s hint names its touch gestures, and they work: double-tap, tap, one-finger drag, pinch', async () => {
+  // Issue 27: on a phone the hint spoke of double-click, wheel and Ctrl+Z.
+  const ctx = await browser.newContext({ viewport: { width: 390, height: 844 }, hasTouch: true, isMobile: true });
+  const p = await watchedPage(ctx);
+  await open(p);
+  const hints = await p.evaluate(() => window.playground.core.editor_hints());
+  const hint = await p.textContent('#editor-hint');
+  assert.equal(hint, hints.touch.replace(/[*[\]]/g, ''), 'the core\'s words');
+  for (const word of ['double-click', 'click', 'wheel', 'ctrl', 'esc']) assert.ok(!hint.toLowerCase().includes(word), `no "${word}": ${hint}`);
+  for (const words of ['Double-tap the ground to add', 'tap a foot to select', 'drag it to move', 'tap the ground to deselect', 'Delete', 'Undo', 'Redo', 'one finger to pan', 'pinch', 'zoom']) {
+    assert.ok(hint.includes(words), `the hint names "${words}": ${hint}`);
+  }
+  // Nothing cut: the hint wraps inside the screen.
+  assert.ok(await p.evaluate(() => {
+    const el = document.getElementById('editor-hint');
+    return el.scrollWidth <= el.clientWidth && el.getBoundingClientRect().right <= innerWidth;
+  }), 'the hint fits the screen');
+
+  // Double-tap adds, a tap on a foot selects it, a tap on the ground deselects.
+  const [ax, ay] = await at(p, 0.45, 0.04);
+  await p.touchscreen.tap(ax, ay);
+  await p.touchscreen.tap(ax, ay);
+  await p.waitForFunction(() => window.playground.app.plan.footprints.length === 12);
+  assert.equal(await p.evaluate(() => window.playground.app.selected), 11);
+  const [gx, gy] = await at(p, 0.2, 0.2);
+  await p.touchscreen.tap(gx, gy);
+  assert.equal(await p.evaluate(() => window.playground.app.selected), null);
+  const [fx, fy] = await at(p, 0.2, 0.04);
+  await p.touchscreen.tap(fx, fy);
+  assert.equal(await p.evaluate(() => window.playground.app.selected), 5);
+
+  const session = await ctx.newCDPSession(p);
+  const plan = await planJson(p);
+  // One finger dragged on the ground pans by as much, the plan unchanged.
+  const view0 = await editorView(p);
+  await touch(session, 'touchStart', [[gx, gy]]);
+  for (let k = 1; k <= 5; k++) await touch(session, 'touchMove', [[gx - 8 * k, gy + 4 * k]]);
+  await touch(session, 'touchEnd', []);
+  const view1 = await editorView(p);
+  assert.ok(Math.abs((view1.cx - view0.cx) * view0.scale - 40) < 1 && Math.abs((view0.cy - view1.cy) * view0.scale + 20) < 1, `panned ${JSON.stringify([view0, view1])}`);
+  assert.equal(view1.scale, view0.scale);
+  // Two fingers spread from 60 to 120 px apart: the view zooms twice in, the ground point under
+  // their midpoint staying under it; the plan unchanged.
+  const [mx, my] = await at(p, 0.2, 0);
+  const under = async () => p.evaluate(([x, y]) => {
+    const { editor } = window.playground;
+    const r = editor.canvas.getBoundingClientRect();
+    return editor.toWorld(x - r.left - editor.canvas.clientLeft, y - r.top - editor.canvas.clientTop);
+  }, [mx, my]);
+  const before = await under();
+  await touch(session, 'touchStart', [[mx - 30, my], [mx + 30, my]]);
+  for (let k = 1; k <= 6; k++) await touch(session, 'touchMove', [[mx - 30 - 5 * k, my], [mx + 30 + 5 * k, my]]);
+  await touch(session, 'touchEnd', []);
+  const view2 = await editorView(p);
+  assert.ok(Math.abs(view2.scale / view1.scale - 2) < 0.02, `zoomed ${view1.scale} → ${view2.scale}`);
+  const after = await under();
+  assert.ok(1000 * Math.hypot(after[0] - before[0], after[1] - before[1]) < 1, `the point under the fingers ${before} → ${after}`);
+  assert.equal(await planJson(p), plan, 'a pan and a pinch change no footprint');
+  assert.equal(await p.evaluate(() => window.playground.app.selected), 5);
+  await ctx.close();
+
+  // With a mouse the hint stays the mouse's and the keyboard's.
+  const mouse = await browser.newContext({ viewport: { width: 1280, height: 800 } });
+  const d = await watchedPage(mouse);
+  await open(d);
+  const desktop = await d.textContent('#editor-hint');
+  assert.equal(desktop, hints.mouse.replace(/[*[\]]/g, ''));
+  for (const word of ['Double-click', 'Esc', 'Ctrl', 'wheel']) assert.ok(desktop.includes(word), `the mouse hint names "${word}"`);
+  assert.equal(await d.textContent('#editor-hint b'), 'Double-click');
+  await mouse.close();
+  assertNoProblems();
+});
+
 /** A context whose pages record every layout shift from the start (buffered into window.shifts). */
 async function shiftContext(width) {
   const ctx = await browser.newContext({ viewport: { width, height: 900 } });
