@@ -644,6 +644,168 @@ test('clicks: empty ground deselects (adds nothing), a double-click adds; the hi
   assertNoProblems();
 });
 
+/** The least distance of a sole's corner to the top view's edges [px] (negative: outside). */
+const solesInside = (p) => p.evaluate(() => {
+  const { editor } = window.playground;
+  const [w, h] = [editor.canvas.clientWidth, editor.canvas.clientHeight];
+  const corners = editor.soles().flat().map(([x, y]) => editor.toScreen(x, y));
+  return Math.min(...corners.map(([sx, sy]) => Math.min(sx, w - sx, sy, h - sy)));
+});
+const editorView = (p) => p.evaluate(() => ({ ...window.playground.editor.view }));
+
+test('the view follows the plan: a footprint added, dragged, typed or brought back outside the top view is brought in; the user\'s zoom is kept', async () => {
+  // Issue 27: a double-clicked new footprint was drawn half outside the canvas.
+  const ctx = await browser.newContext({ viewport: { width: 1280, height: 800 } });
+  const p = await watchedPage(ctx);
+  await open(p);
+  const MARGIN_PX = 8;
+  // A double-click near the right edge: the new sole reaches past it; the view pans, at the same
+  // scale (the soles fit at it).
+  const v0 = await editorView(p);
+  const [ax, ay] = await at(p, 0.48, 0.04);
+  await p.mouse.dblclick(ax, ay);
+  assert.equal(await summary(p, 'footprints'), '12 (10 steps)');
+  await drawn(p);
+  assert.ok((await solesInside(p)) >= MARGIN_PX, `after the double-click a sole is ${await solesInside(p)} px from the edge`);
+  const v1 = await editorView(p);
+  assert.equal(v1.scale, v0.scale, 'panned, not zoomed');
+  assert.ok(v1.cx > v0.cx, `panned toward the new footprint: ${v0.cx} → ${v1.cx}`);
+
+  // A drag to the top edge: the view stays while the foot is dragged (it stays under the
+  // pointer), and follows once the drag ends.
+  const edge = await p.evaluate(() => {
+    const { editor } = window.playground;
+    return editor.canvas.getBoundingClientRect().top + editor.canvas.clientTop + 4;
+  });
+  const [fx, fy] = await at(p, 0.48, 0.04);
+  await p.mouse.move(fx, fy);
+  await p.mouse.down();
+  await p.mouse.move(fx, edge, { steps: 6 });
+  await drawn(p);
+  assert.deepEqual(await editorView(p), v1, 'the view stays during the drag');
+  assert.ok((await solesInside(p)) < 0, 'the dragged sole reaches past the edge');
+  await p.mouse.up();
+  await drawn(p);
+  assert.ok((await solesInside(p)) >= MARGIN_PX, `after the drag a sole is ${await solesInside(p)} px from the edge`);
+  const v2 = await editorView(p);
+  assert.equal(v2.scale, v1.scale, 'panned, not zoomed');
+
+  // A typed coordinate far ahead: the view zooms out to take it in.
+  assert.equal(await p.evaluate(() => window.playground.app.selected), 11);
+  await p.fill('#sel-x', '1.5');
+  await drawn(p);
+  assert.ok((await solesInside(p)) >= MARGIN_PX, `after typing x a sole is ${await solesInside(p)} px from the edge`);
+  const v3 = await editorView(p);
+  assert.ok(v3.scale < v2.scale, `zoomed out: ${v2.scale} → ${v3.scale}`);
+
+  // Undo brings the footprint back inside the view: nothing moves (no zoom in against the user's
+  // view while every sole is in it).
+  await p.click('#undo');
+  await drawn(p);
+  assert.ok((await solesInside(p)) >= MARGIN_PX);
+  assert.deepEqual(await editorView(p), v3, 'the view stays when every sole is in it');
+
+  // The ground dragged to pan the plan out of view, then Undo: the view comes back to the soles.
+  // From the ground near the view's top right corner, 700 px to the left.
+  const [gx, gy] = await p.evaluate(() => {
+    const { editor } = window.playground;
+    const r = editor.canvas.getBoundingClientRect();
+    return [r.left + editor.canvas.clientLeft + editor.canvas.clientWidth - 10, r.top + editor.canvas.clientTop + 40];
+  });
+  await p.mouse.move(gx, gy);
+  await p.mouse.down();
+  await p.mouse.move(gx - 700, gy, { steps: 6 });
+  await p.mouse.up();
+  await drawn(p);
+  assert.ok((await solesInside(p)) < 0, 'panned away from the plan');
+  const panned = await editorView(p);
+  await p.click('#undo');
+  await drawn(p);
+  assert.ok((await solesInside(p)) >= MARGIN_PX, `after undo a sole is ${await solesInside(p)} px from the edge`);
+  assert.ok((await editorView(p)).scale <= panned.scale, 'not zoomed in');
+  await ctx.close();
+  assertNoProblems();
+});
+
+/** Touches on the page through the DevTools protocol: `points` [[x, y], …] in page pixels (none:
+ * every finger lifted). */
+async function touch(session, type, points) {
+  await session.send('Input.dispatchTouchEvent', { type, touchPoints: points.map(([x, y], id) => ({ x, y, id })) });
+}
+
+test('on a touch screen the editor\'s hint names its touch gestures, and they work: double-tap, tap, one-finger drag, pinch', async () => {
+  // Issue 27: on a phone the hint spoke of double-click, wheel and Ctrl+Z.
+  const ctx = await browser.newContext({ viewport: { width: 390, height: 844 }, hasTouch: true, isMobile: true });
+  const p = await watchedPage(ctx);
+  await open(p);
+  const hints = await p.evaluate(() => window.playground.core.editor_hints());
+  const hint = await p.textContent('#editor-hint');
+  assert.equal(hint, hints.touch.replace(/[*[\]]/g, ''), 'the core\'s words');
+  for (const word of ['double-click', 'click', 'wheel', 'ctrl', 'esc']) assert.ok(!hint.toLowerCase().includes(word), `no "${word}": ${hint}`);
+  for (const words of ['Double-tap the ground to add', 'tap a foot to select', 'drag it to move', 'tap the ground to deselect', 'Delete', 'Undo', 'Redo', 'one finger to pan', 'pinch', 'zoom']) {
+    assert.ok(hint.includes(words), `the hint names "${words}": ${hint}`);
+  }
+  // Nothing cut: the hint wraps inside the screen.
+  assert.ok(await p.evaluate(() => {
+    const el = document.getElementById('editor-hint');
+    return el.scrollWidth <= el.clientWidth && el.getBoundingClientRect().right <= innerWidth;
+  }), 'the hint fits the screen');
+
+  // Double-tap adds, a tap on a foot selects it, a tap on the ground deselects.
+  const [ax, ay] = await at(p, 0.45, 0.04);
+  await p.touchscreen.tap(ax, ay);
+  await p.touchscreen.tap(ax, ay);
+  await p.waitForFunction(() => window.playground.app.plan.footprints.length === 12);
+  assert.equal(await p.evaluate(() => window.playground.app.selected), 11);
+  const [gx, gy] = await at(p, 0.2, 0.2);
+  await p.touchscreen.tap(gx, gy);
+  assert.equal(await p.evaluate(() => window.playground.app.selected), null);
+  const [fx, fy] = await at(p, 0.2, 0.04);
+  await p.touchscreen.tap(fx, fy);
+  assert.equal(await p.evaluate(() => window.playground.app.selected), 5);
+
+  const session = await ctx.newCDPSession(p);
+  const plan = await planJson(p);
+  // One finger dragged on the ground pans by as much, the plan unchanged.
+  const view0 = await editorView(p);
+  await touch(session, 'touchStart', [[gx, gy]]);
+  for (let k = 1; k <= 5; k++) await touch(session, 'touchMove', [[gx - 8 * k, gy + 4 * k]]);
+  await touch(session, 'touchEnd', []);
+  const view1 = await editorView(p);
+  assert.ok(Math.abs((view1.cx - view0.cx) * view0.scale - 40) < 1 && Math.abs((view0.cy - view1.cy) * view0.scale + 20) < 1, `panned ${JSON.stringify([view0, view1])}`);
+  assert.equal(view1.scale, view0.scale);
+  // Two fingers spread from 60 to 120 px apart: the view zooms twice in, the ground point under
+  // their midpoint staying under it; the plan unchanged.
+  const [mx, my] = await at(p, 0.2, 0);
+  const under = async () => p.evaluate(([x, y]) => {
+    const { editor } = window.playground;
+    const r = editor.canvas.getBoundingClientRect();
+    return editor.toWorld(x - r.left - editor.canvas.clientLeft, y - r.top - editor.canvas.clientTop);
+  }, [mx, my]);
+  const before = await under();
+  await touch(session, 'touchStart', [[mx - 30, my], [mx + 30, my]]);
+  for (let k = 1; k <= 6; k++) await touch(session, 'touchMove', [[mx - 30 - 5 * k, my], [mx + 30 + 5 * k, my]]);
+  await touch(session, 'touchEnd', []);
+  const view2 = await editorView(p);
+  assert.ok(Math.abs(view2.scale / view1.scale - 2) < 0.02, `zoomed ${view1.scale} → ${view2.scale}`);
+  const after = await under();
+  assert.ok(1000 * Math.hypot(after[0] - before[0], after[1] - before[1]) < 1, `the point under the fingers ${before} → ${after}`);
+  assert.equal(await planJson(p), plan, 'a pan and a pinch change no footprint');
+  assert.equal(await p.evaluate(() => window.playground.app.selected), 5);
+  await ctx.close();
+
+  // With a mouse the hint stays the mouse's and the keyboard's.
+  const mouse = await browser.newContext({ viewport: { width: 1280, height: 800 } });
+  const d = await watchedPage(mouse);
+  await open(d);
+  const desktop = await d.textContent('#editor-hint');
+  assert.equal(desktop, hints.mouse.replace(/[*[\]]/g, ''));
+  for (const word of ['Double-click', 'Esc', 'Ctrl', 'wheel']) assert.ok(desktop.includes(word), `the mouse hint names "${word}"`);
+  assert.equal(await d.textContent('#editor-hint b'), 'Double-click');
+  await mouse.close();
+  assertNoProblems();
+});
+
 /** A context whose pages record every layout shift from the start (buffered into window.shifts). */
 async function shiftContext(width) {
   const ctx = await browser.newContext({ viewport: { width, height: 900 } });
@@ -1645,6 +1807,59 @@ test('the physics module is not fetched on the first load; Simulate runs it in a
   assert.deepEqual(during, [], `long tasks while the simulation ran (${(t1 - t0).toFixed(0)} ms)`);
   assert.deepEqual(shifts, [], 'layout shifts');
   await ctx.close();
+  assertNoProblems();
+});
+
+/** A digest of a canvas's pixels, to tell two drawings apart. */
+const canvasDigest = (p, id) => p.evaluate((id) => {
+  const c = document.getElementById(id);
+  const d = c.getContext('2d').getImageData(0, 0, c.width, c.height).data;
+  let hash = 0;
+  for (let i = 0; i < d.length; i += 4) hash = (hash * 31 + d[i] + 7 * d[i + 1] + 13 * d[i + 2]) >>> 0;
+  return hash;
+}, id);
+
+test('the physics replay is watched where it is asked for: a figure under Simulate draws the simulated robot, its time follows Play', async () => {
+  // Issue 27: the replay played only in step 1's figure, 1 200 px above the Simulate button.
+  for (const [width, height] of [[1280, 800], [390, 844]]) {
+    const ctx = await browser.newContext({ viewport: { width, height } });
+    const p = await watchedPage(ctx);
+    await open(p);
+    // The Simulate button just above the status line: the least scroll that shows it.
+    await p.evaluate(() => {
+      document.getElementById('sim-run').scrollIntoView({ block: 'end' });
+      window.scrollBy(0, document.getElementById('messages').offsetHeight + 4);
+    });
+    // What shows between the steps' bar and the status line, in page pixels.
+    const shown = (id) => p.evaluate((id) => {
+      const r = document.getElementById(id).getBoundingClientRect();
+      return { top: r.top, bottom: r.bottom, from: document.getElementById('path').getBoundingClientRect().bottom, to: document.getElementById('messages').getBoundingClientRect().top };
+    }, id);
+    const button = await shown('sim-run');
+    assert.ok(button.top >= button.from && button.bottom <= button.to, `${width} px: the button in view ${JSON.stringify(button)}`);
+    assert.equal(await simulated(p), 'WALKS');
+    await drawn(p);
+    const figure = await shown('sim-figure');
+    assert.ok(figure.top >= figure.from - 1 && figure.bottom <= figure.to + 1, `${width} px: the replay's figure in view ${JSON.stringify(figure)}`);
+    // The simulated robot is drawn (its caption, in the replay's colour), over the planned one.
+    const FALL = [0x7b, 0x1f, 0xa2];
+    assert.ok((await countColour(p, 'sim-figure', FALL)) > 20, `${width} px: the simulated robot's caption drawn`);
+    assert.ok((await countColour(p, 'sim-figure', [0xc0, 0x39, 0x2b])) > 100, `${width} px: a right leg drawn`);
+    // Its Play plays the page's time: the figure moves, both players show the time.
+    const before = await canvasDigest(p, 'sim-figure');
+    await p.click('#sim-player .play');
+    await p.waitForFunction(() => window.playground.app.t > 1);
+    await p.click('#sim-player .play');
+    assert.equal(await p.evaluate(() => window.playground.app.playing), false);
+    await drawn(p);
+    assert.notEqual(await canvasDigest(p, 'sim-figure'), before, `${width} px: the figure follows the time`);
+    const t = await p.evaluate(() => window.playground.app.t.toFixed(2));
+    assert.equal(await p.textContent('#sim-player .time'), `${t} s`);
+    assert.equal(await p.textContent('#time'), `${t} s`);
+    assert.equal(await p.textContent('#play'), 'Play');
+    assert.equal(await p.inputValue('#sim-player .scrub'), String(await p.evaluate(() => window.playground.app.row())));
+    await ctx.close();
+  }
   assertNoProblems();
 });
 
