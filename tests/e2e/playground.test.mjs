@@ -1923,3 +1923,49 @@ test('Make it walk on the MG996R build: Cancel stops the search; the change foun
   }
   assertNoProblems();
 });
+
+// ---- issue 27, the page: nothing cut, the message bar, step 3's columns, the robot's drawing ----
+
+test('the message bar: one short line when empty, a message grows it over the page (nothing moves), a long one whole or scrolled past half the screen', async () => {
+  for (const width of [390, 1280]) {
+    const ctx = await shiftContext(width);
+    const p = await watchedPage(ctx);
+    await open(p);
+    await p.waitForSelector('#error[hidden]', { state: 'attached' });
+    await p.waitForSelector('#status[hidden]', { state: 'attached' });
+    const bar = () => p.$eval('#messages', (el) => {
+      const r = el.getBoundingClientRect();
+      return { top: r.top, height: r.height, bottom: r.bottom, scroll: el.scrollHeight - el.clientHeight };
+    });
+    const empty = await bar();
+    const screen = await p.evaluate(() => window.innerHeight);
+    assert.ok(empty.height <= 32, `${width} px: the empty bar is ${empty.height} px high`);
+    assert.equal(empty.bottom, screen);
+    // The page's end scrolls clear of the empty bar, and no further.
+    const pad = await p.evaluate(() => parseFloat(getComputedStyle(document.body).paddingBottom));
+    assert.ok(pad >= empty.height && pad <= empty.height + 12, `${width} px: the page's bottom padding ${pad} px for a bar of ${empty.height} px`);
+    // A message: the bar grows upward over the page, which does not move.
+    await p.locator('#set-robot-com_height_m').scrollIntoViewIfNeeded();
+    const editorTop = () => p.$eval('#robot-body', (el) => el.getBoundingClientRect().top);
+    const top0 = await editorTop();
+    await p.fill('#set-robot-com_height_m', '0');
+    await p.waitForSelector('#error:not([hidden])');
+    const one = await bar();
+    assert.ok(one.height > empty.height && one.bottom === screen, `${width} px: the bar with a message ${JSON.stringify(one)}`);
+    assert.equal(await p.$eval('#error', (el) => el.scrollHeight <= el.clientHeight + 1), true, 'the message shown whole');
+    assert.equal(one.scroll <= 1, true, 'a short message: the bar does not scroll');
+    assert.equal(await editorTop(), top0);
+    // A message longer than half the screen: the bar stops at half and scrolls.
+    await p.fill('#set-robot-com_height_m', `0.2${'x'.repeat(width === 390 ? 1500 : 6000)}`);
+    await p.waitForFunction(() => document.getElementById('error').textContent.length > 1500);
+    const long = await bar();
+    assert.ok(long.height <= screen / 2 + 1 && long.height >= screen / 2 - 1 && long.scroll > 0, `${width} px: the bar with a long message ${JSON.stringify(long)}`);
+    assert.equal(await editorTop(), top0);
+    await p.fill('#set-robot-com_height_m', '0.2');
+    await p.waitForSelector('#error[hidden]', { state: 'attached' });
+    assert.equal((await bar()).height, empty.height);
+    assert.deepEqual(await p.evaluate(() => window.shifts), [], `${width} px: layout shifts`);
+    await ctx.close();
+  }
+  assertNoProblems();
+});
