@@ -1926,6 +1926,92 @@ test('Make it walk on the MG996R build: Cancel stops the search; the change foun
 
 // ---- issue 27, the page: nothing cut, the message bar, step 3's columns, the robot's drawing ----
 
+/** What the page cuts inside `roots` (selectors): every laid-out element that clips its content
+ * (overflow other than visible, or paint containment) and has more than its box shows, or an
+ * ellipsis; and every table cell whose text runs past its cell (into the next one). */
+const cutTexts = (p, roots) => p.evaluate((roots) => {
+  const name = (el) => el.id || `${el.closest('[id]')?.id ?? ''} ${el.tagName.toLowerCase()}${el.className ? `.${el.className}` : ''}`;
+  const out = [];
+  for (const el of document.querySelectorAll(roots.flatMap((r) => [r, `${r} *`]).join(', '))) {
+    if (el.matches('canvas, input, select, textarea, option, svg *, .visually-hidden, .visually-hidden *')) continue;
+    if (el.getClientRects().length === 0) continue;
+    const cs = getComputedStyle(el);
+    if (cs.visibility === 'hidden') continue;
+    const contained = /paint|content|strict/.test(cs.contain);
+    const wide = el.scrollWidth > el.clientWidth + 1;
+    const tall = el.scrollHeight > el.clientHeight + 1;
+    if (((cs.overflowX !== 'visible' || contained) && wide) || ((cs.overflowY !== 'visible' || contained) && tall)) {
+      out.push(`${name(el)} clips (${el.scrollWidth}×${el.scrollHeight} in ${el.clientWidth}×${el.clientHeight})`);
+    } else if (cs.textOverflow === 'ellipsis' && wide) {
+      out.push(`${name(el)} ends in an ellipsis`);
+    } else if (el.matches('th, td') && el.textContent.trim()) {
+      // The text's own box, against its cell's (a nowrap header ran into the next column).
+      const range = document.createRange();
+      range.selectNodeContents(el);
+      const t = range.getBoundingClientRect();
+      const c = el.getBoundingClientRect();
+      if (t.left < c.left - 1 || t.right > c.right + 1) out.push(`${name(el)} "${el.textContent.trim()}" runs past its cell`);
+    }
+  }
+  return out;
+}, roots);
+
+test('nothing is cut: a long field error, the verdicts, the summary\'s rows and the tables wrap at 390 and 1280 px; CLS 0', async () => {
+  for (const width of [390, 1280]) {
+    const ctx = await shiftContext(width);
+    const p = await watchedPage(ctx);
+    await open(p);
+    // The MG996R build on lq_servo: UNSTABLE with advice (the summary's "try" row), and its
+    // replay (a moment after the edit) does not walk: the physics verdict's longest kind.
+    await importMg996r(p);
+    await p.selectOption('#set-controller-kind', 'lq_servo');
+    await p.waitForSelector('#compare tbody tr[data-controller="exact"]:not([data-pending])');
+    await p.waitForSelector('#sim-verdict[data-verdict]:not([data-verdict=""]):not([data-verdict="walks"])', { timeout: 60000 });
+    assert.match(await summary(p, 'verdict'), /^UNSTABLE/);
+    assert.ok((await summary(p, 'hint')).length > 40, 'the summary has its "try" row');
+    await drawn(p);
+    const steps = ['#step-robot', '#step-steps', '#step-walk'];
+    assert.deepEqual(await cutTexts(p, steps), [], `${width} px: nothing cut`);
+    // The comparison's verdict column on the screen, beside the others.
+    const [left, right] = await p.$$eval('#compare tr > :last-child', (cells) =>
+      [Math.min(...cells.map((c) => c.getBoundingClientRect().left)), Math.max(...cells.map((c) => c.getBoundingClientRect().right))]);
+    assert.ok(left >= 0 && right <= width, `${width} px: the verdict column (${left}–${right} px) is inside the screen`);
+    // A long error at a field, in view: shown whole, and it moves nothing.
+    await p.locator('#set-robot-thigh_m').scrollIntoViewIfNeeded();
+    await drawn(p);
+    const before = await p.evaluate(() => window.shifts.length);
+    await p.fill('#set-robot-thigh_m', '0');
+    await p.waitForSelector('#set-robot-thigh_m-msg.bad');
+    const message = await p.textContent('#set-robot-thigh_m-msg');
+    assert.ok(message.length > 30, message);
+    await drawn(p);
+    assert.deepEqual(await cutTexts(p, steps), [], `${width} px: nothing cut with the field's error showing`);
+    // The message's own lines: every word of it inside the screen, not under a neighbour.
+    const box = await p.$eval('#set-robot-thigh_m-msg', (el) => {
+      const r = document.createRange();
+      r.selectNodeContents(el);
+      const t = r.getBoundingClientRect();
+      const hit = document.elementFromPoint(t.left + 2, t.bottom - 4);
+      return { left: t.left, right: t.right, mine: el.contains(hit) };
+    });
+    assert.ok(box.left >= 0 && box.right <= width, `${width} px: the field's message (${box.left}–${box.right} px) is on the screen`);
+    assert.ok(box.mine, `${width} px: the message's last line is on top, not under the next field`);
+    await p.screenshot({ path: path.join(OUTPUT, `playground-long-field-error-${width}.png`) });
+    // The last field of a panel (the table period, under the timing): its error wraps past the
+    // panel's edge, not cut there.
+    await p.fill('#set-robot-thigh_m', '0.1');
+    await p.locator('#set-timing-export_period_s').scrollIntoViewIfNeeded();
+    await p.fill('#set-timing-export_period_s', '0.0123');
+    await p.waitForSelector('#set-timing-export_period_s-msg.bad');
+    await drawn(p);
+    assert.deepEqual(await cutTexts(p, steps), [], `${width} px: nothing cut with the last timing field's error showing`);
+    await p.fill('#set-timing-export_period_s', '0.01');
+    assert.deepEqual((await p.evaluate(() => window.shifts)).slice(before), [], `${width} px: layout shifts with the fields' errors`);
+    await ctx.close();
+  }
+  assertNoProblems();
+});
+
 test('the message bar: one short line when empty, a message grows it over the page (nothing moves), a long one whole or scrolled past half the screen', async () => {
   for (const width of [390, 1280]) {
     const ctx = await shiftContext(width);
