@@ -2055,3 +2055,25 @@ test('the message bar: one short line when empty, a message grows it over the pa
   }
   assertNoProblems();
 });
+
+test('step 3 at 1280 and 1440 px: its two columns end within a fifth of the step\'s height of each other; one column at 390', async () => {
+  for (const width of [390, 1280, 1440]) {
+    const ctx = await browser.newContext({ viewport: { width, height: 800 } });
+    const p = await watchedPage(ctx);
+    await open(p);
+    await p.waitForSelector('#compare tbody tr[data-controller="exact"]:not([data-pending])');
+    await drawn(p);
+    const [main, side, body] = await p.evaluate(() => ['#step-walk .step-main', '#step-walk aside', '#step-walk .step-body']
+      .map((s) => document.querySelector(s).getBoundingClientRect()).map((r) => ({ left: r.left, bottom: r.bottom, height: r.height })));
+    if (width < 1260) {
+      assert.ok(Math.abs(main.left - side.left) < 1 && side.bottom > main.bottom, `${width} px: one column (${JSON.stringify([main, side])})`);
+    } else {
+      // A fifth: one panel (the fastest-gait search's, about 150 px of the step's 1700) more in one
+      // column is fine; the step's old 1 200 px blank beside the comparison is not.
+      const gap = Math.abs(main.bottom - side.bottom);
+      assert.ok(gap < 0.2 * body.height, `${width} px: the columns end ${gap.toFixed(0)} px apart in a step of ${body.height.toFixed(0)} px`);
+    }
+    await ctx.close();
+  }
+  assertNoProblems();
+});
