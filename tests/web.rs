@@ -404,6 +404,19 @@ fn read_number_is_the_cores_and_throws_its_refusal() {
     );
 }
 
+#[wasm_bindgen_test]
+fn total_mass_is_the_core_sum_of_the_plans_masses() {
+    let m = heavy_legs().robot.mass_kg;
+    let js = js_sys::JSON::parse(&serde_json::to_string(&m).unwrap()).unwrap();
+    let total = wasm::total_mass(js).unwrap();
+    assert_eq!(number(&total, "kg"), m.total_kg());
+    assert_eq!(get(&total, "shown").as_string().unwrap(), "2.400");
+    // An absent mass is at its default, as in a plan.
+    let total = wasm::total_mass(js_sys::JSON::parse(r#"{"pelvis": 1}"#).unwrap()).unwrap();
+    let d = Masses::default();
+    assert_eq!(number(&total, "kg"), 1.0 + 2.0 * (d.hip + d.knee + d.ankle));
+}
+
 /// The default walk with legs heavy enough to fail the verdict (README, "Will it stay up?"), on
 /// ideal servos: its verdict is about the ZMP alone.
 fn heavy_legs() -> Plan {

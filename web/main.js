@@ -16,6 +16,7 @@
 //                web/pkg-physics, fetched on the first run), the verdict and the result drawn;
 //                a moment after each edit it replays the new plan, and keeps its answer
 //   answer.js    the one answer at the top (the replay's, in Rust's words) and Make it walk
+//   robot.js     step 1: the drawing of what each length is, and the total mass
 import * as core from './pkg/zmpwalk.js';
 import { readLayouts } from './adapter.js';
 import { State } from './state.js';
@@ -31,6 +32,7 @@ import { ExportPanel } from './export.js';
 import { install as installProbes } from './probes.js';
 import { Simulation } from './sim.js';
 import { AnswerPanel } from './answer.js';
+import { RobotDrawing } from './robot.js';
 
 const BENCH = new URLSearchParams(location.search).has('bench');
 /** A timing mark for the benchmark (bench/browser.mjs), with its flag only. */
@@ -51,7 +53,7 @@ async function start() {
   mark('ready');
   readLayouts();
 
-  let editor, plots, figure, settings, exportPanel, comparison, frontier, loop, answer;
+  let editor, plots, figure, settings, exportPanel, comparison, frontier, loop, answer, drawing;
   let below = false; // steps 3 and 4 are built and shown (after the first frame)
   // The plan opened at start is not an edit: its replay waits for the first edit (or a button),
   // so the first load fetches no physics.
@@ -59,6 +61,7 @@ async function start() {
   const app = new State({
     shown() {
       settings.show(app.plan, app.error);
+      drawing.show(app.plan);
       showSelection(app);
       // After the fields, which drop a typo they no longer show.
       showError(app.typo ?? app.error);
@@ -139,6 +142,7 @@ async function start() {
   // after fields are added.
   const firstSteps = (form) => form.closest('#step-robot, #step-steps') !== null;
   settings.build(firstSteps);
+  drawing = new RobotDrawing($('robot-drawing'));
   mark('forms');
   document.body.dataset.built = 'true';
   // The first frame asked for before the plan opens: the frame then starts as soon as this task

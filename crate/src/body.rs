@@ -202,8 +202,7 @@ impl Robot {
     pub fn new(plan: &Plan) -> Robot {
         let r = &plan.robot;
         let m = &r.mass_kg;
-        let total_kg = m.pelvis + 2.0 * (m.hip + m.knee + m.ankle);
-        let empty_kg = EMPTY_LINK_MASS_FRACTION * total_kg;
+        let empty_kg = EMPTY_LINK_MASS_FRACTION * m.total_kg();
         let point = |mass_kg: f64, com_m: [f64; 3]| {
             Inertial::sphere(if mass_kg > 0.0 { mass_kg } else { empty_kg }, com_m)
         };

@@ -92,6 +92,14 @@ pub struct Masses {
     pub ankle: f64,
 }
 
+impl Masses {
+    /// The robot's whole mass \[kg\]: the pelvis and both legs' hips, knees and ankles, what a
+    /// scale under the built robot reads.
+    pub fn total_kg(&self) -> f64 {
+        self.pelvis + 2.0 * (self.hip + self.knee + self.ankle)
+    }
+}
+
 impl Robot {
     /// The robot's joints: five per leg, or six with the hip yaw.
     pub fn joints(&self) -> Joints {

@@ -28,7 +28,7 @@ use crate::export::{Exports, File, board, bundle};
 use crate::footsteps::{self, Direction, Footprint, Turn};
 use crate::frontier::{self, Bracket, Probe};
 use crate::kinematics::{ALL_JOINT_NAMES, Joints};
-use crate::plan::{ControllerKind, MAX_FOOTPRINTS, Plan, by_name, schema};
+use crate::plan::{ControllerKind, MAX_FOOTPRINTS, Masses, Plan, by_name, schema};
 use crate::scene::{self, Bounds, FIGURE_POINTS};
 use crate::servo::{Preset, ServoSummary};
 use crate::support::sole_corners;
@@ -387,6 +387,59 @@ pub fn answer_texts() -> Result<JsValue, js_sys::Error> {
         fix_cancelled: "Search cancelled; the plan is unchanged.",
         fix_applied: "Applied the change found; Undo brings back the plan as it was.",
         fix_tried: "Every candidate tried, with what it gave",
+    })
+}
+
+/// The words of the robot's drawing and its total mass (web/robot.js); the drawing's labels are
+/// the schema's, of the fields it marks.
+#[derive(Serialize)]
+struct RobotTexts {
+    /// The drawing's title.
+    title: &'static str,
+    /// The drawing's name, for a screen reader.
+    drawing: &'static str,
+    /// Above the leg seen from its side.
+    side: &'static str,
+    /// Above the hips seen from ahead.
+    front: &'static str,
+    /// The total mass's label, beside the masses' fields.
+    total_mass: &'static str,
+    /// Its tooltip: what it adds up, and what to check it against.
+    total_mass_doc: &'static str,
+}
+
+/// The robot drawing's and total mass's words ([`RobotTexts`]): `{ title, drawing, side, front,
+/// total_mass, total_mass_doc }`.
+#[wasm_bindgen]
+pub fn robot_texts() -> Result<JsValue, js_sys::Error> {
+    to_js(&RobotTexts {
+        title: "What each length is",
+        drawing: "What each length of the robot is: a leg from the side and the hips from the \
+                  front, each length numbered as in the list beside it",
+        side: "a leg, from the side",
+        front: "the hips, from the front",
+        total_mass: "total mass",
+        total_mass_doc: "The pelvis and both legs' hips, knees and ankles: put the built robot on \
+                         a scale, it should read this.",
+    })
+}
+
+#[derive(Serialize)]
+struct TotalMass {
+    kg: f64,
+    shown: String,
+}
+
+/// The robot's total mass ([`Masses::total_kg`]) of `robot.mass_kg` (an absent mass at its
+/// default): `{ kg, shown }`, `shown` to the gram.
+#[wasm_bindgen]
+pub fn total_mass(masses: JsValue) -> Result<JsValue, js_sys::Error> {
+    let masses: Masses = serde_wasm_bindgen::from_value(masses)
+        .map_err(|e| js_sys::Error::new(&format!("robot.mass_kg: {e}")))?;
+    let kg = masses.total_kg();
+    to_js(&TotalMass {
+        kg,
+        shown: format!("{kg:.3}"),
     })
 }
 

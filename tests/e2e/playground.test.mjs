@@ -2077,3 +2077,46 @@ test('step 3 at 1280 and 1440 px: its two columns end within a fifth of the step
   }
   assertNoProblems();
 });
+
+test('the robot\'s drawing: each length marked with its field\'s label and the plan\'s value, following an edit; the total mass is the sum of the masses', async () => {
+  const ctx = await browser.newContext({ viewport: { width: 1280, height: 800 } });
+  const p = await watchedPage(ctx);
+  await open(p);
+  const fields = await p.evaluate(() => Object.fromEntries(window.playground.core.plan_schema()
+    .flatMap((g) => g.fields).map((f) => [f.path, f.label])));
+  const lengths = ['robot.shank_m', 'robot.thigh_m', 'robot.hip_width_m', 'robot.ankle_height_m', 'robot.foot_length_m', 'robot.foot_width_m', 'robot.com_height_m'];
+  const marked = () => p.$$eval('#robot-drawing-key [data-path]', (items) => items.map((li) => ({
+    path: li.dataset.path,
+    label: li.querySelector('.label').textContent,
+    value: li.querySelector('.value').textContent,
+    mark: li.querySelector('.mark').textContent,
+  })));
+  const plan = JSON.parse(await planJson(p));
+  const shown = await marked();
+  assert.deepEqual(shown.map((m) => m.path), lengths);
+  for (const m of shown) {
+    assert.equal(m.label, fields[m.path], m.path);
+    const key = m.path.split('.')[1];
+    assert.equal(m.value, `${await p.evaluate(([v]) => window.playground.core.shown_number(v, 'm'), [plan.robot[key]])} m`, m.path);
+    // Its number is in the drawing, at the length it marks.
+    assert.equal(await p.locator(`#robot-drawing svg [data-path="${m.path}"] text`).textContent(), m.mark, m.path);
+  }
+  // An edit shows in it.
+  await p.fill('#set-robot-thigh_m', '0.125');
+  await p.waitForFunction(() => document.querySelector('#robot-drawing-key [data-path="robot.thigh_m"] .value').textContent === '0.125 m');
+  // The total mass: pelvis + 2 × (hip + knee + ankle), from the core, following an edit.
+  const total = async () => {
+    const m = JSON.parse(await planJson(p)).robot.mass_kg;
+    const sum = m.pelvis + 2 * (m.hip + m.knee + m.ankle);
+    const text = await p.textContent('#total-mass');
+    assert.ok(Math.abs(Number(text) - sum) < 0.0005, `total ${text} kg, the masses add up to ${sum} kg`);
+    return text;
+  };
+  assert.equal(await total(), '1.400');
+  assert.equal(await p.textContent('label[for="total-mass"], #total-mass-label'), await p.evaluate(() => window.playground.core.robot_texts().total_mass + ' [kg]'));
+  await p.fill('#set-robot-mass_kg-knee', '0.2');
+  await p.waitForFunction(() => document.getElementById('total-mass').textContent === '1.700');
+  assert.equal(await total(), '1.700');
+  await ctx.close();
+  assertNoProblems();
+});
