@@ -2228,3 +2228,200 @@ test('Make it walk on the MG996R build: Cancel stops the search; the change foun
   }
   assertNoProblems();
 });
+
+// ---- issue 27, the page: nothing cut, the message bar, step 3's columns, the robot's drawing ----
+
+/** What the page cuts inside `roots` (selectors): every laid-out element that clips its content
+ * (overflow other than visible, or paint containment) and has more than its box shows, or an
+ * ellipsis; and every table cell whose text runs past its cell (into the next one). */
+const cutTexts = (p, roots) => p.evaluate((roots) => {
+  const name = (el) => el.id || `${el.closest('[id]')?.id ?? ''} ${el.tagName.toLowerCase()}${el.className ? `.${el.className}` : ''}`;
+  const out = [];
+  for (const el of document.querySelectorAll(roots.flatMap((r) => [r, `${r} *`]).join(', '))) {
+    if (el.matches('canvas, input, select, textarea, option, svg *, .visually-hidden, .visually-hidden *')) continue;
+    if (el.getClientRects().length === 0) continue;
+    const cs = getComputedStyle(el);
+    if (cs.visibility === 'hidden') continue;
+    const contained = /paint|content|strict/.test(cs.contain);
+    const wide = el.scrollWidth > el.clientWidth + 1;
+    const tall = el.scrollHeight > el.clientHeight + 1;
+    if (((cs.overflowX !== 'visible' || contained) && wide) || ((cs.overflowY !== 'visible' || contained) && tall)) {
+      out.push(`${name(el)} clips (${el.scrollWidth}×${el.scrollHeight} in ${el.clientWidth}×${el.clientHeight})`);
+    } else if (cs.textOverflow === 'ellipsis' && wide) {
+      out.push(`${name(el)} ends in an ellipsis`);
+    } else if (el.matches('th, td') && el.textContent.trim()) {
+      // The text's own box, against its cell's (a nowrap header ran into the next column).
+      const range = document.createRange();
+      range.selectNodeContents(el);
+      const t = range.getBoundingClientRect();
+      const c = el.getBoundingClientRect();
+      if (t.left < c.left - 1 || t.right > c.right + 1) out.push(`${name(el)} "${el.textContent.trim()}" runs past its cell`);
+    }
+  }
+  return out;
+}, roots);
+
+test('nothing is cut: a long field error, the verdicts, the summary\'s rows and the tables wrap at 390 and 1280 px; CLS 0', async () => {
+  for (const width of [390, 1280]) {
+    const ctx = await shiftContext(width);
+    const p = await watchedPage(ctx);
+    await open(p);
+    // The MG996R build on lq_servo: UNSTABLE with advice (the summary's "try" row), and its
+    // replay (a moment after the edit) does not walk: the physics verdict's longest kind.
+    await importMg996r(p);
+    await p.selectOption('#set-controller-kind', 'lq_servo');
+    await p.waitForSelector('#compare tbody tr[data-controller="exact"]:not([data-pending])');
+    await p.waitForSelector('#sim-verdict[data-verdict]:not([data-verdict=""]):not([data-verdict="walks"])', { timeout: 60000 });
+    assert.match(await summary(p, 'verdict'), /^UNSTABLE/);
+    assert.ok((await summary(p, 'hint')).length > 40, 'the summary has its "try" row');
+    await drawn(p);
+    const steps = ['#step-robot', '#step-steps', '#step-walk'];
+    assert.deepEqual(await cutTexts(p, steps), [], `${width} px: nothing cut`);
+    // The comparison's verdict column on the screen, beside the others.
+    const [left, right] = await p.$$eval('#compare tr > :last-child', (cells) =>
+      [Math.min(...cells.map((c) => c.getBoundingClientRect().left)), Math.max(...cells.map((c) => c.getBoundingClientRect().right))]);
+    assert.ok(left >= 0 && right <= width, `${width} px: the verdict column (${left}–${right} px) is inside the screen`);
+    // A long error at a field, in view: shown whole, and it moves nothing.
+    await p.locator('#set-robot-thigh_m').scrollIntoViewIfNeeded();
+    await drawn(p);
+    const before = await p.evaluate(() => window.shifts.length);
+    await p.fill('#set-robot-thigh_m', '0');
+    await p.waitForSelector('#set-robot-thigh_m-msg.bad');
+    const message = await p.textContent('#set-robot-thigh_m-msg');
+    assert.ok(message.length > 30, message);
+    await drawn(p);
+    assert.deepEqual(await cutTexts(p, steps), [], `${width} px: nothing cut with the field's error showing`);
+    // The message's own lines: every word of it inside the screen, not under a neighbour.
+    const box = await p.$eval('#set-robot-thigh_m-msg', (el) => {
+      const r = document.createRange();
+      r.selectNodeContents(el);
+      const t = r.getBoundingClientRect();
+      const hit = document.elementFromPoint(t.left + 2, t.bottom - 4);
+      return { left: t.left, right: t.right, mine: el.contains(hit) };
+    });
+    assert.ok(box.left >= 0 && box.right <= width, `${width} px: the field's message (${box.left}–${box.right} px) is on the screen`);
+    assert.ok(box.mine, `${width} px: the message's last line is on top, not under the next field`);
+    await p.screenshot({ path: path.join(OUTPUT, `playground-long-field-error-${width}.png`) });
+    // The last field of a panel (the table period, under the timing): its error wraps past the
+    // panel's edge, not cut there.
+    await p.fill('#set-robot-thigh_m', '0.1');
+    await p.locator('#set-timing-export_period_s').scrollIntoViewIfNeeded();
+    await p.fill('#set-timing-export_period_s', '0.0123');
+    await p.waitForSelector('#set-timing-export_period_s-msg.bad');
+    await drawn(p);
+    assert.deepEqual(await cutTexts(p, steps), [], `${width} px: nothing cut with the last timing field's error showing`);
+    await p.fill('#set-timing-export_period_s', '0.01');
+    assert.deepEqual((await p.evaluate(() => window.shifts)).slice(before), [], `${width} px: layout shifts with the fields' errors`);
+    await ctx.close();
+  }
+  assertNoProblems();
+});
+
+test('the message bar: one short line when empty, a message grows it over the page (nothing moves), a long one whole or scrolled past half the screen', async () => {
+  for (const width of [390, 1280]) {
+    const ctx = await shiftContext(width);
+    const p = await watchedPage(ctx);
+    await open(p);
+    await p.waitForSelector('#error[hidden]', { state: 'attached' });
+    await p.waitForSelector('#status[hidden]', { state: 'attached' });
+    const bar = () => p.$eval('#messages', (el) => {
+      const r = el.getBoundingClientRect();
+      return { top: r.top, height: r.height, bottom: r.bottom, scroll: el.scrollHeight - el.clientHeight };
+    });
+    const empty = await bar();
+    const screen = await p.evaluate(() => window.innerHeight);
+    assert.ok(empty.height <= 32, `${width} px: the empty bar is ${empty.height} px high`);
+    assert.equal(empty.bottom, screen);
+    // The page's end scrolls clear of the empty bar, and no further.
+    const pad = await p.evaluate(() => parseFloat(getComputedStyle(document.body).paddingBottom));
+    assert.ok(pad >= empty.height && pad <= empty.height + 12, `${width} px: the page's bottom padding ${pad} px for a bar of ${empty.height} px`);
+    // A message: the bar grows upward over the page, which does not move.
+    await p.locator('#set-robot-com_height_m').scrollIntoViewIfNeeded();
+    const editorTop = () => p.$eval('#robot-body', (el) => el.getBoundingClientRect().top);
+    const top0 = await editorTop();
+    await p.fill('#set-robot-com_height_m', '0');
+    await p.waitForSelector('#error:not([hidden])');
+    const one = await bar();
+    assert.ok(one.height > empty.height && one.bottom === screen, `${width} px: the bar with a message ${JSON.stringify(one)}`);
+    assert.equal(await p.$eval('#error', (el) => el.scrollHeight <= el.clientHeight + 1), true, 'the message shown whole');
+    assert.equal(one.scroll <= 1, true, 'a short message: the bar does not scroll');
+    assert.equal(await editorTop(), top0);
+    // A message longer than half the screen: the bar stops at half and scrolls.
+    await p.fill('#set-robot-com_height_m', `0.2${'x'.repeat(width === 390 ? 1500 : 6000)}`);
+    await p.waitForFunction(() => document.getElementById('error').textContent.length > 1500);
+    const long = await bar();
+    assert.ok(long.height <= screen / 2 + 1 && long.height >= screen / 2 - 1 && long.scroll > 0, `${width} px: the bar with a long message ${JSON.stringify(long)}`);
+    assert.equal(await editorTop(), top0);
+    await p.fill('#set-robot-com_height_m', '0.2');
+    await p.waitForSelector('#error[hidden]', { state: 'attached' });
+    assert.equal((await bar()).height, empty.height);
+    assert.deepEqual(await p.evaluate(() => window.shifts), [], `${width} px: layout shifts`);
+    await ctx.close();
+  }
+  assertNoProblems();
+});
+
+test('step 3 at 1280 and 1440 px: its two columns end within a fifth of the step\'s height of each other; one column at 390', async () => {
+  for (const width of [390, 1280, 1440]) {
+    const ctx = await browser.newContext({ viewport: { width, height: 800 } });
+    const p = await watchedPage(ctx);
+    await open(p);
+    await p.waitForSelector('#compare tbody tr[data-controller="exact"]:not([data-pending])');
+    await drawn(p);
+    const [main, side, body] = await p.evaluate(() => ['#step-walk .step-main', '#step-walk aside', '#step-walk .step-body']
+      .map((s) => document.querySelector(s).getBoundingClientRect()).map((r) => ({ left: r.left, bottom: r.bottom, height: r.height })));
+    if (width < 1260) {
+      assert.ok(Math.abs(main.left - side.left) < 1 && side.bottom > main.bottom, `${width} px: one column (${JSON.stringify([main, side])})`);
+    } else {
+      // A fifth: one panel (the fastest-gait search's, about 150 px of the step's 1700) more in one
+      // column is fine; the step's old 1 200 px blank beside the comparison is not.
+      const gap = Math.abs(main.bottom - side.bottom);
+      assert.ok(gap < 0.2 * body.height, `${width} px: the columns end ${gap.toFixed(0)} px apart in a step of ${body.height.toFixed(0)} px`);
+    }
+    await ctx.close();
+  }
+  assertNoProblems();
+});
+
+test('the robot\'s drawing: each length marked with its field\'s label and the plan\'s value, following an edit; the total mass is the sum of the masses', async () => {
+  const ctx = await browser.newContext({ viewport: { width: 1280, height: 800 } });
+  const p = await watchedPage(ctx);
+  await open(p);
+  const fields = await p.evaluate(() => Object.fromEntries(window.playground.core.plan_schema()
+    .flatMap((g) => g.fields).map((f) => [f.path, f.label])));
+  const lengths = ['robot.shank_m', 'robot.thigh_m', 'robot.hip_width_m', 'robot.ankle_height_m', 'robot.foot_length_m', 'robot.foot_width_m', 'robot.com_height_m'];
+  const marked = () => p.$$eval('#robot-drawing-key [data-path]', (items) => items.map((li) => ({
+    path: li.dataset.path,
+    label: li.querySelector('.label').textContent,
+    value: li.querySelector('.value').textContent,
+    mark: li.querySelector('.mark').textContent,
+  })));
+  const plan = JSON.parse(await planJson(p));
+  const shown = await marked();
+  assert.deepEqual(shown.map((m) => m.path), lengths);
+  for (const m of shown) {
+    assert.equal(m.label, fields[m.path], m.path);
+    const key = m.path.split('.')[1];
+    assert.equal(m.value, `${await p.evaluate(([v]) => window.playground.core.shown_number(v, 'm'), [plan.robot[key]])} m`, m.path);
+    // Its number is in the drawing, at the length it marks.
+    assert.equal(await p.locator(`#robot-drawing svg [data-path="${m.path}"] text`).textContent(), m.mark, m.path);
+  }
+  // An edit shows in it.
+  await p.fill('#set-robot-thigh_m', '0.125');
+  await p.waitForFunction(() => document.querySelector('#robot-drawing-key [data-path="robot.thigh_m"] .value').textContent === '0.125 m');
+  // The total mass: pelvis + 2 × (hip + knee + ankle), from the core, following an edit.
+  const total = async () => {
+    const m = JSON.parse(await planJson(p)).robot.mass_kg;
+    const sum = m.pelvis + 2 * (m.hip + m.knee + m.ankle);
+    const text = await p.textContent('#total-mass');
+    assert.ok(Math.abs(Number(text) - sum) < 0.0005, `total ${text} kg, the masses add up to ${sum} kg`);
+    return text;
+  };
+  assert.equal(await total(), '1.400');
+  assert.equal(await p.textContent('label[for="total-mass"], #total-mass-label'), await p.evaluate(() => window.playground.core.robot_texts().total_mass + ' [kg]'));
+  await p.fill('#set-robot-mass_kg-knee', '0.2');
+  await p.waitForFunction(() => document.getElementById('total-mass').textContent === '1.700');
+  assert.equal(await total(), '1.700');
+  await ctx.close();
+  assertNoProblems();
+});
