@@ -268,7 +268,7 @@ fn generator_returns_the_core_footprints() {
     assert!(String::from(e.message()).starts_with("direction:"));
     let e = wasm::generate_footprints(20_000, 0.04, 0.09, "forward").unwrap_err();
     assert_eq!(get(&e, "footprint"), JsValue::UNDEFINED);
-    assert!(String::from(e.message()).contains("limit is 10000"));
+    assert!(String::from(e.message()).contains("more than the 10000 a plan takes"));
 }
 
 /// The default plan with hip yaw, turning 90° left in place.
