@@ -488,9 +488,9 @@ fn summary_says_which_boards_the_table_fits() {
     let o = plan_example(&scratch("fit-default"), &[]);
     let text = stdout(&o);
     for line in [
-        "flash fit         Arduino Uno (ATmega328P): fits, 15020 of 28160 bytes (32768 less 4608 for the bootloader and the playback program)",
-        "                  dsPIC30F6014: fits, 22530 of 147456 bytes (a 16-bit entry takes a 24-bit word; your program not counted)",
-        "                  Arduino Mega 2560 (ATmega2560): fits, 15020 of 249856 bytes",
+        "flash fit         fits the Arduino Uno (ATmega328P): the table takes 15020 of the 28160 bytes free (32768 less 4608 for the bootloader and the playback program)",
+        "                  fits the dsPIC30F6014: the table takes 22530 of the 147456 bytes free (a 16-bit entry takes a 24-bit word; your program not counted)",
+        "                  fits the Arduino Mega 2560 (ATmega2560): the table takes 15020 of the 249856 bytes free",
     ] {
         assert!(text.contains(line), "{line:?} missing in\n{text}");
     }
@@ -511,8 +511,8 @@ fn summary_says_which_boards_the_table_fits() {
     let text = stdout(&o);
     assert!(
         text.contains(
-            "flash fit         Arduino Uno (ATmega328P): does NOT fit, 48020 of 28160 bytes"
-        ) && text.contains("Arduino Mega 2560 (ATmega2560): fits, 48020 of 249856 bytes"),
+            "flash fit         does NOT fit the Arduino Uno (ATmega328P): the table takes 48020 of the 28160 bytes free"
+        ) && text.contains("fits the Arduino Mega 2560 (ATmega2560): the table takes 48020 of the 249856 bytes free"),
         "{text}"
     );
     assert!(dir.join("gait.h").exists());
@@ -573,7 +573,7 @@ fn a_servo_failure_names_the_joint_and_the_limit() {
     assert!(o.status.success());
     let text = stdout(&o);
     assert!(
-        text.contains("verdict           UNSTABLE: servo torque above the usable torque: the right knee at t = 0.000 s, footprint 1 (right), torque 0.724 N m > usable 0.300 N m"),
+        text.contains("verdict           UNSTABLE: the right knee needs 0.724 N·m, more than its servo's usable 0.300 N·m (servo torque above the usable torque) at t = 0.000 s, footprint 1 (right)"),
         "{text}"
     );
     assert!(
@@ -688,7 +688,10 @@ fn simulate_prints_a_fall_with_its_time_and_threshold() {
         line.starts_with("verdict           FALLS: the pelvis"),
         "{text}"
     );
-    assert!(line.contains("sim.max_pelvis_"), "{line}");
+    assert!(
+        line.contains(", over the setting \"fall: pelvis "),
+        "{line}"
+    );
     // Nothing written without --out.
     assert_eq!(std::fs::read_dir(&dir).unwrap().count(), 1);
     std::fs::remove_dir_all(&dir).unwrap();

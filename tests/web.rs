@@ -338,6 +338,24 @@ fn the_generator_takes_a_distance_and_says_what_it_walks() {
 }
 
 #[wasm_bindgen_test]
+fn the_verdict_and_the_flash_fit_are_the_cores_words() {
+    let walk = wasm::plan_walk(&Plan::default().to_json()).unwrap();
+    let planned = zmpwalk::plan(&Plan::default()).unwrap();
+    assert_eq!(
+        get(&walk.verification().unwrap(), "verdict_text")
+            .as_string()
+            .unwrap(),
+        planned.verification.verdict.to_string()
+    );
+    assert_eq!(
+        get(&walk.summary().unwrap(), "flash_text")
+            .as_string()
+            .unwrap(),
+        "Flash: fits the Arduino Uno (ATmega328P): the table takes 15020 of the 28160 bytes free"
+    );
+}
+
+#[wasm_bindgen_test]
 fn a_turn_is_planned_with_twelve_joints() {
     let plan = turn_in_place();
     let planned = wasm::plan_walk(&plan.to_json()).unwrap();

@@ -77,9 +77,7 @@ export class ExportPanel {
     const s = walk.summary;
     const fit = s.board_flash === null ? null : s.flash[s.board_flash];
     const flash = $('flash-fit');
-    flash.textContent = fit
-      ? `Flash: ${fit.fits ? 'fits' : 'does NOT fit'} the ${fit.board}: the table takes ${fit.table_flash_bytes} of the ${fit.free_bytes} bytes free`
-      : `Flash: the table takes ${s.table_bytes} bytes; with generic C your board's flash decides`;
+    flash.textContent = s.flash_text;
     flash.title = flash.textContent;
     flash.classList.toggle('bad', Boolean(fit && !fit.fits));
 

@@ -145,21 +145,6 @@ function showServoLoads(v) {
   }
 }
 
-/** The verdict in words; a servo failure names its joint and what it asked of the servo. */
-function verdictText(v) {
-  const f = v.first_failure;
-  const where = `at t = ${f.t_s.toFixed(3)} s, footprint ${f.footprint + 1} (${f.side})`;
-  if (f.cause === 'torque_limit') {
-    return `UNSTABLE: the ${jointWords(f.joint)} needs ${Math.abs(f.torque_nm).toFixed(3)} N·m, more than its servo's ` +
-      `usable ${f.usable_torque_nm.toFixed(3)} N·m (${v.cause_text}) ${where}`;
-  }
-  if (f.cause === 'speed_limit') {
-    const limit = f.speed_limit_rad_s === null ? '' : ` ${f.speed_limit_rad_s.toFixed(3)} rad/s`;
-    return `UNSTABLE: the ${jointWords(f.joint)} turns at ${Math.abs(f.speed_rad_s).toFixed(3)} rad/s, faster than its servo's` +
-      `${limit} at ${Math.abs(f.torque_nm).toFixed(3)} N·m (${v.cause_text}) ${where}`;
-  }
-  return `UNSTABLE: ${v.cause_text} ${where}, margin ${mm(f.margin_m)}`;
-}
 
 /** The firmware table's bytes and the boards whose flash it fits (the CLI's "flash fit"). */
 function flashRow(s) {
@@ -184,7 +169,7 @@ function verificationRows(v, refused) {
     ['mb-margin', 'its margin', `${mm(mb.min_margin_m)} at t = ${mb.min_margin_t_s.toFixed(3)} s (required ${mm(v.min_margin_m)})`, !stable && !f.joint],
     refused
       ? ['verdict', 'verdict', `REFUSED: the edited plan cannot be planned (see the status line); the last valid walk was ${stable ? 'stable' : 'unstable'}`, true]
-      : ['verdict', 'verdict', stable ? 'STABLE' : verdictText(v), !stable, stable],
+      : ['verdict', 'verdict', v.verdict_text, !stable, stable],
   ];
   const c = v.correction;
   if (c) {

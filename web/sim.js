@@ -11,21 +11,6 @@ import { download } from './controls.js';
 
 const $ = (id) => document.getElementById(id);
 
-/** A failure's value against its threshold, in its unit: `0.612 rad (35.1°) > 0.500 rad`. */
-function quantity(v, unit) {
-  return unit === 'm' ? `${(v * 1e3).toFixed(1)} mm` : `${v.toFixed(3)} rad (${((v * 180) / Math.PI).toFixed(1)}°)`;
-}
-
-/** The physics verdict in words: `FALLS at t = 3.210 s: the pelvis tilted, 0.612 rad > 0.500 rad`. */
-export function physicsVerdictText(result) {
-  const f = result.first_failure;
-  if (!f) return 'WALKS';
-  // The cause in words and the unit of its numbers, as the core's Cause gives them (sim.json).
-  const sole = f.sole ? ` (${f.sole} sole)` : '';
-  return `${result.verdict.toUpperCase()} at t = ${f.t_s.toFixed(3)} s: ${f.description}${sole}, ` +
-    `${quantity(f.value, f.unit)} > ${quantity(f.limit, f.unit)}`;
-}
-
 /** One replay's result: the module's summary and its samples, read by column name (the columns
  * of sim.csv, `columns`). A fall ends the replay, so it may have fewer samples than the table
  * has rows; sample k is the table's row k. */
@@ -41,6 +26,7 @@ export class SimResult {
   constructor(result, plan) {
     this.plan = plan; // the plan JSON it was run on
     this.verdict = result.verdict;
+    this.verdict_text = result.verdict_text;
     this.first_failure = result.first_failure;
     this.failures = result.failures;
     this.joints = result.joints;
@@ -339,7 +325,7 @@ export class Simulation {
     const stale = this.results.size > 0 && !r;
     $('sim-panel').classList.toggle('stale', stale);
     const phys = $('sim-verdict');
-    phys.textContent = r ? physicsVerdictText(r)
+    phys.textContent = r ? r.verdict_text
       : stale ? 'the plan has changed since the last simulation: Simulate again'
       : 'not simulated yet: press Simulate';
     phys.className = r ? (r.verdict === 'walks' ? 'good' : 'bad') : '';

@@ -33,9 +33,7 @@ use zmpwalk::fix;
 use zmpwalk::frontier::{self, Bracket, Trial};
 use zmpwalk::physics;
 use zmpwalk::plan::{BoardKind, ExportFormat, ServoPreset};
-use zmpwalk::servo::Overload;
 use zmpwalk::table::JointTable;
-use zmpwalk::verify::{Cause, Verdict};
 use zmpwalk::{Plan, Walk};
 
 /// mimalloc keeps memory freed by one walk for the next (see Cargo.toml).
@@ -374,28 +372,7 @@ fn print_verification(walk: &Walk) {
         mb.min_margin_t_s,
         mm(v.min_margin_m)
     );
-    match &v.verdict {
-        Verdict::Stable => println!("verdict           STABLE"),
-        Verdict::Unstable(f) => match &f.servo {
-            None => println!(
-                "verdict           UNSTABLE: {} at t = {:.3} s, footprint {} ({}), margin {}",
-                f.cause.description(),
-                f.t_s,
-                f.footprint + 1,
-                f.side.name(),
-                mm(f.margin_m)
-            ),
-            Some(o) => println!(
-                "verdict           UNSTABLE: {}: the {} at t = {:.3} s, footprint {} ({}), {}",
-                f.cause.description(),
-                zmpwalk::kinematics::joint_words(o.joint),
-                f.t_s,
-                f.footprint + 1,
-                f.side.name(),
-                overload_text(f.cause, o)
-            ),
-        },
-    }
+    println!("verdict           {}", v.verdict);
     // What can help a failed verdict is in the answer, after the replay.
     if let Some(c) = &v.correction {
         println!(
@@ -408,24 +385,6 @@ fn print_verification(walk: &Walk) {
             mm(c.before.min_margin_m),
             mm(c.after.min_margin_m)
         );
-    }
-}
-
-/// The overloaded quantity against its limit, as the verdict line and the frontier print it.
-fn overload_text(cause: Cause, o: &Overload) -> String {
-    let limit = |l: Option<f64>| l.map_or("none".to_string(), |l| format!("{l:.3}"));
-    match cause {
-        Cause::SpeedLimit => format!(
-            "speed {:.3} rad/s > {} rad/s at torque {:.3} N m",
-            o.speed_rad_s.abs(),
-            limit(o.speed_limit_rad_s),
-            o.torque_nm.abs()
-        ),
-        _ => format!(
-            "torque {:.3} N m > usable {} N m",
-            o.torque_nm.abs(),
-            limit(o.usable_torque_nm)
-        ),
     }
 }
 
@@ -551,13 +510,7 @@ fn run_simulate(plan: &Plan, out: Option<PathBuf>) -> Result<(), String> {
         sim.final_pelvis_yaw_rad.to_degrees(),
         sim.planned_pelvis_yaw_rad.to_degrees()
     );
-    match &sim.first_failure {
-        None => println!("verdict           WALKS"),
-        Some(f) => println!(
-            "verdict           {}: {f}",
-            sim.verdict.name().to_uppercase()
-        ),
-    }
+    println!("verdict           {}", sim.verdict_text());
     for f in sim
         .failures
         .iter()
@@ -697,13 +650,9 @@ fn print_summary(walk: &Walk, firmware: &Firmware, out: Option<&Path>, files: &[
         .zip(board::fits(firmware.len(), firmware.joints))
         .enumerate()
     {
-        let verdict = if fit.fits { "fits" } else { "does NOT fit" };
         println!(
-            "{:<18}{}: {verdict}, {} of {} bytes ({})",
+            "{:<18}{fit} ({})",
             if i == 0 { "flash fit" } else { "" },
-            b.name,
-            fit.table_flash_bytes,
-            fit.free_bytes,
             b.kept_text()
         );
     }

@@ -216,6 +216,48 @@ pub enum Verdict {
     Unstable(Failure),
 }
 
+/// The verdict in one line, as the CLI's summary and the page say it: `STABLE`, or `UNSTABLE:`
+/// and the first failure (what the joint asked of its servo, or the ZMP's cause) with its time
+/// and its footprint, numbered from 1 as messages number them.
+impl fmt::Display for Verdict {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        let Verdict::Unstable(x) = self else {
+            return f.write_str("STABLE");
+        };
+        let at = format!(
+            "at t = {:.3} s, footprint {} ({})",
+            x.t_s,
+            x.footprint + 1,
+            x.side.name()
+        );
+        let cause = x.cause.description();
+        let limit =
+            |l: Option<f64>, unit: &str| l.map_or(String::new(), |l| format!(" {l:.3} {unit}"));
+        match &x.servo {
+            Some(o) if x.cause == Cause::SpeedLimit => write!(
+                f,
+                "UNSTABLE: the {} turns at {:.3} rad/s, faster than its servo's{} at {:.3} N·m ({cause}) {at}",
+                crate::kinematics::joint_words(o.joint),
+                o.speed_rad_s.abs(),
+                limit(o.speed_limit_rad_s, "rad/s"),
+                o.torque_nm.abs()
+            ),
+            Some(o) => write!(
+                f,
+                "UNSTABLE: the {} needs {:.3} N·m, more than its servo's usable{} ({cause}) {at}",
+                crate::kinematics::joint_words(o.joint),
+                o.torque_nm.abs(),
+                limit(o.usable_torque_nm, "N·m")
+            ),
+            None => write!(
+                f,
+                "UNSTABLE: {cause} {at}, margin {:.3} mm",
+                x.margin_m * 1e3
+            ),
+        }
+    }
+}
+
 impl Verdict {
     /// True for [`Verdict::Stable`].
     pub fn is_stable(&self) -> bool {
@@ -427,5 +469,53 @@ fn add_point(sums: &mut [[f64; 3]], mass: f64, inv_dt2: f64, position: impl Fn(u
         before = here;
         here = after;
         after = if k + 2 < n { position(k + 2) } else { here };
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn the_verdict_says_the_joint_its_need_and_the_footprint_from_1() {
+        let overload = Overload {
+            sample: 0,
+            limit: Limit::Speed,
+            joint: "l_knee",
+            torque_nm: -0.5,
+            usable_torque_nm: Some(0.8),
+            speed_rad_s: -6.0,
+            speed_limit_rad_s: Some(4.5),
+        };
+        let failure = Failure {
+            cause: Cause::SpeedLimit,
+            t_s: 2.25,
+            sample: 450,
+            footprint: 4,
+            side: Side::Left,
+            margin_m: 0.01,
+            zmp_m: [0.0; 2],
+            normal_force_n: 14.0,
+            servo: Some(overload),
+        };
+        assert_eq!(
+            Verdict::Unstable(failure).to_string(),
+            "UNSTABLE: the left knee turns at 6.000 rad/s, faster than its servo's 4.500 rad/s at \
+             0.500 N·m (joint faster than its servo's torque-speed line) at t = 2.250 s, \
+             footprint 5 (left)"
+        );
+        let ideal = Failure {
+            servo: Some(Overload {
+                limit: Limit::Torque,
+                usable_torque_nm: None,
+                ..overload
+            }),
+            cause: Cause::TorqueLimit,
+            ..failure
+        };
+        assert!(Verdict::Unstable(ideal).to_string().starts_with(
+            "UNSTABLE: the left knee needs 0.500 N·m, more than its servo's usable ("
+        ),);
+        assert_eq!(Verdict::Stable.to_string(), "STABLE");
     }
 }

@@ -671,14 +671,16 @@ struct Summary<'a> {
     flash: [board::Fit; board::BOARDS.len()],
     /// The index in `flash` of the plan's board (`export.board`); `null` for generic C.
     board_flash: Option<usize>,
+    /// The plan's board's flash fit in one line ([`board::flash_line`]).
+    flash_text: String,
 }
 
 #[derive(Serialize)]
 struct VerificationView<'a> {
     #[serde(flatten)]
     verification: &'a Verification,
-    #[serde(skip_serializing_if = "Option::is_none")]
-    cause_text: Option<&'static str>,
+    /// The verdict in one line, the CLI's words ([`Verdict`]'s `Display`).
+    verdict_text: String,
     #[serde(skip_serializing_if = "Option::is_none")]
     failure_phase: Option<usize>,
     /// What can help the failure, in words ([`zmpwalk::verify::Advice`]).
@@ -724,11 +726,15 @@ impl PlannedWalk {
     /// `{ controller, footprints, steps, walked_m, walked, dt_s, export_period_s, duration_s,
     /// samples, export_samples, max_zmp_error_m, min_support_margin_m, min_support_margin_t_s,
     /// peak_joint_speed_rad_s, fk_max_error_m, bounds: { ground_m, x_m, y_m, margin_m, joints_rad, height_m },
-    /// table_bytes, flash: [{ board, table_flash_bytes, free_bytes, fits }], board_flash }`
-    /// (`board_flash`: the index in `flash` of the plan's board, `null` for generic C).
+    /// table_bytes, flash: [{ board, table_flash_bytes, free_bytes, fits }], board_flash,
+    /// flash_text }` (`board_flash`: the index in `flash` of the plan's board, `null` for generic
+    /// C; `flash_text` its fit in words).
     pub fn summary(&self) -> Result<JsValue, js_sys::Error> {
         let plan = &self.walk.plan;
         let walked = self.walk.walked();
+        let bytes = table_bytes(self.walk.metrics.export_samples, self.table.joints);
+        let flash = board::fits(self.walk.metrics.export_samples, self.table.joints);
+        let board_flash = board::index(plan.export.board);
         to_js(&Summary {
             controller: plan.controller.kind.name(),
             footprints: plan.footprints.len(),
@@ -739,9 +745,10 @@ impl PlannedWalk {
             export_period_s: plan.timing.export_period_s,
             metrics: &self.walk.metrics,
             bounds: Bounds::new(&self.walk),
-            table_bytes: table_bytes(self.walk.metrics.export_samples, self.table.joints),
-            flash: board::fits(self.walk.metrics.export_samples, self.table.joints),
-            board_flash: board::index(plan.export.board),
+            table_bytes: bytes,
+            flash,
+            board_flash,
+            flash_text: board::flash_line(board_flash.map(|i| &flash[i]), bytes),
         })
     }
 
@@ -815,8 +822,8 @@ impl PlannedWalk {
     /// speed_limit_rad_s } (arrays of one per joint), correction: { passes, before, before_stable, after } |
     /// null, servo_worst_first: [{ joint, peak_torque_nm, rms_torque_nm, usable_torque_nm,
     /// torque_ratio, peak_speed_rad_s, speed_limit_rad_s, speed_ratio }] }` (a limit or ratio
-    /// `null` for an ideal servo), and for an unstable walk `cause_text` (the cause in the CLI's
-    /// words), `failure_phase` (the row of `support_polygons()` the failing sample stands on) and
+    /// `null` for an ideal servo), `verdict_text` (the verdict in the CLI's words), and for an
+    /// unstable walk `failure_phase` (the row of `support_polygons()` the failing sample stands on) and
     /// `advice` (what can help it, [`zmpwalk::verify::Advice`]).
     pub fn verification(&self) -> Result<JsValue, js_sys::Error> {
         let v = &self.walk.verification;
@@ -826,7 +833,7 @@ impl PlannedWalk {
         };
         to_js(&VerificationView {
             verification: v,
-            cause_text: failure.map(|f| f.cause.description()),
+            verdict_text: v.verdict.to_string(),
             failure_phase: failure.map(|f| self.walk.phase[f.sample]),
             advice: self.walk.advice().map(|a| a.to_string()),
             servo_worst_first: ServoRow::worst_first(&v.servo, self.walk.plan.robot.joints()),

@@ -1409,10 +1409,10 @@ test('a robot its servos cannot carry: the failing joint named, marked in the pl
   const cliVerdict = cliLine(text, 'verdict');
   const failure = await p.evaluate(() => window.playground.app.walk.verification.first_failure);
   assert.match(failure.cause, /^(torque|speed)_limit$/);
-  // The CLI names the same joint at the same time, both in words (issue 27: `r_knee` was jargon).
+  // The page says the CLI's words (issue 28), the joint in words (issue 27: `r_knee` was jargon).
   const words = failure.joint.replace(/^r_/, 'right ').replace(/^l_/, 'left ').replaceAll('_', ' ');
-  assert.ok(cliVerdict.includes(`the ${words} at t = ${failure.t_s.toFixed(3)} s`), cliVerdict);
   const verdict = await summary(p, 'verdict');
+  assert.equal(verdict, cliVerdict);
   assert.ok(verdict.startsWith(`UNSTABLE: the ${words} `), verdict);
   assert.ok(verdict.includes(`at t = ${failure.t_s.toFixed(3)} s, footprint ${failure.footprint + 1} `), verdict);
   assert.match(await summary(p, 'hint'), /stronger servo/);
@@ -1594,12 +1594,13 @@ test('the first-run path: four steps in order, each a section the bar goes to; t
   assertNoProblems();
 });
 
-/** The CLI summary's flash fit of `board` (its name as the summary prints it): [fits, bytes, free]. */
+/** The CLI summary's flash fit of `board` (its name as the summary prints it): whether it fits,
+ * and its words (the line without the label column and the board's kept bytes after). */
 function cliFit(summaryText, board) {
-  const line = summaryText.split('\n').find((l) => l.includes(`${board}: `));
+  const line = summaryText.split('\n').find((l) => l.includes(` the ${board}: the table takes `));
   assert.ok(line, `no flash fit of ${board} in\n${summaryText}`);
-  const [, verdict, bytes, free] = line.match(/: (fits|does NOT fit), (\d+) of (\d+) bytes/);
-  return [verdict === 'fits', Number(bytes), Number(free)];
+  const words = line.slice(18).replace(/ \([^()]*(\([^()]*\)[^()]*)*\)$/, '');
+  return [!words.startsWith('does NOT fit'), words];
 }
 
 test('the export panel: board and servo are plan fields (undo, storage); the flash fit is the board\'s, as the CLI says', async () => {
@@ -1609,8 +1610,8 @@ test('the export panel: board and servo are plan fields (undo, storage); the fla
   const exported = async () => JSON.parse(await planJson(p)).export;
   const fit = () => p.textContent('#flash-fit');
   const expectFit = async (name) => {
-    const [fits, bytes, free] = cliFit(cli(['plan', await planFile(p, 'fit.json')]), name);
-    assert.equal(await fit(), `Flash: ${fits ? 'fits' : 'does NOT fit'} the ${name}: the table takes ${bytes} of the ${free} bytes free`);
+    const [fits, words] = cliFit(cli(['plan', await planFile(p, 'fit.json')]), name);
+    assert.equal(await fit(), `Flash: ${words}`);
     assert.equal(await p.getAttribute('#flash-fit', 'class') === 'bad', !fits);
   };
   assert.equal((await exported()).board, 'arduino_uno');
@@ -1916,7 +1917,8 @@ test('the simulation\'s downloads (sim.csv, sim.json, robot.xml, robot.urdf) equ
     const cliOut = path.join(tmp, `sim-${controller}`);
     const planPath = await planFile(p, `sim-${controller}.json`);
     const cliText = cli(['simulate', planPath, '--out', cliOut]);
-    assert.equal(verdict.split(' ')[0], cliLine(cliText, 'verdict').split(':')[0]);
+    // The same words (issue 28: the page composed its own, "0.612 rad (35.1°) > 0.500 rad").
+    assert.equal(verdict, cliLine(cliText, 'verdict'));
     // The robot models come from `plan --out`, into the same folder.
     cli(['plan', planPath, '--out', cliOut]);
     for (const name of ['sim.csv', 'sim.json', 'robot.xml', 'robot.urdf']) {

@@ -15,6 +15,7 @@
 //! | key | value |
 //! |---|---|
 //! | `verdict` | `"walks"`, `"falls"`, `"rocks"` or `"slips"` |
+//! | `verdict_text` | the verdict in one line, as the CLI prints it ([`zmpwalk::physics::Simulation::verdict_text`]) |
 //! | `first_failure`, `failures` | `{ t_s, cause, description, unit, value, limit, sole }` (`null` / `[]` when it walks) |
 //! | `final_pelvis_m`, `planned_pelvis_m` | `[x, y, z]` |
 //! | `joints` | per joint `{ name, peak_torque_nm, time_at_limit_s, limit_nm }` |
@@ -61,6 +62,8 @@ pub const PROGRESS_ROWS: usize = 60;
 #[derive(Serialize)]
 struct Summary<'a> {
     verdict: &'static str,
+    /// The verdict in one line, the CLI's words ([`physics::Simulation::verdict_text`]).
+    verdict_text: String,
     first_failure: Option<&'a Failure>,
     failures: &'a [Failure],
     final_pelvis_m: [f64; 3],
@@ -146,6 +149,7 @@ pub fn simulate(plan_json: &str) -> Result<JsValue, JsError> {
         .map_err(|e| JsError::new(&e.to_string()))?;
     let summary = Summary {
         verdict: sim.verdict.name(),
+        verdict_text: sim.verdict_text(),
         first_failure: sim.first_failure.as_ref(),
         failures: &sim.failures,
         final_pelvis_m: sim.final_pelvis_m,

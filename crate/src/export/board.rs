@@ -20,6 +20,7 @@ use super::firmware::table_bytes;
 use crate::kinematics::Joints;
 use crate::plan::BoardKind;
 use serde::Serialize;
+use std::fmt;
 
 /// Flash kept for the playback program on the Arduino boards \[bytes\]: the larger of
 /// `examples/firmware/avr` and the Arduino sketch `examples/firmware/arduino` (with `Servo.h`
@@ -70,6 +71,30 @@ pub struct Fit {
     /// Flash there is for it \[bytes\].
     pub free_bytes: u64,
     pub fits: bool,
+}
+
+/// `fits the Arduino Uno (ATmega328P): the table takes 15020 of the 28160 bytes free`, as the
+/// CLI's summary and the page say it.
+impl fmt::Display for Fit {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        let verdict = if self.fits { "fits" } else { "does NOT fit" };
+        write!(
+            f,
+            "{verdict} the {}: the table takes {} of the {} bytes free",
+            self.board, self.table_flash_bytes, self.free_bytes
+        )
+    }
+}
+
+/// The flash fit of the plan's board in one line, as the page shows it: `fit` (none for
+/// generic C, whose board the user's flash decides) of a table of `table_bytes`.
+pub fn flash_line(fit: Option<&Fit>, table_bytes: u64) -> String {
+    match fit {
+        Some(fit) => format!("Flash: {fit}"),
+        None => format!(
+            "Flash: the table takes {table_bytes} bytes; with generic C your board's flash decides"
+        ),
+    }
 }
 
 impl Board {

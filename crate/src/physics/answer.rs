@@ -44,7 +44,7 @@ impl Verdict {
                  the feet), or servos that give way under the load",
             ),
             Verdict::Slips => Some(
-                "a floor with too little grip (sim.friction), steps too fast, or a swing leg \
+                "a floor with too little grip (floor friction), steps too fast, or a swing leg \
                  that turns the robot about its standing foot",
             ),
             Verdict::Falls => Some(
@@ -63,21 +63,34 @@ fn quantity(value: f64, unit: &str) -> String {
     }
 }
 
-/// `the pelvis tilted at t = 3.210 s: 0.612 rad (35.1°) > 0.500 rad (28.6°),
-/// sim.max_pelvis_tilt_rad`, as the CLI and the page print a replay's failure.
+/// `the pelvis tilted at t = 3.210 s: 0.612 rad (35.1°) > 0.500 rad (28.6°), over the setting
+/// "fall: pelvis tilt"`, as the CLI and the page print a replay's failure (the setting by its
+/// label; its path is `Cause::threshold_field`).
 impl fmt::Display for Failure {
     fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
         let sole = self.sole.map_or(String::new(), |s| format!(" ({s} sole)"));
         let unit = self.cause.unit();
         write!(
             f,
-            "{}{sole} at t = {:.3} s: {} > {}, {}",
+            "{}{sole} at t = {:.3} s: {} > {}, over the setting \"{}\"",
             self.cause.description(),
             self.t_s,
             quantity(self.value, unit),
             quantity(self.limit, unit),
-            self.cause.threshold_field()
+            crate::plan::schema::field(self.cause.threshold_field())
+                .map_or(self.cause.threshold_field(), |s| s.label)
         )
+    }
+}
+
+impl Simulation {
+    /// The replay's verdict in one line, as the CLI's summary and the page's physics panel say
+    /// it: `WALKS`, or the verdict and its first failure (`FALLS: the pelvis tilted at …`).
+    pub fn verdict_text(&self) -> String {
+        match &self.first_failure {
+            None => "WALKS".to_string(),
+            Some(f) => format!("{}: {f}", self.verdict.name().to_uppercase()),
+        }
     }
 }
 
