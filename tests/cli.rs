@@ -584,15 +584,18 @@ fn a_servo_failure_names_the_joint_and_the_limit() {
 }
 
 #[test]
-fn readme_lists_the_settings_as_the_schema_prints_them() {
+fn the_guide_lists_the_settings_as_the_schema_prints_them() {
     let o = zmpwalk(&["schema"]);
     assert!(o.status.success());
     let table = stdout(&o);
-    let readme =
-        std::fs::read_to_string(concat!(env!("CARGO_MANIFEST_DIR"), "/README.md")).unwrap();
+    let guide = std::fs::read_to_string(concat!(
+        env!("CARGO_MANIFEST_DIR"),
+        "/docs/book/src/generated/settings.md"
+    ))
+    .unwrap();
     assert!(
-        readme.contains(&table),
-        "README.md's settings table differs from `zmpwalk schema`:\n{table}"
+        guide.contains(&table),
+        "docs/book/src/generated/settings.md differs from `zmpwalk schema`:\n{table}"
     );
     let o = zmpwalk(&["schema", "--json"]);
     let groups: serde_json::Value = serde_json::from_str(&stdout(&o)).unwrap();
