@@ -3,8 +3,8 @@
 # Idempotent: each step checks first. Used by .ci/run (all parts) and by scripts/serve.sh.
 #
 #   scripts/setup.sh                                         every part
-#   scripts/setup.sh toolchain wasm-bindgen wasm-pack node   only these parts (what serving
-#                                                            the page needs)
+#   scripts/setup.sh toolchain wasm-bindgen wasm-pack node book   only these parts (what
+#                                                                 serving the page needs)
 #
 # Parts: toolchain (Rust components, wasm32 target, C compiler, python3), wasm-bindgen (the CLI
 # of the exact version in Cargo.lock), wasm-pack (builds the page's module, runs the binding's
@@ -14,7 +14,8 @@
 # firmware (Debian gcc-avr, avr-libc, simavr with libsimavr-dev, arduino-core-avr and
 # arduino-mk, gcc-arm-none-eabi with newlib, qemu-system-arm: the microcontroller tests,
 # tests/mcu.rs), mujoco (MuJoCo from PyPI in the venv .venv-mujoco: the physics cross-check,
-# tests/mujoco/crosscheck.py).
+# tests/mujoco/crosscheck.py), book (mdbook and mdbook-linkcheck from crates.io: the user guide,
+# scripts/book.sh).
 set -euo pipefail
 cd "$(dirname "$0")/.."
 
@@ -126,8 +127,22 @@ mujoco() {
     .venv-mujoco/bin/python -c 'import mujoco, numpy; print("mujoco", mujoco.__version__, "numpy", numpy.__version__)'
 }
 
+book() {
+    # These versions, from crates.io: mdbook-linkcheck 0.7.7, its last release, reads the renderer
+    # context of mdbook 0.4, not 0.5's.
+    step "mdbook and mdbook-linkcheck"
+    local tool want have
+    for tool in mdbook@0.4.52 mdbook-linkcheck@0.7.7; do
+        want=${tool#*@}
+        have=$("${tool%@*}" --version 2>/dev/null | awk '{print $2}' | sed 's/^v//' || true)
+        [ "$have" = "$want" ] || cargo install --locked "$tool"
+    done
+    mdbook --version
+    mdbook-linkcheck --version
+}
+
 parts=("$@")
-[ ${#parts[@]} -gt 0 ] || parts=(toolchain wasm-bindgen wasm-pack browser node firmware mujoco)
+[ ${#parts[@]} -gt 0 ] || parts=(toolchain wasm-bindgen wasm-pack browser node firmware mujoco book)
 for part in "${parts[@]}"; do
     case "$part" in
         toolchain) toolchain ;;
@@ -137,6 +152,7 @@ for part in "${parts[@]}"; do
         node) node_modules ;;
         firmware) firmware ;;
         mujoco) mujoco ;;
-        *) echo "setup.sh: unknown part '$part' (toolchain, wasm-bindgen, wasm-pack, browser, node, firmware, mujoco)" >&2; exit 2 ;;
+        book) book ;;
+        *) echo "setup.sh: unknown part '$part' (toolchain, wasm-bindgen, wasm-pack, browser, node, firmware, mujoco, book)" >&2; exit 2 ;;
     esac
 done

@@ -2,7 +2,8 @@
 # The one test command: formatting, lints, docs, native tests (with the firmware examples on
 # simulated microcontrollers, tests/mcu.rs: `scripts/setup.sh firmware` installs the tools), the
 # MuJoCo cross-check of the physics replay (tests/mujoco/crosscheck.py, `scripts/setup.sh mujoco`),
-# the WebAssembly build, the binding's tests in headless Chromium and the page's end-to-end tests.
+# the WebAssembly build, the binding's tests in headless Chromium, the page's end-to-end tests and the
+# user guide (scripts/book.sh check: generated settings table, links, paths).
 set -euo pipefail
 cd "$(dirname "$0")/.."
 
@@ -50,6 +51,9 @@ bash scripts/patch-rapier.sh
 
 step "cargo doc"
 RUSTDOCFLAGS="-D warnings" cargo doc --locked --no-deps
+
+step "the user guide (docs/book): settings table as generated, mdbook with its links and paths checked"
+bash scripts/book.sh check
 
 step "cargo test (native)"
 cargo test --locked
