@@ -2,7 +2,7 @@
 # Builds the playground's WebAssembly into web/pkg/ (git-ignored), and the physics module
 # (crate/physics-web: rapier3d, fetched only when the user simulates) into web/pkg-physics/: `wasm-pack build --target web`
 # (the library for wasm32 and wasm-bindgen's ES-module glue for a page without a bundler, the
-# command README "Using the module from another page" gives), at the size-tuned `wasm-release`
+# command the user guide's "Using the module from another page" gives), at the size-tuned `wasm-release`
 # profile, then binaryen's wasm-opt -Oz over the module (from npm, `scripts/setup.sh node`;
 # wasm-pack's own wasm-opt is off in Cargo.toml, it would download binaryen); and the page's
 # modules bundled into web/app.js (esbuild, from npm). Used by serve.sh,

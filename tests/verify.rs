@@ -458,7 +458,7 @@ fn frontier_of_a_stricter_margin_is_no_faster() {
 
 #[test]
 fn frontier_reports_when_nothing_in_the_bracket_is_stable() {
-    // The LQ servo lags the zigzag by centimetres at these speeds (README).
+    // The LQ servo lags the zigzag by centimetres at these speeds (user guide, Will it stay up?).
     let p = short_plan(ControllerKind::LqServo);
     let bracket = Bracket::new(0.2, 1.0).unwrap();
     let f = frontier::search(&p, ControllerKind::LqServo, bracket, |_| {}).unwrap();

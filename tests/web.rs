@@ -443,7 +443,7 @@ fn total_mass_is_the_core_sum_of_the_plans_masses() {
     assert_eq!(number(&total, "kg"), 1.0 + 2.0 * (d.hip + d.knee + d.ankle));
 }
 
-/// The default walk with legs heavy enough to fail the verdict (README, "Will it stay up?"), on
+/// The default walk with legs heavy enough to fail the verdict (user guide, "Will it stay up?"), on
 /// ideal servos: its verdict is about the ZMP alone.
 fn heavy_legs() -> Plan {
     let mut p = Plan::default();
@@ -528,7 +528,7 @@ fn verification_is_the_core_verification() {
             }
         }
     }
-    // The heavy legs fail, and the correction brings them back (README).
+    // The heavy legs fail, and the correction brings them back (user guide, Will it stay up?).
     let heavy = zmpwalk::plan(&heavy_legs()).unwrap();
     assert!(!heavy.verification.verdict.is_stable());
 }
@@ -762,7 +762,7 @@ fn servo_preset_is_the_core_preset() {
     );
 }
 
-/// The default robot, ZMP-stable, too heavy for AX-12A servos (README, "Can the servos carry
+/// The default robot, ZMP-stable, too heavy for AX-12A servos (user guide, "Can the servos carry
 /// it?").
 fn overloaded_servos() -> Plan {
     let mut p = Plan::default();

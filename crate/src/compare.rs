@@ -46,7 +46,7 @@ mod tests {
             assert_eq!(row.metrics, walk.metrics);
             assert_eq!(row.verification, walk.verification);
         }
-        // The exact solution tracks the reference to rounding (README: < 1e-9 m).
+        // The exact solution tracks the reference to rounding (user guide, Will it stay up?: < 1e-9 m).
         let exact = &rows[2].1.as_ref().unwrap().metrics;
         assert!(exact.max_zmp_error_m.iter().all(|e| *e < 1e-9), "{exact:?}");
         // On the default walk the paper's servo leaves the feet; preview and exact are stable.

@@ -13,7 +13,7 @@
 //! zmpwalk simulate PLAN.json [--out DIR] the joint table played in a rigid-body simulation:
 //!                                        a summary; with --out DIR/sim.csv and DIR/sim.json
 //! zmpwalk simulate --example [--out DIR] the same for the default plan
-//! zmpwalk schema [--json]                the plan's settings (the README's table)
+//! zmpwalk schema [--json]                the plan's settings (the user guide's table)
 //! ```
 //! `--board`, `--format`, `--servo-preset` and `--flash-budget` override the plan's `export`
 //! section.
@@ -126,7 +126,7 @@ enum Command {
         json: bool,
     },
     /// Print the plan's settings (path, unit, default, allowed values, meaning) as the
-    /// README's Markdown table, or with --json as the page's form reads them.
+    /// user guide's Markdown table, or with --json as the page's form reads them.
     Schema {
         /// Print the groups of fields as JSON.
         #[arg(long)]

@@ -726,7 +726,7 @@ fn json_kind(text: &str) -> Option<&'static str> {
 /// reading ends at its end, inside the value the error is about (a value read whole, such as a
 /// string of the wrong type, stays on the path). One generic reader in place of
 /// serde_path_to_error, whose wrapper around every `Deserialize` cost 12 KB of the gzipped
-/// `.wasm` (README, Module size).
+/// `.wasm` (docs/engineering.md, Module size).
 fn path_at(text: &str, line: usize, column: usize) -> FieldPath {
     let line_start: usize = text
         .split_inclusive('\n')

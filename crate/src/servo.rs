@@ -144,8 +144,8 @@ impl Params {
     }
 }
 
-/// Servo models from datasheets and identifications (see the module doc and the README for the
-/// sources).
+/// Servo models from datasheets and identifications (see the module doc and the user guide's
+/// "Can the servos carry it?" for the sources).
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
 pub enum Preset {
     /// TowerPro MG996R, a standard-size metal-gear RC servo, at 6.0 V.

@@ -1785,7 +1785,7 @@ test('the physics module is not fetched on the first load; Simulate runs it in a
   // arrival and first drawing come after (docs/engineering.md says what that task costs).
   const t1 = await p.evaluate(() => window.simProgressAt.at(-1));
   assert.ok(physics(requests).some((u) => u.endsWith('zmpwalk_physics_web_bg.wasm')), `fetched on Simulate: ${physics(requests)}`);
-  // The CLI's verdict for the same plan: WALKS (README, "Does it walk under physics?").
+  // The CLI's verdict for the same plan: WALKS (user guide, "Does it walk under physics?").
   const cliVerdict = cliLine(cli(['simulate', await planFile(p, 'sim-plan.json')]), 'verdict');
   assert.equal(cliVerdict, 'WALKS');
   assert.equal(verdict, 'WALKS');

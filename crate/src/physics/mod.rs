@@ -18,7 +18,7 @@
 //! floor and soles both have the Coulomb friction `sim.friction` (their average is what rapier
 //! applies) and no restitution.
 //!
-//! **Servos** (the law both simulators implement, `SIM_CONTRACT.md`). Each joint has a position
+//! **Servos** (the law both simulators implement: `tests/mujoco/crosscheck.py` plays it in MuJoCo). Each joint has a position
 //! motor (`MotorModel::ForceBased`, so its gains are in N·m/rad and N·m·s/rad) with the numbers
 //! of [`crate::body::Joint::position_servo`]:
 //!

@@ -7,7 +7,8 @@
 //!   written out in `plan.rs`.
 //! - The page builds its settings form from [`groups`] (the binding's `plan_schema()`), with
 //!   each field's default read from [`crate::Plan::default`] through serde.
-//! - The README's field table is [`markdown`] (`zmpwalk schema` prints it, a test compares).
+//! - The user guide's field table is [`markdown`] (`zmpwalk schema` prints it into
+//!   `docs/book/src/generated/settings.md`; the test command compares).
 //!
 //! The struct definitions with serde's derives stay the one place for names and types; a test
 //! checks that [`FIELDS`] lists exactly the leaves of the default plan's JSON.
@@ -215,7 +216,7 @@ pub struct Field {
     /// Step of the page's number input.
     pub step: Option<f64>,
     pub applies: Option<Applies>,
-    /// What it means, one line (the README's table).
+    /// What it means, one line (the user guide's table).
     pub doc: &'static str,
     /// The field may be absent (`null`): then a preset gives its value. Its range is checked
     /// where the preset is applied ([`crate::servo::Servos::validate`]).
@@ -669,7 +670,7 @@ pub const FIELDS: &[Field] = &{
             "servo",
             Kind::Enum,
             ROBOT_SERVOS,
-            "the servo of every joint: a preset from datasheets and identifications (README: Can the servos carry it?), or ideal (infinitely strong and fast)",
+            "the servo of every joint: a preset from datasheets and identifications (user guide: Can the servos carry it?), or ideal (infinitely strong and fast)",
             |p| Value::Name(p.robot.servo.preset.name()),
         ),
         optional(
@@ -826,7 +827,7 @@ pub const FIELDS: &[Field] = &{
             "compensate servo give",
             Kind::Boolean,
             &[],
-            "command each joint its planned angle plus what its servo gives way under its load, (torque + damping × speed) / stiffness, so that a soft servo lands on the plan (README: Servo give)",
+            "command each joint its planned angle plus what its servo gives way under its load, (torque + damping × speed) / stiffness, so that a soft servo lands on the plan (user guide: Servo give)",
             |p| Value::Bool(p.export.compensate_compliance),
         ),
         number(
@@ -1060,7 +1061,7 @@ pub fn groups() -> Vec<GroupInfo> {
         .collect()
 }
 
-/// A bound as the README shows it: `1e6` rather than `1000000`.
+/// A bound as the user guide shows it: `1e6` rather than `1000000`.
 fn short(v: f64) -> String {
     if v.abs() >= 1e6 {
         format!("{v:e}")
@@ -1069,7 +1070,7 @@ fn short(v: f64) -> String {
     }
 }
 
-/// The README's table of the plan's settings: path, unit, default, allowed values, meaning.
+/// The user guide's table of the plan's settings: path, unit, default, allowed values, meaning.
 pub fn markdown() -> String {
     let mut out =
         String::from("| field | unit | default | allowed | meaning |\n|---|---|---|---|---|\n");
