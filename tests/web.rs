@@ -529,8 +529,8 @@ fn verification_is_the_core_verification() {
                 assert_eq!(number(&ff, "margin_m"), f.margin_m);
                 assert_eq!(pair(&ff, "zmp_m"), f.zmp_m);
                 assert_eq!(
-                    get(&v, "cause_text").as_string().unwrap(),
-                    f.cause.description()
+                    get(&v, "verdict_text").as_string().unwrap(),
+                    walk.verification.verdict.to_string()
                 );
                 assert_eq!(number(&v, "failure_phase"), walk.phase[f.sample] as f64);
             }
@@ -848,8 +848,8 @@ fn a_servo_failure_names_its_joint_and_the_joints_come_worst_first() {
     assert_eq!(number(&ff, "torque_nm"), o.torque_nm);
     assert_eq!(number(&ff, "speed_rad_s"), o.speed_rad_s);
     assert_eq!(
-        get(&v, "cause_text").as_string().unwrap(),
-        f.cause.description()
+        get(&v, "verdict_text").as_string().unwrap(),
+        walk.verification.verdict.to_string()
     );
     let s = &walk.verification.servo;
     let rows = js_sys::Array::from(&get(&v, "servo_worst_first"));

@@ -48,9 +48,11 @@ fn the_default_walk_walks_with_the_native_digest() {
 #[wasm_bindgen_test]
 fn a_bad_plan_and_a_step_the_replay_cannot_take_throw() {
     let e = simulate(r#"{"sim": {"dt_s": 0.002}}"#).unwrap_err();
-    assert!(message(e).contains("sim.dt_s"));
+    // The field in words (its label), as the planner's module says it.
+    let e = message(e);
+    assert!(e.starts_with("physics step must be "), "{e}");
     let e = message(simulate(r#"{"sim": {"dt_s": 0.0003}}"#).unwrap_err());
-    assert!(e.contains("integer multiple"), "{e}");
+    assert!(e.contains("does not divide the table period"), "{e}");
 }
 
 #[wasm_bindgen_test]
@@ -70,7 +72,7 @@ fn export_files_are_the_cli_bytes() {
         "no export file named \"gait.c\""
     );
     let e = export_file(r#"{"timing": {"dt_s": -1}}"#, "gait.h").unwrap_err();
-    assert!(message(e).contains("timing.dt_s"));
+    assert!(message(e).starts_with("planner time step, dt must be"));
 }
 
 #[wasm_bindgen_test]
@@ -140,5 +142,5 @@ fn fix_finds_a_plan_that_walks_as_planned_and_throws_for_a_bad_one() {
     let text = get(&result, "text").as_string().unwrap();
     assert_eq!(text, "found as planned (size 0.000)");
     let e = message(fix(r#"{"timing": {"dt_s": -1}}"#).unwrap_err());
-    assert!(e.contains("timing.dt_s"), "{e}");
+    assert!(e.starts_with("planner time step, dt must be"), "{e}");
 }
