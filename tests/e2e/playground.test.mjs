@@ -1692,6 +1692,21 @@ test('the calibration table: an out-of-range zero shows the failing value in its
     assert.equal(await p.textContent('#export-msg'), cliRefusal(['plan', await planFile(p, 'knee.json')]));
     assert.match(await p.textContent('#export-msg'), /the right knee at t = /);
     assert.equal(await p.isDisabled('#bundle'), true);
+    // Both ends out of range: the longest check, whole in its row on a phone too (issue 27: it
+    // was cut with an ellipsis).
+    const [min, max] = ['min', 'max'].map((k) => `#set-export-servo-joints-r_knee-${k}`);
+    const check = '#calibration tr.check[data-joint="r_knee"] td';
+    for (const [field, value] of [[max, '2600'], [min, '2500']]) {
+      await p.fill(field, value);
+      await p.press(field, 'Tab');
+    }
+    assert.match(await p.textContent(check), /below min 2500; \d+\.\d at t = \d+\.\d{3} s, above max 2600$/);
+    assert.ok(await p.$eval(check, (td) => td.scrollHeight <= td.clientHeight + 1 && getComputedStyle(td).textOverflow !== 'ellipsis'),
+      `${width} px: the check is whole`);
+    for (const field of [min, max]) {
+      await p.fill(field, '');
+      await p.press(field, 'Tab');
+    }
     // Fixed: the row is clear, the bundle back.
     await p.fill(zero, '');
     await p.press(zero, 'Tab');
