@@ -12,7 +12,6 @@ import os from 'node:os';
 import path from 'node:path';
 import { ROOT, launchChromium, serveWeb } from './harness.mjs';
 
-const OUTPUT = path.join(ROOT, 'test-output');
 
 let server;
 let origin;
@@ -122,7 +121,6 @@ const FAILURE = [0xe0, 0x00, 0x00];
 const drawn = (p) => p.evaluate(() => new Promise((r) => requestAnimationFrame(() => requestAnimationFrame(r))));
 
 before(async () => {
-  await fs.mkdir(OUTPUT, { recursive: true });
   tmp = await fs.mkdtemp(path.join(os.tmpdir(), 'zmpwalk-e2e-'));
   ({ server, origin } = await serveWeb());
   browser = await launchChromium();
@@ -182,8 +180,6 @@ test('the default walk loads and is drawn', async () => {
   assert.match(verdicts[0], /^UNSTABLE \(-?\d+\.\d\)$/);
   assert.match(verdicts[1], /^stable \(\d+\.\d\)$/);
   assert.match(verdicts[2], /^stable \(\d+\.\d\)$/);
-  await page.screenshot({ path: path.join(OUTPUT, 'playground-default.png') });
-  await page.screenshot({ path: path.join(OUTPUT, 'playground-default-full.png'), fullPage: true });
   assertNoProblems();
 });
 
@@ -861,20 +857,18 @@ test('no layout shift (CLS exactly 0) while editing, refusing and dragging; a dr
     await p.mouse.move(x4, y4, { steps: 4 });
     await p.waitForSelector('#error:not([hidden])');
     await drawn(p);
-    await p.screenshot({ path: path.join(OUTPUT, `playground-drag-refused-${width}.png`) });
     await p.mouse.move(x0 + 40, y0 - 12, { steps: 4 });
     await p.waitForSelector('#error[hidden]', { state: 'attached' });
-    await p.screenshot({ path: path.join(OUTPUT, `playground-drag-${width}.png`) });
     await p.mouse.up();
     await drawn(p);
-    await p.waitForTimeout(600); // the comparison of the new plan arrives
+    // The comparison of the new plan arrives.
+    await p.waitForSelector('#compare-panel:not(.stale) #compare tbody tr[data-controller="exact"]:not([data-pending])');
     await drawn(p);
     const shifts = await p.evaluate(() => window.shifts);
     assert.deepEqual(shifts, [], `${width} px: layout shifts`);
     // The error showing at a field, for a look.
     await p.fill('#set-robot-shank_m', '0');
     await p.locator('#set-robot-shank_m').scrollIntoViewIfNeeded();
-    await p.screenshot({ path: path.join(OUTPUT, `playground-field-error-${width}.png`) });
     assert.deepEqual(await p.evaluate(() => window.shifts), [], `${width} px: layout shifts after the field error`);
     await ctx.close();
   }
@@ -906,7 +900,6 @@ test('heavy legs: UNSTABLE with the failure marked; the multi-body correction ma
   // (the plots also draw the required margin in that colour, unstable or not)
   const plotsMarked = await countColour(p, 'plots', FAILURE);
   await p.evaluate(() => window.scrollTo(0, 0)); // the settings inputs scrolled the page
-  await p.screenshot({ path: path.join(OUTPUT, 'playground-unstable.png') });
 
   // The correction: a checkbox; the passes field applies only with it.
   assert.equal(await p.isEnabled('#set-verify-correction_passes'), false);
@@ -923,7 +916,6 @@ test('heavy legs: UNSTABLE with the failure marked; the multi-body correction ma
   const plotsClear = await countColour(p, 'plots', FAILURE);
   assert.ok(plotsMarked - plotsClear > 150, `failure line in the plots: ${plotsMarked} then ${plotsClear} pixels`);
   await p.evaluate(() => window.scrollTo(0, 0)); // the settings inputs scrolled the page
-  await p.screenshot({ path: path.join(OUTPUT, 'playground-corrected.png') });
   await ctx.close();
   assertNoProblems();
 });
@@ -960,7 +952,6 @@ test('the fastest stable gait panel: one row per controller, as the CLI finds it
   assert.equal(await summary(p, 'verdict'), 'STABLE');
   assert.notEqual(await summary(p, 'duration'), '7.500 s');
   assert.match(await p.getAttribute('#frontier tr[data-controller="preview"]', 'class'), /current/);
-  await p.locator('#frontier-panel').screenshot({ path: path.join(OUTPUT, 'playground-frontier.png') });
   // Another edit makes the table stale: dimmed, nothing to apply until searched again.
   await p.fill('#set-timing-step_height_m', '0.025');
   await p.waitForSelector('#frontier-panel.stale');
@@ -1216,7 +1207,6 @@ test('the settings form is the core\'s schema; a refused field is marked from it
   assert.deepEqual(await marked(), ['robot.joint_limits_rad.knee.0']);
   await p.fill('#set-robot-joint_limits_rad-knee-0', '3');
   await p.evaluate(() => window.scrollTo(0, 0));
-  await p.screenshot({ path: path.join(OUTPUT, 'playground-refused-field.png') });
   await ctx.close();
   assertNoProblems();
 });
@@ -1280,7 +1270,6 @@ test('the page at 390, 1280 and 1440 px wide: one column on a phone, nothing wid
     const [editor, aside] = await p.evaluate(() => ['#editor', 'aside'].map((s) => document.querySelector(s).getBoundingClientRect().left));
     if (width < 1260) assert.ok(Math.abs(editor - aside) < 20, `${width} px: one column (${editor}, ${aside})`);
     else assert.ok(aside > editor + 600, `${width} px: two columns (${editor}, ${aside})`);
-    await p.screenshot({ path: path.join(OUTPUT, `playground-${width}.png`), fullPage: true });
     await ctx.close();
   }
   assertNoProblems();
@@ -1439,7 +1428,6 @@ test('a robot its servos cannot carry: the failing joint named, marked in the pl
   assert.deepEqual(ratios.map(([t]) => t), expected);
   assert.ok(ratios.every(([t, bad]) => Number(t) > 1 && bad), JSON.stringify(ratios));
   await p.evaluate(() => window.scrollTo(0, 0));
-  await p.screenshot({ path: path.join(OUTPUT, 'playground-servo-failure.png') });
   await p.selectOption('#set-robot-servo-preset', 'ideal');
   await drawn(p);
   assert.equal(await countColour(p, 'figure', FAILURE), 0, 'no joint ringed');
@@ -1461,7 +1449,6 @@ test('the default walk and the overloaded robot at 390, 1280 and 1440 px: nothin
       const wide = await p.$$eval('section, fieldset, table', (els) =>
         els.filter((el) => el.scrollWidth > el.clientWidth + 1).map((el) => el.id || el.dataset.group || el.tagName));
       assert.deepEqual(wide, [], `${name} at ${width} px: nothing overflows its box`);
-      await p.screenshot({ path: path.join(OUTPUT, `playground-${name}-${width}.png`), fullPage: true });
       await ctx.close();
     }
   }
@@ -1499,9 +1486,6 @@ test('turning: hip yaw joints, a turn in place from the generator, a rotate hand
     await p.evaluate(() => window.playground.app.setTime(2.0));
     await p.click('#fit-view');
     await drawn(p);
-    await p.screenshot({ path: path.join(OUTPUT, `turn-${width}.png`) });
-    await p.locator('#editor-panel').screenshot({ path: path.join(OUTPUT, `turn-${width}-editor.png`) });
-    await p.locator('#figure-panel').screenshot({ path: path.join(OUTPUT, `turn-${width}-figure.png`) });
   }
   await p.setViewportSize({ width: 1280, height: 800 });
   await p.evaluate(() => window.scrollTo(0, 0));
@@ -1727,7 +1711,8 @@ test('the calibration table: an out-of-range zero shows the failing value in its
     await p.press(sign, 'Tab');
     await p.waitForSelector('#error[hidden]', { state: 'attached' });
     assert.equal(JSON.parse(await planJson(p)).export.servo.joints.l_knee.sign, -1);
-    await p.waitForTimeout(600); // the comparison of the new plan arrives
+    // The comparison of the new plan arrives.
+    await p.waitForSelector('#compare-panel:not(.stale) #compare tbody tr[data-controller="exact"]:not([data-pending])');
     assert.deepEqual(await p.evaluate(() => window.shifts), [], `${width} px: layout shifts`);
     await ctx.close();
   }
@@ -1778,7 +1763,8 @@ test('the physics module is not fetched on the first load; Simulate runs it in a
   p.on('request', (r) => requests.push(new URL(r.url()).pathname));
   await open(p);
   await drawn(p);
-  await p.waitForTimeout(1500);
+  // Start-up is over once the first comparison has come (it waits for the first walk drawn).
+  await p.waitForSelector('#compare-panel:not(.stale) #compare tbody tr[data-controller="exact"]:not([data-pending])');
   const physics = (list) => list.filter((u) => u.includes('pkg-physics') || u.includes('sim-worker'));
   assert.deepEqual(physics(requests), [], 'the first load fetches no physics');
   assert.equal(await p.textContent('#sim-verdict'), 'not simulated yet: press Simulate');
@@ -2154,7 +2140,6 @@ test('the answer: replayed after an edit without Simulate, in the CLI\'s words; 
   // Walks and stable: nothing to fix.
   assert.equal(await p.isVisible('#fix-run'), false);
   await p.evaluate(() => window.scrollTo(0, 0));
-  await p.screenshot({ path: path.join(OUTPUT, 'playground-answer-1280.png') });
   // A reload shows it from storage: no replay, no physics fetched.
   requests.length = 0;
   await p.reload();
@@ -2214,7 +2199,6 @@ test('Make it walk on the MG996R build: Cancel stops the search; the change foun
     await p.waitForFunction(() => /^tried \d+ of \d+$/.test(document.getElementById('fix-status').textContent), null, { timeout: 60000 });
     assert.ok((await p.textContent('#fix-line')).length > 0, 'the last candidate\'s line');
     await p.evaluate(() => window.scrollTo(0, 0));
-    await p.screenshot({ path: path.join(OUTPUT, `playground-fix-searching-${width}.png`) });
     await p.waitForSelector('#fix-apply', { state: 'visible', timeout: 120000 });
     // The change found: the COM height and the usable torque fraction, as the CLI finds it.
     const cliFound = cli(['fix', path.join(ROOT, 'examples', 'plans', 'mg996r_build.json')])
@@ -2224,14 +2208,12 @@ test('Make it walk on the MG996R build: Cancel stops the search; the change foun
     assert.match(line, /pelvis height \(the centre of mass\), zc: 0\.2 → [\d.]+ \([+\d.]+ %\); usable torque: 0\.2 → [\d.]+ .*: walks/);
     assert.equal(await planJson(p), imported, 'nothing changes before Apply');
     await p.evaluate(() => window.scrollTo(0, 0));
-    await p.screenshot({ path: path.join(OUTPUT, `playground-fix-found-${width}.png`) });
     await p.click('#fix-apply');
     assert.equal(await summary(p, 'verdict'), 'STABLE');
     assert.equal(await p.textContent('#fix-status'), t.fix_applied);
     await p.waitForSelector('#answer-headline[data-verdict="walks"]', { timeout: 60000 });
     assert.equal(await p.isVisible('#fix-run'), false);
     await p.evaluate(() => window.scrollTo(0, 0));
-    await p.screenshot({ path: path.join(OUTPUT, `playground-fix-applied-${width}.png`) });
     const applied = JSON.parse(await planJson(p));
     assert.ok(applied.robot.com_height_m > 0.2 && applied.verify.torque_fraction > 0.2, JSON.stringify(applied.verify));
     // Undoable like any edit; the change found can then be applied again.
@@ -2318,7 +2300,6 @@ test('nothing is cut: a long field error, the verdicts, the summary\'s rows and 
     });
     assert.ok(box.left >= 0 && box.right <= width, `${width} px: the field's message (${box.left}–${box.right} px) is on the screen`);
     assert.ok(box.mine, `${width} px: the message's last line is on top, not under the next field`);
-    await p.screenshot({ path: path.join(OUTPUT, `playground-long-field-error-${width}.png`) });
     // The last field of a panel (the table period, under the timing): its error wraps past the
     // panel's edge, not cut there.
     await p.fill('#set-robot-thigh_m', '0.1');
