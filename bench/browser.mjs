@@ -26,8 +26,7 @@ const watch = (p) => {
 
 // The first drawn walk: the end of the first frame that paints the top view with a walk, from
 // the navigation's start, over fresh loads (a new browser context each: no cache, no compiled
-// code kept); the median of 9 (5 until session 9; the loads of one run spread over 100 ms on
-// this machine). Where the time went: the page's script starts (app.js fetched and evaluated), the
+// code kept); the median of 9 (the loads of one run spread widely on this machine). Where the time went: the page's script starts (app.js fetched and evaluated), the
 // .wasm has arrived, the module is instantiated, the settings forms are built, the first plan is
 // open (planned, its panels filled, the page laid out), the top view is drawn (the frame's
 // script).
@@ -36,11 +35,11 @@ for (let i = 0; i < LOADS; i++) {
   const ctx = await browser.newContext({ viewport: { width: 1280, height: 800 } });
   const p = watch(await ctx.newPage());
   // Not waiting for the load event: the evaluate below, sent then, ran between the first frame
-  // and its end-of-frame message (4-5 ms inside the interval measured). Sent at the commit, it
+  // and its end-of-frame message (inside the interval measured). Sent at the commit, it
   // runs while the page waits for its files.
   await p.goto(`${origin}/?bench`, { waitUntil: 'commit' });
   // Waited for with a plain expression (no function: playwright would first inject its own
-  // script, about 200 KB, into the page, and compile it on the page's thread inside the interval
+  // script into the page, and compile it on the page's thread inside the interval
   // measured).
   await p.evaluate(`new Promise((resolve) => {
     const drawn = () => performance.getEntriesByName('${FIRST_WALK}').length > 0;

@@ -36,17 +36,18 @@ wasm-pack build --target web --profile wasm-release --no-pack --out-dir web/pkg 
 # --one-caller-inline-max-function-size=0: no function is inlined into its only caller for being
 # called once (binaryen's default inlines every such function, whatever its size, loops and all).
 # That inlining made one function of each stage: the controllers, both IKs and the margins in
-# one of 25.8 KB. The browser compiles a function whole on its first call, and its optimising
-# tier recompiles it whole once hot, so the first walk compiled the controllers and the 12-DOF IK
-# it does not run, and recompiled 25.8 KB in the background while the page drew. Without it the
-# largest function is 5.8 KB, the module gzips 9.9 KB smaller (the inlined copies compressed
-# worse), and the first drawn walk comes ~50 ms sooner (docs/engineering.md, First drawn walk).
+# one. The browser compiles a function whole on its first call, and its optimising tier
+# recompiles it whole once hot, so the first walk compiled the controllers and the 12-DOF IK it
+# does not run, and recompiled them in the background while the page drew. Without it the module
+# is smaller and the first walk is drawn sooner (docs/engineering.md, Module size, First drawn
+# walk: the figures).
 "$wasm_opt" -Oz --converge --one-caller-inline-max-function-size=0 --low-memory-unused --strip-producers \
     --enable-bulk-memory --enable-nontrapping-float-to-int \
     --enable-sign-ext --enable-reference-types --enable-multivalue --enable-mutable-globals \
     web/pkg/zmpwalk_bg.wasm -o web/pkg/zmpwalk_bg.wasm
 # The glue without its JSDoc blocks: wasm-bindgen copies the binding's doc comments into it
-# (crate/src/wasm.rs keeps them, rustdoc shows them), 2.9 KB of its 7.1 KB gzipped.
+# (crate/src/wasm.rs keeps them, rustdoc shows them), a large part of its size
+# (docs/engineering.md, Module size).
 node -e 'const fs = require("fs"); const f = process.argv[1];
 fs.writeFileSync(f, fs.readFileSync(f, "utf8").replace(/^[ \t]*\/\*\*[\s\S]*?\*\/[ \t]*\n/gm, ""));' web/pkg/zmpwalk.js
 # The glue is an ES module; without the package.json that --no-pack leaves out (wasm-pack's has

@@ -2,8 +2,8 @@
 // field's name, unit, kind, enum values, default and limits), read from the module just built
 // and written to web/schema.json (git-ignored), which the page's script bundles (web/settings.js).
 // Run by scripts/build-web.sh after the module's build. The page thus builds its forms without
-// a call into the module: that first call, which also compiles its serialiser, took 6-8 ms of the
-// first view (docs/engineering.md, First drawn walk, session 12). The e2e tests check the forms
+// a call into the module: that first call also compiled its serialiser, during the first view
+// (docs/engineering.md, First drawn walk). The e2e tests check the forms
 // against the module's own plan_schema().
 import fs from 'node:fs';
 import { initSync, plan_schema } from '../web/pkg/zmpwalk.js';

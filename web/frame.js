@@ -7,7 +7,7 @@
 /** Runs `f` after the current frame has been rendered: a task posted from the frame callback
  * runs after that frame's style, layout and paint. A user-blocking task where the browser has
  * them (scheduler.postTask): it runs before the tasks of lower priority that fell due meanwhile
- * (Chromium's autofill reading the page's fields, 10-20 ms, often lands there), which a message
+ * (Chromium's autofill reading the page's fields often lands there), which a message
  * waits behind. */
 export function afterFrame(f) {
   if (globalThis.scheduler?.postTask) {

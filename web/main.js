@@ -46,9 +46,8 @@ async function start() {
   const module = await self.zmpwalkCompiling;
   await core.default({ module_or_path: module });
   // The fields are added in a task after DOMContentLoaded's (index.html): Chromium's autofill reads
-  // the page's fields in that task, after its listeners (18-50 ms for the first screen's fields,
-  // traced, often before the first frame), and fields added later 100 ms after them, in a task of
-  // its own. The event comes after this module has run; the module is often ready before it.
+  // the page's fields in that task, after its listeners (traced: often before the first frame),
+  // and fields added later in a task of its own, a while after them. The event comes after this module has run; the module is often ready before it.
   await self.zmpwalkParsed;
   mark('ready');
   readLayouts();
@@ -112,8 +111,8 @@ async function start() {
   frontier = new Frontier(app, new Jobs(module));
   // While a footprint is dragged, the plots and the stick figure are painted only while on
   // screen: the frames between two moves of a drag in the top view (the second step) repainted
-  // the third step's plots, off screen, 20-50 ms each, and the next move waited behind them
-  // (docs/engineering.md, Performance, session 11). All are painted once the drag ends
+  // the third step's plots, off screen, and the next move waited behind them (docs/engineering.md,
+  // Performance). All are painted once the drag ends
   // (editor.js); one coming into view meanwhile in the next frames. Both count as on screen
   // until the observer (below) first reports.
   const drawings = [plots, figure, simFigure];
@@ -141,7 +140,7 @@ async function start() {
   // first frame (the top view's fit) then includes it, where showing it after the fit made the
   // first frame restyle the whole page. Steps 3 and 4 (below the first screen, not laid out until
   // then: style.css) get theirs after the first frame, and their panels are filled from then on:
-  // half the page's fields, which Chromium's autofill also reads in a task of its own 100 ms
+  // half the page's fields, which Chromium's autofill also reads in a task of its own, a while
   // after fields are added.
   const firstSteps = (form) => form.closest('#step-robot, #step-steps') !== null;
   settings.build(firstSteps);

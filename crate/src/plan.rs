@@ -230,8 +230,8 @@ pub struct Sim {
 
 /// Largest physics step \[s\] (1 kHz: the servos' position loops run at about that rate).
 pub const MAX_SIM_DT_S: f64 = 0.001;
-/// Most physics steps a plan may ask for (settle and walk): about 4 minutes of computing at
-/// 25 µs a step, 2.8 hours of walk at 1 ms.
+/// Most physics steps a plan may ask for (settle and walk): 2.8 hours of walk at 1 ms, minutes
+/// of computing.
 pub const MAX_SIM_STEPS: usize = 10_000_000;
 
 /// How the physics replay plays the table's rows.
@@ -725,8 +725,8 @@ fn json_kind(text: &str) -> Option<&'static str> {
 /// value it enters. That text is valid JSON as far as it goes (serde_json read it), so the second
 /// reading ends at its end, inside the value the error is about (a value read whole, such as a
 /// string of the wrong type, stays on the path). One generic reader in place of
-/// serde_path_to_error, whose wrapper around every `Deserialize` cost 12 KB of the gzipped
-/// `.wasm` (docs/engineering.md, Module size).
+/// serde_path_to_error, whose wrapper around every `Deserialize` grew the page's module
+/// (docs/engineering.md, Module size: the figure).
 fn path_at(text: &str, line: usize, column: usize) -> FieldPath {
     let line_start: usize = text
         .split_inclusive('\n')

@@ -680,8 +680,8 @@ impl ServoSummary {
                 .is_gt()
         };
         // An insertion sort of a dozen joints, stable as `sort_by` is: the standard library's
-        // sort of a slice of unknown length brought its whole driftsort, 4 KB of the page's
-        // module.
+        // sort of a slice of unknown length brought its whole driftsort into the page's module
+        // (docs/engineering.md, Module size).
         let mut order: Vec<usize> = (0..ratios.len()).collect();
         for i in 1..order.len() {
             let mut j = i;

@@ -39,8 +39,8 @@ use crate::walk::{self, Metrics, Walk};
 use serde::Serialize;
 use wasm_bindgen::prelude::*;
 
-/// The module's allocator: talc, which is 7 KB smaller in the `.wasm` than the standard
-/// library's dlmalloc, and as fast for the page's plans (docs/engineering.md, Performance).
+/// The module's allocator: talc, smaller in the `.wasm` than the standard library's dlmalloc,
+/// and as fast for the page's plans (docs/engineering.md, Module size).
 #[global_allocator]
 static ALLOCATOR: talc::wasm::WasmDynamicTalc = talc::wasm::new_wasm_dynamic_allocator();
 

@@ -5,8 +5,8 @@
 //!
 //! The export files: [`export_file`] (`joints.csv`, `gait.h`, … as `zmpwalk plan --out` writes
 //! them) and [`firmware_bundle`] (the CLI's `--bundle`), each from the plan JSON text, called on
-//! the page's main thread. Their code is 14.6 KB of the planner module gzipped, which it no
-//! longer carries (docs/engineering.md, Module size).
+//! the page's main thread; the planner module no longer carries their code (docs/engineering.md,
+//! Module size).
 //!
 //! The replay: [`simulate`], run in a Web Worker: the plan goes in as the plan JSON text the CLI
 //! reads; the result comes back once, as a plain object (serde-wasm-bindgen) whose bulk numbers

@@ -22,9 +22,8 @@ const LENGTH_UNIT_M: f32 = 0.1;
 
 /// rapier's solver iterations, each a substep of `dt / SOLVER_ITERATIONS` that rebuilds the
 /// multibody's mass matrix and its LU factors (most of a step's time). One: the step is already
-/// 1 ms or less, and the motors' implicit law ([`super`]) then holds over the whole step. Measured
-/// on the default walk (docs/engineering.md, Physics replay, Speed): rapier's default 4 took about three times as long,
-/// and moved the final pelvis by 2 mm.
+/// 1 ms or less, and the motors' implicit law ([`super`]) then holds over the whole step; rapier's
+/// default 4 is slower for the same verdicts (docs/engineering.md, Physics replay, Speed).
 const SOLVER_ITERATIONS: usize = 1;
 
 /// Standard gravity \[m/s²\] (the planner's `g`, [`crate::com`]).
