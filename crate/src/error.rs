@@ -49,6 +49,19 @@ struct Named<'a>(&'a FieldPath);
 
 impl fmt::Display for Named<'_> {
     fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        // A joint's own setting: the joint, then the setting's label where the schema has it
+        // (`robot.servo`'s, [`schema_field`]).
+        if let [
+            ..,
+            Segment::Key(joints),
+            Segment::Key(joint),
+            Segment::Key(setting),
+        ] = self.0.segments()
+            && joints == "joints"
+        {
+            let setting = schema_field(self.0).map_or_else(|| words(setting), |s| s.label.into());
+            return write!(f, "{} {setting}", crate::kinematics::joint_words(joint));
+        }
         if let Some(s) = schema_field(self.0).filter(|s| !is_limit_pair(self.0, s)) {
             return f.write_str(s.label);
         }
@@ -63,17 +76,6 @@ impl fmt::Display for Named<'_> {
             }
             [.., Segment::Key(j), Segment::Key(k)] if j == "joint_limits_rad" => {
                 write!(f, "{} limits", crate::kinematics::joint_words(k))
-            }
-            [
-                ..,
-                Segment::Key(joints),
-                Segment::Key(joint),
-                Segment::Key(setting),
-            ] if joints == "joints" => {
-                let servo = format!("robot.servo.{setting}");
-                let setting = crate::plan::schema::field(&servo)
-                    .map_or_else(|| words(setting), |s| s.label.to_string());
-                write!(f, "{} {setting}", crate::kinematics::joint_words(joint))
             }
             [.., Segment::Key(joints), Segment::Key(joint)] if joints == "joints" => {
                 f.write_str(&crate::kinematics::joint_words(joint))
@@ -93,10 +95,9 @@ fn is_limit_pair(path: &FieldPath, s: &crate::plan::schema::Field) -> bool {
 /// A key in words: its unit's suffix dropped, underscores as spaces (`max_pelvis_tilt_rad` →
 /// `max pelvis tilt`).
 fn words(key: &str) -> String {
-    let suffixes = ["_rad_s", "_nm", "_rad", "_kg", "_m", "_s"];
-    let bare = suffixes
+    let bare = UNIT_SUFFIXES
         .iter()
-        .find_map(|s| key.strip_suffix(s))
+        .find_map(|(suffix, _)| key.strip_suffix(suffix))
         .unwrap_or(key);
     bare.replace('_', " ")
 }
@@ -140,28 +141,47 @@ impl fmt::Display for Label {
 }
 
 /// The schema row of a path; a joint-limit pair (`robot.joint_limits_rad.knee`) by its lower one.
+/// A joint's servo override (`robot.servo.joints.r_knee.stall_torque_nm`) by the setting it
+/// overrides (`robot.servo.stall_torque_nm`): its label, unit and range.
 fn schema_field(path: &FieldPath) -> Option<&'static crate::plan::schema::Field> {
     use crate::plan::schema::field;
+    if let [
+        Segment::Key(robot),
+        Segment::Key(servo),
+        Segment::Key(joints),
+        Segment::Key(_),
+        Segment::Key(setting),
+    ] = path.segments()
+        && robot == "robot"
+        && servo == "servo"
+        && joints == "joints"
+    {
+        return field(&format!("robot.servo.{setting}"));
+    }
     let text = path.to_string().replace('[', ".").replace(']', "");
     field(&text).or_else(|| field(&format!("{text}.0")))
 }
 
-/// The unit of a path: the schema's, else the one its name ends in (`_m`, `_s`, `_rad`, `_kg`).
+/// The units a key's name ends in, the longest suffix first (`_rad_s` before `_s`).
+const UNIT_SUFFIXES: [(&str, &str); 6] = [
+    ("_rad_s", "rad/s"),
+    ("_nm", "N·m"),
+    ("_rad", "rad"),
+    ("_kg", "kg"),
+    ("_m", "m"),
+    ("_s", "s"),
+];
+
+/// The unit of a path: the schema's, else the one its name ends in ([`UNIT_SUFFIXES`]).
 fn unit_of(path: &FieldPath) -> &'static str {
     if let Some(f) = schema_field(path) {
         return f.unit;
     }
     let text = path.to_string();
-    [
-        ("_m", "m"),
-        ("_s", "s"),
-        ("_rad", "rad"),
-        ("_kg", "kg"),
-        ("_nm", "N·m"),
-    ]
-    .into_iter()
-    .find(|(suffix, _)| text.ends_with(suffix))
-    .map_or("", |(_, unit)| unit)
+    UNIT_SUFFIXES
+        .iter()
+        .find(|(suffix, _)| text.ends_with(suffix))
+        .map_or("", |(_, unit)| unit)
 }
 
 /// What a number must be, in words with its unit: the schema's range for a field the schema has
@@ -842,6 +862,10 @@ mod tests {
             "left knee stall torque"
         );
         assert_eq!(named("export.servo.joints.r_knee.zero"), "right knee zero");
+        // A joint's servo override has its setting's unit (stiffness ends in `_rad`, not rad).
+        let stiffness = FieldPath::new("robot.servo.joints.r_knee.stiffness_nm_per_rad");
+        assert_eq!(unit_of(&stiffness), "N·m/rad");
+        assert_eq!(unit_of(&FieldPath::new("footprints[3].yaw_rad")), "rad");
         assert_eq!(named("generator.distance_m"), "distance");
         assert_eq!(Named(&FieldPath::root()).to_string(), "the plan");
     }

@@ -876,7 +876,7 @@ mod tests {
         // In words; the path is the error's field (the CLI prints it, the page on hover).
         assert_eq!(
             e.to_string(),
-            "right knee stall torque must be more than 0 N·m, got 0"
+            "right knee stall torque must be more than 0 N·m and at most 1e9 N·m, got 0"
         );
         assert_eq!(
             e.field().unwrap(),
