@@ -227,9 +227,9 @@ fn main() {
         ..Plan::default()
     };
     let whole_us = bench_walk("20-step walk", &twenty);
-    let robot = zmpwalk::plan::Robot {
+    let robot = zmpwalk::robot::Robot {
         hip_yaw: true,
-        ..zmpwalk::plan::Robot::default()
+        ..zmpwalk::robot::Robot::default()
     };
     let turn = Plan {
         footprints: footsteps::turn_in_place(

@@ -5,8 +5,8 @@ use zmpwalk::com::GRAVITY_M_S2;
 use zmpwalk::dynamics::{Body, joint_loads};
 use zmpwalk::footsteps::Support;
 use zmpwalk::kinematics::{Joints, Leg, PerJoint};
-use zmpwalk::plan::Masses;
 use zmpwalk::pose::Pose;
+use zmpwalk::robot::Masses;
 use zmpwalk::servo::Preset;
 use zmpwalk::{Plan, Walk};
 

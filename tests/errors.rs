@@ -2,8 +2,9 @@
 //! and its message names the field or footprint.
 
 use zmpwalk::error::{FieldPath, Holds, InputError, WalkError};
+use zmpwalk::footsteps::MAX_FOOTPRINTS;
 use zmpwalk::footsteps::{self, Footprint, Side};
-use zmpwalk::plan::{MAX_FOOTPRINTS, MAX_SAMPLES};
+use zmpwalk::plan::MAX_SAMPLES;
 use zmpwalk::{Plan, PlanError};
 
 mod edit;
@@ -919,7 +920,7 @@ fn a_stance_turned_beyond_the_hip_yaws_limit() {
 
 #[test]
 fn the_turn_generators_refuse_bad_numbers() {
-    let robot = zmpwalk::plan::Robot {
+    let robot = zmpwalk::robot::Robot {
         hip_yaw: true,
         ..Default::default()
     };

@@ -20,9 +20,11 @@ use proptest::prelude::*;
 use proptest::test_runner::{Config, RngSeed, TestRunner};
 use std::cell::Cell;
 use zmpwalk::error::InputError;
+use zmpwalk::footsteps::MAX_COORDINATE_M;
 use zmpwalk::footsteps::{Footprint, Side};
 use zmpwalk::frontier::{self, Bracket};
-use zmpwalk::plan::{ControllerKind, MAX_COORDINATE_M, MAX_LENGTH_M, MAX_MASS_KG, Masses};
+use zmpwalk::plan::{ControllerKind, MAX_LENGTH_M, MAX_MASS_KG};
+use zmpwalk::robot::Masses;
 use zmpwalk::{Plan, PlanError, Walk};
 
 const CASES_PLANS: u32 = 4_000;

@@ -223,7 +223,7 @@ fn at_the_same_sample_the_zmp_failure_is_reported() {
     // Heavy legs on the default servo: the knees' first overload falls on the very sample at
     // which the multi-mass ZMP first comes too close to the edge (t = 1.100 s, user guide, Will it stay up?).
     let mut p = Plan::default();
-    p.robot.mass_kg = zmpwalk::plan::Masses {
+    p.robot.mass_kg = zmpwalk::robot::Masses {
         pelvis: 0.6,
         hip: 0.1,
         knee: 0.4,

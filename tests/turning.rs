@@ -9,7 +9,7 @@ use std::f64::consts::{FRAC_PI_2, PI};
 use zmpwalk::error::InputError;
 use zmpwalk::export::{Exports, File};
 use zmpwalk::footsteps::{self, Turn};
-use zmpwalk::plan::Robot;
+use zmpwalk::robot::Robot;
 use zmpwalk::swing::blend;
 use zmpwalk::table::JointTable;
 use zmpwalk::verify::Verdict;

@@ -14,7 +14,8 @@ use zmpwalk::error::WalkError;
 use zmpwalk::export::{Exports, File};
 use zmpwalk::footsteps::{self, Direction, Turn};
 use zmpwalk::frontier::{self, Bracket, Probe, Trial};
-use zmpwalk::plan::{ControllerKind, Masses};
+use zmpwalk::plan::ControllerKind;
+use zmpwalk::robot::Masses;
 use zmpwalk::scene::{self, FIGURE_POINTS};
 use zmpwalk::servo::Preset;
 use zmpwalk::table::JointTable;
@@ -408,7 +409,7 @@ fn sole_rectangles_and_axes_come_from_the_core() {
         .into_iter()
         .enumerate()
     {
-        let corners: Vec<f64> = zmpwalk::support::sole_corners(centre, yaw, 0.09, 0.05)
+        let corners: Vec<f64> = zmpwalk::footsteps::sole_corners(centre, yaw, 0.09, 0.05)
             .into_iter()
             .flatten()
             .collect();

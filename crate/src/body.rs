@@ -20,7 +20,7 @@
 //! world's when all angles are zero (straight legs, torso upright, feet flat), so a link's pose
 //! is the product of its joints' rotations along the chain.
 //!
-//! **Masses.** The planner's point masses ([`crate::plan::Masses`]), where the planner puts them:
+//! **Masses.** The planner's point masses ([`crate::robot::Masses`]), where the planner puts them:
 //! the pelvis mass at the pelvis centre (on `pelvis`), each hip mass at its hip joint (on
 //! `r_hip`), each knee mass at its knee (on `r_thigh`, at its far end) and each ankle mass at its
 //! ankle joint (on `r_shank`, at its far end): the links between and the feet carry none of them.
@@ -44,7 +44,7 @@
 //! and the default servo's rotor inertia as armature ([`IDEAL_ARMATURE_KG_M2`]; the ideal
 //! servo's rotor inertia is zero, which the replay cannot step). A servo model's own rotor
 //! inertia below the least the replay steps ([`MIN_ARMATURE_KG_M2`]) is refused by
-//! [`crate::Plan::validate_sim`], not raised.
+//! `crate::physics::check_plan`, not raised.
 
 use crate::plan::Plan;
 use crate::servo::Params;
@@ -343,7 +343,7 @@ mod tests {
             let (yaw, roll) = (&robot.joints[yaw], &robot.joints[roll]);
             assert_eq!(yaw.axis, [0.0, 0.0, 1.0]);
             assert_eq!(yaw.parent, PELVIS);
-            assert_eq!(yaw.limit_rad, crate::plan::HIP_YAW_LIMITS_RAD);
+            assert_eq!(yaw.limit_rad, crate::robot::HIP_YAW_LIMITS_RAD);
             assert_eq!(roll.parent, yaw.link);
             assert_eq!(roll.origin_m, [0.0; 3]);
             assert_eq!(yaw.origin_m[1].abs(), plan.robot.hip_width_m / 2.0);

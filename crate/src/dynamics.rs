@@ -59,8 +59,8 @@
 
 use crate::com::GRAVITY_M_S2;
 use crate::kinematics::{Joints, MAX_JOINTS, PerJoint};
-use crate::plan::Masses;
 use crate::pose::Pose;
+use crate::robot::Masses;
 
 /// What the inverse dynamics needs of a walk, per sample.
 #[derive(Debug, Clone, Copy)]

@@ -483,7 +483,7 @@ fn judge(plan: &Plan) -> Outcome {
 /// a result.
 pub fn fix(plan: &Plan, mut on_candidate: impl FnMut(&Candidate, usize)) -> Result<Fix, PlanError> {
     plan.validate()?;
-    plan.validate_sim().map_err(PlanError::Input)?;
+    crate::physics::check_plan(plan).map_err(PlanError::Input)?;
     let all = candidates(plan);
     let mut tried = Vec::new();
     for changes in &all {

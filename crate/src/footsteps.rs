@@ -12,11 +12,15 @@
 //! stand(0,1) | DS(0,1) SS(1: 0→2) | DS(1,2) SS(2: 1→3) | … | DS(n−2,n−1) | stand(n−2,n−1)
 //! ```
 
-use crate::error::{FieldPath, InputError};
-use crate::plan::{Robot, check_footprints, schema};
-use crate::support::{sole_corners, sole_overlap_m};
+use crate::error::{FieldPath, InputError, POSITIVE, Range};
+use crate::robot::Robot;
 use serde::{Deserialize, Serialize};
 use std::f64::consts::TAU;
+
+/// Largest number of footprints a plan may list.
+pub const MAX_FOOTPRINTS: usize = 10_000;
+/// Largest footprint coordinate \[m\] (1000 km from the origin).
+pub const MAX_COORDINATE_M: f64 = 1e6;
 
 /// Which foot a footprint belongs to. Left is +y (REP-103: x forward, y left, z up).
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
@@ -45,7 +49,7 @@ impl Side {
     }
 }
 
-crate::plan::by_name_serde!(Side);
+crate::names::by_name_serde!(Side);
 
 /// A foot centre on the ground and the sole's heading, optionally with its own step timing.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
@@ -262,12 +266,12 @@ pub fn steps_for_distance(
     step_width_m: f64,
     direction: Direction,
 ) -> Result<(usize, f64), InputError> {
-    schema::POSITIVE.check(&|| FieldPath::new("generator.stride_m"), stride_m)?;
+    POSITIVE.check(&|| FieldPath::new("generator.stride_m"), stride_m)?;
     // A walk's distance in strides grows with its steps: the fewest that reach the distance by
     // bisection (a walk of 10 000 footprints is long to generate at each of them).
     let per_stride = |steps: usize| walked_m(&generate(steps, 1.0, step_width_m, direction));
-    let most = crate::plan::MAX_FOOTPRINTS - 2;
-    let farthest = schema::Range {
+    let most = MAX_FOOTPRINTS - 2;
+    let farthest = Range {
         min: Some(0.0),
         min_exclusive: true,
         max: Some(per_stride(most) * stride_m),
@@ -308,6 +312,131 @@ pub fn headings(footprints: &[Footprint]) -> Vec<f64> {
         out.push(heading);
     }
     out
+}
+
+/// Corners of the sole centred on `center` \[m\] at heading `yaw_rad`, counter-clockwise from
+/// the back right one. At heading 0 (cos 1, sin 0) these are exactly the axis-aligned corners
+/// `center ± (l/2, w/2)`.
+pub fn sole_corners(
+    center: [f64; 2],
+    yaw_rad: f64,
+    foot_length_m: f64,
+    foot_width_m: f64,
+) -> [[f64; 2]; 4] {
+    let (hl, hw) = (foot_length_m / 2.0, foot_width_m / 2.0);
+    let (s, c) = libm::sincos(yaw_rad);
+    [(-1.0, -1.0), (1.0, -1.0), (1.0, 1.0), (-1.0, 1.0)].map(|(sx, sy)| {
+        let (u, v) = (sx * hl, sy * hw);
+        [center[0] + (u * c - v * s), center[1] + (u * s + v * c)]
+    })
+}
+
+/// How deep two soles (corners from [`sole_corners`]) overlap \[m\]: the smallest overlap of
+/// their projections on the edge normals of both, ≤ 0 when one of them separates the soles
+/// (then they do not overlap; 0 when they touch).
+pub fn sole_overlap_m(a: &[[f64; 2]; 4], b: &[[f64; 2]; 4]) -> f64 {
+    let mut depth = f64::INFINITY;
+    for sole in [a, b] {
+        // A rectangle's four edges have two directions.
+        for e in 0..2 {
+            let (p, q) = (sole[e], sole[e + 1]);
+            let n = [p[1] - q[1], q[0] - p[0]];
+            let span = |corners: &[[f64; 2]; 4]| {
+                corners
+                    .iter()
+                    .fold((f64::INFINITY, f64::NEG_INFINITY), |(lo, hi), c| {
+                        let d = n[0] * c[0] + n[1] * c[1];
+                        (lo.min(d), hi.max(d))
+                    })
+            };
+            let ((alo, ahi), (blo, bhi)) = (span(a), span(b));
+            let len = (n[0] * n[0] + n[1] * n[1]).sqrt();
+            depth = depth.min((ahi.min(bhi) - alo.max(blo)) / len);
+        }
+    }
+    depth
+}
+
+/// A footprint coordinate: within ±[`MAX_COORDINATE_M`].
+const COORDINATE: Range = Range {
+    min: Some(-MAX_COORDINATE_M),
+    min_exclusive: false,
+    max: Some(MAX_COORDINATE_M),
+};
+
+/// A footprint's heading: within ±π.
+const HEADING: Range = Range {
+    min: Some(-std::f64::consts::PI),
+    min_exclusive: false,
+    max: Some(std::f64::consts::PI),
+};
+
+/// The checks of a plan's footprints for `robot`: how many, their numbers, sides alternating,
+/// and soles that do not collide. Without hip yaw no footprint may be turned, and in each
+/// stance the left sole must be left of the right one by at least the foot width (which keeps
+/// the soles, and the swing paths between them, apart). With hip yaw the turned soles are
+/// checked as they are ([`check_soles`]: each stance's soles apart and its hip yaws
+/// within their limit, each swing sole's path clear of the stance sole). The footprint
+/// generators run these checks too.
+pub fn check_footprints(f: &[Footprint], robot: &Robot) -> Result<(), InputError> {
+    if f.len() < 2 {
+        return Err(InputError::TooFewFootprints { count: f.len() });
+    }
+    if f.len() > MAX_FOOTPRINTS {
+        return Err(InputError::TooManyFootprints {
+            count: f.len(),
+            limit: MAX_FOOTPRINTS,
+        });
+    }
+    for (i, fp) in f.iter().enumerate() {
+        for (axis, v) in [("x_m", fp.x_m), ("y_m", fp.y_m)] {
+            COORDINATE.check(&|| FieldPath::footprint(i, axis), v)?;
+        }
+        HEADING.check(&|| FieldPath::footprint(i, "yaw_rad"), fp.yaw_rad)?;
+        if !robot.hip_yaw && fp.yaw_rad != 0.0 {
+            return Err(InputError::YawWithoutHipYaw {
+                footprint: i,
+                yaw_rad: fp.yaw_rad,
+            });
+        }
+        if let Some(v) = fp.single_support_s {
+            POSITIVE.check(&|| FieldPath::footprint(i, "single_support_s"), v)?;
+        }
+        if let Some(v) = fp.double_support_s {
+            POSITIVE.check(&|| FieldPath::footprint(i, "double_support_s"), v)?;
+        }
+    }
+    for i in 1..f.len() {
+        if f[i].side == f[i - 1].side {
+            return Err(InputError::SidesNotAlternating {
+                index: i,
+                previous: i - 1,
+                side: f[i].side.name(),
+            });
+        }
+        if robot.hip_yaw {
+            continue;
+        }
+        let (left, right) = if f[i].side == Side::Left {
+            (i, i - 1)
+        } else {
+            (i - 1, i)
+        };
+        let min_gap_m = robot.foot_width_m;
+        if f[left].y_m - f[right].y_m < min_gap_m {
+            return Err(InputError::FeetCrossed {
+                left,
+                right,
+                left_y_m: f[left].y_m,
+                right_y_m: f[right].y_m,
+                min_gap_m,
+            });
+        }
+    }
+    if robot.hip_yaw {
+        check_soles(f, robot)?;
+    }
+    Ok(())
 }
 
 /// Farthest a sole's corner moves between two of the poses at which [`check_soles`] tests a
@@ -448,7 +577,7 @@ pub fn turn_in_place(
     robot: &Robot,
 ) -> Result<Vec<Footprint>, InputError> {
     TURN_ANGLE.check(&|| FieldPath::new("generator.angle_rad"), angle_rad)?;
-    schema::POSITIVE.check(&|| FieldPath::new("generator.step_width_m"), step_width_m)?;
+    POSITIVE.check(&|| FieldPath::new("generator.step_width_m"), step_width_m)?;
     let half = step_width_m / 2.0;
     let place = |side: Side, yaw: f64| {
         let offset = if side == Side::Left { half } else { -half };
@@ -483,7 +612,7 @@ pub fn turn_in_place(
 }
 
 /// A turn's angle: (0, 2π].
-const TURN_ANGLE: schema::Range = schema::Range {
+const TURN_ANGLE: Range = Range {
     min: Some(0.0),
     min_exclusive: true,
     max: Some(TAU),
@@ -503,7 +632,7 @@ pub fn arc(
     step_width_m: f64,
     robot: &Robot,
 ) -> Result<Vec<Footprint>, InputError> {
-    schema::POSITIVE.check(&|| FieldPath::new("generator.radius_m"), radius_m)?;
+    POSITIVE.check(&|| FieldPath::new("generator.radius_m"), radius_m)?;
     // Signed: the circle's centre is at (0, r).
     let r = turn.sign() * radius_m;
     let mut out = generate(steps, stride_m, step_width_m, Direction::Forward);

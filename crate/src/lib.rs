@@ -41,10 +41,13 @@ pub mod fix;
 pub mod footsteps;
 pub mod frontier;
 pub mod kinematics;
+pub mod messages;
+pub mod names;
 #[cfg(feature = "physics")]
 pub mod physics;
 pub mod plan;
 pub mod pose;
+pub mod robot;
 pub mod scene;
 pub mod servo;
 pub mod support;

@@ -4,10 +4,10 @@
 //! Every field has a default (an empty object `{}` is the default walk) and unknown fields are an
 //! error. [`Plan::from_json`] parses and validates; [`Plan::validate`] checks a plan built in code.
 
-use crate::error::{FieldPath, Holds, InputError, PlanError, Segment};
-use crate::footsteps::{self, Direction, Footprint, Side, StepTiming};
+use crate::error::{ANY, FieldPath, Holds, InputError, POSITIVE, PlanError, Segment};
+use crate::footsteps::{self, Direction, Footprint, StepTiming};
 use crate::kinematics::{ALL_JOINT_NAMES, ByJoint, Joints, PerJoint};
-use crate::servo::Servos;
+use crate::robot::Robot;
 use serde::de::{self, DeserializeSeed, Deserializer, MapAccess, SeqAccess, Visitor};
 use serde::{Deserialize, Serialize};
 use std::borrow::Cow;
@@ -19,16 +19,12 @@ pub mod schema;
 pub const FORMAT: &str = "zmpwalk-plan/1";
 /// Largest number of samples (at `dt_s`) a plan may imply.
 pub const MAX_SAMPLES: usize = 1_000_000;
-/// Largest number of footprints a plan may list.
-pub const MAX_FOOTPRINTS: usize = 10_000;
 /// Longest preview horizon \[s\]: far beyond what preview control needs (Kajita uses 1.6 s), and a
 /// bound on the size of the preview-gain table.
 pub const MAX_PREVIEW_S: f64 = 10.0;
 /// Largest robot dimension or step height \[m\]: far beyond any biped, and small enough that
 /// squares and sums of lengths stay exact to well below a nanometre.
 pub const MAX_LENGTH_M: f64 = 100.0;
-/// Largest footprint coordinate \[m\] (1000 km from the origin).
-pub const MAX_COORDINATE_M: f64 = 1e6;
 /// Largest point mass \[kg\].
 pub const MAX_MASS_KG: f64 = 1e6;
 /// Most passes of the multi-body correction a plan may ask for.
@@ -50,100 +46,6 @@ pub struct Plan {
     pub footprints: Vec<Footprint>,
     pub verify: Verify,
     pub sim: Sim,
-}
-
-/// Geometry, masses and joint limits of the biped: the paper's 10-DOF legs, or 12-DOF legs with
-/// a hip yaw (`hip_yaw`).
-#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
-#[serde(default, deny_unknown_fields)]
-pub struct Robot {
-    /// l1: ankle–knee length \[m\].
-    pub shank_m: f64,
-    /// l2: knee–hip length \[m\].
-    pub thigh_m: f64,
-    /// l3: distance between the two hip joints \[m\].
-    pub hip_width_m: f64,
-    /// Height of the ankle joint above the sole \[m\].
-    pub ankle_height_m: f64,
-    /// Sole length along x \[m\].
-    pub foot_length_m: f64,
-    /// Sole width along y \[m\].
-    pub foot_width_m: f64,
-    /// zc: height of the pelvis centre (the COM, by the paper's assumption) above the ground \[m\].
-    pub com_height_m: f64,
-    /// A hip yaw joint (about +z) first in each leg, `r_hip_yaw` and `l_hip_yaw`: the 12-DOF legs
-    /// of most hobby kits, which turn their feet ([`crate::kinematics`]). Written only when true
-    /// (see [`Plan::to_json`]).
-    #[serde(skip_serializing_if = "std::ops::Not::not")]
-    pub hip_yaw: bool,
-    pub mass_kg: Masses,
-    pub joint_limits_rad: JointLimits,
-    /// The servo of every joint ([`crate::servo`]).
-    pub servo: Servos,
-}
-
-/// Point masses at the pelvis centre and at each hip, knee and ankle joint (per joint, per leg) \[kg\].
-#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
-#[serde(default, deny_unknown_fields)]
-pub struct Masses {
-    pub pelvis: f64,
-    pub hip: f64,
-    pub knee: f64,
-    pub ankle: f64,
-}
-
-impl Masses {
-    /// The robot's whole mass \[kg\]: the pelvis and both legs' hips, knees and ankles, what a
-    /// scale under the built robot reads.
-    pub fn total_kg(&self) -> f64 {
-        self.pelvis + 2.0 * (self.hip + self.knee + self.ankle)
-    }
-}
-
-impl Robot {
-    /// The robot's joints: five per leg, or six with the hip yaw.
-    pub fn joints(&self) -> Joints {
-        Joints {
-            hip_yaw: self.hip_yaw,
-        }
-    }
-}
-
-/// `[lower, upper]` limits of each joint, the same for both legs \[rad\].
-#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
-#[serde(default, deny_unknown_fields)]
-pub struct JointLimits {
-    /// The hip yaw's (used with `robot.hip_yaw`). Written only when it is not the default (see
-    /// [`Plan::to_json`]).
-    #[serde(skip_serializing_if = "JointLimits::is_default_hip_yaw")]
-    pub hip_yaw: [f64; 2],
-    pub hip_roll: [f64; 2],
-    pub hip_pitch: [f64; 2],
-    pub knee: [f64; 2],
-    pub ankle_pitch: [f64; 2],
-    pub ankle_roll: [f64; 2],
-}
-
-/// The default limits of the hip yaw \[rad\] (±57°).
-pub const HIP_YAW_LIMITS_RAD: [f64; 2] = [-1.0, 1.0];
-
-impl JointLimits {
-    /// Limits in [`crate::kinematics::LEG_JOINT_NAMES`] order (the hip yaw first); a robot's
-    /// own are the last [`Joints::per_leg`].
-    pub fn as_array(&self) -> [[f64; 2]; 6] {
-        [
-            self.hip_yaw,
-            self.hip_roll,
-            self.hip_pitch,
-            self.knee,
-            self.ankle_pitch,
-            self.ankle_roll,
-        ]
-    }
-
-    fn is_default_hip_yaw(limits: &[f64; 2]) -> bool {
-        *limits == HIP_YAW_LIMITS_RAD
-    }
 }
 
 /// Step timing and sampling.
@@ -205,7 +107,7 @@ pub struct Verify {
 #[serde(default, deny_unknown_fields)]
 pub struct Sim {
     /// Physics step, at most [`MAX_SIM_DT_S`]; the replay needs `timing.export_period_s` to be
-    /// an integer multiple of it ([`Plan::validate_sim`]) \[s\].
+    /// an integer multiple of it ([`crate::physics::check_plan`]) \[s\].
     pub dt_s: f64,
     /// Coulomb friction coefficient between the soles and the floor.
     pub friction: f64,
@@ -409,7 +311,7 @@ impl std::str::FromStr for ExportFormat {
 
 impl<'de> Deserialize<'de> for ExportFormat {
     fn deserialize<D: Deserializer<'de>>(d: D) -> Result<Self, D::Error> {
-        d.deserialize_str(Parse(std::marker::PhantomData))
+        d.deserialize_str(crate::names::Parse(std::marker::PhantomData))
     }
 }
 
@@ -561,48 +463,6 @@ impl Default for Plan {
             footprints: footsteps::generate(9, 0.05, 0.08, Direction::Forward),
             verify: Verify::default(),
             sim: Sim::default(),
-        }
-    }
-}
-
-impl Default for Robot {
-    fn default() -> Self {
-        Robot {
-            shank_m: 0.10,
-            thigh_m: 0.10,
-            hip_width_m: 0.08,
-            ankle_height_m: 0.03,
-            foot_length_m: 0.09,
-            foot_width_m: 0.05,
-            com_height_m: 0.20,
-            hip_yaw: false,
-            mass_kg: Masses::default(),
-            joint_limits_rad: JointLimits::default(),
-            servo: Servos::default(),
-        }
-    }
-}
-
-impl Default for Masses {
-    fn default() -> Self {
-        Masses {
-            pelvis: 1.2,
-            hip: 0.0,
-            knee: 0.05,
-            ankle: 0.05,
-        }
-    }
-}
-
-impl Default for JointLimits {
-    fn default() -> Self {
-        JointLimits {
-            hip_yaw: HIP_YAW_LIMITS_RAD,
-            hip_roll: [-0.6, 0.6],
-            hip_pitch: [-1.6, 1.6],
-            knee: [0.0, 2.4],
-            ankle_pitch: [-1.2, 1.2],
-            ankle_roll: [-0.6, 0.6],
         }
     }
 }
@@ -842,158 +702,7 @@ impl<'de> Visitor<'de> for Trace<'_> {
     }
 }
 
-/// The one of `values` whose `name` is `s`, or serde's message listing the names (for the
-/// command line's and the page's names, worded as the plan reader words them).
-pub(crate) fn by_name<T: Copy>(
-    values: &[T],
-    name: fn(T) -> &'static str,
-    s: &str,
-) -> Result<T, String> {
-    match values.iter().find(|v| name(**v) == s) {
-        Some(v) => Ok(*v),
-        None => {
-            let quoted: Vec<String> = values.iter().map(|v| format!("`{}`", name(*v))).collect();
-            let expected = match quoted.as_slice() {
-                [one] => one.clone(),
-                [a, b] => format!("{a} or {b}"),
-                _ => format!("one of {}", quoted.join(", ")),
-            };
-            Err(format!("unknown variant `{s}`, expected {expected}"))
-        }
-    }
-}
-
-/// `FromStr` (by [`by_name`]), `Deserialize` and `Serialize` for enums of names (`ALL`, `name`):
-/// read from a JSON string, written as their name. The same JSON and the same messages ("unknown
-/// variant `x`, expected one of …", raised where the string is, so the path names it) as serde's
-/// derived enum, in a smaller module (serde's derived enums of `BoardKind`, `ControllerKind`,
-/// `SimCommand`, `ServoPreset`, `servo::Preset` and `footsteps::Side`, `BoardKind` read through
-/// a `String`, cost 1 871 bytes of the page's gzipped module; docs/engineering.md, Module size). A value of another type is "invalid
-/// type: …, expected a string".
-macro_rules! by_name_serde {
-    ($($t:ty),+) => {$(
-        impl std::str::FromStr for $t {
-            type Err = String;
-
-            fn from_str(s: &str) -> Result<Self, String> {
-                $crate::plan::by_name(&<$t>::ALL, <$t>::name, s)
-            }
-        }
-
-        impl<'de> serde::Deserialize<'de> for $t {
-            fn deserialize<D: serde::Deserializer<'de>>(d: D) -> Result<Self, D::Error> {
-                d.deserialize_str($crate::plan::Parse(std::marker::PhantomData))
-            }
-        }
-
-        impl serde::Serialize for $t {
-            fn serialize<S: serde::Serializer>(&self, s: S) -> Result<S::Ok, S::Error> {
-                s.serialize_str(self.name())
-            }
-        }
-    )+};
-}
-pub(crate) use by_name_serde;
-
-by_name_serde!(BoardKind, ControllerKind, SimCommand, ServoPreset);
-
-/// The visitor of the plan's values written as a string ([`by_name_serde`]'s enums,
-/// [`ExportFormat`]): the string read by `T`'s `FromStr`, whose message is the error.
-pub(crate) struct Parse<T>(pub std::marker::PhantomData<T>);
-
-impl<T: std::str::FromStr<Err = String>> Visitor<'_> for Parse<T> {
-    type Value = T;
-
-    fn expecting(&self, f: &mut fmt::Formatter) -> fmt::Result {
-        f.write_str("a string")
-    }
-
-    fn visit_str<E: de::Error>(self, s: &str) -> Result<T, E> {
-        s.parse().map_err(E::custom)
-    }
-}
-
-/// A footprint coordinate: within ±[`MAX_COORDINATE_M`].
-const COORDINATE: schema::Range = schema::Range {
-    min: Some(-MAX_COORDINATE_M),
-    min_exclusive: false,
-    max: Some(MAX_COORDINATE_M),
-};
-
-/// A footprint's heading: within ±π.
-const HEADING: schema::Range = schema::Range {
-    min: Some(-std::f64::consts::PI),
-    min_exclusive: false,
-    max: Some(std::f64::consts::PI),
-};
-
-/// The checks of a plan's footprints for `robot`: how many, their numbers, sides alternating,
-/// and soles that do not collide. Without hip yaw no footprint may be turned, and in each
-/// stance the left sole must be left of the right one by at least the foot width (which keeps
-/// the soles, and the swing paths between them, apart). With hip yaw the turned soles are
-/// checked as they are ([`footsteps::check_soles`]: each stance's soles apart and its hip yaws
-/// within their limit, each swing sole's path clear of the stance sole). The footprint
-/// generators run these checks too.
-pub fn check_footprints(f: &[Footprint], robot: &Robot) -> Result<(), InputError> {
-    if f.len() < 2 {
-        return Err(InputError::TooFewFootprints { count: f.len() });
-    }
-    if f.len() > MAX_FOOTPRINTS {
-        return Err(InputError::TooManyFootprints {
-            count: f.len(),
-            limit: MAX_FOOTPRINTS,
-        });
-    }
-    for (i, fp) in f.iter().enumerate() {
-        for (axis, v) in [("x_m", fp.x_m), ("y_m", fp.y_m)] {
-            COORDINATE.check(&|| FieldPath::footprint(i, axis), v)?;
-        }
-        HEADING.check(&|| FieldPath::footprint(i, "yaw_rad"), fp.yaw_rad)?;
-        if !robot.hip_yaw && fp.yaw_rad != 0.0 {
-            return Err(InputError::YawWithoutHipYaw {
-                footprint: i,
-                yaw_rad: fp.yaw_rad,
-            });
-        }
-        if let Some(v) = fp.single_support_s {
-            schema::POSITIVE.check(&|| FieldPath::footprint(i, "single_support_s"), v)?;
-        }
-        if let Some(v) = fp.double_support_s {
-            schema::POSITIVE.check(&|| FieldPath::footprint(i, "double_support_s"), v)?;
-        }
-    }
-    for i in 1..f.len() {
-        if f[i].side == f[i - 1].side {
-            return Err(InputError::SidesNotAlternating {
-                index: i,
-                previous: i - 1,
-                side: f[i].side.name(),
-            });
-        }
-        if robot.hip_yaw {
-            continue;
-        }
-        let (left, right) = if f[i].side == Side::Left {
-            (i, i - 1)
-        } else {
-            (i - 1, i)
-        };
-        let min_gap_m = robot.foot_width_m;
-        if f[left].y_m - f[right].y_m < min_gap_m {
-            return Err(InputError::FeetCrossed {
-                left,
-                right,
-                left_y_m: f[left].y_m,
-                right_y_m: f[right].y_m,
-                min_gap_m,
-            });
-        }
-    }
-    if robot.hip_yaw {
-        footsteps::check_soles(f, robot)?;
-    }
-    Ok(())
-}
+crate::names::by_name_serde!(BoardKind, ControllerKind, SimCommand, ServoPreset);
 
 impl Plan {
     /// Parses and validates a plan. Errors name the JSON path of the offending field.
@@ -1046,7 +755,6 @@ impl Plan {
 
     fn validate_robot(&self) -> Result<(), InputError> {
         let r = &self.robot;
-        r.servo.validate(r.joints())?;
         if r.com_height_m <= r.ankle_height_m {
             return Err(InputError::ComBelowAnkle {
                 com_height_m: r.com_height_m,
@@ -1107,8 +815,8 @@ impl Plan {
                 });
             }
             let map = given.apply(base);
-            schema::ANY.check(&|| field().key("zero"), map.zero)?;
-            schema::POSITIVE.check(&|| field().key("units_per_rad"), map.units_per_rad)?;
+            ANY.check(&|| field().key("zero"), map.zero)?;
+            POSITIVE.check(&|| field().key("units_per_rad"), map.units_per_rad)?;
             if map.sign != 1 && map.sign != -1 {
                 return Err(InputError::ServoSign {
                     field: field().key("sign"),
@@ -1127,7 +835,7 @@ impl Plan {
     }
 
     fn validate_footprints(&self) -> Result<(), InputError> {
-        check_footprints(&self.footprints, &self.robot)
+        footsteps::check_footprints(&self.footprints, &self.robot)
     }
 
     fn validate_verify(&self) -> Result<(), InputError> {
@@ -1141,61 +849,6 @@ impl Plan {
                 value: v.min_margin_m,
                 min: 0.0,
                 max,
-            });
-        }
-        Ok(())
-    }
-
-    /// What the physics replay needs beyond the `sim` fields' ranges (checked with the plan):
-    /// every servo model's rotor inertia at least [`crate::body::MIN_ARMATURE_KG_M2`],
-    /// `timing.export_period_s` a whole number of physics steps, and at most [`MAX_SIM_STEPS`]
-    /// of them. Checked when the replay runs ([`crate::physics::simulate`]), so that a plan
-    /// that is never simulated is not refused for its table period. Call after
-    /// [`Plan::validate`].
-    pub fn validate_sim(&self) -> Result<(), InputError> {
-        let (period_s, dt_s) = (self.timing.export_period_s, self.sim.dt_s);
-        let ratio = period_s / dt_s;
-        if (ratio - ratio.round()).abs() > 1e-9 * ratio {
-            return Err(InputError::SimStep {
-                export_period_s: period_s,
-                dt_s,
-            });
-        }
-        // Each servo model's armature (the ideal stand-in has its own, crate::body).
-        let joints = self.robot.joints();
-        let servo = &self.robot.servo;
-        let overrides = servo.joints.as_array();
-        for (&joint, p) in joints.names().iter().zip(&servo.params(joints)) {
-            if p.stiffness_nm_per_rad.is_finite()
-                && p.rotor_inertia_kg_m2 < crate::body::MIN_ARMATURE_KG_M2
-            {
-                // The field that set it: the joint's own override, else the one for all joints.
-                let own = ALL_JOINT_NAMES
-                    .iter()
-                    .position(|&n| n == joint)
-                    .and_then(|i| overrides[i])
-                    .is_some_and(|o| o.rotor_inertia_kg_m2.is_some());
-                let field = if own {
-                    FieldPath::new("robot.servo.joints").key(joint)
-                } else {
-                    FieldPath::new("robot.servo")
-                };
-                return Err(InputError::SimArmature {
-                    field: field.key("rotor_inertia_kg_m2"),
-                    joint,
-                    value: p.rotor_inertia_kg_m2,
-                    limit: crate::body::MIN_ARMATURE_KG_M2,
-                });
-            }
-        }
-        let steps = ((self.sim.settle_s + self.duration_s()) / dt_s).ceil();
-        if steps > MAX_SIM_STEPS as f64 {
-            return Err(InputError::TooManySimSteps {
-                steps,
-                settle_s: self.sim.settle_s,
-                duration_s: self.duration_s(),
-                dt_s,
-                limit: MAX_SIM_STEPS,
             });
         }
         Ok(())

@@ -14,7 +14,8 @@ use crate::com::ComAxis;
 use crate::error::{PlanError, WalkError};
 use crate::footsteps::Side;
 use crate::kinematics::{Joints, Leg, OutOfReach, PerJoint, rot_z};
-use crate::plan::{Plan, Robot};
+use crate::plan::Plan;
+use crate::robot::Robot;
 use crate::swing::Ankle;
 use libm::sincos;
 

@@ -98,7 +98,7 @@ impl Bounds {
         let mut margin = [0.0, walk.plan.verify.min_margin_m];
         let robot = &walk.plan.robot;
         for f in &walk.plan.footprints {
-            for [cx, cy] in crate::support::sole_corners(
+            for [cx, cy] in crate::footsteps::sole_corners(
                 f.xy(),
                 f.yaw_rad,
                 robot.foot_length_m,

@@ -99,9 +99,8 @@
 //! replay can step ([`crate::body::MIN_ARMATURE_KG_M2`]): they take the identified armature of
 //! the XL-320, a micro servo of their size (16.7 g, 238:1, cored motor).
 
-use crate::error::{FieldPath, InputError};
-use crate::kinematics::{ALL_JOINT_NAMES, ByJoint, Joints, MAX_JOINTS, PerJoint};
-use crate::plan::{by_name_serde, schema};
+use crate::kinematics::{ByJoint, Joints, MAX_JOINTS, PerJoint};
+use crate::names::by_name_serde;
 use serde::{Deserialize, Serialize};
 
 /// kgf·cm in N·m (the unit of RC and Kondo servo datasheets).
@@ -488,7 +487,7 @@ impl Overrides {
     }
 
     /// Each given field with its name, for validation.
-    fn given(&self) -> [(&'static str, Option<f64>); 8] {
+    pub(crate) fn given(&self) -> [(&'static str, Option<f64>); 8] {
         [
             ("stall_torque_nm", self.stall_torque_nm),
             ("no_load_speed_rad_s", self.no_load_speed_rad_s),
@@ -540,7 +539,7 @@ pub const MAX_COMMAND_DELAY_S: f64 = 1.0;
 
 impl Servos {
     /// The fields given for all joints.
-    fn overrides(&self) -> Overrides {
+    pub(crate) fn overrides(&self) -> Overrides {
         Overrides {
             stall_torque_nm: self.stall_torque_nm,
             no_load_speed_rad_s: self.no_load_speed_rad_s,
@@ -562,36 +561,6 @@ impl Servos {
                 .as_array()
                 .map(|o| o.map_or(base, |o| o.apply(base))),
         )
-    }
-
-    /// Every given field finite and in the range of its row in the plan's schema
-    /// ([`crate::plan::schema`]: the torque, speed and stiffness > 0, the inertia, damping,
-    /// backlash, friction and delay ≥ 0, none above [`MAX_SERVO_VALUE`], backlash at most π,
-    /// the delay at most [`MAX_COMMAND_DELAY_S`]), each naming a joint of `joints`.
-    pub fn validate(&self, joints: Joints) -> Result<(), InputError> {
-        let check = |path: &FieldPath, o: Overrides| -> Result<(), InputError> {
-            for (name, value) in o.given() {
-                let Some(value) = value else { continue };
-                // The range of the field for all joints (the schema's row), for a joint's too.
-                let row = format!("robot.servo.{name}");
-                let range = schema::field(&row)
-                    .unwrap_or_else(|| unreachable!("{row} is a row of the schema"))
-                    .range;
-                range.check(&|| path.clone().key(name), value)?;
-            }
-            Ok(())
-        };
-        check(&FieldPath::new("robot.servo"), self.overrides())?;
-        for (name, o) in ALL_JOINT_NAMES.iter().zip(self.joints.as_array()) {
-            if let Some(&o) = o {
-                let field = FieldPath::new("robot.servo.joints").key(*name);
-                if joints.index(name).is_none() {
-                    return Err(InputError::AbsentJoint { field, joint: name });
-                }
-                check(&field, o)?;
-            }
-        }
-        Ok(())
     }
 }
 
@@ -863,62 +832,6 @@ mod tests {
         );
         assert_eq!(p[7].stall_torque_nm, 2.0);
         assert_eq!(p[7].no_load_speed_rad_s, 3.0);
-    }
-
-    #[test]
-    fn validation_names_the_field() {
-        let mut servos = Servos::default();
-        *servos.joints.get_mut("r_knee").unwrap() = Some(Overrides {
-            stall_torque_nm: Some(0.0),
-            ..Overrides::default()
-        });
-        let e = servos.validate(TEN).unwrap_err();
-        // In words; the path is the error's field (the CLI prints it, the page on hover).
-        assert_eq!(
-            e.to_string(),
-            "right knee stall torque must be more than 0 N·m and at most 1e9 N·m, got 0"
-        );
-        assert_eq!(
-            e.field().unwrap(),
-            "robot.servo.joints.r_knee.stall_torque_nm"
-        );
-        let servos = Servos {
-            backlash_rad: Some(4.0),
-            ..Servos::default()
-        };
-        assert!(matches!(
-            servos.validate(TEN),
-            Err(InputError::OutOfRange { ref field, .. }) if field == "robot.servo.backlash_rad"
-        ));
-        let servos = Servos {
-            rotor_inertia_kg_m2: Some(-1.0),
-            ..Servos::default()
-        };
-        assert!(matches!(
-            servos.validate(TEN),
-            Err(InputError::Negative { .. })
-        ));
-        let servos = Servos {
-            damping_nm_s_per_rad: Some(f64::NAN),
-            ..Servos::default()
-        };
-        assert!(matches!(
-            servos.validate(TEN),
-            Err(InputError::NotFinite { .. })
-        ));
-    }
-
-    #[test]
-    fn a_hip_yaw_override_needs_the_hip_yaw() {
-        let mut servos = Servos::default();
-        *servos.joints.get_mut("r_hip_yaw").unwrap() = Some(Overrides::default());
-        let e = servos.validate(TEN).unwrap_err();
-        assert_eq!(
-            e.to_string(),
-            "right hip yaw: the robot has no such joint (it has no hip yaw joints)"
-        );
-        assert_eq!(e.field().unwrap(), "robot.servo.joints.r_hip_yaw");
-        assert_eq!(servos.validate(Joints { hip_yaw: true }), Ok(()));
     }
 
     #[test]

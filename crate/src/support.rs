@@ -5,9 +5,9 @@
 //! footprint, turned by the footprint's heading ψ (0 without hip yaw: the axis-aligned
 //! rectangle): corner `c + R(ψ)·(±l/2, ±w/2)`. Two soles overlap when no edge normal of either
 //! separates their projections (the separating axis theorem for convex polygons,
-//! [`sole_overlap_m`]).
+//! [`crate::footsteps::sole_overlap_m`]).
 
-use crate::footsteps::{Footprint, Support};
+use crate::footsteps::{Footprint, Support, sole_corners};
 
 /// A convex polygon of at most 8 vertices, counter-clockwise, with the inward unit normal and
 /// offset of each edge (`n·p − c` is the distance of `p` to the edge's line, positive inside).
@@ -20,49 +20,6 @@ pub struct SupportPolygon {
 
 fn cross(o: [f64; 2], a: [f64; 2], b: [f64; 2]) -> f64 {
     (a[0] - o[0]) * (b[1] - o[1]) - (a[1] - o[1]) * (b[0] - o[0])
-}
-
-/// Corners of the sole centred on `center` \[m\] at heading `yaw_rad`, counter-clockwise from
-/// the back right one. At heading 0 (cos 1, sin 0) these are exactly the axis-aligned corners
-/// `center ± (l/2, w/2)`.
-pub fn sole_corners(
-    center: [f64; 2],
-    yaw_rad: f64,
-    foot_length_m: f64,
-    foot_width_m: f64,
-) -> [[f64; 2]; 4] {
-    let (hl, hw) = (foot_length_m / 2.0, foot_width_m / 2.0);
-    let (s, c) = libm::sincos(yaw_rad);
-    [(-1.0, -1.0), (1.0, -1.0), (1.0, 1.0), (-1.0, 1.0)].map(|(sx, sy)| {
-        let (u, v) = (sx * hl, sy * hw);
-        [center[0] + (u * c - v * s), center[1] + (u * s + v * c)]
-    })
-}
-
-/// How deep two soles (corners from [`sole_corners`]) overlap \[m\]: the smallest overlap of
-/// their projections on the edge normals of both, ≤ 0 when one of them separates the soles
-/// (then they do not overlap; 0 when they touch).
-pub fn sole_overlap_m(a: &[[f64; 2]; 4], b: &[[f64; 2]; 4]) -> f64 {
-    let mut depth = f64::INFINITY;
-    for sole in [a, b] {
-        // A rectangle's four edges have two directions.
-        for e in 0..2 {
-            let (p, q) = (sole[e], sole[e + 1]);
-            let n = [p[1] - q[1], q[0] - p[0]];
-            let span = |corners: &[[f64; 2]; 4]| {
-                corners
-                    .iter()
-                    .fold((f64::INFINITY, f64::NEG_INFINITY), |(lo, hi), c| {
-                        let d = n[0] * c[0] + n[1] * c[1];
-                        (lo.min(d), hi.max(d))
-                    })
-            };
-            let ((alo, ahi), (blo, bhi)) = (span(a), span(b));
-            let len = (n[0] * n[0] + n[1] * n[1]).sqrt();
-            depth = depth.min((ahi.min(bhi) - alo.max(blo)) / len);
-        }
-    }
-    depth
 }
 
 impl SupportPolygon {

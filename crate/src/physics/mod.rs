@@ -104,10 +104,12 @@ mod figure;
 mod model;
 mod report;
 
-use crate::body;
-use crate::error::InputError;
+use crate::Plan;
+use crate::body::{self, MIN_ARMATURE_KG_M2};
+use crate::error::{FieldPath, InputError};
 use crate::footsteps::{Side, wrap_angle};
-use crate::plan::SimCommand;
+use crate::kinematics::ALL_JOINT_NAMES;
+use crate::plan::{MAX_SIM_STEPS, SimCommand};
 use crate::table::{self, FIRST_JOINT, JointTable};
 use crate::walk::Walk;
 use model::Model;
@@ -327,8 +329,61 @@ pub struct Simulation {
     pub steps: usize,
 }
 
+/// What the physics replay needs beyond the `sim` fields' ranges (checked with the plan):
+/// every servo model's rotor inertia at least [`MIN_ARMATURE_KG_M2`],
+/// `timing.export_period_s` a whole number of physics steps, and at most [`MAX_SIM_STEPS`]
+/// of them. Checked when the replay runs ([`simulate`]), so that a plan
+/// that is never simulated is not refused for its table period. Call after
+/// [`Plan::validate`].
+pub fn check_plan(plan: &Plan) -> Result<(), InputError> {
+    let (period_s, dt_s) = (plan.timing.export_period_s, plan.sim.dt_s);
+    let ratio = period_s / dt_s;
+    if (ratio - ratio.round()).abs() > 1e-9 * ratio {
+        return Err(InputError::SimStep {
+            export_period_s: period_s,
+            dt_s,
+        });
+    }
+    // Each servo model's armature (the ideal stand-in has its own, crate::body).
+    let joints = plan.robot.joints();
+    let servo = &plan.robot.servo;
+    let overrides = servo.joints.as_array();
+    for (&joint, p) in joints.names().iter().zip(&servo.params(joints)) {
+        if p.stiffness_nm_per_rad.is_finite() && p.rotor_inertia_kg_m2 < MIN_ARMATURE_KG_M2 {
+            // The field that set it: the joint's own override, else the one for all joints.
+            let own = ALL_JOINT_NAMES
+                .iter()
+                .position(|&n| n == joint)
+                .and_then(|i| overrides[i])
+                .is_some_and(|o| o.rotor_inertia_kg_m2.is_some());
+            let field = if own {
+                FieldPath::new("robot.servo.joints").key(joint)
+            } else {
+                FieldPath::new("robot.servo")
+            };
+            return Err(InputError::SimArmature {
+                field: field.key("rotor_inertia_kg_m2"),
+                joint,
+                value: p.rotor_inertia_kg_m2,
+                limit: MIN_ARMATURE_KG_M2,
+            });
+        }
+    }
+    let steps = ((plan.sim.settle_s + plan.duration_s()) / dt_s).ceil();
+    if steps > MAX_SIM_STEPS as f64 {
+        return Err(InputError::TooManySimSteps {
+            steps,
+            settle_s: plan.sim.settle_s,
+            duration_s: plan.duration_s(),
+            dt_s,
+            limit: MAX_SIM_STEPS,
+        });
+    }
+    Ok(())
+}
+
 /// Replays `table` (the joint table of `walk`) on the robot of `walk.plan`. A plan the replay
-/// cannot step ([`crate::Plan::validate_sim`]) is an error; a fall is a result.
+/// cannot step ([`check_plan`]) is an error; a fall is a result.
 pub fn simulate(walk: &Walk, table: &JointTable) -> Result<Simulation, InputError> {
     simulate_with_progress(walk, table, &mut |_| {})
 }
@@ -353,7 +408,7 @@ pub fn simulate_offset(
     progress: &mut dyn FnMut(f64),
 ) -> Result<Simulation, InputError> {
     let plan = &walk.plan;
-    plan.validate_sim()?;
+    check_plan(plan)?;
     let sim = &plan.sim;
     let mut robot = body::Robot::new(plan);
     for (com, offset) in robot.pelvis.com_m.iter_mut().zip(pelvis_com_offset_m) {

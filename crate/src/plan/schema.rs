@@ -14,7 +14,9 @@
 //! checks that [`FIELDS`] lists exactly the leaves of the default plan's JSON.
 
 use super::{MAX_CORRECTION_PASSES, MAX_LENGTH_M, MAX_MASS_KG, MAX_SIM_DT_S, Plan};
-use crate::error::{FieldPath, InputError};
+use crate::error::{ANY, FieldPath, InputError, POSITIVE, Range};
+use crate::kinematics::{ALL_JOINT_NAMES, Joints};
+use crate::servo::{Overrides, Servos};
 use serde::Serialize;
 
 /// What a field holds, as the page edits it.
@@ -28,75 +30,12 @@ pub enum Kind {
     Enum,
 }
 
-/// The allowed values of a number: `(min, max]` or `[min, max]`, either end open when absent.
-#[derive(Debug, Clone, Copy, PartialEq)]
-pub struct Range {
-    pub min: Option<f64>,
-    /// `min` itself is refused (`> 0` rather than `>= 0`).
-    pub min_exclusive: bool,
-    pub max: Option<f64>,
-}
-
-impl Range {
-    /// `v` finite and in the range, or the error that says why, about `field`: `NotPositive` or
-    /// `Negative` for a range from 0, else `OutOfRange`.
-    /// (`field` as a trait object: one copy of the check in the page's module, not one per caller.)
-    pub fn check(&self, field: &dyn Fn() -> FieldPath, v: f64) -> Result<(), InputError> {
-        if !v.is_finite() {
-            return Err(InputError::NotFinite {
-                field: field(),
-                value: v,
-            });
-        }
-        match self.min {
-            Some(0.0) if self.min_exclusive && v <= 0.0 => {
-                return Err(InputError::NotPositive {
-                    field: field(),
-                    value: v,
-                });
-            }
-            Some(0.0) if v < 0.0 => {
-                return Err(InputError::Negative {
-                    field: field(),
-                    value: v,
-                });
-            }
-            _ => {}
-        }
-        let low = self
-            .min
-            .is_some_and(|min| v < min || (self.min_exclusive && v == min));
-        if low || self.max.is_some_and(|max| v > max) {
-            return Err(InputError::OutOfRange {
-                field: field(),
-                value: v,
-                min: self.min.unwrap_or(f64::NEG_INFINITY),
-                max: self.max.unwrap_or(f64::INFINITY),
-            });
-        }
-        Ok(())
-    }
-}
-
-/// `> 0`.
-pub(crate) const POSITIVE: Range = Range {
-    min: Some(0.0),
-    min_exclusive: true,
-    max: None,
-};
 /// `>= 0`.
 const NON_NEGATIVE: Range = Range {
     min: Some(0.0),
     min_exclusive: false,
     max: None,
 };
-/// Finite, any sign.
-pub(crate) const ANY: Range = Range {
-    min: None,
-    min_exclusive: false,
-    max: None,
-};
-
 const fn at_most(range: Range, max: f64) -> Range {
     Range {
         max: Some(max),
@@ -219,7 +158,7 @@ pub struct Field {
     /// What it means, one line (the user guide's table).
     pub doc: &'static str,
     /// The field may be absent (`null`): then a preset gives its value. Its range is checked
-    /// where the preset is applied ([`crate::servo::Servos::validate`]).
+    /// where the preset is applied ([`check`]).
     pub optional: bool,
     /// The field's value of a plan, for a number that is always present.
     value: Option<fn(&Plan) -> f64>,
@@ -957,14 +896,45 @@ pub fn field(path: &str) -> Option<&'static Field> {
     FIELDS.iter().find(|f| f.path == path)
 }
 
-/// Checks every number of `plan` against its field's range. The error names the field by its
-/// path (a joint-limit pair by the pair's path, `robot.joint_limits_rad.knee`).
+/// Checks every number of `plan` against its field's range, the servo's changes for all joints
+/// and for each joint too ([`check_servo`]). The error names the field by its path (a
+/// joint-limit pair by the pair's path, `robot.joint_limits_rad.knee`).
 pub fn check(plan: &Plan) -> Result<(), InputError> {
     for f in FIELDS {
         let Some(value) = f.value else { continue };
         let path = f.path.strip_suffix(".0").or(f.path.strip_suffix(".1"));
         f.range
             .check(&|| FieldPath::new(path.unwrap_or(f.path)), value(plan))?;
+    }
+    check_servo(&plan.robot.servo, plan.robot.joints())
+}
+
+/// Every given field of `servo` finite and in the range of its row (the torque, speed and
+/// stiffness > 0, the inertia, damping, backlash, friction and delay ≥ 0, none above
+/// [`crate::servo::MAX_SERVO_VALUE`], backlash at most π, the delay at most
+/// [`crate::servo::MAX_COMMAND_DELAY_S`]), a joint's own change by the row of the field for all
+/// joints; each joint changed one of `joints`.
+fn check_servo(servo: &Servos, joints: Joints) -> Result<(), InputError> {
+    let check = |path: &FieldPath, o: Overrides| -> Result<(), InputError> {
+        for (name, value) in o.given() {
+            let Some(value) = value else { continue };
+            let row = format!("robot.servo.{name}");
+            let range = field(&row)
+                .unwrap_or_else(|| unreachable!("{row} is a row of the schema"))
+                .range;
+            range.check(&|| path.clone().key(name), value)?;
+        }
+        Ok(())
+    };
+    check(&FieldPath::new("robot.servo"), servo.overrides())?;
+    for (name, o) in ALL_JOINT_NAMES.iter().zip(servo.joints.as_array()) {
+        if let Some(&o) = o {
+            let field = FieldPath::new("robot.servo.joints").key(*name);
+            if joints.index(name).is_none() {
+                return Err(InputError::AbsentJoint { field, joint: name });
+            }
+            check(&field, o)?;
+        }
     }
     Ok(())
 }
@@ -1377,6 +1347,8 @@ mod tests {
     use super::*;
     use crate::plan::{ControllerKind, ExportFormat, ServoPreset};
 
+    const TEN: Joints = Joints { hip_yaw: false };
+
     /// Dotted paths of every scalar of a JSON value (array elements by index).
     fn leaves(v: &serde_json::Value, prefix: &str, out: &mut Vec<String>) {
         let join = |k: &str| {
@@ -1454,7 +1426,7 @@ mod tests {
         let mut defaults = serde_json::to_value(Plan::default()).unwrap();
         defaults["robot"]["hip_yaw"] = false.into();
         defaults["robot"]["joint_limits_rad"]["hip_yaw"] =
-            serde_json::to_value(crate::plan::HIP_YAW_LIMITS_RAD).unwrap();
+            serde_json::to_value(crate::robot::HIP_YAW_LIMITS_RAD).unwrap();
         assert_eq!(
             serde_json::from_value::<Plan>(defaults.clone()).unwrap(),
             Plan::default()
@@ -1765,5 +1737,61 @@ mod tests {
             assert_eq!(read_number(&text, f.unit).ok(), want, "{}", f.path);
             assert_eq!(read_number("2", f.unit), Ok(2.0), "{}", f.path);
         }
+    }
+
+    #[test]
+    fn a_servo_change_is_checked_by_its_row_and_named() {
+        let mut servos = Servos::default();
+        *servos.joints.get_mut("r_knee").unwrap() = Some(Overrides {
+            stall_torque_nm: Some(0.0),
+            ..Overrides::default()
+        });
+        let e = check_servo(&servos, TEN).unwrap_err();
+        // In words; the path is the error's field (the CLI prints it, the page on hover).
+        assert_eq!(
+            e.to_string(),
+            "right knee stall torque must be more than 0 N·m and at most 1e9 N·m, got 0"
+        );
+        assert_eq!(
+            e.field().unwrap(),
+            "robot.servo.joints.r_knee.stall_torque_nm"
+        );
+        let servos = Servos {
+            backlash_rad: Some(4.0),
+            ..Servos::default()
+        };
+        assert!(matches!(
+            check_servo(&servos, TEN),
+            Err(InputError::OutOfRange { ref field, .. }) if field == "robot.servo.backlash_rad"
+        ));
+        let servos = Servos {
+            rotor_inertia_kg_m2: Some(-1.0),
+            ..Servos::default()
+        };
+        assert!(matches!(
+            check_servo(&servos, TEN),
+            Err(InputError::Negative { .. })
+        ));
+        let servos = Servos {
+            damping_nm_s_per_rad: Some(f64::NAN),
+            ..Servos::default()
+        };
+        assert!(matches!(
+            check_servo(&servos, TEN),
+            Err(InputError::NotFinite { .. })
+        ));
+    }
+
+    #[test]
+    fn a_hip_yaw_override_needs_the_hip_yaw() {
+        let mut servos = Servos::default();
+        *servos.joints.get_mut("r_hip_yaw").unwrap() = Some(Overrides::default());
+        let e = check_servo(&servos, TEN).unwrap_err();
+        assert_eq!(
+            e.to_string(),
+            "right hip yaw: the robot has no such joint (it has no hip yaw joints)"
+        );
+        assert_eq!(e.field().unwrap(), "robot.servo.joints.r_hip_yaw");
+        assert_eq!(check_servo(&servos, Joints { hip_yaw: true }), Ok(()));
     }
 }
