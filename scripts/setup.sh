@@ -15,7 +15,8 @@
 # arduino-mk, gcc-arm-none-eabi with newlib, qemu-system-arm: the microcontroller tests,
 # tests/mcu.rs), mujoco (MuJoCo from PyPI in the venv .venv-mujoco: the physics cross-check,
 # tests/mujoco/crosscheck.py), book (mdbook and mdbook-linkcheck from crates.io: the user guide,
-# scripts/book.sh).
+# scripts/book.sh), modules (cargo-modules from crates.io and Debian graphviz: the check that the
+# core's modules have no import cycle, scripts/modules.sh).
 set -euo pipefail
 cd "$(dirname "$0")/.."
 
@@ -141,8 +142,18 @@ book() {
     mdbook-linkcheck --version
 }
 
+modules() {
+    # This version, from crates.io: the last one that builds with Rust 1.95.
+    step "cargo-modules and graphviz"
+    local want=0.27.0 have
+    have=$(cargo-modules --version 2>/dev/null | awk '{print $2}' || true)
+    [ "$have" = "$want" ] || cargo install --locked cargo-modules --version "$want"
+    command -v acyclic >/dev/null || apt_install graphviz
+    cargo-modules --version
+}
+
 parts=("$@")
-[ ${#parts[@]} -gt 0 ] || parts=(toolchain wasm-bindgen wasm-pack browser node firmware mujoco book)
+[ ${#parts[@]} -gt 0 ] || parts=(toolchain wasm-bindgen wasm-pack browser node firmware mujoco book modules)
 for part in "${parts[@]}"; do
     case "$part" in
         toolchain) toolchain ;;
@@ -153,6 +164,7 @@ for part in "${parts[@]}"; do
         firmware) firmware ;;
         mujoco) mujoco ;;
         book) book ;;
-        *) echo "setup.sh: unknown part '$part' (toolchain, wasm-bindgen, wasm-pack, browser, node, firmware, mujoco, book)" >&2; exit 2 ;;
+        modules) modules ;;
+        *) echo "setup.sh: unknown part '$part' (toolchain, wasm-bindgen, wasm-pack, browser, node, firmware, mujoco, book, modules)" >&2; exit 2 ;;
     esac
 done

@@ -1,5 +1,5 @@
 #!/usr/bin/env bash
-# The one test command: formatting, lints, docs, native tests (with the firmware examples on
+# The one test command: formatting, the core's module graph (no import cycle), lints, docs, native tests (with the firmware examples on
 # simulated microcontrollers, tests/mcu.rs: `scripts/setup.sh firmware` installs the tools), the
 # MuJoCo cross-check of the physics replay (tests/mujoco/crosscheck.py, `scripts/setup.sh mujoco`),
 # the WebAssembly build, the binding's tests in headless Chromium, the page's end-to-end tests and the
@@ -38,6 +38,9 @@ if (stray.length) {
   process.exit(1);
 }
 '
+
+step "the core's modules import each other without a cycle (cargo-modules, graphviz)"
+bash scripts/modules.sh
 
 step "cargo clippy (native, all targets)"
 cargo clippy --locked --all-targets -- -D warnings

@@ -1,5 +1,5 @@
 //! Enums written by name: the plan's JSON, the command line and the page read a value such as
-//! `controller.kind` by its name, and print it by the same name. [`by_name_serde`] gives such an
+//! `controller.kind` by its name, and print it by the same name. `by_name_serde` gives such an
 //! enum (`ALL` and `name`) `FromStr`, `Deserialize` and `Serialize`, worded as serde's derived
 //! enum words them.
 

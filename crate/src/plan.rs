@@ -714,7 +714,7 @@ impl Plan {
 
     /// Pretty JSON of the plan, with every default written out, except the hip yaw's settings:
     /// `robot.hip_yaw`, its limits and a footprint's `yaw_rad` are written when they are not
-    /// their defaults (false, [`HIP_YAW_LIMITS_RAD`], 0), so that the plan of a robot without
+    /// their defaults (false, [`crate::robot::HIP_YAW_LIMITS_RAD`], 0), so that the plan of a robot without
     /// hip yaw, and every file that holds it or its digest, reads as it did before them.
     pub fn to_json(&self) -> String {
         // Not `expect`: its message would print the error with `Debug`, whose string escaping

@@ -9,7 +9,7 @@
 //! falls and fail where it walks (issue 26). They stay in the answer as the why: a ZMP near a
 //! sole's edge or a servo beyond its usable torque is what usually makes a replay fail.
 
-use super::{Failure, Simulation, Verdict};
+use super::outcome::{Failure, Simulation, Verdict};
 use crate::kinematics::joint_words;
 use crate::verify::{self, Cause};
 use crate::walk::Walk;

@@ -11,7 +11,7 @@
 //! width w, ankle height h), as the planner's figure has them on a flat foot. The multibody is
 //! in reduced coordinates, so these are the simulated links' own positions (to rapier's f32).
 
-use super::Sample;
+use super::outcome::Sample;
 use crate::body::Robot;
 use nalgebra::{Rotation3, Unit, Vector3};
 

@@ -1,7 +1,7 @@
 //! The replay's files: `sim.csv` (one row per sample) and `sim.json` (the verdict, the
 //! thresholds and settings used, the per-joint loads), the same bytes from the CLI and the page.
 
-use super::{Failure, JointLoad, Sample, Simulation};
+use super::outcome::{Failure, JointLoad, Sample, Simulation};
 use crate::export::push_number;
 use crate::plan::Plan;
 use serde::Serialize;

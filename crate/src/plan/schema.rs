@@ -897,7 +897,7 @@ pub fn field(path: &str) -> Option<&'static Field> {
 }
 
 /// Checks every number of `plan` against its field's range, the servo's changes for all joints
-/// and for each joint too ([`check_servo`]). The error names the field by its path (a
+/// and for each joint too (`check_servo`). The error names the field by its path (a
 /// joint-limit pair by the pair's path, `robot.joint_limits_rad.knee`).
 pub fn check(plan: &Plan) -> Result<(), InputError> {
     for f in FIELDS {
