@@ -5,5 +5,5 @@ set -euo pipefail
 cd "$(dirname "$0")/.."
 
 bash scripts/build-web.sh
-cargo run --locked --release --example bench
+cargo run --locked --release -p zmpwalk-cli --example bench
 node bench/browser.mjs

@@ -48,7 +48,7 @@ check() {
 
 serve() {
     mdbook build docs/book
-    cargo doc --locked --no-deps --quiet
+    cargo doc --locked --no-deps --quiet -p zmpwalk
     rm -rf web/book web/doc
     cp -r target/book/html web/book
     cp -r target/doc web/doc

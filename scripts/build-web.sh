@@ -23,10 +23,11 @@ if ! command -v wasm-pack >/dev/null; then
 fi
 
 # --no-pack: no package.json, README or LICENSE copies in the page's folder. The planner's module
-# is the feature `web` alone: the default features' `cli` would bring `physics` (rapier3d), which
-# is the page's second module (crate/physics-web), fetched only when the user simulates.
-wasm-pack build --target web --profile wasm-release --no-pack --out-dir web/pkg -- --locked \
-    --no-default-features --features web
+# is crate/web, the core without the physics replay (rapier3d), which is the page's second module
+# (crate/physics-web), fetched only when the user simulates. --out-name: the page imports
+# zmpwalk.js and zmpwalk_bg.wasm.
+wasm-pack build crate/web --target web --profile wasm-release --no-pack --out-dir ../../web/pkg \
+    --out-name zmpwalk -- --locked
 # After wasm-bindgen, which reads the module's descriptors. wasm-opt drops the name section
 # (no -g); --strip-producers drops the toolchain's producers section. The features are those
 # rustc's wasm32-unknown-unknown target enables. --converge repeats -Oz while the module shrinks
@@ -46,7 +47,7 @@ wasm-pack build --target web --profile wasm-release --no-pack --out-dir web/pkg 
     --enable-sign-ext --enable-reference-types --enable-multivalue --enable-mutable-globals \
     web/pkg/zmpwalk_bg.wasm -o web/pkg/zmpwalk_bg.wasm
 # The glue without its JSDoc blocks: wasm-bindgen copies the binding's doc comments into it
-# (crate/src/wasm.rs keeps them, rustdoc shows them), a large part of its size
+# (crate/web/src/lib.rs keeps them, rustdoc shows them), a large part of its size
 # (docs/engineering.md, Module size).
 node -e 'const fs = require("fs"); const f = process.argv[1];
 fs.writeFileSync(f, fs.readFileSync(f, "utf8").replace(/^[ \t]*\/\*\*[\s\S]*?\*\/[ \t]*\n/gm, ""));' web/pkg/zmpwalk.js

@@ -7,7 +7,8 @@
 set -euo pipefail
 cd "$(dirname "$0")/.."
 
-step() { printf '\n== %s\n' "$*"; }
+# Each step's start, in minutes and seconds since the command began: where the time goes.
+step() { printf '\n== [%d:%02d] %s\n' $((SECONDS / 60)) $((SECONDS % 60)) "$*"; }
 
 # What a fresh machine lacks, installed first (each part of setup.sh checks before it installs), so
 # that this one command is all a newcomer or CI runs.
@@ -43,17 +44,18 @@ step "the core's modules import each other without a cycle (cargo-modules, graph
 bash scripts/modules.sh
 
 step "cargo clippy (native, all targets)"
-cargo clippy --locked --all-targets -- -D warnings
+cargo clippy --locked --workspace --all-targets -- -D warnings
 
-step "cargo clippy (wasm32 library and its browser test)"
-cargo clippy --locked --target wasm32-unknown-unknown --lib --test web -- -D warnings
+step "cargo clippy (wasm32: the core and the page's planner module with its browser test)"
+cargo clippy --locked --target wasm32-unknown-unknown -p zmpwalk --lib -- -D warnings
+cargo clippy --locked --target wasm32-unknown-unknown -p zmpwalk-web --lib --test web -- -D warnings
 # The physics module is a workspace of its own, with rapier3d patched (scripts/patch-rapier.sh).
 bash scripts/patch-rapier.sh
 (cd crate/physics-web &&
     cargo clippy --locked --target wasm32-unknown-unknown --all-targets -- -D warnings)
 
-step "cargo doc"
-RUSTDOCFLAGS="-D warnings" cargo doc --locked --no-deps
+step "cargo doc (the core library, which the user guide links to)"
+RUSTDOCFLAGS="-D warnings" cargo doc --locked --no-deps -p zmpwalk
 
 step "the user guide (docs/book): settings table as generated, mdbook with its links and paths checked"
 bash scripts/book.sh check
@@ -61,24 +63,24 @@ bash scripts/book.sh check
 step "cargo test (native)"
 cargo test --locked
 
-step "MuJoCo cross-check: the six plans in rapier (zmpwalk simulate) and in MuJoCo (robot.xml)"
-cargo build --locked --release --bin zmpwalk
-.venv-mujoco/bin/python tests/mujoco/crosscheck.py target/release/zmpwalk test-output/mujoco
+step "MuJoCo cross-check: the plans in rapier (zmpwalk simulate) and in MuJoCo (robot.xml)"
+# The CLI that cargo test built (the dev profile keeps IEEE arithmetic: the release binary's
+# numbers, and rapier3d and its maths are optimised in it, Cargo.toml), not a second build.
+.venv-mujoco/bin/python tests/mujoco/crosscheck.py target/debug/zmpwalk test-output/mujoco
 
 step "the page's WebAssembly (wasm-pack build, wasm-opt: web/pkg)"
 bash scripts/build-web.sh
 
-step "wasm-pack test: the binding in headless Chromium"
-# Builds every test target for wasm32 (the native-only ones compile to nothing) and runs
-# tests/web.rs in Debian's chromium through its chromedriver (never a downloaded driver). The
-# planner's module as the page builds it (feature `web`, without the CLI's physics).
-wasm-pack test --headless --chrome --chromedriver "$(command -v chromedriver)" -- --locked \
-    --no-default-features --features web
+step "wasm-pack test: the page's planner module in headless Chromium"
+# crate/web/tests/web.rs in Debian's chromium through its chromedriver (never a downloaded
+# driver). (No `-- --locked` after a package path: wasm-pack hands it to the test runner, which
+# refuses it.)
+wasm-pack test --headless --chrome --chromedriver "$(command -v chromedriver)" crate/web
 
 step "wasm-pack test: the page's physics module in headless Chromium (the native sim.csv digest)"
-# (No `-- --locked` after a package path: wasm-pack hands it to the test runner, which refuses it.)
 WASM_BINDGEN_TEST_TIMEOUT=300 wasm-pack test --headless --chrome \
     --chromedriver "$(command -v chromedriver)" crate/physics-web
 
 step "end-to-end: the playground in headless Chromium (playwright-core)"
 node --test tests/e2e/
+step "done"

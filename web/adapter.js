@@ -1,5 +1,5 @@
 // The one module that knows the layouts of the typed arrays the binding returns
-// (crate/src/wasm.rs, the table in its module doc): the joint table's columns (the walk's own: 10
+// (crate/web/src/lib.rs, the table in its module doc): the joint table's columns (the walk's own: 10
 // joints, or 12 and the headings with hip yaw), the stick figure's points, the support-polygon
 // rows, the multi-mass rows, the joints' loads. Every other module reads a walk through the named
 // accessors of `Walk` below and never indexes a raw array.

@@ -6,7 +6,7 @@
 // planner's checks fail, "Make it walk" searches the nearest plan that does (`zmpwalk fix`) in a
 // worker of its own, with its progress and a Cancel; a plan found goes in only on "Apply", as an
 // edit (undoable). Every sentence shown comes from Rust: the physics module's, or the planner
-// module's `answer_texts()` (crate/src/wasm.rs) while there is no answer to show. Every line has
+// module's `answer_texts()` (crate/web/src/lib.rs) while there is no answer to show. Every line has
 // a reserved place: an answer, a search and its result move nothing on the page.
 import { answer_texts } from './pkg/zmpwalk.js';
 

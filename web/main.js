@@ -1,5 +1,5 @@
 // The playground's start and wiring. JS owns the DOM, events and animation frames; every number
-// comes from the Rust core through ./pkg/zmpwalk.js (crate/src/wasm.rs). The page loads them as
+// comes from the Rust core through ./pkg/zmpwalk.js (crate/web/src/lib.rs). The page loads them as
 // one script, app.js, which scripts/build-web.sh bundles from this module and its imports, after
 // index.html's inline script (it starts compiling the .wasm before app.js arrives). The modules:
 //   adapter.js   the typed-array layouts of the binding, read through named accessors

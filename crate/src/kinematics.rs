@@ -207,7 +207,7 @@ impl<T: Copy> PerJoint<T> {
     /// The whole fixed array: the joints' values, then values that stand for no joint (copies
     /// of the joints' or zeros: finite where the joints' are). For loops of a fixed length,
     /// which the compiler unrolls and vectorises where a loop over the joints' slice it does not
-    /// (the servo loads stage took a third longer with slices, `examples/bench.rs`).
+    /// (the servo loads stage took a third longer with slices, `crate/cli/examples/bench.rs`).
     pub fn padded(&self) -> &[T; MAX_JOINTS] {
         &self.values
     }

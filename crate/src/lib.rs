@@ -26,8 +26,8 @@
 //!    feature) finds the nearest plan that walks on them.
 //!
 //! [`walk::plan`] runs the whole pipeline. The core is pure computation: no I/O, no clocks, no
-//! web types; the command-line tool (`main.rs`) and the WebAssembly binding (`wasm.rs`, built for
-//! `wasm32` only) wrap it.
+//! web types; the command-line tool (crate/cli) and the WebAssembly bindings (crate/web, the
+//! page's planner module, and crate/physics-web) wrap it.
 
 pub mod body;
 pub mod com;
@@ -56,9 +56,6 @@ pub mod table;
 pub mod verify;
 pub mod walk;
 pub mod zmp_reference;
-
-#[cfg(all(target_arch = "wasm32", feature = "web"))]
-pub mod wasm;
 
 /// The unit tests' property-test settings: `cases` cases from a fixed seed, so that CI is
 /// reproducible. Native only: proptest does not build for wasm32.

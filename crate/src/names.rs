@@ -8,11 +8,7 @@ use std::fmt;
 
 /// The one of `values` whose `name` is `s`, or serde's message listing the names (for the
 /// command line's and the page's names, worded as the plan reader words them).
-pub(crate) fn by_name<T: Copy>(
-    values: &[T],
-    name: fn(T) -> &'static str,
-    s: &str,
-) -> Result<T, String> {
+pub fn by_name<T: Copy>(values: &[T], name: fn(T) -> &'static str, s: &str) -> Result<T, String> {
     match values.iter().find(|v| name(**v) == s) {
         Some(v) => Ok(*v),
         None => {

@@ -2101,7 +2101,7 @@ const answerShown = (p) => p.evaluate(() => [
   ...[...document.querySelectorAll('#answer-lines li')].map((li) => li.textContent),
 ]);
 
-/** The planner module's words for the answer panel (crate/src/wasm.rs). */
+/** The planner module's words for the answer panel (crate/web/src/lib.rs). */
 const answerTexts = (p) => p.evaluate(() => window.playground.core.answer_texts());
 
 /** The answer lines `zmpwalk simulate` (or `plan`) prints for a plan: under the label `answer`,

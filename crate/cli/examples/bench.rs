@@ -1,4 +1,4 @@
-//! Native benchmark of every pipeline stage: `cargo run --release --example bench`.
+//! Native benchmark of every pipeline stage: `cargo run --release -p zmpwalk-cli --example bench`.
 //!
 //! Times each stage (ZMP reference, each COM generator, swing, IK + FK check, support margins,
 //! multi-mass ZMP, servo loads: the joints' torques and speeds and their servo checks, exports)

@@ -1,9 +1,9 @@
 //! The browser binding, run in headless Chromium by wasm-bindgen-test:
-//! `CARGO_TARGET_WASM32_UNKNOWN_UNKNOWN_RUNNER=wasm-bindgen-test-runner cargo test --target
+//! `CARGO_TARGET_WASM32_UNKNOWN_UNKNOWN_RUNNER=wasm-bindgen-test-runner cargo test -p zmpwalk-web --target
 //! wasm32-unknown-unknown --test web`. Each exported function is called as the page calls it and
 //! its numbers are compared with the core's, computed in the same test; the typed arrays'
 //! layout is checked against the column names. Natively this file compiles to nothing.
-#![cfg(all(target_arch = "wasm32", feature = "web"))]
+#![cfg(target_arch = "wasm32")]
 
 use std::cell::RefCell;
 use std::rc::Rc;
@@ -20,8 +20,8 @@ use zmpwalk::scene::{self, FIGURE_POINTS};
 use zmpwalk::servo::Preset;
 use zmpwalk::table::JointTable;
 use zmpwalk::verify::Verdict;
-use zmpwalk::wasm::{self, PlannedWalk};
 use zmpwalk::{Plan, PlanError};
+use zmpwalk_web::{self as wasm, PlannedWalk};
 
 wasm_bindgen_test_configure!(run_in_browser);
 

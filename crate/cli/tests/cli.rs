@@ -256,6 +256,7 @@ fn an_overloaded_build_is_told_what_helps_and_how_to_fix_it() {
     // can help a standing load (not slower steps), and the way to a plan that walks.
     let path = concat!(
         env!("CARGO_MANIFEST_DIR"),
+        "/../..",
         "/examples/plans/mg996r_build.json"
     );
     let o = zmpwalk(&["plan", path]);
@@ -283,6 +284,7 @@ fn fix_writes_the_nearest_plan_that_walks() {
     let fixed = dir.join("fixed.json");
     let path = concat!(
         env!("CARGO_MANIFEST_DIR"),
+        "/../..",
         "/examples/plans/mg996r_build.json"
     );
     let o = zmpwalk(&["fix", path, "--out", fixed.to_str().unwrap()]);
@@ -590,6 +592,7 @@ fn the_guide_lists_the_settings_as_the_schema_prints_them() {
     let table = stdout(&o);
     let guide = std::fs::read_to_string(concat!(
         env!("CARGO_MANIFEST_DIR"),
+        "/../..",
         "/docs/book/src/generated/settings.md"
     ))
     .unwrap();
@@ -735,7 +738,8 @@ fn unzip(path: &Path) -> Vec<(String, Vec<u8>)> {
 
 #[test]
 fn bundle_is_a_zip_of_gait_h_and_the_example_of_each_board() {
-    let root = Path::new(env!("CARGO_MANIFEST_DIR"));
+    let root = Path::new(env!("CARGO_MANIFEST_DIR")).join("../..");
+    let root = root.as_path();
     for (board, folder, files) in [
         (
             "arduino_uno",
@@ -843,7 +847,8 @@ fn the_calibration_reaches_the_sketch_in_an_angle_format() {
     );
     // In the servo format gait.h holds them: the sketch's stay 0 and +1, as in the repository.
     let ino = bundled_sketch("bundle-calibrated-servo", &calibrated("servo"));
-    let repository = include_str!("../examples/firmware/arduino/zmpwalk_servo/zmpwalk_servo.ino");
+    let repository =
+        include_str!("../../../examples/firmware/arduino/zmpwalk_servo/zmpwalk_servo.ino");
     assert_eq!(ino, repository);
 }
 

@@ -1,4 +1,5 @@
-//! The browser binding: every `#[wasm_bindgen]` item of the crate (built for `wasm32` only).
+//! The browser binding: every `#[wasm_bindgen]` item of the page's planner module (built for
+//! `wasm32` only; natively the crate is empty).
 //!
 //! The plan goes in once, as the same JSON text the CLI reads ([`plan_walk`]); the walk comes
 //! back as a [`PlannedWalk`] whose bulk numbers leave Rust as typed arrays (`Float64Array`,
@@ -21,26 +22,27 @@
 //! CLI's summary and its `frontier` subcommand. The answer panel's words for the times it has no
 //! answer of the physics module to show are [`answer_texts`], the footprint editor's hints
 //! [`editor_hints`].
+#![cfg(target_arch = "wasm32")]
 
-use crate::compare;
-use crate::error::{InputError, PlanError};
-use crate::export::firmware::{servo_ranges, table_bytes};
-use crate::export::{Exports, File, board, bundle};
-use crate::footsteps::MAX_FOOTPRINTS;
-use crate::footsteps::sole_corners;
-use crate::footsteps::{self, Direction, Footprint, Turn};
-use crate::frontier::{self, Bracket, Probe};
-use crate::kinematics::{ALL_JOINT_NAMES, Joints};
-use crate::names::by_name;
-use crate::plan::{ControllerKind, Plan, schema};
-use crate::robot::Masses;
-use crate::scene::{self, Bounds, FIGURE_POINTS};
-use crate::servo::{Preset, ServoSummary};
-use crate::table::JointTable;
-use crate::verify::{Verdict, Verification};
-use crate::walk::{self, Metrics, Walk};
 use serde::Serialize;
 use wasm_bindgen::prelude::*;
+use zmpwalk::compare;
+use zmpwalk::error::{InputError, PlanError};
+use zmpwalk::export::firmware::{servo_ranges, table_bytes};
+use zmpwalk::export::{Exports, File, board, bundle};
+use zmpwalk::footsteps::MAX_FOOTPRINTS;
+use zmpwalk::footsteps::sole_corners;
+use zmpwalk::footsteps::{self, Direction, Footprint, Turn};
+use zmpwalk::frontier::{self, Bracket, Probe};
+use zmpwalk::kinematics::{ALL_JOINT_NAMES, Joints};
+use zmpwalk::names::by_name;
+use zmpwalk::plan::{ControllerKind, Plan, schema};
+use zmpwalk::robot::Masses;
+use zmpwalk::scene::{self, Bounds, FIGURE_POINTS};
+use zmpwalk::servo::{Preset, ServoSummary};
+use zmpwalk::table::JointTable;
+use zmpwalk::verify::{Verdict, Verification};
+use zmpwalk::walk::{self, Metrics, Walk};
 
 /// The module's allocator: talc, smaller in the `.wasm` than the standard library's dlmalloc,
 /// and as fast for the page's plans (docs/engineering.md, Module size).
@@ -80,7 +82,7 @@ fn to_js<T: Serialize>(value: &T) -> Result<JsValue, js_sys::Error> {
         .map_err(|e| js_sys::Error::new(&e.to_string()))
 }
 
-/// The plan's settings in their groups, for the page's form (see [`crate::plan::schema`]): an
+/// The plan's settings in their groups, for the page's form (see [`zmpwalk::plan::schema`]): an
 /// array of `{ id, legend, note, fields: [{ path, label, unit, kind: "number" | "integer" |
 /// "boolean" | "enum", options, default, min, min_exclusive, max, step, doc, applies: { path,
 /// values } | null }] }`.

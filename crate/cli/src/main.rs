@@ -268,39 +268,39 @@ fn read_plan(path: Option<PathBuf>, example: bool) -> Result<Plan, String> {
 const EXAMPLES: [(&str, &str); 9] = [
     (
         "examples/firmware/arduino/zmpwalk_servo/README.md",
-        include_str!("../../examples/firmware/arduino/zmpwalk_servo/README.md"),
+        include_str!("../../../examples/firmware/arduino/zmpwalk_servo/README.md"),
     ),
     (
         "examples/firmware/arm/README.md",
-        include_str!("../../examples/firmware/arm/README.md"),
+        include_str!("../../../examples/firmware/arm/README.md"),
     ),
     (
         "examples/firmware/dspic/README.md",
-        include_str!("../../examples/firmware/dspic/README.md"),
+        include_str!("../../../examples/firmware/dspic/README.md"),
     ),
     (
         "examples/firmware/arduino/zmpwalk_servo/zmpwalk_servo.ino",
-        include_str!("../../examples/firmware/arduino/zmpwalk_servo/zmpwalk_servo.ino"),
+        include_str!("../../../examples/firmware/arduino/zmpwalk_servo/zmpwalk_servo.ino"),
     ),
     (
         "examples/firmware/arduino/zmpwalk_servo/gait_player.h",
-        include_str!("../../examples/firmware/arduino/zmpwalk_servo/gait_player.h"),
+        include_str!("../../../examples/firmware/arduino/zmpwalk_servo/gait_player.h"),
     ),
     (
         "examples/firmware/arduino/zmpwalk_servo/Makefile",
-        include_str!("../../examples/firmware/arduino/zmpwalk_servo/Makefile"),
+        include_str!("../../../examples/firmware/arduino/zmpwalk_servo/Makefile"),
     ),
     (
         "examples/firmware/arm/zmpwalk_arm.c",
-        include_str!("../../examples/firmware/arm/zmpwalk_arm.c"),
+        include_str!("../../../examples/firmware/arm/zmpwalk_arm.c"),
     ),
     (
         "examples/firmware/arm/Makefile",
-        include_str!("../../examples/firmware/arm/Makefile"),
+        include_str!("../../../examples/firmware/arm/Makefile"),
     ),
     (
         "examples/firmware/arm/lm3s6965.ld",
-        include_str!("../../examples/firmware/arm/lm3s6965.ld"),
+        include_str!("../../../examples/firmware/arm/lm3s6965.ld"),
     ),
 ];
 
