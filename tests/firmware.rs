@@ -1,12 +1,11 @@
 //! The firmware export: decode(encode(θ)) within ½ LSB for every format (on the default walk and
 //! on random angles), one test per error path, `gait.h` compiled and decoded by the system C
-//! compiler, a golden digest of the default walk's header, and the CLI writing the same bytes.
+//! compiler, a golden snapshot of the default walk's header, and the CLI writing the same bytes.
 
 #![cfg(not(target_arch = "wasm32"))]
 
 use proptest::prelude::*;
 use proptest::test_runner::{Config, RngSeed, TestRunner};
-use sha2::{Digest, Sha256};
 use std::path::{Path, PathBuf};
 use std::process::Command;
 use std::sync::atomic::{AtomicUsize, Ordering};
@@ -19,7 +18,9 @@ use zmpwalk::table::{FIRST_JOINT, JointTable, first_command};
 use zmpwalk::{Plan, PlanError};
 
 mod edit;
+mod fingerprint;
 use edit::{edited, parse_err};
+use fingerprint::fingerprint;
 
 /// Slack on top of ½ LSB for the floating-point decode itself \[rad\].
 const DECODE_EPS_RAD: f64 = 1e-12;
@@ -701,27 +702,16 @@ fn gait_h_compiles_with_the_c_compiler_and_decodes_to_joints_csv() {
     }
 }
 
-/// The golden export: the default walk's `gait.h` (format q15).
-///
-/// - A change of the length means the header's layout changed (comment, defines, the number of
-///   rows, or how many digits the codes take): check it is meant, then update both numbers.
-/// - The same length with another digest means some numbers changed: a code of the table (the
-///   planner's numerics moved by at least half an LSB somewhere), the plan's settings or its
-///   digest (a default changed or a plan field was added). Find which before updating.
+/// The golden export: the default walk's `gait.h` (format q15), as the snapshot
+/// `tests/snapshots/firmware__default_walk__gait.h.snap` of its fingerprint (`tests/fingerprint`):
+/// its length and SHA-256, every line but the table's and sampled rows. A changed line outside the
+/// table is the header's layout or the plan's settings and digest (a default changed or a plan
+/// field was added); a changed row or only the digest, the table's codes (the planner's numerics
+/// moved by at least half an LSB somewhere). Find which before accepting it (`tests/golden.rs`).
 #[test]
 fn golden_default_walk_gait_h() {
     let h = encode(&Plan::default()).unwrap().gait_h();
-    let digest: String = Sha256::digest(h.as_bytes())
-        .iter()
-        .map(|b| format!("{b:02x}"))
-        .collect();
-    assert_eq!(
-        (h.len(), digest.as_str()),
-        (
-            69_657,
-            "f3273783d60da451c09922873ba0c236269d647cbcaa6bc9688d3cbcbc8b13c9"
-        )
-    );
+    insta::assert_snapshot!("default_walk__gait.h", fingerprint("gait.h", &h));
 }
 
 #[test]
