@@ -249,7 +249,7 @@ impl SimCommand {
     pub const ALL: [SimCommand; 2] = [SimCommand::Hold, SimCommand::Linear];
 
     /// Name as in the plan JSON.
-    pub fn name(self) -> &'static str {
+    pub const fn name(self) -> &'static str {
         match self {
             SimCommand::Hold => "hold",
             SimCommand::Linear => "linear",
@@ -293,7 +293,7 @@ impl ControllerKind {
     ];
 
     /// Name as in the plan JSON.
-    pub fn name(self) -> &'static str {
+    pub const fn name(self) -> &'static str {
         match self {
             ControllerKind::LqServo => "lq_servo",
             ControllerKind::Preview => "preview",
@@ -347,7 +347,7 @@ impl BoardKind {
     ];
 
     /// Name as in the plan JSON.
-    pub fn name(self) -> &'static str {
+    pub const fn name(self) -> &'static str {
         match self {
             BoardKind::ArduinoUno => "arduino_uno",
             BoardKind::ArduinoMega => "arduino_mega",
@@ -452,7 +452,7 @@ impl ServoPreset {
     ];
 
     /// Name as in the plan JSON.
-    pub fn name(self) -> &'static str {
+    pub const fn name(self) -> &'static str {
         match self {
             ServoPreset::RcPwmUs => "rc_pwm_us",
             ServoPreset::DynamixelAx => "dynamixel_ax",

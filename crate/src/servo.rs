@@ -315,7 +315,7 @@ impl Preset {
     ];
 
     /// Name as in the plan JSON.
-    pub fn name(self) -> &'static str {
+    pub const fn name(self) -> &'static str {
         match self {
             Preset::Mg996r => "mg996r",
             Preset::Mg90s => "mg90s",

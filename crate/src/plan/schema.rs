@@ -334,39 +334,35 @@ const fn choice(
     }
 }
 
-/// The names of `controller.kind`, in [`ControllerKind::ALL`] order (a test compares).
-const CONTROLLERS: &[&str] = &["lq_servo", "preview", "exact"];
-/// The names of `export.board`, in [`crate::plan::BoardKind::ALL`] order (a test compares).
-const BOARDS: &[&str] = &["arduino_uno", "arduino_mega", "generic_c", "dspic30f6014"];
-/// The names of `export.servo.preset`, in [`ServoPreset::ALL`] order (a test compares).
-const SERVO_PRESETS: &[&str] = &["rc_pwm_us", "dynamixel_ax", "dynamixel_x", "kondo_ics"];
-/// The names of `export.format` (each parses, a test checks).
-/// The names of `robot.servo.preset`, in [`crate::servo::Preset::ALL`] order (a test compares).
-const ROBOT_SERVOS: &[&str] = &[
-    "mg996r",
-    "mg90s",
-    "sg90",
-    "feetech_sts3215_7v4",
-    "feetech_sts3215_12v",
-    "dynamixel_ax12a",
-    "dynamixel_xl320",
-    "dynamixel_xl430_w250",
-    "dynamixel_xm430_w350",
-    "dynamixel_xm430_w350_op3",
-    "dynamixel_mx106",
-    "kondo_krs2572hv",
-    "ideal",
-];
-/// Largest servo value a plan may give ([`crate::servo::MAX_SERVO_VALUE`]).
-const SERVO_VALUE: Range = at_most(POSITIVE, crate::servo::MAX_SERVO_VALUE);
-/// The names of `sim.command`, in [`super::SimCommand::ALL`] order (a test compares).
-const SIM_COMMANDS: &[&str] = &["hold", "linear"];
-/// An angle threshold: `(0, π]`.
-const ANGLE: Range = at_most(POSITIVE, std::f64::consts::PI);
+/// The names of an enum's `ALL`, in its order, by its const `name()`: the options of the enum's
+/// field. A macro because a const fn cannot call a method of a type parameter.
+macro_rules! names {
+    ($t:ty) => {{
+        let mut names = [""; <$t>::ALL.len()];
+        let mut i = 0;
+        while i < names.len() {
+            names[i] = <$t>::ALL[i].name();
+            i += 1;
+        }
+        names
+    }};
+}
+
+const CONTROLLERS: &[&str] = &names!(super::ControllerKind);
+const BOARDS: &[&str] = &names!(super::BoardKind);
+const SERVO_PRESETS: &[&str] = &names!(super::ServoPreset);
+const ROBOT_SERVOS: &[&str] = &names!(crate::servo::Preset);
+const SIM_COMMANDS: &[&str] = &names!(super::SimCommand);
+/// The names of `export.format`, which has no `ALL` (`q0` … `q14` are one variant; each name
+/// parses and reads back, a test checks).
 const EXPORT_FORMATS: &[&str] = &[
     "q15", "q0", "q1", "q2", "q3", "q4", "q5", "q6", "q7", "q8", "q9", "q10", "q11", "q12", "q13",
     "q14", "servo",
 ];
+/// Largest servo value a plan may give ([`crate::servo::MAX_SERVO_VALUE`]).
+const SERVO_VALUE: Range = at_most(POSITIVE, crate::servo::MAX_SERVO_VALUE);
+/// An angle threshold: `(0, π]`.
+const ANGLE: Range = at_most(POSITIVE, std::f64::consts::PI);
 
 /// A joint-limit pair as two fields, lower and upper.
 macro_rules! joint_limit {
@@ -1375,7 +1371,7 @@ pub fn shown_number(value: f64, unit: &str) -> String {
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::plan::{ControllerKind, ExportFormat, ServoPreset};
+    use crate::plan::ExportFormat;
 
     /// Dotted paths of every scalar of a JSON value (array elements by index).
     fn leaves(v: &serde_json::Value, prefix: &str, out: &mut Vec<String>) {
@@ -1486,34 +1482,7 @@ mod tests {
     }
 
     #[test]
-    fn options_are_the_names_the_plan_reads() {
-        let names = |all: &[&'static str]| all.to_vec();
-        assert_eq!(
-            names(CONTROLLERS),
-            ControllerKind::ALL.map(ControllerKind::name).to_vec()
-        );
-        assert_eq!(
-            names(BOARDS),
-            crate::plan::BoardKind::ALL
-                .map(crate::plan::BoardKind::name)
-                .to_vec()
-        );
-        assert_eq!(
-            names(SERVO_PRESETS),
-            ServoPreset::ALL.map(ServoPreset::name).to_vec()
-        );
-        assert_eq!(
-            names(ROBOT_SERVOS),
-            crate::servo::Preset::ALL
-                .map(crate::servo::Preset::name)
-                .to_vec()
-        );
-        assert_eq!(
-            names(SIM_COMMANDS),
-            crate::plan::SimCommand::ALL
-                .map(crate::plan::SimCommand::name)
-                .to_vec()
-        );
+    fn export_format_options_are_the_names_the_plan_reads() {
         for f in EXPORT_FORMATS {
             let format: ExportFormat = f.parse().unwrap();
             assert_eq!(format.to_string(), *f);
