@@ -1,10 +1,11 @@
 #!/usr/bin/env bash
 # The user guide, the mdBook in docs/book (mdbook and mdbook-linkcheck: `scripts/setup.sh book`).
 #
-#   scripts/book.sh check   the test command's step (scripts/test.sh, after `cargo doc`): the settings
-#                           table as `zmpwalk schema` prints it, the book built with mdbook-linkcheck
-#                           (links between chapters and to the book's files), each rustdoc link naming
-#                           a page `cargo doc` wrote, and each repository path the book names existing
+#   scripts/book.sh check   the test command's step (scripts/test.sh, after `cargo doc`): the book built
+#                           with mdbook-linkcheck (links between chapters and to the book's files), each
+#                           rustdoc link naming a page `cargo doc` wrote, and each repository path the
+#                           book names existing (its settings table is checked, and written, by
+#                           `cargo test --test generated`)
 #   scripts/book.sh serve   the book and the rustdoc into web/book/ and web/doc/ (git-ignored), which
 #                           scripts/serve.sh serves beside the page at /book/ and /doc/
 set -euo pipefail
@@ -13,16 +14,7 @@ cd "$(dirname "$0")/.."
 src=docs/book/src
 
 check() {
-    local fresh bad=0 link path
-    fresh=$(mktemp)
-    cargo run --locked --quiet --bin zmpwalk -- schema >"$fresh"
-    if ! diff -u "$src/generated/settings.md" "$fresh"; then
-        echo "book.sh: $src/generated/settings.md is stale; regenerate it with" >&2
-        echo "  cargo run --bin zmpwalk -- schema > $src/generated/settings.md" >&2
-        bad=1
-    fi
-    rm -f "$fresh"
-
+    local bad=0 link path
     mdbook build docs/book
 
     # The rustdoc links leave the book (../doc/…, served beside it), so the link check leaves them

@@ -3,7 +3,8 @@
 # simulated microcontrollers, tests/mcu.rs: `scripts/setup.sh firmware` installs the tools), the
 # MuJoCo cross-check of the physics replay (tests/mujoco/crosscheck.py, `scripts/setup.sh mujoco`),
 # the WebAssembly build, the binding's tests in headless Chromium, the page's end-to-end tests and the
-# user guide (scripts/book.sh check: generated settings table, links, paths).
+# user guide (scripts/book.sh check: links, paths). The native tests include tests/generated.rs, which
+# fails while a generated file (the guide's settings table, a seed, an example plan) is stale.
 set -euo pipefail
 cd "$(dirname "$0")/.."
 
@@ -52,7 +53,7 @@ bash scripts/patch-rapier.sh
 step "cargo doc"
 RUSTDOCFLAGS="-D warnings" cargo doc --locked --no-deps
 
-step "the user guide (docs/book): settings table as generated, mdbook with its links and paths checked"
+step "the user guide (docs/book): mdbook with its links and paths checked"
 bash scripts/book.sh check
 
 step "cargo test (native)"

@@ -350,23 +350,8 @@ fn a_turn_the_soles_did_not_follow_slips_on_its_final_heading() {
     assert!(short > 0.05 && short < 10f64.to_radians(), "{short}");
 }
 
-/// The 90° left turn in place, as the generator makes it for the default robot with hip yaw.
+/// The 90° left turn in place, as the generator makes it for the default robot with hip yaw:
+/// `examples/plans/quarter_turn.json`, which `tests/generated.rs` keeps the generator's.
 fn quarter_turn() -> Plan {
-    plan_on(footsteps::turn_in_place(FRAC_PI_2, Turn::Left, 0.08, &robot()).unwrap())
-}
-
-#[test]
-fn the_quarter_turn_example_plan_is_the_generators_turn() {
-    // examples/plans/quarter_turn.json: a plan a 12-DOF builder can start from, and the MuJoCo
-    // cross-check's turning plan (tests/mujoco/crosscheck.py). Written by `Plan::to_json`.
-    let path = concat!(
-        env!("CARGO_MANIFEST_DIR"),
-        "/examples/plans/quarter_turn.json"
-    );
-    let written = std::fs::read_to_string(path).unwrap();
-    assert_eq!(
-        written,
-        quarter_turn().to_json(),
-        "{path} is not the generator's quarter turn (write it from Plan::to_json)"
-    );
+    Plan::from_json(include_str!("../examples/plans/quarter_turn.json")).unwrap()
 }

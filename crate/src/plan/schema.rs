@@ -7,8 +7,8 @@
 //!   written out in `plan.rs`.
 //! - The page builds its settings form from [`groups`] (the binding's `plan_schema()`), with
 //!   each field's default read from [`crate::Plan::default`] through serde.
-//! - The user guide's field table is [`markdown`] (`zmpwalk schema` prints it into
-//!   `docs/book/src/generated/settings.md`; the test command compares).
+//! - The user guide's field table is [`markdown`] (`zmpwalk schema` prints it;
+//!   `cargo test --test generated` writes it into `docs/book/src/generated/settings.md`).
 //!
 //! The struct definitions with serde's derives stay the one place for names and types; a test
 //! checks that [`FIELDS`] lists exactly the leaves of the default plan's JSON.
