@@ -151,7 +151,7 @@ impl SimCommand {
     pub const ALL: [SimCommand; 2] = [SimCommand::Hold, SimCommand::Linear];
 
     /// Name as in the plan JSON.
-    pub fn name(self) -> &'static str {
+    pub const fn name(self) -> &'static str {
         match self {
             SimCommand::Hold => "hold",
             SimCommand::Linear => "linear",
@@ -195,7 +195,7 @@ impl ControllerKind {
     ];
 
     /// Name as in the plan JSON.
-    pub fn name(self) -> &'static str {
+    pub const fn name(self) -> &'static str {
         match self {
             ControllerKind::LqServo => "lq_servo",
             ControllerKind::Preview => "preview",
@@ -249,7 +249,7 @@ impl BoardKind {
     ];
 
     /// Name as in the plan JSON.
-    pub fn name(self) -> &'static str {
+    pub const fn name(self) -> &'static str {
         match self {
             BoardKind::ArduinoUno => "arduino_uno",
             BoardKind::ArduinoMega => "arduino_mega",
@@ -354,7 +354,7 @@ impl ServoPreset {
     ];
 
     /// Name as in the plan JSON.
-    pub fn name(self) -> &'static str {
+    pub const fn name(self) -> &'static str {
         match self {
             ServoPreset::RcPwmUs => "rc_pwm_us",
             ServoPreset::DynamixelAx => "dynamixel_ax",
