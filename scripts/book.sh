@@ -40,7 +40,7 @@ check() {
 
 serve() {
     mdbook build docs/book
-    cargo doc --locked --no-deps --quiet -p zmpwalk
+    cargo doc --locked --no-deps --quiet -p zmpwalk -p zmpwalk-physics
     rm -rf web/book web/doc
     cp -r target/book/html web/book
     cp -r target/doc web/doc

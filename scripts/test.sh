@@ -1,10 +1,11 @@
 #!/usr/bin/env bash
-# The one test command: formatting, the core's module graph (no import cycle), lints, docs, native tests (with the firmware examples on
-# simulated microcontrollers, tests/mcu.rs: `scripts/setup.sh firmware` installs the tools), the
-# MuJoCo cross-check of the physics replay (tests/mujoco/crosscheck.py, `scripts/setup.sh mujoco`),
-# the WebAssembly build, the binding's tests in headless Chromium, the page's end-to-end tests and the
-# user guide (scripts/book.sh check: links, paths). The native tests include tests/generated.rs, which
-# fails while a generated file (the guide's settings table, a seed, an example plan) is stale.
+# The one test command: formatting, the module graphs (no import cycle, scripts/modules.sh), lints,
+# docs, the native tests of every crate (with the firmware examples on simulated microcontrollers,
+# tests/mcu.rs: `scripts/setup.sh firmware` installs the tools; and tests/generated.rs, which fails
+# while a generated file is stale), the MuJoCo cross-check of the physics replay
+# (tests/mujoco/crosscheck.py, `scripts/setup.sh mujoco`), the WebAssembly build, both modules'
+# tests in headless Chromium, the page's end-to-end tests and the user guide (scripts/book.sh
+# check: links, paths).
 set -euo pipefail
 cd "$(dirname "$0")/.."
 
@@ -41,7 +42,7 @@ if (stray.length) {
 }
 '
 
-step "the core's modules import each other without a cycle (cargo-modules, graphviz)"
+step "the modules of the core and the physics replay import each other without a cycle"
 bash scripts/modules.sh
 
 step "cargo clippy (native, all targets)"
@@ -55,8 +56,8 @@ bash scripts/patch-rapier.sh
 (cd crate/physics-web &&
     cargo clippy --locked --target wasm32-unknown-unknown --all-targets -- -D warnings)
 
-step "cargo doc (the core library, which the user guide links to)"
-RUSTDOCFLAGS="-D warnings" cargo doc --locked --no-deps -p zmpwalk
+step "cargo doc (the core and the physics replay, which the user guide links to)"
+RUSTDOCFLAGS="-D warnings" cargo doc --locked --no-deps -p zmpwalk -p zmpwalk-physics
 
 step "the user guide (docs/book): mdbook with its links and paths checked"
 bash scripts/book.sh check

@@ -44,7 +44,7 @@
 //! and the default servo's rotor inertia as armature ([`IDEAL_ARMATURE_KG_M2`]; the ideal
 //! servo's rotor inertia is zero, which the replay cannot step). A servo model's own rotor
 //! inertia below the least the replay steps ([`MIN_ARMATURE_KG_M2`]) is refused by
-//! `crate::physics::check_plan`, not raised.
+//! `zmpwalk_physics::check_plan`, not raised.
 
 use crate::plan::Plan;
 use crate::servo::Params;

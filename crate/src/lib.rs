@@ -21,9 +21,9 @@
 //!    optional multi-body correction ([`verify`]) — and finds the fastest stable gait per
 //!    controller ([`frontier`]); [`scene`] holds the geometry the browser page draws;
 //! 6. describes the robot as rigid bodies ([`body`]) for the robot-model exports and the
-//!    physics replay, which plays the joint table on the servos in rapier3d and says whether the
-//!    robot walks, falls, rocks or slips (`physics`, feature `physics`), and [`fix`] (the same
-//!    feature) finds the nearest plan that walks on them.
+//!    physics replay, the crate `zmpwalk-physics` (crate/physics), which plays the joint table
+//!    on the servos in rapier3d, says whether the robot walks, falls, rocks or slips, and finds
+//!    the nearest plan that walks on them.
 //!
 //! [`walk::plan`] runs the whole pipeline. The core is pure computation: no I/O, no clocks, no
 //! web types; the command-line tool (crate/cli) and the WebAssembly bindings (crate/web, the
@@ -36,15 +36,11 @@ pub mod compliance;
 pub mod dynamics;
 pub mod error;
 pub mod export;
-#[cfg(feature = "physics")]
-pub mod fix;
 pub mod footsteps;
 pub mod frontier;
 pub mod kinematics;
 pub mod messages;
 pub mod names;
-#[cfg(feature = "physics")]
-pub mod physics;
 pub mod plan;
 pub mod pose;
 pub mod robot;

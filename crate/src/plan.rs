@@ -101,13 +101,13 @@ pub struct Verify {
     pub torque_fraction: f64,
 }
 
-/// The physics replay of the joint table (`zmpwalk simulate`, [`crate::physics`]): the step,
-/// the floor, how the rows are played, and the thresholds of its verdict.
+/// The physics replay of the joint table (`zmpwalk simulate`, the crate `zmpwalk_physics`): the
+/// step, the floor, how the rows are played, and the thresholds of its verdict.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 #[serde(default, deny_unknown_fields)]
 pub struct Sim {
     /// Physics step, at most [`MAX_SIM_DT_S`]; the replay needs `timing.export_period_s` to be
-    /// an integer multiple of it ([`crate::physics::check_plan`]) \[s\].
+    /// an integer multiple of it (`zmpwalk_physics::check_plan`) \[s\].
     pub dt_s: f64,
     /// Coulomb friction coefficient between the soles and the floor.
     pub friction: f64,

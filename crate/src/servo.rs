@@ -28,7 +28,7 @@
 //! torque" (e-Manual, AX-12A and X series). A hobby servo held near stall overheats within
 //! seconds (and Dynamixels shut down on overload), so a gait is judged against a fifth of it.
 //!
-//! Two more numbers drive the physics replays ([`crate::physics`] and the MuJoCo model,
+//! Two more numbers drive the physics replays (`zmpwalk_physics` and the MuJoCo model,
 //! [`crate::export`]), not the checks:
 //!
 //! - `coulomb_friction_nm` F: the gear train's dry friction, a torque of at most F against the

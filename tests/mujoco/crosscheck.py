@@ -12,7 +12,7 @@ its hip yaws; and issue 26's MG996R build at four timings) it runs
 `zmpwalk simulate --out`, loads the plan's `robot.xml` with MuJoCo, checks the model against the
 plan (total mass, joint ranges, armatures and dry frictions, actuator gains and torque limits),
 replays `joints.csv` on the position actuators under the servo law of `zmpwalk simulate`
-(crate/src/physics/mod.rs: the command delay and the torque–speed line applied to `ctrl`; the
+(crate/physics/src/lib.rs: the command delay and the torque–speed line applied to `ctrl`; the
 dry friction is the joints' `frictionloss`), judges the result with the thresholds of
 `sim.json`, and asserts:
 
@@ -129,7 +129,7 @@ def plans(binary):
     def lq_servo(plan):
         plan["controller"]["kind"] = "lq_servo"
 
-    # The same plans as tests/physics.rs.
+    # The same plans as crate/physics/tests/physics.rs.
     def slow_lq_servo(plan):
         lq_servo(plan)
         plan["timing"]["single_support_s"] = 2.0

@@ -4,7 +4,7 @@
 //! multi-mass ZMP, servo loads: the joints' torques and speeds and their servo checks, exports)
 //! and the whole pipeline for the default walk, a 20-step walk and a 12-DOF half turn in place
 //! (hip yaw, issue 15) at dt = 5 ms, and the O(N) preview recursion against the direct N × N_L
-//! sum; then the physics replay (`zmpwalk::physics::simulate`) of the default and the 20-step
+//! sum; then the physics replay (`zmpwalk_physics::simulate`) of the default and the 20-step
 //! walk, per step and as a real-time factor. Each number is the fastest of several
 //! batches (the least disturbed by the rest of the machine). It prints numbers and ratios
 //! measured in this one run; nothing is asserted about time.
@@ -21,7 +21,6 @@ use zmpwalk::com::{self, CartTable};
 use zmpwalk::dynamics::{Body, joint_loads};
 use zmpwalk::export::{Exports, File};
 use zmpwalk::footsteps::{self, Direction, Timeline};
-use zmpwalk::physics;
 use zmpwalk::plan::ControllerKind;
 use zmpwalk::pose::solve_poses;
 use zmpwalk::support::SupportPolygon;
@@ -30,6 +29,7 @@ use zmpwalk::verify::MultiBody;
 use zmpwalk::walk::{contacts, support_margins};
 use zmpwalk::zmp_reference::ZmpReference;
 use zmpwalk::{Plan, servo, swing};
+use zmpwalk_physics as physics;
 
 /// The CLI's allocator, so that the numbers are the CLI's (see Cargo.toml).
 #[global_allocator]

@@ -29,12 +29,12 @@ use std::path::{Path, PathBuf};
 use std::process::ExitCode;
 use zmpwalk::export::firmware::Firmware;
 use zmpwalk::export::{Exports, File, ROBOT_MODELS, board, bundle};
-use zmpwalk::fix;
 use zmpwalk::frontier::{self, Bracket, Trial};
-use zmpwalk::physics;
 use zmpwalk::plan::{BoardKind, ExportFormat, ServoPreset};
 use zmpwalk::table::JointTable;
 use zmpwalk::{Plan, Walk};
+use zmpwalk_physics as physics;
+use zmpwalk_physics::fix;
 
 /// mimalloc keeps memory freed by one walk for the next (see Cargo.toml).
 #[global_allocator]

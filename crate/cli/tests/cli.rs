@@ -292,7 +292,7 @@ fn fix_writes_the_nearest_plan_that_walks() {
     let text = stdout(&o);
     let found = text.lines().find(|l| l.starts_with("found ")).unwrap();
     let plan = Plan::from_json(&std::fs::read_to_string(&fixed).unwrap()).unwrap();
-    let result = zmpwalk::fix::fix(
+    let result = zmpwalk_physics::fix::fix(
         &Plan::from_json(&std::fs::read_to_string(path).unwrap()).unwrap(),
         |_, _| {},
     )
@@ -663,14 +663,14 @@ fn simulate_writes_the_cores_sim_files_and_prints_the_verdict() {
     );
     let plan = Plan::default();
     let walk = zmpwalk::plan(&plan).unwrap();
-    let sim = zmpwalk::physics::simulate(&walk, &JointTable::new(&walk)).unwrap();
+    let sim = zmpwalk_physics::simulate(&walk, &JointTable::new(&walk)).unwrap();
     assert_eq!(
         std::fs::read_to_string(out.join("sim.csv")).unwrap(),
-        zmpwalk::physics::sim_csv(&sim)
+        zmpwalk_physics::sim_csv(&sim)
     );
     assert_eq!(
         std::fs::read_to_string(out.join("sim.json")).unwrap(),
-        zmpwalk::physics::sim_json(&plan, &sim)
+        zmpwalk_physics::sim_json(&plan, &sim)
     );
     std::fs::remove_dir_all(&dir).unwrap();
 }

@@ -1,4 +1,4 @@
-//! The page's second module: [`zmpwalk::physics`] (rapier3d) and the export files for the
+//! The page's second module: [`zmpwalk_physics`] (rapier3d) and the export files for the
 //! browser, every `#[wasm_bindgen]` item of this artifact in this one file (built for `wasm32`
 //! only). The page fetches it on the first Simulate or the first download, never on its first
 //! load, which only needs the planner's module.
@@ -15,26 +15,26 @@
 //! | key | value |
 //! |---|---|
 //! | `verdict` | `"walks"`, `"falls"`, `"rocks"` or `"slips"` |
-//! | `verdict_text` | the verdict in one line, as the CLI prints it ([`zmpwalk::physics::Simulation::verdict_text`]) |
+//! | `verdict_text` | the verdict in one line, as the CLI prints it ([`zmpwalk_physics::Simulation::verdict_text`]) |
 //! | `first_failure`, `failures` | `{ t_s, cause, description, unit, value, limit, sole }` (`null` / `[]` when it walks) |
 //! | `final_pelvis_m`, `planned_pelvis_m` | `[x, y, z]` |
 //! | `joints` | per joint `{ name, peak_torque_nm, time_at_limit_s, limit_nm }` |
 //! | `steps` | physics steps taken |
-//! | `columns` | [`zmpwalk::physics::sample_columns`] (= `sim.csv`'s header) |
-//! | `samples` | `Float64Array`, one row of `columns.length` per sample ([`zmpwalk::physics::sample_values`]: a contact as 0 flat, 1 tilted, 2 off) |
+//! | `columns` | [`zmpwalk_physics::sample_columns`] (= `sim.csv`'s header) |
+//! | `samples` | `Float64Array`, one row of `columns.length` per sample ([`zmpwalk_physics::sample_values`]: a contact as 0 flat, 1 tilted, 2 off) |
 //! | `figure_points` | the simulated stick figure's points ([`zmpwalk::scene::FIGURE_POINTS`] without `zmp`) |
-//! | `figure` | `Float64Array`, per sample `figure_points.length` × `[x, y, z]` \[m\] ([`zmpwalk::physics::figure`]) |
+//! | `figure` | `Float64Array`, per sample `figure_points.length` × `[x, y, z]` \[m\] ([`zmpwalk_physics::figure`]) |
 //! | `sim_csv`, `sim_json` | the files, byte-identical to `zmpwalk simulate --out` |
 //! | `robot_xml`, `robot_urdf` | the plan's robot models ([`zmpwalk::export::ROBOT_MODELS`]), byte-identical to `zmpwalk plan --out` |
-//! | `answer` | `{ verdict, headline, meaning, usual_causes, why: [line], advice, lines: [line] }`, the CLI's answer ([`zmpwalk::physics::Answer`]; `lines` as the CLI prints it, [`zmpwalk::physics::Answer::lines`]) |
+//! | `answer` | `{ verdict, headline, meaning, usual_causes, why: [line], advice, lines: [line] }`, the CLI's answer ([`zmpwalk_physics::Answer`]; `lines` as the CLI prints it, [`zmpwalk_physics::Answer::lines`]) |
 //!
 //! The way to yes: [`fix`] (`zmpwalk fix`), run in the same worker: it posts `{ type: "start",
-//! candidates, text }` first (`text` what the search tries, [`zmpwalk::fix::SEARCHING`]), then
+//! candidates, text }` first (`text` what the search tries, [`zmpwalk_physics::fix::SEARCHING`]), then
 //! `{ type: "candidate", tried, candidates, status, text }` after each candidate (`status`
 //! `tried 3 of 61`, `text` the CLI's line for it), and returns `{ candidates, tried: [{ text,
 //! size, outcome }], found, plan_json, text }` (`found` the index of the candidate found in
 //! `tried`, or `null`; `plan_json` its plan, or `null`; `text` the search's conclusion,
-//! [`zmpwalk::fix::Fix::conclusion`]).
+//! [`zmpwalk_physics::fix::Fix::conclusion`]).
 //!
 //! While it runs inside a dedicated worker it posts `{ type: "progress", fraction }` to the
 //! page (web-sys's `DedicatedWorkerGlobalScope::post_message`) after every
@@ -48,9 +48,9 @@ use serde::Serialize;
 use wasm_bindgen::JsCast;
 use wasm_bindgen::prelude::*;
 use zmpwalk::export::{Exports, File, bundle};
-use zmpwalk::physics::{self, Failure, JointLoad};
 use zmpwalk::table::JointTable;
 use zmpwalk::{Plan, PlanError, Walk};
+use zmpwalk_physics::{self as physics, Failure, JointLoad};
 
 /// talc, as the planner's module (smaller than the standard library's dlmalloc).
 #[global_allocator]
@@ -200,7 +200,7 @@ pub fn simulate(plan_json: &str) -> Result<JsValue, JsError> {
 struct CandidateView {
     text: String,
     size: f64,
-    outcome: zmpwalk::fix::Outcome,
+    outcome: zmpwalk_physics::fix::Outcome,
 }
 
 #[derive(Serialize)]
@@ -234,19 +234,19 @@ pub fn fix(plan_json: &str) -> Result<JsValue, JsError> {
         .dyn_into::<web_sys::DedicatedWorkerGlobalScope>()
         .ok();
     let mut tried = 0;
-    let text = |c: &zmpwalk::fix::Candidate| c.line(&plan);
+    let text = |c: &zmpwalk_physics::fix::Candidate| c.line(&plan);
     if worker.is_some() {
-        let candidates = zmpwalk::fix::candidates(&plan).len();
+        let candidates = zmpwalk_physics::fix::candidates(&plan).len();
         post(
             worker.as_ref(),
             &[
                 ("type", "start".into()),
                 ("candidates", candidates.into()),
-                ("text", zmpwalk::fix::SEARCHING.into()),
+                ("text", zmpwalk_physics::fix::SEARCHING.into()),
             ],
         );
     }
-    let result = zmpwalk::fix::fix(&plan, |c, candidates| {
+    let result = zmpwalk_physics::fix::fix(&plan, |c, candidates| {
         tried += 1;
         post(
             worker.as_ref(),

@@ -25,7 +25,7 @@
 //!   servo without a limit, the `ideal` preset's stand-in, has `forcelimited="false"`):
 //!   `τ = kp·(ctrl − q) − kv·q̇`, clamped. The torque–speed line that slows the command and the
 //!   command delay are not MJCF: the replay applies them to `ctrl` (the simulation contract,
-//!   `crate::physics`).
+//!   `zmpwalk_physics`).
 //!
 //! Numbers are written as in `joints.csv` (nine decimals), so the bytes are the same for the
 //! same plan on every platform.

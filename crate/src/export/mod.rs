@@ -111,7 +111,7 @@ impl<'a> Exports<'a> {
 }
 
 /// Writes `v` with 9 decimals (nanometres, nanoradians, nanoseconds), never as `-0`.
-pub(crate) fn push_number(out: &mut String, v: f64) {
+pub fn push_number(out: &mut String, v: f64) {
     let start = out.len();
     write!(out, "{v:.9}").expect("writing to a String cannot fail");
     // Bytes, not a `str` slice (as in the plan reader's `Reader::error`).

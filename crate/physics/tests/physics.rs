@@ -1,4 +1,4 @@
-//! The physics replay ([`zmpwalk::physics`]): the verdicts of the four plans of the MuJoCo
+//! The physics replay ([`zmpwalk_physics`]): the verdicts of the four plans of the MuJoCo
 //! cross-check (issue 12), standing identities, the servo's torque limit, the files, and the
 //! digest that pins the default walk's `sim.csv` on every target.
 //!
@@ -8,11 +8,11 @@
 #![cfg(not(target_arch = "wasm32"))]
 
 use sha2::{Digest, Sha256};
-use zmpwalk::physics::{self, Cause, Contact, Simulation, Verdict};
 use zmpwalk::plan::ControllerKind;
 use zmpwalk::servo::{Overrides, Preset};
 use zmpwalk::table::JointTable;
 use zmpwalk::{Plan, Walk};
+use zmpwalk_physics::{self as physics, Cause, Contact, Simulation, Verdict};
 
 /// sha256 of the default walk's `sim.csv`. It changes with any change to the replay, the
 /// robot or the planner: check the new numbers (`zmpwalk simulate --example --out DIR`), then

@@ -1,6 +1,6 @@
 //! One answer to "will it walk?": the physics replay's verdict on the robot's own servos, with
 //! the planner's checks as the explanation of why — the multi-mass ZMP margin
-//! ([`crate::verify`]), the servos' loads ([`crate::servo`]) and the replay's first failure —
+//! ([`zmpwalk::verify`]), the servos' loads ([`zmpwalk::servo`]) and the replay's first failure —
 //! in the words the CLI prints and the page shows.
 //!
 //! The replay is the verdict because it is the only check that plays what the robot will be
@@ -9,12 +9,12 @@
 //! falls and fail where it walks (issue 26). They stay in the answer as the why: a ZMP near a
 //! sole's edge or a servo beyond its usable torque is what usually makes a replay fail.
 
-use super::outcome::{Failure, Simulation, Verdict};
-use crate::kinematics::joint_words;
-use crate::verify::{self, Cause};
-use crate::walk::Walk;
+use crate::outcome::{Failure, Simulation, Verdict};
 use serde::Serialize;
 use std::fmt;
+use zmpwalk::kinematics::joint_words;
+use zmpwalk::verify::{self, Cause};
+use zmpwalk::walk::Walk;
 
 impl Verdict {
     /// What the verdict means for the robot, in plain words.
@@ -77,7 +77,7 @@ impl fmt::Display for Failure {
             self.t_s,
             quantity(self.value, unit),
             quantity(self.limit, unit),
-            crate::plan::schema::field(self.cause.threshold_field())
+            zmpwalk::plan::schema::field(self.cause.threshold_field())
                 .map_or(self.cause.threshold_field(), |s| s.label)
         )
     }

@@ -1,15 +1,16 @@
-//! The nearest plan that walks (`zmpwalk::fix`): the candidates' order, what each change does to
+//! The nearest plan that walks (`zmpwalk_physics::fix`): the candidates' order, what each change does to
 //! the plan, the search on a plan that walks and on issue 26's MG996R build, and its errors.
 
 use zmpwalk::error::InputError;
-use zmpwalk::fix::{self, Change, Outcome, Setting};
-use zmpwalk::physics::{self, Cause, Verdict};
 use zmpwalk::table::JointTable;
 use zmpwalk::{Plan, PlanError, verify};
+use zmpwalk_physics::fix::{self, Change, Outcome, Setting};
+use zmpwalk_physics::{self as physics, Cause, Verdict};
 
 /// Issue 26's first build: 3D-printed legs on ten MG996R, the default usable torque fraction.
 fn mg996r_build() -> Plan {
-    Plan::from_json(include_str!("../examples/plans/mg996r_build.json")).expect("example plan")
+    Plan::from_json(include_str!("../../../examples/plans/mg996r_build.json"))
+        .expect("example plan")
 }
 
 #[test]

@@ -1,8 +1,7 @@
-//! The robot of [`crate::body`] as a rapier3d multibody on a floor: building it, commanding its
+//! The robot of [`zmpwalk::body`] as a rapier3d multibody on a floor: building it, commanding its
 //! servos, stepping it and reading its state. Everything rapier-specific is here; the module
 //! above ([`super`]) plays the table and judges the result.
 
-use crate::body::{self, Inertial, PositionServo};
 use rapier3d::parry::query::details::{
     NormalConstraints, contact_manifold_cuboid_cuboid_shapes, contact_manifold_halfspace_pfm,
 };
@@ -13,6 +12,7 @@ use rapier3d::parry::query::{
 };
 use rapier3d::parry::shape::{Shape, ShapeType};
 use rapier3d::prelude::*;
+use zmpwalk::body::{self, Inertial, PositionServo};
 
 /// Rapier's length unit \[m\]: the size of the robot's parts (a 9 cm sole, 10 cm leg
 /// segments), so that its contact tolerances scale to them (allowed penetration
@@ -26,7 +26,7 @@ const LENGTH_UNIT_M: f32 = 0.1;
 /// default 4 is slower for the same verdicts (docs/engineering.md, Physics replay, Speed).
 const SOLVER_ITERATIONS: usize = 1;
 
-/// Standard gravity \[m/s²\] (the planner's `g`, [`crate::com`]).
+/// Standard gravity \[m/s²\] (the planner's `g`, [`zmpwalk::com`]).
 const GRAVITY_M_S2: f32 = 9.81;
 
 /// The narrow phase's contact generation for the only shapes the replay has: box soles on a
@@ -218,7 +218,7 @@ pub(super) struct Model {
     soles: [ColliderHandle; 2],
     floor: ColliderHandle,
     multibody: MultibodyIndex,
-    /// Each joint's link in the multibody, in [`crate::kinematics::Joints::names`] order.
+    /// Each joint's link in the multibody, in [`zmpwalk::kinematics::Joints::names`] order.
     links: Vec<usize>,
     servos: Vec<PositionServo>,
     /// Centre of the sole's bottom face in the foot link's frame \[m\].

@@ -1,10 +1,10 @@
 //! The replay's files: `sim.csv` (one row per sample) and `sim.json` (the verdict, the
 //! thresholds and settings used, the per-joint loads), the same bytes from the CLI and the page.
 
-use super::outcome::{Failure, JointLoad, Sample, Simulation};
-use crate::export::push_number;
-use crate::plan::Plan;
+use crate::outcome::{Failure, JointLoad, Sample, Simulation};
 use serde::Serialize;
+use zmpwalk::export::push_number;
+use zmpwalk::plan::Plan;
 
 /// `format` of `sim.json`.
 pub const SIM_FORMAT: &str = "zmpwalk-sim/1";
@@ -50,7 +50,7 @@ pub fn sample_columns(sim: &Simulation) -> Vec<String> {
 }
 
 /// A sample's values in [`sample_columns`] order, all numbers: each contact as its code
-/// ([`super::Contact::code`]) and a centre of pressure of 0 where the sole is off the floor (its
+/// ([`crate::Contact::code`]) and a centre of pressure of 0 where the sole is off the floor (its
 /// contact says so). The page's typed array.
 pub fn sample_values(s: &Sample, out: &mut Vec<f64>) {
     out.push(s.t_s);

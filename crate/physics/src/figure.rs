@@ -1,7 +1,7 @@
-//! The simulated robot as the page's stick figure: the points of [`crate::scene::FIGURE_POINTS`]
+//! The simulated robot as the page's stick figure: the points of [`zmpwalk::scene::FIGURE_POINTS`]
 //! (all but the model ZMP) of a replay's sample, in the world frame \[m\].
 //!
-//! Forward kinematics along [`crate::body`]'s tree from the sample's pelvis pose and measured
+//! Forward kinematics along [`zmpwalk::body`]'s tree from the sample's pelvis pose and measured
 //! joint angles: with `R₀ = Rz(yaw)·Ry(pitch)·Rx(roll)` the pelvis's orientation, each joint `j`
 //! of a leg sits at `p_j = p_{j−1} + R_{j−1}·o_j` (its origin `o_j` in its parent's frame) and
 //! turns the chain to `R_j = R_{j−1}·Rot(a_j, q_j)` (axis `a_j`, measured angle `q_j`). The hip
@@ -11,15 +11,15 @@
 //! width w, ankle height h), as the planner's figure has them on a flat foot. The multibody is
 //! in reduced coordinates, so these are the simulated links' own positions (to rapier's f32).
 
-use super::outcome::Sample;
-use crate::body::Robot;
+use crate::outcome::Sample;
 use nalgebra::{Rotation3, Unit, Vector3};
+use zmpwalk::body::Robot;
 
-/// The figure's points of a simulated sample: [`crate::scene::FIGURE_POINTS`] without the last
+/// The figure's points of a simulated sample: [`zmpwalk::scene::FIGURE_POINTS`] without the last
 /// (`zmp`), each `[x, y, z]` \[m\].
 pub const SIM_FIGURE_POINTS: usize = 15;
 
-/// The stick figure of sample `s` of a replay of `robot`, in [`crate::scene::FIGURE_POINTS`]
+/// The stick figure of sample `s` of a replay of `robot`, in [`zmpwalk::scene::FIGURE_POINTS`]
 /// order (the model ZMP left out).
 pub fn figure(robot: &Robot, s: &Sample) -> [[f64; 3]; SIM_FIGURE_POINTS] {
     let [roll, pitch, yaw] = s.pelvis_rpy_rad;
@@ -59,10 +59,10 @@ pub fn figure(robot: &Robot, s: &Sample) -> [[f64; 3]; SIM_FIGURE_POINTS] {
 #[cfg(all(test, not(target_arch = "wasm32")))]
 mod tests {
     use super::*;
-    use crate::Plan;
-    use crate::physics::simulate;
-    use crate::scene::FIGURE_POINTS;
-    use crate::table::JointTable;
+    use crate::simulate;
+    use zmpwalk::Plan;
+    use zmpwalk::scene::FIGURE_POINTS;
+    use zmpwalk::table::JointTable;
 
     #[test]
     fn the_figures_soles_are_the_simulated_soles() {
@@ -70,7 +70,7 @@ mod tests {
         // bottom face: the heel–toe midpoint is the sole's centre within 10 µm (f32 link poses
         // over a 0.3 m chain) at every sample of the default walk, and the pelvis is the sample's.
         let plan = Plan::default();
-        let walk = crate::plan(&plan).unwrap();
+        let walk = zmpwalk::plan(&plan).unwrap();
         let table = JointTable::new(&walk);
         let sim = simulate(&walk, &table).unwrap();
         let robot = Robot::new(&plan);

@@ -7,8 +7,8 @@
 //!
 //! 1. the planner calls stable: its multi-mass ZMP stays inside the feet by
 //!    `verify.min_margin_m` and every servo stays within its usable torque and speed
-//!    ([`crate::verify`], [`crate::servo`]);
-//! 2. the physics replay ([`crate::physics`]) judges `walks` on the plan's servos;
+//!    ([`zmpwalk::verify`], [`zmpwalk::servo`]);
+//! 2. the physics replay ([`crate`]) judges `walks` on the plan's servos;
 //! 3. still walks with margin: replayed again with the pelvis's centre of mass
 //!    [`ROBUST_COM_OFFSET_M`] ahead of and behind where the plan has it (a build's mass is
 //!    rarely where its CAD puts it), it stays up both times, its standing soles flat and
@@ -28,20 +28,20 @@
 //! Each candidate's outcome is kept (the CLI's `--json`, the page's list), so a search that
 //! finds nothing still says what each change gave. The standing loads while both feet are
 //! down depend on the COM height alone among these settings (and on the servos and the robot's
-//! weight, which are not searched): the advice after a standing overload ([`crate::verify`])
+//! weight, which are not searched): the advice after a standing overload ([`zmpwalk::verify`])
 //! names the COM height first. Some loads no setting of the walk changes: in single support the
 //! stance hip roll carries the pelvis's weight at half the hip width (an MG996R build's 0.8 kg
 //! pelvis on 8 cm hips, 0.31 N·m, against 0.22 N·m at the default fifth of stall); there the
 //! search can only raise `verify.torque_fraction`, and says so in the change it returns.
 
-use crate::error::PlanError;
-use crate::frontier::on_time_step;
-use crate::physics::{self, Cause, Verdict};
-use crate::plan::{ControllerKind, Plan, schema};
-use crate::table::JointTable;
-use crate::verify;
+use crate::{Cause, Verdict};
 use serde::Serialize;
 use std::fmt;
+use zmpwalk::error::PlanError;
+use zmpwalk::frontier::on_time_step;
+use zmpwalk::plan::{ControllerKind, Plan, schema};
+use zmpwalk::table::JointTable;
+use zmpwalk::verify;
 
 /// How far ahead and behind of the plan's the pelvis's centre of mass is put for the robustness
 /// replays \[m\].
@@ -234,7 +234,7 @@ pub enum Outcome {
     Replay {
         verdict: Verdict,
         #[serde(skip_serializing_if = "Option::is_none")]
-        failure: Option<physics::Failure>,
+        failure: Option<crate::Failure>,
     },
     /// It walks on the plan's robot but not with the pelvis's mass `com_offset_m` (along x)
     /// from the plan's: the replay's verdict then and its first failure.
@@ -242,7 +242,7 @@ pub enum Outcome {
         com_offset_m: f64,
         verdict: Verdict,
         #[serde(skip_serializing_if = "Option::is_none")]
-        failure: Option<physics::Failure>,
+        failure: Option<crate::Failure>,
     },
     /// It walks, with the robustness replays: the smallest multi-mass ZMP margin \[m\] and how
     /// far from the plan's the final pelvis lies on the plan's robot \[m\].
@@ -263,7 +263,7 @@ impl fmt::Display for Outcome {
                         f,
                         "{} (the {})",
                         cause.description(),
-                        crate::kinematics::joint_words(joint)
+                        zmpwalk::kinematics::joint_words(joint)
                     ),
                     None => f.write_str(cause.description()),
                 }
@@ -422,7 +422,7 @@ pub fn apply(changes: &[Change], plan: &mut Plan) {
 
 /// Plans, checks and replays `plan` (the module doc's three tests, in that order).
 fn judge(plan: &Plan) -> Outcome {
-    let walk = match crate::walk::plan(plan) {
+    let walk = match zmpwalk::walk::plan(plan) {
         Ok(walk) => walk,
         Err(e) => {
             return Outcome::Refused {
@@ -439,7 +439,7 @@ fn judge(plan: &Plan) -> Outcome {
     }
     let table = JointTable::new(&walk);
     let replay =
-        |offset_m: f64| physics::simulate_offset(&walk, &table, [offset_m, 0.0, 0.0], &mut |_| {});
+        |offset_m: f64| crate::simulate_offset(&walk, &table, [offset_m, 0.0, 0.0], &mut |_| {});
     let sim = match replay(0.0) {
         Ok(sim) => sim,
         Err(e) => {
@@ -483,7 +483,7 @@ fn judge(plan: &Plan) -> Outcome {
 /// a result.
 pub fn fix(plan: &Plan, mut on_candidate: impl FnMut(&Candidate, usize)) -> Result<Fix, PlanError> {
     plan.validate()?;
-    crate::physics::check_plan(plan).map_err(PlanError::Input)?;
+    crate::check_plan(plan).map_err(PlanError::Input)?;
     let all = candidates(plan);
     let mut tried = Vec::new();
     for changes in &all {

@@ -1,14 +1,12 @@
 //! The physics replay: the joint table played on the robot's servos in a rigid-body simulation
 //! (rapier3d), and whether the robot walks.
 //!
-//! **Packaging.** rapier3d is an optional dependency behind the `zmpwalk` package's feature
-//! `physics`, which `cli` turns on: the CLI binary lives in this package and needs the replay,
-//! and a physics crate depending on `zmpwalk` would form a cycle with it. The page's planner
-//! module (feature `web`) leaves it out; the page's physics module is its own thin package that
-//! turns it on. rapier3d's default features (`dim3`, `f32`, `std`) are the ones it needs (none
-//! to turn off); `enhanced-determinism` makes its arithmetic the same on every target.
+//! **Packaging.** A crate of its own over the core (`zmpwalk`), so that rapier3d is a dependency
+//! of what replays, the CLI and the page's physics module, and not of the page's planner module.
+//! rapier3d's default features (`dim3`, `f32`, `std`) are the ones it needs (none to turn off);
+//! `enhanced-determinism` makes its arithmetic the same on every target.
 //!
-//! **Robot** ([`crate::body`]). The pelvis is a free-floating rigid body and the root of a
+//! **Robot** ([`zmpwalk::body`]). The pelvis is a free-floating rigid body and the root of a
 //! reduced-coordinate multibody (rapier's `MultibodyJointSet`, Featherstone's articulated
 //! bodies): per leg five revolute joints (six with the hip yaw) with the plan's limits, each link with the mass and
 //! inertia `body` gives it. The soles are boxes on the foot links, the only colliders: contacts
@@ -20,7 +18,7 @@
 //!
 //! **Servos** (the law both simulators implement: `tests/mujoco/crosscheck.py` plays it in MuJoCo). Each joint has a position
 //! motor (`MotorModel::ForceBased`, so its gains are in N·m/rad and N·m·s/rad) with the numbers
-//! of [`crate::body::Joint::position_servo`]:
+//! of [`zmpwalk::body::Joint::position_servo`]:
 //!
 //! ```text
 //! τ = kp·(q_cmd − q) − kv·q̇,   |τ| ≤ τs          (kp, kv, stall torque τs; no limit for ideal)
@@ -58,7 +56,7 @@
 //! the only one.
 //!
 //! **Commands.** The servos are commanded the table's command columns (`*_cmd_rad`, what the
-//! firmware plays: the planned angles with the servos' give compensated, [`crate::compliance`]).
+//! firmware plays: the planned angles with the servos' give compensated, [`zmpwalk::compliance`]).
 //! The robot starts in row 0's planned pose (pelvis at the row's pelvis position, upright and at
 //! the row's heading, soles flat on the floor), holds row 0's command for `sim.settle_s`, then
 //! plays the rows:
@@ -101,19 +99,20 @@
 
 mod answer;
 mod figure;
+pub mod fix;
 mod model;
 mod outcome;
 mod report;
 
-use crate::Plan;
-use crate::body::{self, MIN_ARMATURE_KG_M2};
-use crate::error::{FieldPath, InputError};
-use crate::footsteps::{Side, wrap_angle};
-use crate::kinematics::ALL_JOINT_NAMES;
-use crate::plan::{MAX_SIM_STEPS, SimCommand};
-use crate::table::{self, FIRST_JOINT, JointTable};
-use crate::walk::Walk;
 use model::Model;
+use zmpwalk::Plan;
+use zmpwalk::body::{self, MIN_ARMATURE_KG_M2};
+use zmpwalk::error::{FieldPath, InputError};
+use zmpwalk::footsteps::{Side, wrap_angle};
+use zmpwalk::kinematics::ALL_JOINT_NAMES;
+use zmpwalk::plan::{MAX_SIM_STEPS, SimCommand};
+use zmpwalk::table::{self, FIRST_JOINT, JointTable};
+use zmpwalk::walk::Walk;
 
 pub use answer::Answer;
 pub use figure::{SIM_FIGURE_POINTS, figure};
@@ -135,7 +134,7 @@ pub fn check_plan(plan: &Plan) -> Result<(), InputError> {
             dt_s,
         });
     }
-    // Each servo model's armature (the ideal stand-in has its own, crate::body).
+    // Each servo model's armature (the ideal stand-in has its own, zmpwalk::body).
     let joints = plan.robot.joints();
     let servo = &plan.robot.servo;
     let overrides = servo.joints.as_array();
@@ -550,8 +549,8 @@ impl<'a> Judge<'a> {
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::Plan;
-    use crate::kinematics::Joints;
+    use zmpwalk::Plan;
+    use zmpwalk::kinematics::Joints;
 
     #[test]
     fn each_cause_is_in_the_unit_of_its_threshold_and_slips_falls_or_rocks() {
@@ -579,7 +578,7 @@ mod tests {
     fn the_pelvis_columns_follow_the_joints() {
         for hip_yaw in [false, true] {
             let joints = Joints { hip_yaw };
-            let columns = crate::table::columns(joints);
+            let columns = zmpwalk::table::columns(joints);
             let x = FIRST_JOINT + joints.count();
             assert_eq!(
                 &columns[x..x + 3],

@@ -1,6 +1,6 @@
 //! What a replay gives: each sample's state ([`Sample`]), the verdict and its cause
 //! ([`Verdict`], [`Failure`]), each joint's load, and the whole [`Simulation`]; the replay
-//! ([`super::simulate`]) makes them, the report, the figure and the answer read them.
+//! ([`crate::simulate`]) makes them, the report, the figure and the answer read them.
 
 use serde::Serialize;
 use serde::ser::{SerializeStruct, Serializer};
@@ -27,7 +27,7 @@ impl Contact {
         }
     }
 
-    /// Code in the page's typed array ([`super::sample_values`]): 0 flat, 1 tilted, 2 off.
+    /// Code in the page's typed array ([`crate::sample_values`]): 0 flat, 1 tilted, 2 off.
     pub fn code(self) -> f64 {
         match self {
             Contact::Flat => 0.0,
@@ -60,7 +60,7 @@ pub struct Sample {
     pub pelvis_rpy_rad: [f64; 3],
     /// `[right, left]`.
     pub soles: [Sole; 2],
-    /// Measured joint angles, [`crate::kinematics::Joints::names`] order \[rad\].
+    /// Measured joint angles, [`zmpwalk::kinematics::Joints::names`] order \[rad\].
     pub angle_rad: Vec<f64>,
     /// The row's planned angle minus the measured one (not its command) \[rad\].
     pub error_rad: Vec<f64>,
