@@ -48,8 +48,8 @@ bash scripts/modules.sh
 step "cargo clippy (native, all targets)"
 cargo clippy --locked --workspace --all-targets -- -D warnings
 
-step "cargo clippy (wasm32: the core and the page's planner module with its browser test)"
-cargo clippy --locked --target wasm32-unknown-unknown -p zmpwalk --lib -- -D warnings
+step "cargo clippy (wasm32: the core, the binding layer, the planner's module and its browser test)"
+cargo clippy --locked --target wasm32-unknown-unknown -p zmpwalk -p zmpwalk-bind --lib -- -D warnings
 cargo clippy --locked --target wasm32-unknown-unknown -p zmpwalk-web --lib --test web -- -D warnings
 # The physics module is a workspace of its own, with rapier3d patched (scripts/patch-rapier.sh).
 bash scripts/patch-rapier.sh

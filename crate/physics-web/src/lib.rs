@@ -40,7 +40,8 @@
 //! page (web-sys's `DedicatedWorkerGlobalScope::post_message`) after every
 //! [`PROGRESS_ROWS`] rows; elsewhere (the main thread, a test) it posts nothing. Cancelling is
 //! the page's `worker.terminate()`. A plan that is refused, or that the replay cannot step,
-//! throws an `Error` with the CLI's message.
+//! throws the planner module's error (the binding layer's, crate/bind: named `PlanError`, the
+//! CLI's message, the plan field's path in `field`, the footprint's index in `footprint`).
 
 #![cfg(target_arch = "wasm32")]
 
@@ -50,11 +51,8 @@ use wasm_bindgen::prelude::*;
 use zmpwalk::export::{Exports, File, bundle};
 use zmpwalk::table::JointTable;
 use zmpwalk::{Plan, PlanError, Walk};
+use zmpwalk_bind::{error, plan_error, to_js};
 use zmpwalk_physics::{self as physics, Failure, JointLoad};
-
-/// talc, as the planner's module (smaller than the standard library's dlmalloc).
-#[global_allocator]
-static ALLOCATOR: talc::wasm::WasmDynamicTalc = talc::wasm::new_wasm_dynamic_allocator();
 
 /// Rows between two progress messages (8 % of the default walk's 751).
 pub const PROGRESS_ROWS: usize = 60;
@@ -88,15 +86,15 @@ struct AnswerView {
     lines: Vec<String>,
 }
 
-/// A JS `Error` with the CLI's text of a refused plan or export.
-fn error(e: PlanError) -> JsError {
-    JsError::new(&e.to_string())
+/// A refused plan, export or replay, in the binding layer's one error shape.
+fn refused(e: impl Into<PlanError>) -> js_sys::Error {
+    plan_error(&e.into())
 }
 
 /// The plan read from its JSON text, its walk and the walk's joint table, as the CLI makes them.
-fn planned(plan_json: &str) -> Result<(Plan, Walk, JointTable), JsError> {
-    let plan = Plan::from_json(plan_json).map_err(error)?;
-    let walk = zmpwalk::plan(&plan).map_err(error)?;
+fn planned(plan_json: &str) -> Result<(Plan, Walk, JointTable), js_sys::Error> {
+    let plan = Plan::from_json(plan_json).map_err(refused)?;
+    let walk = zmpwalk::plan(&plan).map_err(refused)?;
     let table = JointTable::new(&walk);
     Ok((plan, walk, table))
 }
@@ -105,11 +103,11 @@ fn planned(plan_json: &str) -> Result<(Plan, Walk, JointTable), JsError> {
 /// the plan's walk, byte for byte `zmpwalk plan --out`'s. Throws the CLI's message when the plan
 /// is refused, the firmware table cannot be encoded, or no file has that name.
 #[wasm_bindgen]
-pub fn export_file(plan_json: &str, name: &str) -> Result<String, JsError> {
-    let file = File::from_name(name)
-        .ok_or_else(|| JsError::new(&format!("no export file named \"{name}\"")))?;
+pub fn export_file(plan_json: &str, name: &str) -> Result<String, js_sys::Error> {
+    let file =
+        File::from_name(name).ok_or_else(|| error(&format!("no export file named \"{name}\"")))?;
     let (_, walk, table) = planned(plan_json)?;
-    let exports = Exports::new(&walk, &table).map_err(error)?;
+    let exports = Exports::new(&walk, &table).map_err(refused)?;
     Ok(exports.file(file))
 }
 
@@ -118,17 +116,17 @@ pub fn export_file(plan_json: &str, name: &str) -> Result<String, JsError> {
 /// a NUL character (one string crosses into the module; no text file holds a NUL). Throws the
 /// CLI's message when it cannot be made.
 #[wasm_bindgen]
-pub fn firmware_bundle(plan_json: &str, examples: &str) -> Result<Vec<u8>, JsError> {
+pub fn firmware_bundle(plan_json: &str, examples: &str) -> Result<Vec<u8>, js_sys::Error> {
     let texts: Vec<&str> = examples.split_terminator('\0').collect();
     let (_, walk, table) = planned(plan_json)?;
     Exports::new(&walk, &table)
         .and_then(|exports| bundle::firmware_zip(&exports, &texts))
-        .map_err(error)
+        .map_err(refused)
 }
 
 /// Replays the plan's joint table (`zmpwalk simulate`): see the module doc for the result.
 #[wasm_bindgen]
-pub fn simulate(plan_json: &str) -> Result<JsValue, JsError> {
+pub fn simulate(plan_json: &str) -> Result<JsValue, js_sys::Error> {
     let (plan, walk, table) = planned(plan_json)?;
     let worker = js_sys::global()
         .dyn_into::<web_sys::DedicatedWorkerGlobalScope>()
@@ -145,8 +143,7 @@ pub fn simulate(plan_json: &str) -> Result<JsValue, JsError> {
             );
         }
     };
-    let sim = physics::simulate_with_progress(&walk, &table, &mut progress)
-        .map_err(|e| JsError::new(&e.to_string()))?;
+    let sim = physics::simulate_with_progress(&walk, &table, &mut progress).map_err(refused)?;
     let summary = Summary {
         verdict: sim.verdict.name(),
         verdict_text: sim.verdict_text(),
@@ -170,9 +167,7 @@ pub fn simulate(plan_json: &str) -> Result<JsValue, JsError> {
             }
         },
     };
-    let result = summary
-        .serialize(&serde_wasm_bindgen::Serializer::json_compatible())
-        .map_err(|e| JsError::new(&e.to_string()))?;
+    let result = to_js(&summary)?;
     let mut values = Vec::with_capacity(sim.samples.len() * summary.columns.len());
     for s in &sim.samples {
         physics::sample_values(s, &mut values);
@@ -180,7 +175,7 @@ pub fn simulate(plan_json: &str) -> Result<JsValue, JsError> {
     let samples = js_sys::Float64Array::new_with_length(values.len() as u32);
     samples.copy_from(&values);
     js_sys::Reflect::set(&result, &"samples".into(), &samples)
-        .map_err(|_| JsError::new("the result object takes a new property"))?;
+        .map_err(|_| error("the result object takes a new property"))?;
     let robot = zmpwalk::body::Robot::new(&plan);
     let points: Vec<f64> = sim
         .samples
@@ -191,7 +186,7 @@ pub fn simulate(plan_json: &str) -> Result<JsValue, JsError> {
     let figure = js_sys::Float64Array::new_with_length(points.len() as u32);
     figure.copy_from(&points);
     js_sys::Reflect::set(&result, &"figure".into(), &figure)
-        .map_err(|_| JsError::new("the result object takes a new property"))?;
+        .map_err(|_| error("the result object takes a new property"))?;
     Ok(result)
 }
 
@@ -228,8 +223,8 @@ fn post(worker: Option<&web_sys::DedicatedWorkerGlobalScope>, fields: &[(&str, J
 /// Searches the nearest plan that walks (`zmpwalk fix`): see the module doc for the messages
 /// and the result. Throws the CLI's message when the plan is refused or cannot be replayed.
 #[wasm_bindgen]
-pub fn fix(plan_json: &str) -> Result<JsValue, JsError> {
-    let plan = Plan::from_json(plan_json).map_err(error)?;
+pub fn fix(plan_json: &str) -> Result<JsValue, js_sys::Error> {
+    let plan = Plan::from_json(plan_json).map_err(refused)?;
     let worker = js_sys::global()
         .dyn_into::<web_sys::DedicatedWorkerGlobalScope>()
         .ok();
@@ -259,7 +254,7 @@ pub fn fix(plan_json: &str) -> Result<JsValue, JsError> {
             ],
         );
     })
-    .map_err(error)?;
+    .map_err(refused)?;
     let view = FixView {
         candidates: result.candidates,
         found: result.found().map(|_| result.tried.len() - 1),
@@ -275,6 +270,5 @@ pub fn fix(plan_json: &str) -> Result<JsValue, JsError> {
         plan_json: result.plan.as_ref().map(Plan::to_json),
         text: result.conclusion(&plan),
     };
-    view.serialize(&serde_wasm_bindgen::Serializer::json_compatible())
-        .map_err(|e| JsError::new(&e.to_string()))
+    to_js(&view)
 }

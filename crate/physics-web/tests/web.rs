@@ -24,9 +24,9 @@ fn get(v: &JsValue, key: &str) -> JsValue {
     js_sys::Reflect::get(v, &key.into()).unwrap()
 }
 
-/// The message of a thrown `JsError`.
-fn message(e: wasm_bindgen::JsError) -> String {
-    String::from(js_sys::Error::from(JsValue::from(e)).message())
+/// The message of a thrown error.
+fn message(e: js_sys::Error) -> String {
+    String::from(e.message())
 }
 
 #[wasm_bindgen_test]
@@ -47,11 +47,17 @@ fn the_default_walk_walks_with_the_native_digest() {
 
 #[wasm_bindgen_test]
 fn a_bad_plan_and_a_step_the_replay_cannot_take_throw() {
-    let e = simulate(r#"{"sim": {"dt_s": 0.002}}"#).unwrap_err();
+    let refused = simulate(r#"{"sim": {"dt_s": 0.002}}"#).unwrap_err();
+    let unstepped = simulate(r#"{"sim": {"dt_s": 0.0003}}"#).unwrap_err();
+    // Both in the planner module's error shape: named PlanError, with the field's path.
+    for e in [&refused, &unstepped] {
+        assert_eq!(String::from(e.name()), "PlanError");
+        assert_eq!(get(e, "field").as_string().unwrap(), "sim.dt_s");
+    }
     // The field in words (its label), as the planner's module says it.
-    let e = message(e);
+    let e = message(refused);
     assert!(e.starts_with("physics step must be "), "{e}");
-    let e = message(simulate(r#"{"sim": {"dt_s": 0.0003}}"#).unwrap_err());
+    let e = message(unstepped);
     assert!(e.contains("does not divide the table period"), "{e}");
 }
 

@@ -4,8 +4,9 @@
 //! The plan goes in once, as the same JSON text the CLI reads ([`plan_walk`]); the walk comes
 //! back as a [`PlannedWalk`] whose bulk numbers leave Rust as typed arrays (`Float64Array`,
 //! row-major, fixed column order) and whose summary is a small plain object. A refused plan
-//! throws an `Error` named `PlanError` whose `message` is the CLI's text and whose `footprint`
-//! is the index of the offending footprint when there is one.
+//! throws the binding layer's error (crate/bind, shared with the physics module): named
+//! `PlanError`, the CLI's text as `message`, the plan field's path in `field` and the offending
+//! footprint's index in `footprint` when there is one.
 //!
 //! | method | rows | columns |
 //! |---|---|---|
@@ -43,11 +44,7 @@ use zmpwalk::servo::{Preset, ServoSummary};
 use zmpwalk::table::JointTable;
 use zmpwalk::verify::{Verdict, Verification};
 use zmpwalk::walk::{self, Metrics, Walk};
-
-/// The module's allocator: talc, smaller in the `.wasm` than the standard library's dlmalloc,
-/// and as fast for the page's plans (docs/engineering.md, Module size).
-#[global_allocator]
-static ALLOCATOR: talc::wasm::WasmDynamicTalc = talc::wasm::new_wasm_dynamic_allocator();
+use zmpwalk_bind::{error, from_js, plan_error, to_js, typed_error};
 
 /// Values per row of `support_polygons()`: start, end, vertex count and 8 vertices.
 const POLYGON_STRIDE: usize = 3 + 2 * 8;
@@ -56,31 +53,6 @@ const MULTIBODY_STRIDE: usize = 3;
 /// Values per joint of `calibration()`: the servo's commands, its range, whether they fit, its
 /// zero and sign.
 const CALIBRATION_STRIDE: usize = 10;
-
-/// A JS `Error` named `PlanError` with the error's text, the dotted path of the plan field it is
-/// about in `field` (when there is one) and its footprint index in `footprint`.
-fn plan_error(e: &PlanError) -> js_sys::Error {
-    let error = js_sys::Error::new(&e.to_string());
-    error.set_name("PlanError");
-    let set = |key: &str, value: JsValue| {
-        js_sys::Reflect::set(&error, &key.into(), &value)
-            .unwrap_or_else(|_| unreachable!("an Error object takes new properties"));
-    };
-    if let Some(field) = e.field() {
-        set("field", field.to_string().into());
-    }
-    if let Some(i) = e.footprint() {
-        set("footprint", (i as f64).into());
-    }
-    error
-}
-
-/// A plain JS object (maps as objects, `None` as `null`), by serde-wasm-bindgen.
-fn to_js<T: Serialize>(value: &T) -> Result<JsValue, js_sys::Error> {
-    value
-        .serialize(&serde_wasm_bindgen::Serializer::json_compatible())
-        .map_err(|e| js_sys::Error::new(&e.to_string()))
-}
 
 /// The plan's settings in their groups, for the page's form (see [`zmpwalk::plan::schema`]): an
 /// array of `{ id, legend, note, fields: [{ path, label, unit, kind: "number" | "integer" |
@@ -106,8 +78,7 @@ pub fn default_plan_json() -> String {
 /// still alternating (`footsteps::without`), as an array of footprints.
 #[wasm_bindgen]
 pub fn delete_footprint(footprints: JsValue, index: usize) -> Result<JsValue, js_sys::Error> {
-    let footprints: Vec<Footprint> = serde_wasm_bindgen::from_value(footprints)
-        .map_err(|e| js_sys::Error::new(&format!("footprints: {e}")))?;
+    let footprints: Vec<Footprint> = from_js(footprints, "footprints")?;
     to_js(&footsteps::without(&footprints, index))
 }
 
@@ -131,8 +102,7 @@ pub fn generate_footprints(
 
 /// A generator's direction read as the plan JSON reads a name, with its message.
 fn direction_named(name: &str) -> Result<Direction, js_sys::Error> {
-    by_name(&Direction::ALL, Direction::name, name)
-        .map_err(|e| js_sys::Error::new(&format!("direction: {e}")))
+    by_name(&Direction::ALL, Direction::name, name).map_err(|e| error(&format!("direction: {e}")))
 }
 
 /// How far the straight walk of `generate_footprints` with these arguments goes \[m\]
@@ -251,8 +221,7 @@ fn step_count(steps: u32) -> Result<usize, js_sys::Error> {
 /// The plan (for its robot) and the turn's direction of a generator call.
 fn generator_input(plan_json: &str, turn: &str) -> Result<(Plan, Turn), js_sys::Error> {
     let plan = Plan::from_json(plan_json).map_err(|e| plan_error(&e))?;
-    let turn = by_name(&Turn::ALL, Turn::name, turn)
-        .map_err(|e| js_sys::Error::new(&format!("turn: {e}")))?;
+    let turn = by_name(&Turn::ALL, Turn::name, turn).map_err(|e| error(&format!("turn: {e}")))?;
     Ok((plan, turn))
 }
 
@@ -304,7 +273,7 @@ pub fn export_file_names() -> js_sys::Array {
 pub fn servo_preset(name: &str) -> Result<JsValue, js_sys::Error> {
     // Read as the plan JSON reads `robot.servo.preset`, with its message.
     let preset = by_name(&Preset::ALL, Preset::name, name)
-        .map_err(|e| js_sys::Error::new(&format!("robot.servo.preset: {e}")))?;
+        .map_err(|e| error(&format!("robot.servo.preset: {e}")))?;
     let p = preset.params();
     let finite = |v: f64| v.is_finite().then_some(v);
     to_js(&PresetView {
@@ -336,11 +305,7 @@ struct PresetView {
 /// 0.1); throws an `Error` named `TypedError` whose `message` says why the text is refused.
 #[wasm_bindgen]
 pub fn read_number(text: &str, unit: &str) -> Result<f64, js_sys::Error> {
-    schema::read_number(text, unit).map_err(|e| {
-        let error = js_sys::Error::new(&e.to_string());
-        error.set_name("TypedError");
-        error
-    })
+    schema::read_number(text, unit).map_err(|e| typed_error(&e.to_string()))
 }
 
 /// `value` (in `unit`) as a field shows it (see [`schema::shown_number`]: to the millimetre in
@@ -526,8 +491,7 @@ struct TotalMass {
 /// default): `{ kg, shown }`, `shown` to the gram.
 #[wasm_bindgen]
 pub fn total_mass(masses: JsValue) -> Result<JsValue, js_sys::Error> {
-    let masses: Masses = serde_wasm_bindgen::from_value(masses)
-        .map_err(|e| js_sys::Error::new(&format!("robot.mass_kg: {e}")))?;
+    let masses: Masses = from_js(masses, "robot.mass_kg")?;
     let kg = masses.total_kg();
     to_js(&TotalMass {
         kg,
@@ -641,7 +605,7 @@ pub fn frontier_plan(
 ) -> Result<String, js_sys::Error> {
     // Read as the plan JSON reads `controller.kind`, with its message.
     let kind = by_name(&ControllerKind::ALL, ControllerKind::name, controller)
-        .map_err(|e| js_sys::Error::new(&format!("controller: {e}")))?;
+        .map_err(|e| error(&format!("controller: {e}")))?;
     let plan = Plan::from_json(plan_json).map_err(|e| plan_error(&e))?;
     plan.validate().map_err(|e| plan_error(&e))?;
     let applied = frontier::candidate(&plan, kind, single_support_s);
