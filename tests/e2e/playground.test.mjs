@@ -72,12 +72,13 @@ async function countColour(p, id, [r, g, b], tol = 40) {
   }, [id, r, g, b, tol]);
 }
 
-/** The CLI binary (release), built once; the page's numbers are checked against it. */
+/** The CLI binary, built once (the dev profile: the test command's `cargo test` has built it, and
+ * its numbers are the release build's); the page's numbers are checked against it. */
 let cliBinary = null;
 function cli(args) {
   if (!cliBinary) {
-    execFileSync('cargo', ['build', '--release', '--locked', '--quiet', '--bin', 'zmpwalk'], { cwd: ROOT, stdio: 'inherit' });
-    cliBinary = path.join(ROOT, 'target', 'release', 'zmpwalk');
+    execFileSync('cargo', ['build', '--locked', '--quiet', '--bin', 'zmpwalk'], { cwd: ROOT, stdio: 'inherit' });
+    cliBinary = path.join(ROOT, 'target', 'debug', 'zmpwalk');
   }
   return execFileSync(cliBinary, args, { cwd: ROOT, encoding: 'utf8' });
 }
