@@ -1,9 +1,14 @@
 // Browser benchmark: what the user downloads (the module and its glue, gzipped), the first
 // drawn walk after navigation over fresh loads, the planning pipeline and the physics replay
-// (web/pkg-physics) timed inside headless Chromium, and the playground's drag-to-repaint latency (pointer event → frame drawn) over 100
-// drags. The page is opened with the benchmark flag (?bench), which loads its latency probes
-// (web/probes.js). Prints numbers; asserts nothing about time. Run by scripts/bench.sh after
-// scripts/build-web.sh.
+// (web/pkg-physics) timed inside headless Chromium, and the playground's drag-to-repaint latency
+// (pointer event → frame drawn) over 100 drags. The page is opened with the benchmark flag
+// (?bench), which makes its latency probes (web/probes.js). Prints numbers; asserts nothing
+// about time. Run by scripts/bench.sh after scripts/build-web.sh.
+//   node bench/browser.mjs [--baseline DIR]
+// DIR: another build of the page (a web/ directory with its app.js and pkg/, e.g. main's: `git
+// archive main web | tar -x -C /tmp/base` and the built files copied in), whose first drawn walk
+// is measured in the same run, its loads alternating with this build's; the ratio of the
+// medians is printed.
 import fs from 'node:fs/promises';
 import os from 'node:os';
 import path from 'node:path';
@@ -15,7 +20,11 @@ const REPS = 200;
 const LOADS = 9;
 const FIRST_WALK = 'zmpwalk:first-walk'; // web/probes.js
 
+const at = process.argv.indexOf('--baseline');
+const baselineDir = at > 0 ? path.resolve(process.argv[at + 1]) : null;
+
 const { server, origin } = await serveWeb();
+const baseline = baselineDir ? await serveWeb(baselineDir) : null;
 const browser = await launchChromium();
 const problems = [];
 const watch = (p) => {
@@ -26,18 +35,19 @@ const watch = (p) => {
 
 // The first drawn walk: the end of the first frame that paints the top view with a walk, from
 // the navigation's start, over fresh loads (a new browser context each: no cache, no compiled
-// code kept); the median of 9 (the loads of one run spread widely on this machine). Where the time went: the page's script starts (app.js fetched and evaluated), the
-// .wasm has arrived, the module is instantiated, the settings forms are built, the first plan is
-// open (planned, its panels filled, the page laid out), the top view is drawn (the frame's
-// script).
-const loads = [];
-for (let i = 0; i < LOADS; i++) {
+// code kept); the median of 9 (the loads of one run spread widely on this machine). With a
+// baseline its loads alternate with this build's, each round in the other order. Where the time
+// went (this build's marks: main.js, state.js PHASES, probes.js): the page's script starts
+// (app.js fetched and evaluated), the .wasm has arrived, the module is instantiated, the page is
+// built, the first plan is open (planned, saved, its panels filled), the top view is drawn (the
+// frame's script).
+async function firstWalkLoad(site) {
   const ctx = await browser.newContext({ viewport: { width: 1280, height: 800 } });
   const p = watch(await ctx.newPage());
   // Not waiting for the load event: the evaluate below, sent then, ran between the first frame
   // and its end-of-frame message (inside the interval measured). Sent at the commit, it
   // runs while the page waits for its files.
-  await p.goto(`${origin}/?bench`, { waitUntil: 'commit' });
+  await p.goto(`${site}/?bench`, { waitUntil: 'commit' });
   // Waited for with a plain expression (no function: playwright would first inject its own
   // script into the page, and compile it on the page's thread inside the interval
   // measured).
@@ -46,22 +56,35 @@ for (let i = 0; i < LOADS; i++) {
     if (drawn()) resolve();
     else new PerformanceObserver((_, o) => drawn() && (o.disconnect(), resolve())).observe({ type: 'mark' });
   })`);
-  loads.push(
-    await p.evaluate((name) => {
-      const at = (n) => performance.getEntriesByName(n)[0]?.startTime;
-      const wasm = performance.getEntriesByType('resource').find((r) => r.name.endsWith('.wasm'));
-      return {
-        first_walk_ms: at(name),
-        script_ms: at('zmpwalk:script'),
-        wasm_ms: wasm?.responseEnd,
-        ready_ms: at('zmpwalk:ready'),
-        forms_ms: at('zmpwalk:forms'),
-        opened_ms: at('zmpwalk:opened'),
-        top_ms: at('zmpwalk:top-view'),
-      };
-    }, FIRST_WALK),
-  );
+  const load = await p.evaluate((name) => {
+    const at = (n) => performance.getEntriesByName(n)[0]?.startTime;
+    const wasm = performance.getEntriesByType('resource').find((r) => r.name.endsWith('.wasm'));
+    return {
+      first_walk_ms: at(name),
+      script_ms: at('zmpwalk:script'),
+      wasm_ms: wasm?.responseEnd,
+      module_ms: at('zmpwalk:module'),
+      built_ms: at('zmpwalk:built'),
+      opened_ms: at('zmpwalk:opened'),
+      top_ms: at('zmpwalk:top-view'),
+    };
+  }, FIRST_WALK);
   await ctx.close();
+  return load;
+}
+
+const loads = [];
+const baselineLoads = [];
+for (let i = 0; i < LOADS; i++) {
+  if (!baseline) {
+    loads.push(await firstWalkLoad(origin));
+  } else if (i % 2 === 0) {
+    loads.push(await firstWalkLoad(origin));
+    baselineLoads.push(await firstWalkLoad(baseline.origin));
+  } else {
+    baselineLoads.push(await firstWalkLoad(baseline.origin));
+    loads.push(await firstWalkLoad(origin));
+  }
 }
 
 const page = watch(await (await browser.newContext({ viewport: { width: 1280, height: 800 } })).newPage());
@@ -166,6 +189,7 @@ const [physicsGz, physicsGlueGz] = (
 ).map(gz);
 await browser.close();
 server.close();
+baseline?.server.close();
 
 const pct = (v, p) => {
   const s = [...v].sort((a, b) => a - b);
@@ -194,15 +218,18 @@ for (const r of physicsRuns) {
     `${r.name.padEnd(15)} ${String(r.steps).padStart(5)} ${r.simulated_s.toFixed(2).padStart(13)} ${r.ms.toFixed(1).padStart(9)} ${((r.ms * 1000) / r.steps).toFixed(1).padStart(9)} ${(r.simulated_s / (r.ms / 1000)).toFixed(1).padStart(18)}   ${r.verdict}`,
   );
 }
-console.log(`\nfirst drawn walk over ${LOADS} fresh loads (ms from navigation start):`);
-console.log('load   app.js starts    .wasm arrived   module ready   forms built   plan opened   top view drawn   frame ended (first drawn walk)');
+console.log(`\nfirst drawn walk over ${LOADS} fresh loads (ms from navigation start)${baseline ? `, alternating with the baseline's (${baselineDir})` : ''}:`);
+console.log('load   app.js starts    .wasm arrived   module ready    page built   plan opened   top view drawn   frame ended (first drawn walk)');
 const ms = (v) => (v === undefined ? '–' : v.toFixed(1));
-loads.forEach((l, i) =>
+const row = (label, l) =>
   console.log(
-    `${String(i + 1).padStart(4)} ${ms(l.script_ms).padStart(15)} ${ms(l.wasm_ms).padStart(15)} ${ms(l.ready_ms).padStart(14)} ${ms(l.forms_ms).padStart(13)} ${ms(l.opened_ms).padStart(13)} ${ms(l.top_ms).padStart(16)} ${ms(l.first_walk_ms).padStart(14)}`,
-  ),
-);
-const firstWalk = [...loads.map((l) => l.first_walk_ms)].sort((a, b) => a - b)[Math.floor(LOADS / 2)];
+    `${label.padStart(4)} ${ms(l.script_ms).padStart(15)} ${ms(l.wasm_ms).padStart(15)} ${ms(l.module_ms).padStart(14)} ${ms(l.built_ms).padStart(13)} ${ms(l.opened_ms).padStart(13)} ${ms(l.top_ms).padStart(16)} ${ms(l.first_walk_ms).padStart(14)}`,
+  );
+loads.forEach((l, i) => row(String(i + 1), l));
+baselineLoads.forEach((l, i) => row(`b${i + 1}`, l));
+const median = (v) => [...v].sort((a, b) => a - b)[Math.floor(v.length / 2)];
+const firstWalk = median(loads.map((l) => l.first_walk_ms));
+const baselineWalk = baseline ? median(baselineLoads.map((l) => l.first_walk_ms)) : null;
 const twenty = pipeline.find((r) => r.name === '20-step walk');
 const goal = (what, value, limit, unit) =>
   console.log(`goal: ${what} <= ${limit} ${unit}: ${value} ${unit} (${(value / limit).toFixed(2)} of the goal)`);
@@ -211,7 +238,14 @@ goal('plan_walk for the 20-step walk in Chromium', twenty.plan_us.toFixed(1), 10
 goal('drag-to-repaint p95 (pointer handler → frame drawn)', pct(latency, 95).toFixed(2), 16, 'ms');
 goal('.wasm size', wasmBytes, 250000, 'bytes');
 goal('module + JS glue gzipped', wasmGz + glueGz, 170000, 'bytes');
-goal(`first drawn walk after navigation, median of ${LOADS} fresh loads`, firstWalk.toFixed(1), 300, 'ms');
+if (baseline) {
+  const ratio = firstWalk / baselineWalk;
+  console.log(
+    `goal: first drawn walk, median of ${LOADS} fresh loads, <= 1.2 x the baseline's: ${firstWalk.toFixed(1)} ms against ${baselineWalk.toFixed(1)} ms, ratio ${ratio.toFixed(3)}`,
+  );
+} else {
+  console.log(`first drawn walk, median of ${LOADS} fresh loads: ${firstWalk.toFixed(1)} ms (its goal is a ratio to a baseline: --baseline DIR)`);
+}
 goal('physics module + JS glue gzipped', physicsGz + physicsGlueGz, 600000, 'bytes');
 goal('the default walk\'s physics replay in Chromium', (physicsRuns[0].ms / 1000).toFixed(3), 1, 's');
 console.log(`load average at the end: ${os.loadavg().map((l) => l.toFixed(2)).join(' ')} (${os.cpus().length} cores)`);

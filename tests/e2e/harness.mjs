@@ -29,15 +29,16 @@ const CHROMIUM_ARGS = [
   '--disable-sync',
 ];
 
-/** Serves web/ on 127.0.0.1 at a free port; resolves to { server, origin }. */
-export async function serveWeb() {
-  await fs.access(path.join(WEB, 'pkg', 'zmpwalk_bg.wasm')).catch(() => {
-    throw new Error('web/pkg is missing: run scripts/build-web.sh first');
+/** Serves `web` (by default web/, built) on 127.0.0.1 at a free port; resolves to { server,
+ * origin }. */
+export async function serveWeb(web = WEB) {
+  await fs.access(path.join(web, 'pkg', 'zmpwalk_bg.wasm')).catch(() => {
+    throw new Error(`${path.join(web, 'pkg')} is missing: run scripts/build-web.sh first`);
   });
   const server = http.createServer(async (req, res) => {
     const url = new URL(req.url, 'http://localhost');
-    const file = path.join(WEB, decodeURIComponent(url.pathname === '/' ? '/index.html' : url.pathname));
-    if (!file.startsWith(WEB + path.sep)) {
+    const file = path.join(web, decodeURIComponent(url.pathname === '/' ? '/index.html' : url.pathname));
+    if (!file.startsWith(web + path.sep)) {
       res.writeHead(403).end();
       return;
     }
