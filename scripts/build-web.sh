@@ -51,12 +51,10 @@ wasm-pack build --target web --profile wasm-release --no-pack --out-dir web/pkg 
 node -e 'const fs = require("fs"); const f = process.argv[1];
 fs.writeFileSync(f, fs.readFileSync(f, "utf8").replace(/^[ \t]*\/\*\*[\s\S]*?\*\/[ \t]*\n/gm, ""));' web/pkg/zmpwalk.js
 # The glue is an ES module; without the package.json that --no-pack leaves out (wasm-pack's has
-# the same line), node would read it as CommonJS. Then the core's schema of the plan, read from
-# the module, into web/schema.json, which the page's script bundles (scripts/schema.mjs says why).
+# the same line), node would read it as CommonJS.
 echo '{ "type": "module" }' >web/pkg/package.json
-node scripts/schema.mjs
-# The page's script: its modules, the schema and the glue bundled into web/app.js
-# (scripts/bundle.mjs, esbuild).
+# The page's script: its modules and the glue bundled into web/app.js (scripts/bundle.mjs,
+# esbuild).
 node scripts/bundle.mjs
 echo "web/app.js: $(wc -c <web/app.js) bytes, $(gzip -9 -c web/app.js | wc -c) gzipped"
 # The example programs the page puts into the firmware bundle (crate/src/export/bundle.rs),

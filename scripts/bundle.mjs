@@ -5,8 +5,8 @@
 //   node scripts/bundle.mjs --serve PORT serves web/ at 127.0.0.1:PORT, app.js rebuilt from the
 //                                        modules on each request after an edit (scripts/serve.sh)
 // One request instead of nineteen: over HTTP/1.1 the browser fetches six at a time, and the
-// modules came in four waves (docs/engineering.md, First drawn walk). The workers (worker.js,
-// sim-worker.js) and the physics module stay files of their own, loaded when used.
+// modules came in four waves. The workers (worker.js, sim-worker.js) and the physics module stay
+// files of their own, loaded when used.
 import * as esbuild from 'esbuild';
 
 const options = {
@@ -19,11 +19,6 @@ const options = {
   outfile: 'web/app.js',
   logLevel: 'warning',
   metafile: true,
-  // V8's explicit compile hint (Chrome 136 and later): every function of the file compiled on
-  // a background thread while the script streams in, not one by one on the page's thread when
-  // first called (most of the page's functions run before its first frame; docs/engineering.md,
-  // First drawn walk). It must be the file's first line.
-  banner: { js: '//# allFunctionsCalledOnLoad' },
 };
 
 /** An import cycle among the bundle's modules (esbuild's metafile: each input's imports), as

@@ -19,7 +19,7 @@ try {
     p.on('pageerror', (e) => console.error(`${width} px: ${e.message}`));
     const shot = (name) => p.screenshot({ path: path.join(out, `${name}-${width}.png`) });
     await p.goto(`${origin}/`);
-    await p.waitForSelector('body[data-below="true"]');
+    await p.waitForSelector('body[data-ready="true"]');
     await shot('first-screen');
     await p.fill('#set-robot-thigh_m', '-0.1');
     await p.waitForSelector('#error:not([hidden])');

@@ -27,7 +27,6 @@ export class AnswerPanel {
     $('fix-run').addEventListener('click', () => this.fix());
     $('fix-cancel').addEventListener('click', () => this.cancel());
     $('fix-apply').addEventListener('click', () => this.apply());
-    app.sim.changed = () => this.show();
   }
 
   /** The answer for the plan on screen, or why there is none yet; and the search's state. */

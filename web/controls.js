@@ -269,14 +269,14 @@ export function wirePlayer(app) {
   const plays = document.querySelectorAll('.player .play');
   for (const play of plays) {
     play.addEventListener('click', () => {
-      app.playing = !app.playing;
-      for (const b of plays) b.textContent = app.playing ? 'Pause' : 'Play';
+      const playing = app.togglePlaying();
+      for (const b of plays) b.textContent = playing ? 'Pause' : 'Play';
     });
   }
   for (const scrub of document.querySelectorAll('.player .scrub')) {
     scrub.addEventListener('input', (e) => app.setTime(Number(e.target.value) * app.walk.summary.export_period_s));
   }
-  $('speed').addEventListener('change', (e) => (app.speed = Number(e.target.value)));
+  $('speed').addEventListener('change', (e) => app.setSpeed(Number(e.target.value)));
 }
 
 /** The time controls of the players, at the current time. */

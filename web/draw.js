@@ -22,12 +22,18 @@ export const COLORS = {
   sim: '#111', // the simulated robot: its pelvis path, its soles, its stick figure
 };
 
+/** Whether the canvas's pixels are those of its box on screen (as fitCanvas last made them). */
+export function fitted(canvas) {
+  const dpr = window.devicePixelRatio || 1;
+  return canvas.width === Math.round(canvas.clientWidth * dpr) && canvas.height === Math.round(canvas.clientHeight * dpr);
+}
+
 /** Sizes the canvas's backing store to its CSS box at the device pixel ratio. */
 export function fitCanvas(canvas) {
   const dpr = window.devicePixelRatio || 1;
   const w = canvas.clientWidth;
   const h = canvas.clientHeight;
-  if (canvas.width !== Math.round(w * dpr) || canvas.height !== Math.round(h * dpr)) {
+  if (!fitted(canvas)) {
     canvas.width = Math.round(w * dpr);
     canvas.height = Math.round(h * dpr);
   }

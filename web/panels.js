@@ -6,8 +6,7 @@ import { frontier_plan, shown_number } from './pkg/zmpwalk.js';
 import { frontierBracket, jointWords } from './adapter.js';
 import { Cancelled } from './jobs.js';
 import { degrees } from './draw.js';
-import { readNumber } from './state.js';
-import { schema, showValue, write } from './settings.js';
+import { readNumber, schema, showValue, write } from './settings.js';
 
 const $ = (id) => document.getElementById(id);
 const mm = (m) => `${(m * 1e3).toFixed(3)} mm`;
@@ -60,7 +59,7 @@ export function showError(error) {
 }
 
 /** The schema's field of the controller: its names, and their words. */
-const controllerKind = () => schema.flatMap((g) => g.fields).find((f) => f.path === 'controller.kind');
+const controllerKind = () => schema().flatMap((g) => g.fields).find((f) => f.path === 'controller.kind');
 /** A controller's name as the controller choice shows it (the core's words). */
 function controllerWords(name) {
   const kind = controllerKind();
@@ -213,7 +212,7 @@ export function showSelection(app) {
     const mistyped = f !== null && app.typo?.field === footprintPath(app.selected, key);
     if (document.activeElement !== input) {
       showValue(input, v);
-      if (mistyped) app.typo = null; // the field shows the plan's value again
+      if (mistyped) app.typoGone(app.typo.field); // the field shows the plan's value again
     } else if (mistyped) {
       typo = app.typo.message;
     }

@@ -1,38 +1,40 @@
-// Latency probes, installed only with the benchmark flag (`?bench` in the URL, as
-// bench/browser.mjs opens the page): without it none of this runs.
+// Latency probes, made only with the benchmark flag (`?bench` in the URL, as bench/browser.mjs
+// opens the page): without it none of this runs.
 //
 // - The first drawn walk: the mark `zmpwalk:first-walk` at the end of the first frame that
 //   paints the top view with a walk (its style, layout and paint included); its startTime is
 //   measured from the navigation's start. `zmpwalk:top-view` marks when that frame's script
-//   has drawn the top view (main.js marks `zmpwalk:script`, `zmpwalk:ready`, `zmpwalk:forms` and
-//   `zmpwalk:opened` before).
+//   has drawn the top view (main.js marks `zmpwalk:script`, `zmpwalk:module` and `zmpwalk:built`
+//   before it, the state its phases: state.js PHASES).
 // - Drag-to-repaint: from the oldest footprint-drag event not yet drawn to the end of the frame
 //   that draws it, measured from the handler's start (`latency_ms`) and from the event's
 //   timeStamp (`latency_from_event_ms`, which adds the time the browser held the event).
 //
 // "The end of a frame": frame.js afterFrame, a user-blocking task posted from the frame callback,
-// run after that frame's style, layout and paint (until session 10 a message, which also waited
-// behind any task that fell due meanwhile).
+// run after that frame's style, layout and paint.
 
 import { afterFrame } from './frame.js';
 
 export const FIRST_WALK = 'zmpwalk:first-walk';
 const SAMPLES = 1000; // latencies kept
 
-export function install(app, loop) {
-  const probes = { latency_ms: [], latency_from_event_ms: [] };
+/** The probes: the latencies measured, `moved()` for the state (a footprint drag event is
+ * handled) and the frame loop's hooks (frame.js FrameLoop). */
+export function createProbes() {
   let stamp = 0; // timeStamp of the pointer event being handled
   document.addEventListener('pointermove', (e) => (stamp = e.timeStamp), { capture: true });
   let input = null; // { handled, stamp } of the oldest drag event not yet drawn
-  const move = app.moveFootprint.bind(app);
-  app.moveFootprint = (...args) => {
-    input ??= { handled: performance.now(), stamp };
-    move(...args);
-  };
-  loop.firstWalk.then(() => performance.mark(FIRST_WALK));
-  loop.hooks = {
+  const probes = {
+    latency_ms: [],
+    latency_from_event_ms: [],
+    moved() {
+      input ??= { handled: performance.now(), stamp };
+    },
     walkFrame() {
       performance.mark('zmpwalk:top-view');
+    },
+    walkDrawn() {
+      performance.mark(FIRST_WALK);
     },
     dragFrame() {
       const drawn = input;

@@ -54,7 +54,7 @@ export class RobotDrawing {
    * forms are built). */
   constructor(panel) {
     const texts = robot_texts();
-    const fields = new Map(schema.flatMap((g) => g.fields).map((f) => [f.path, f]));
+    const fields = new Map(schema().flatMap((g) => g.fields).map((f) => [f.path, f]));
     const title = document.createElement('h2');
     title.id = 'robot-drawing-title';
     title.textContent = texts.title;

@@ -1,6 +1,5 @@
 // The settings forms, built from the core's schema of the plan (plan_schema(): crate/src/plan/
-// schema.rs, read from the module at build time into schema.json: scripts/schema.mjs), so a
-// setting added there appears here by itself: one fieldset per group, in the
+// schema.rs), so a setting added there appears here by itself: one fieldset per group, in the
 // form of the group's step (the robot's groups first, the timing with the footprints, …), one
 // labelled input per field (a text input for a number, a select for an enum, a checkbox for a
 // boolean). Other panels add inputs of their own plan fields through `wire` (export.js: the
@@ -9,26 +8,30 @@
 // field a refused plan names (its error's `field`, a dotted path) is marked, and its message
 // shown in the line reserved under it (which otherwise shows degrees beside radians). A number
 // is typed with a decimal point or a decimal comma, and a unit of its field's quantity if the
-// user likes ("10cm", "5°": state.js readNumber, the core's); other text never enters the
+// user likes ("10cm", "5°": readNumber, the core's); other text never enters the
 // plan. An optional field
 // (a change to a preset: the servo's numbers) left empty is absent from the plan, and shows the
 // value it then takes as its placeholder. The servo group adds a table of per-joint overrides
 // (robot.servo.joints.NAME.FIELD) of the fields in JOINT_FIELDS, folded while the plan has none.
-import { servo_preset } from './pkg/zmpwalk.js';
-// Bundled as text and parsed when the script runs: as an object literal its thousand properties
-// would be code, compiled with the rest of app.js before the script runs (its compile hint), and
-// JSON text parses faster than the same literal.
-import schemaText from './schema.json' with { type: 'text' };
+import { plan_schema, read_number, servo_preset } from './pkg/zmpwalk.js';
 import { allJointNames, jointWords } from './adapter.js';
-import { readNumber } from './state.js';
 import { degrees } from './draw.js';
 
 /** The servo fields the per-joint table has a column for (the ones that decide the checks). */
 const JOINT_FIELDS = ['stall_torque_nm', 'no_load_speed_rad_s'];
 const SERVO = 'robot.servo';
 
-/** The core's schema of the plan (plan_schema()): the groups, each with its fields. */
-export const schema = JSON.parse(schemaText);
+let groups = null;
+/** The core's schema of the plan (plan_schema(), read once): the groups, each with its fields. */
+export const schema = () => (groups ??= plan_schema());
+
+/** A number as typed into a field of `unit` (the core's read_number: a decimal point or comma,
+ * an exponent, a unit of the field's quantity: "10cm" in a field in m is 0.1); `NaN` for an empty
+ * field (the core then says it is empty, with the field's range); throws the core's refusal of
+ * any other text (its message says why). */
+export function readNumber(text, unit) {
+  return text.trim() === '' ? NaN : read_number(text, unit);
+}
 
 export function get(obj, path) {
   return path.split('.').reduce((o, key) => o?.[key], obj);
@@ -129,22 +132,16 @@ function describe(field) {
 }
 
 export class Settings {
-  /** `forms`: the form of each group (by its id); `default` takes a group not named. */
+  /** Builds each group's fieldset in its form: `forms`, the form of each group (by its id);
+   * `default` takes a group not named. */
   constructor(forms, app) {
-    this.forms = forms;
     this.app = app;
-    this.fields = []; // { field, input }, once built
-    this.joints = null; // the per-joint table's { box, summary, set: overrides shown }, once built
+    this.fields = []; // { field, input }
+    this.joints = null; // the per-joint table's { box, summary, set: overrides shown }
     this.typing = false; // an undo step is open for the field being typed in
     for (const form of new Set(Object.values(forms))) form.addEventListener('submit', (e) => e.preventDefault());
-  }
-
-  /** Builds the groups whose form `now(form)` accepts (until then `show` has nothing to show of
-   * them): the page builds the first steps' before its first frame, the others after it. */
-  build(now) {
-    for (const group of schema) {
-      const form = this.forms[group.id] ?? this.forms.default;
-      if (!now(form)) continue;
+    for (const group of schema()) {
+      const form = forms[group.id] ?? forms.default;
       const fieldset = document.createElement('fieldset');
       fieldset.dataset.group = group.id;
       const legend = document.createElement('legend');
@@ -262,8 +259,8 @@ export class Settings {
     summary.classList.toggle('bad', bad?.startsWith(`${SERVO}.joints.`) ?? false);
   }
 
-  /** A typed value enters the plan at once. Text the core's read_number refuses (state.js
-   * readNumber) does not: the plan gets back the field's value from before the typing, and the
+  /** A typed value enters the plan at once. Text the core's read_number refuses (readNumber)
+   * does not: the plan gets back the field's value from before the typing, and the
    * field and the status line say why (app.mistyped). */
   edit(entry) {
     const { field, input } = entry;
@@ -308,7 +305,7 @@ export class Settings {
       } else if (document.activeElement !== input) {
         showValue(input, v);
         entry.typo = null;
-        if (this.app.typo?.field === field.path) this.app.typo = null;
+        this.app.typoGone(field.path);
       }
       if (field.optional) {
         // Of a value the page has none of (a joint the robot does not have), none shown.

@@ -130,8 +130,10 @@ function storedAnswers() {
 }
 
 export class Simulation {
-  constructor(app) {
+  /** `changed()` is called when a replay starts, ends or fails (answer.js shows the answer). */
+  constructor(app, changed) {
     this.app = app;
+    this.changed = changed;
     this.worker = null;
     this.runningFor = null; // the plan JSON of the replay running
     this.timer = null;
@@ -139,8 +141,6 @@ export class Simulation {
     this.results = new Map(); // plan JSON → SimResult, the newest last
     this.failed = null; // { plan, message } of the last replay that could not run
     this.stored = storedAnswers(); // as in localStorage
-    /** Called when a replay starts, ends or fails (answer.js shows the answer). */
-    this.changed = () => {};
     $('sim-run').addEventListener('click', () => {
       this.run();
       this.reveal();

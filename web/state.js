@@ -6,9 +6,12 @@
 // replaced silently: a link or stored plan that cannot be opened leaves the stored plan alone,
 // and its text is offered to copy (view.unopened); a link that opens puts the stored plan on the
 // undo stack. What the state shows is the view's business: it calls the `view` hooks given to
-// it (main.js).
-import { delete_footprint, plan_walk, read_number } from './pkg/zmpwalk.js';
+// it (main.js). The state is written only through its methods: what other modules must not set
+// (the start-up phase, the time and the player, the drag's frames, the physics replay) is read
+// through getters.
+import { delete_footprint, plan_walk } from './pkg/zmpwalk.js';
 import { Walk } from './adapter.js';
+import { Simulation } from './sim.js';
 
 export const STORAGE_KEY = 'zmpwalk.plan';
 /** The undo / redo stacks: { undo: [plan JSON, …], redo: [plan JSON, …] }. */
@@ -20,13 +23,10 @@ const UNDO_LIMIT = 200;
 /** Entries of each stack kept in localStorage (a plan's JSON is a few kB). */
 const UNDO_KEPT = 50;
 
-/** A number as typed into a field of `unit` (the core's read_number: a decimal point or comma,
- * an exponent, a unit of the field's quantity: "10cm" in a field in m is 0.1); `NaN` for an empty
- * field (the core then says it is empty, with the field's range); throws the core's refusal of
- * any other text (its message says why). */
-export function readNumber(text, unit) {
-  return text.trim() === '' ? NaN : read_number(text, unit);
-}
+/** The page's start-up, in order (main.js): the page is built with no plan yet; the first plan
+ * is opened (planned, saved and shown); its walk is drawn and the page is the user's. Entering
+ * a phase marks it (performance.mark `zmpwalk:<phase>`: the benchmark and the tests read them). */
+const PHASES = ['loading', 'opened', 'ready'];
 
 /** Footprints are placed to the millimetre. */
 function snap(v) {
@@ -44,27 +44,78 @@ function refusal(e) {
 }
 
 export class State {
+  #phase = PHASES[0];
+  #typo = null;
+  #t = 0;
+  #playing = false;
+  #speed = 1;
+  // A footprint drag event not drawn yet: its frame repaints only the top view (frame.js).
+  #dragPending = false;
+  // A frame drew the top view alone: the plots, the figures and the panels are owed.
+  #restPending = false;
+  #sim;
+
   /**
    * `view`: { shown() (the plan or its walk changed: show the panels), loaded() (a new plan was
-   * opened), committed(json) (an edit ended on a valid plan), undoChanged(), draw() (repaint),
-   * status(message, bad) }.
+   * opened), committed(json) (a valid plan was saved), undoChanged(), draw() (repaint),
+   * status(message, bad), unopened(where, text, message), replayed() (the physics replay
+   * started, ended or failed), moved() (a footprint drag event is handled: probes.js) }.
    */
   constructor(view) {
     this.view = view;
     this.plan = null; // the plan being edited (may be refused)
     this.walk = null; // the last valid walk (adapter.js Walk)
     this.error = null; // { message, footprint, field } of the refused plan being edited
-    // { message, footprint: null, field } of text typed into a field that is not a value of it
-    // (the plan holds the field's value from before): the status line shows it first.
-    this.typo = null;
     this.selected = null;
-    this.t = 0;
-    this.playing = false;
-    this.speed = 1;
     this.undoStack = [];
     this.redoStack = [];
-    // A footprint drag event not drawn yet: its frame repaints only the top view (frame.js).
-    this.dragPending = false;
+    this.#sim = new Simulation(this, () => view.replayed());
+  }
+
+  /** The physics replay of the plan on screen (sim.js), and the answers it keeps. */
+  get sim() {
+    return this.#sim;
+  }
+
+  /** Where the start-up is (PHASES). */
+  get phase() {
+    return this.#phase;
+  }
+
+  #enter(phase) {
+    this.#phase = phase;
+    performance.mark(`zmpwalk:${phase}`);
+  }
+
+  /** { message, footprint: null, field } of text typed into a field that is not a value of it
+   * (the plan holds the field's value from before), or null: the status line shows it first. */
+  get typo() {
+    return this.#typo;
+  }
+
+  /** The time shown [s]. */
+  get t() {
+    return this.#t;
+  }
+
+  /** Whether the players play. */
+  get playing() {
+    return this.#playing;
+  }
+
+  /** The players' speed, of real time. */
+  get speed() {
+    return this.#speed;
+  }
+
+  /** Whether a footprint drag event waits for its frame. */
+  get dragPending() {
+    return this.#dragPending;
+  }
+
+  /** Whether a frame drew the top view alone, leaving the rest to draw. */
+  get restPending() {
+    return this.#restPending;
   }
 
   /** The exported row at the current time. */
@@ -92,19 +143,31 @@ export class State {
    * from before the typing: what the page calls invalid never enters the plan, and the status
    * line says what the field says. `show`: show the panels (not when an edit follows). */
   mistyped(path, message, restore, show = true) {
-    if (message !== null) this.typo = { message, footprint: null, field: path };
-    else if (this.typo?.field === path) this.typo = null;
+    if (message !== null) this.#typo = { message, footprint: null, field: path };
+    else this.typoGone(path);
     if (restore) this.change(restore, { undo: false, persist: false });
     else if (show) this.view.shown();
   }
 
-  /** Ends an edit: a valid plan is saved to localStorage and the URL. */
+  /** The field at `path` shows the plan's value again: the text typed into it is gone. */
+  typoGone(path) {
+    if (this.#typo?.field === path) this.#typo = null;
+  }
+
+  /** Ends an edit: a valid plan is saved to localStorage and the URL, and replayed under physics
+   * once no newer edit comes for a moment (sim.js). */
   commit() {
     if (this.error) return;
+    this.sim.schedule(this.#save());
+  }
+
+  /** Saves the plan (valid) to localStorage and the URL; returns its JSON. */
+  #save() {
     const json = this.planJson();
     save(json, this.view);
     this.saveUndo();
     this.view.committed(json);
+    return json;
   }
 
   select(index) {
@@ -126,13 +189,14 @@ export class State {
   /** Turns a footprint to `yaw` [rad] while its handle is dragged; `first` opens the drag's undo
    * step. */
   rotateFootprint(index, yaw, first) {
-    this.dragPending = true;
+    this.#dragPending = true;
     this.change((plan) => (plan.footprints[index].yaw_rad = snapYaw(yaw)), { undo: first, persist: false });
   }
 
   /** Moves a footprint while it is dragged; `first` opens the drag's undo step. */
   moveFootprint(index, x, y, first) {
-    this.dragPending = true;
+    this.view.moved();
+    this.#dragPending = true;
     this.change(
       (plan) => {
         plan.footprints[index].x_m = snap(x);
@@ -155,8 +219,42 @@ export class State {
 
   setTime(t) {
     const duration = this.walk ? this.walk.summary.duration_s : 0;
-    this.t = Math.min(duration, Math.max(0, t));
+    this.#t = Math.min(duration, Math.max(0, t));
     this.requestDraw();
+  }
+
+  /** While playing, `seconds` of real time went by: the time goes on at the speed, and from the
+   * start again after the walk's end. */
+  advance(seconds) {
+    const t = this.#t + seconds * this.#speed;
+    this.#t = t > this.walk.summary.duration_s ? 0 : t;
+  }
+
+  /** Plays, or pauses; returns whether it plays. */
+  togglePlaying() {
+    this.#playing = !this.#playing;
+    return this.#playing;
+  }
+
+  setSpeed(speed) {
+    this.#speed = speed;
+  }
+
+  /** A frame drew the top view alone (the rest waits for a frame without drag input); returns
+   * whether it drew a drag event. */
+  topDrawn() {
+    this.#restPending = true;
+    const drag = this.#dragPending;
+    this.#dragPending = false;
+    return drag;
+  }
+
+  /** A frame draws the rest; returns whether an earlier frame drew the top view alone (the
+   * panels, which a drag leaves behind, are then shown first). */
+  restDrawn() {
+    const owed = this.#restPending;
+    this.#restPending = false;
+    return owed;
   }
 
   requestDraw() {
@@ -172,8 +270,8 @@ export class State {
       this.error = refusal(e);
     }
     // While a footprint is dragged the panels wait for a frame without new input (frame.js).
-    if (!this.dragPending) this.view.shown();
-    this.setTime(this.t);
+    if (!this.#dragPending) this.view.shown();
+    this.setTime(this.#t);
   }
 
   adopt(planned) {
@@ -187,7 +285,7 @@ export class State {
     this.adopt(planned);
     this.error = null;
     this.selected = null;
-    this.t = 0;
+    this.#t = 0;
     this.view.shown();
     this.view.loaded(); // after shown(): the view's layout is then done once
     this.requestDraw();
@@ -213,8 +311,9 @@ export class State {
   /** The plan to open at start: the link's, else the stored one, else the default walk. A link
    * that cannot be opened leaves the stored plan to open; a stored plan that cannot be opened is
    * kept aside (UNOPENED_KEY); either way the text is offered to copy and the status says why.
-   * A link that opens is an edit: the stored plan goes on the undo stack. The caller commits
-   * the plan opened (main.js: once it is drawn). */
+   * A link that opens is an edit: the stored plan goes on the undo stack. The plan opened is
+   * saved; it is not an edit, so its replay waits for the first edit (or a button): the first
+   * load fetches no physics. */
   open(defaultJson) {
     const messages = [];
     this.readUndo(messages);
@@ -251,8 +350,15 @@ export class State {
       storedPlanned = null;
     }
     this.load(planned ?? storedPlanned ?? plan_walk(defaultJson));
+    this.#save();
     this.view.undoChanged();
     if (messages.length) this.view.status(messages.join(' '), true);
+    this.#enter('opened');
+  }
+
+  /** The first plan's walk is drawn: the page is the user's. */
+  ready() {
+    this.#enter('ready');
   }
 
   /** Keeps the text of a plan that could not be opened and offers it to copy. */
