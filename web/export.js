@@ -45,6 +45,7 @@ export class ExportPanel {
         const input = document.createElement('input');
         input.type = 'text';
         input.inputMode = 'decimal';
+        input.autocomplete = 'off'; // it shows the plan (index.html, <main>)
         input.id = `set-${path.replaceAll('.', '-')}`;
         input.dataset.path = path;
         input.title = `${path}: ${c.doc}; empty: the servo's value`;

@@ -1211,10 +1211,10 @@ test('the settings form is the core\'s schema; a refused field is marked from it
   assertNoProblems();
 });
 
-test('a stored plan unlike the default opens with every setting showing its value, in all four steps', async () => {
-  // The inputs are built showing their fields' defaults, the settings of steps 3 and 4 after the
-  // first frame, and a value is written only where the plan's differs: every field must still
-  // show the plan's value (or be empty where the plan leaves an optional field out).
+test('a stored plan unlike the default opens with every setting showing its value, in all four steps, also back from another page', async () => {
+  // The inputs are built showing their fields' defaults, and a value is written only where the
+  // plan's differs: every field must still show the plan's value (or be empty where the plan
+  // leaves an optional field out).
   const ctx = await browser.newContext({ viewport: { width: 1280, height: 800 } });
   const p = await watchedPage(ctx);
   await open(p);
@@ -1233,7 +1233,51 @@ test('a stored plan unlike the default opens with every setting showing its valu
   await p.evaluate((json) => localStorage.setItem('zmpwalk.plan', json), stored);
   await open(p); // without the link (the default walk's, which would open instead)
   assert.deepEqual(JSON.parse(await planJson(p)), JSON.parse(stored));
-  const { checked, wrong } = await p.evaluate(() => {
+  const { checked, wrong } = await fieldsShowing(p);
+  assert.deepEqual(wrong, []);
+  for (const path of ['robot.shank_m', 'robot.hip_yaw', 'robot.servo.joints.r_knee.stall_torque_nm', 'timing.single_support_s',
+    'controller.kind', 'verify.multibody_correction', 'export.board', 'export.servo.joints.l_knee.zero']) {
+    assert.ok(checked.includes(path), `${path} is among the fields checked`);
+  }
+  assert.equal(await p.inputValue('#set-export-servo-joints-l_knee-zero'), '1520');
+  // The per-joint table, folded for a plan without overrides, is open for this one.
+  assert.equal(await p.$eval('#servo-joints-box', (d) => d.open), true);
+  assert.equal(await p.textContent('#servo-joints-box summary'), 'Per joint: 1 set (empty: the value above)');
+  // Back from another page the browser may restore what the fields held when the page was left
+  // (the form's state) over the plan the page opens: here the stored plan changed meanwhile (as
+  // another tab's edit does) and the link is gone, so the fields held other values.
+  await p.fill('#set-robot-shank_m', '0.12');
+  await p.press('#set-robot-shank_m', 'Tab');
+  await p.selectOption('#set-controller-kind', 'preview');
+  await p.uncheck('#set-verify-multibody_correction');
+  await p.fill('#set-export-servo-joints-l_knee-zero', '1480');
+  await p.press('#set-export-servo-joints-l_knee-zero', 'Tab');
+  await p.evaluate(() => window.playground.app.select(2));
+  await p.fill('#sel-x', '0.13');
+  await p.press('#sel-x', 'Tab');
+  await p.selectOption('#speed', '2');
+  assert.notDeepEqual(JSON.parse(await planJson(p)), JSON.parse(stored));
+  await p.evaluate((json) => {
+    history.replaceState(null, '', location.pathname);
+    localStorage.setItem('zmpwalk.plan', json);
+  }, stored);
+  await p.goto(`${origin}/favicon.svg`);
+  await p.goBack();
+  await p.waitForSelector('body[data-ready="true"]');
+  assert.deepEqual(JSON.parse(await planJson(p)), JSON.parse(stored));
+  assert.deepEqual((await fieldsShowing(p)).wrong, [], 'back from another page');
+  // Nothing selected: the selected footprint's fields are empty. The players play at the speed
+  // shown (the speed chosen before went with the page).
+  assert.deepEqual(await p.$$eval('#selection input', (els) => els.map((el) => el.value).filter((v) => v !== '')), []);
+  assert.equal(await p.inputValue('#speed'), String(await p.evaluate(() => window.playground.app.speed)));
+  await ctx.close();
+  assertNoProblems();
+});
+
+/** The settings' inputs (and the calibration table's) and those that do not show the plan's
+ * value (or its default, or empty where the plan leaves an optional field out). */
+function fieldsShowing(p) {
+  return p.evaluate(() => {
     const plan = window.playground.app.plan;
     const get = (path) => path.split('.').reduce((o, key) => o?.[key], plan);
     const schema = new Map(window.playground.core.plan_schema().flatMap((g) => g.fields).map((f) => [f.path, f]));
@@ -1246,18 +1290,7 @@ test('a stored plan unlike the default opens with every setting showing its valu
     });
     return { checked: inputs.map((el) => el.dataset.path), wrong };
   });
-  assert.deepEqual(wrong, []);
-  for (const path of ['robot.shank_m', 'robot.hip_yaw', 'robot.servo.joints.r_knee.stall_torque_nm', 'timing.single_support_s',
-    'controller.kind', 'verify.multibody_correction', 'export.board', 'export.servo.joints.l_knee.zero']) {
-    assert.ok(checked.includes(path), `${path} is among the fields checked`);
-  }
-  assert.equal(await p.inputValue('#set-export-servo-joints-l_knee-zero'), '1520');
-  // The per-joint table, folded for a plan without overrides, is open for this one.
-  assert.equal(await p.$eval('#servo-joints-box', (d) => d.open), true);
-  assert.equal(await p.textContent('#servo-joints-box summary'), 'Per joint: 1 set (empty: the value above)');
-  await ctx.close();
-  assertNoProblems();
-});
+}
 
 test('the page at 390, 1280 and 1440 px wide: one column on a phone, nothing wider than the screen', async () => {
   for (const width of [390, 1280, 1440]) {
