@@ -355,6 +355,58 @@ test('a reload and the shared link keep the edited plan', async () => {
   assertNoProblems();
 });
 
+test('the start-up: its steps in order, the first plan drawn once, no layout shift; a reload opens the edited plan the same way', async () => {
+  const ctx = await shiftContext(1280);
+  // How often each canvas is painted (each drawing starts by clearing its canvas).
+  await ctx.addInitScript(() => {
+    window.paints = {};
+    const clear = CanvasRenderingContext2D.prototype.clearRect;
+    CanvasRenderingContext2D.prototype.clearRect = function (...args) {
+      if (this.canvas.id) window.paints[this.canvas.id] = (window.paints[this.canvas.id] ?? 0) + 1;
+      return clear.apply(this, args);
+    };
+  });
+  const p = await watchedPage(ctx);
+  /** The start-up's marks (main.js, state.js PHASES) and the paints, once the page has settled:
+   * ready, its comparison in, two frames drawn. */
+  const started = async (footprints) => {
+    await p.waitForSelector('body[data-ready="true"]');
+    await p.waitForSelector('#compare tbody tr[data-controller="exact"]:not([data-pending])');
+    await drawn(p);
+    assert.equal(await summary(p, 'footprints'), footprints);
+    return p.evaluate(() => ({
+      marks: performance.getEntriesByType('mark').map((m) => m.name).filter((n) => n.startsWith('zmpwalk:')),
+      phase: window.playground.app.phase,
+      paints: window.paints,
+      shifts: window.shifts,
+    }));
+  };
+  const expected = {
+    marks: ['zmpwalk:script', 'zmpwalk:module', 'zmpwalk:built', 'zmpwalk:opened', 'zmpwalk:ready'],
+    phase: 'ready',
+    paints: { editor: 1, plots: 1, figure: 1, 'sim-figure': 1 },
+    shifts: [],
+  };
+  await p.goto(`${origin}/`);
+  assert.deepEqual(await started('11 (9 steps)'), expected);
+  // The plan opened is saved at once (not an edit: nothing to undo).
+  assert.equal(await p.evaluate(() => localStorage.getItem('zmpwalk.plan')), await planJson(p));
+  assert.match(p.url(), /#plan=[A-Za-z0-9_-]+$/);
+  assert.equal(await p.isDisabled('#undo'), true);
+  // An edit (a footprint added ahead of the final stance), then a reload: the edited plan opens,
+  // in the same order, drawn once.
+  const [x, y] = await at(p, 0.45, 0.04);
+  await p.mouse.dblclick(x, y);
+  await p.waitForFunction(() => window.playground.app.plan.footprints.length === 12 && !window.playground.app.error);
+  const edited = await planJson(p);
+  await p.reload();
+  assert.deepEqual(await started('12 (10 steps)'), expected);
+  assert.equal(await planJson(p), edited);
+  assert.equal(await p.isDisabled('#undo'), false);
+  await ctx.close();
+  assertNoProblems();
+});
+
 test('the downloaded files equal the CLI files for the same plan', async () => {
   const cliOut = path.join(tmp, 'cli');
   cli(['plan', await planFile(page, 'plan.json'), '--out', cliOut]);
