@@ -82,13 +82,19 @@ function cli(args) {
   return execFileSync(cliBinary, args, { cwd: ROOT, encoding: 'utf8' });
 }
 
-/** The CLI's error line for `args`, which it must refuse: the message, without `error: ` and the
- * field's path the CLI writes after it in brackets (the page has that path on hover). */
-function cliRefusal(args) {
+/** The CLI's error line for `args`, which it must refuse: { message (without `error: `), field
+ * (the field's path, which the CLI writes after the message in brackets, or null) }. */
+function cliError(args) {
   cli(['schema']); // (built)
   const run = spawnSync(cliBinary, args, { cwd: ROOT, encoding: 'utf8' });
   assert.equal(run.status, 1, run.stdout);
-  return run.stderr.trim().replace(/^error: /, '').replace(/ \[[^\]]+\]$/, '');
+  const [, message, field] = run.stderr.trim().match(/^error: (.*?)(?: \[(\S+)\])?$/s);
+  return { message, field: field ?? null };
+}
+
+/** The CLI's error message for `args` (the page has the field's path on hover). */
+function cliRefusal(args) {
+  return cliError(args).message;
 }
 
 /** Writes the page's plan (every default written out) to a file for the CLI. */
@@ -403,6 +409,58 @@ test('the start-up: its steps in order, the first plan drawn once, no layout shi
   assert.deepEqual(await started('12 (10 steps)'), expected);
   assert.equal(await planJson(p), edited);
   assert.equal(await p.isDisabled('#undo'), false);
+  await ctx.close();
+  assertNoProblems();
+});
+
+test('the example plans: the page\'s verdict is the CLI\'s; a bad plan\'s error is the CLI\'s error line', async () => {
+  const ctx = await browser.newContext({ viewport: { width: 1280, height: 800 } });
+  const p = await watchedPage(ctx);
+  await open(p);
+  const imported = async (file) => {
+    await p.setInputFiles('#import', file);
+    await p.waitForFunction((name) => document.getElementById('status').textContent.includes(name), path.basename(file));
+  };
+  // The plan the page refuses (edited from the default walk), in the CLI: the same message, and
+  // the field the CLI names is the one the page names on hover (#error's title).
+  const refused = async (name) => {
+    await p.waitForSelector('#error:not([hidden])');
+    const file = path.join(tmp, name);
+    await fs.writeFile(file, await planJson(p));
+    return { text: await p.textContent('#error'), field: await p.getAttribute('#error', 'title'), cli: cliError(['plan', file]) };
+  };
+  // A negative length, typed.
+  await p.fill('#set-robot-shank_m', '-0.05');
+  const length = await refused('negative-length.json');
+  assert.deepEqual([length.text, length.field], [length.cli.message, length.cli.field]);
+  assert.equal(length.field, 'robot.shank_m');
+  await p.fill('#set-robot-shank_m', '0.1');
+  await p.waitForSelector('#error[hidden]', { state: 'attached' });
+  // A footprint on the other foot's side, typed: the page adds which footprint it marks.
+  await p.evaluate(() => window.playground.app.select(4));
+  await p.fill('#sel-y', '0.04');
+  const footprint = await refused('bad-footprint.json');
+  assert.deepEqual([footprint.text, footprint.field], [`${footprint.cli.message} (footprint 5 highlighted)`, footprint.cli.field]);
+  assert.equal(footprint.field, 'footprints[4].y_m');
+  await p.fill('#sel-y', '-0.04');
+  await p.waitForSelector('#error[hidden]', { state: 'attached' });
+  // An unknown field, imported: the status line says why, in the CLI's words (its line and
+  // column are the file's).
+  const unknown = path.join(tmp, 'unknown-field.json');
+  await fs.writeFile(unknown, JSON.stringify({ ...JSON.parse(await planJson(p)), robot: { shank_mm: 0.1 } }, null, 2));
+  await imported(unknown);
+  const status = await p.textContent('#status');
+  const { message } = cliError(['plan', unknown]);
+  assert.match(message, /unknown field `shank_mm`/);
+  assert.ok(status.endsWith(`: ${message}`), `${status}\ndoes not end with the CLI's\n${message}`);
+  // The example plans, imported.
+  const dir = path.join(ROOT, 'examples', 'plans');
+  const examples = (await fs.readdir(dir)).filter((f) => f.endsWith('.json'));
+  assert.ok(examples.length >= 2, examples.join());
+  for (const name of examples) {
+    await imported(path.join(dir, name));
+    assert.equal(await summary(p, 'verdict'), cliLine(cli(['plan', path.join(dir, name)]), 'verdict'), name);
+  }
   await ctx.close();
   assertNoProblems();
 });
