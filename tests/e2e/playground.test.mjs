@@ -1371,7 +1371,7 @@ test('a stored plan unlike the default opens with every setting showing its valu
     history.replaceState(null, '', location.pathname);
     localStorage.setItem('zmpwalk.plan', json);
   }, stored);
-  await p.goto(`${origin}/favicon.svg`);
+  await p.goto('about:blank'); // (a page of the origin without an icon of its own asks for /favicon.ico)
   await p.goBack();
   await p.waitForSelector('body[data-ready="true"]');
   assert.deepEqual(JSON.parse(await planJson(p)), JSON.parse(stored));
