@@ -41,14 +41,22 @@ performance.mark('zmpwalk:script');
 
 const $ = (id) => document.getElementById(id);
 
-/** The start-up, in this order: the module; the page built (every panel and form, hidden until
- * then: style.css); the first plan opened (state.js: planned, saved, shown); the frame loop
- * started; once its first frame has drawn the walk, the page is ready (the state's phase, and
- * `body[data-ready]` with window.playground for the tests and the benchmark). */
+// The page is built in a task after DOMContentLoaded's: Chromium's autofill reads every field
+// the page has in that task (a forced layout each; traced: before the first frame), and fields
+// added later in a task of its own, after it. This module runs before the event, so the listener
+// is in time.
+const parsed = new Promise((resolve) => document.addEventListener('DOMContentLoaded', () => setTimeout(resolve), { once: true }));
+
+/** The start-up, in this order: the module, after DOMContentLoaded's task; the page built
+ * (every panel and form, hidden until then: style.css); the frame loop started and the first
+ * plan opened (state.js: planned, saved, shown); once the first frame has drawn its walk, the
+ * page is ready: steps 3 and 4 filled and shown (`body[data-ready]`, style.css), and
+ * window.playground for the tests and the benchmark. */
 async function start() {
   // Compiling since index.html's inline script ran; the workers (jobs.js) get this compiled module.
   const module = await self.zmpwalkCompiling;
   await core.default({ module_or_path: module });
+  await parsed;
   performance.mark('zmpwalk:module');
   readLayouts();
 
@@ -62,6 +70,8 @@ async function start() {
       showError(app.typo ?? app.error);
       showWalked(app);
       answer.show();
+      // Steps 3 and 4, below the first screen, from the first drawn walk on (style.css).
+      if (app.phase !== 'ready') return;
       comparison.showState();
       frontier.showState();
       exportPanel.show();
@@ -132,6 +142,9 @@ async function start() {
   document.body.dataset.built = 'true';
   performance.mark('zmpwalk:built');
 
+  // The first frame asked for before the plan opens: it then starts as soon as this task ends,
+  // ahead of the tasks that fell due meanwhile, without waiting for the next vsync (traced).
+  loop.start();
   app.open(core.default_plan_json());
   // A drawing is redrawn when its canvas changes size from the size it was drawn at (the plots and
   // the figures are drawn anyway while the rest is pending: the first plan's are).
@@ -148,7 +161,6 @@ async function start() {
     if (editor.dragging && entries.some((e) => e.isIntersecting)) loop.request();
   }, { rootMargin: `0px 0px -${$('messages').offsetHeight}px 0px` });
   for (const d of drawings) seen.observe(d.canvas);
-  loop.start();
   await loop.firstWalk;
   app.ready();
   // A handle for the console, the end-to-end tests and the benchmark.

@@ -24,8 +24,9 @@ const UNDO_LIMIT = 200;
 const UNDO_KEPT = 50;
 
 /** The page's start-up, in order (main.js): the page is built with no plan yet; the first plan
- * is opened (planned, saved and shown); its walk is drawn and the page is the user's. Entering
- * a phase marks it (performance.mark `zmpwalk:<phase>`: the benchmark and the tests read them). */
+ * is opened (planned, saved and shown: the first two steps); its walk is drawn and the page is
+ * the user's (every step shown). Entering a phase marks it (performance.mark `zmpwalk:<phase>`:
+ * the benchmark and the tests read them). */
 const PHASES = ['loading', 'opened', 'ready'];
 
 /** Footprints are placed to the millimetre. */
@@ -356,9 +357,10 @@ export class State {
     this.#enter('opened');
   }
 
-  /** The first plan's walk is drawn: the page is the user's. */
+  /** The first plan's walk is drawn: the page is the user's, every panel shown. */
   ready() {
     this.#enter('ready');
+    this.view.shown();
   }
 
   /** Keeps the text of a plan that could not be opened and offers it to copy. */
