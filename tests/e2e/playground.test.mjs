@@ -83,13 +83,19 @@ function cli(args) {
   return execFileSync(cliBinary, args, { cwd: ROOT, encoding: 'utf8' });
 }
 
-/** The CLI's error line for `args`, which it must refuse: the message, without `error: ` and the
- * field's path the CLI writes after it in brackets (the page has that path on hover). */
-function cliRefusal(args) {
+/** The CLI's error line for `args`, which it must refuse: { message (without `error: `), field
+ * (the field's path, which the CLI writes after the message in brackets, or null) }. */
+function cliError(args) {
   cli(['schema']); // (built)
   const run = spawnSync(cliBinary, args, { cwd: ROOT, encoding: 'utf8' });
   assert.equal(run.status, 1, run.stdout);
-  return run.stderr.trim().replace(/^error: /, '').replace(/ \[[^\]]+\]$/, '');
+  const [, message, field] = run.stderr.trim().match(/^error: (.*?)(?: \[(\S+)\])?$/s);
+  return { message, field: field ?? null };
+}
+
+/** The CLI's error message for `args` (the page has the field's path on hover). */
+function cliRefusal(args) {
+  return cliError(args).message;
 }
 
 /** Writes the page's plan (every default written out) to a file for the CLI. */
@@ -353,6 +359,110 @@ test('a reload and the shared link keep the edited plan', async () => {
   await p.waitForSelector('body[data-ready="true"]');
   assert.equal(await planJson(p), edited);
   await other.close();
+  assertNoProblems();
+});
+
+test('the start-up: its steps in order, the first plan drawn once, no layout shift; a reload opens the edited plan the same way', async () => {
+  const ctx = await shiftContext(1280);
+  // How often each canvas is painted (each drawing starts by clearing its canvas).
+  await ctx.addInitScript(() => {
+    window.paints = {};
+    const clear = CanvasRenderingContext2D.prototype.clearRect;
+    CanvasRenderingContext2D.prototype.clearRect = function (...args) {
+      if (this.canvas.id) window.paints[this.canvas.id] = (window.paints[this.canvas.id] ?? 0) + 1;
+      return clear.apply(this, args);
+    };
+  });
+  const p = await watchedPage(ctx);
+  /** The start-up's marks (main.js, state.js PHASES) and the paints, once the page has settled:
+   * ready, its comparison in, two frames drawn. */
+  const started = async (footprints) => {
+    await p.waitForSelector('body[data-ready="true"]');
+    await p.waitForSelector('#compare tbody tr[data-controller="exact"]:not([data-pending])');
+    await drawn(p);
+    assert.equal(await summary(p, 'footprints'), footprints);
+    return p.evaluate(() => ({
+      marks: performance.getEntriesByType('mark').map((m) => m.name).filter((n) => n.startsWith('zmpwalk:')),
+      phase: window.playground.app.phase,
+      paints: window.paints,
+      shifts: window.shifts,
+    }));
+  };
+  const expected = {
+    marks: ['zmpwalk:script', 'zmpwalk:module', 'zmpwalk:built', 'zmpwalk:opened', 'zmpwalk:ready'],
+    phase: 'ready',
+    paints: { editor: 1, plots: 1, figure: 1, 'sim-figure': 1 },
+    shifts: [],
+  };
+  await p.goto(`${origin}/`);
+  assert.deepEqual(await started('11 (9 steps)'), expected);
+  // The plan opened is saved at once (not an edit: nothing to undo).
+  assert.equal(await p.evaluate(() => localStorage.getItem('zmpwalk.plan')), await planJson(p));
+  assert.match(p.url(), /#plan=[A-Za-z0-9_-]+$/);
+  assert.equal(await p.isDisabled('#undo'), true);
+  // An edit (a footprint added ahead of the final stance), then a reload: the edited plan opens,
+  // in the same order, drawn once.
+  const [x, y] = await at(p, 0.45, 0.04);
+  await p.mouse.dblclick(x, y);
+  await p.waitForFunction(() => window.playground.app.plan.footprints.length === 12 && !window.playground.app.error);
+  const edited = await planJson(p);
+  await p.reload();
+  assert.deepEqual(await started('12 (10 steps)'), expected);
+  assert.equal(await planJson(p), edited);
+  assert.equal(await p.isDisabled('#undo'), false);
+  await ctx.close();
+  assertNoProblems();
+});
+
+test('the example plans: the page\'s verdict is the CLI\'s; a bad plan\'s error is the CLI\'s error line', async () => {
+  const ctx = await browser.newContext({ viewport: { width: 1280, height: 800 } });
+  const p = await watchedPage(ctx);
+  await open(p);
+  const imported = async (file) => {
+    await p.setInputFiles('#import', file);
+    await p.waitForFunction((name) => document.getElementById('status').textContent.includes(name), path.basename(file));
+  };
+  // The plan the page refuses (edited from the default walk), in the CLI: the same message, and
+  // the field the CLI names is the one the page names on hover (#error's title).
+  const refused = async (name) => {
+    await p.waitForSelector('#error:not([hidden])');
+    const file = path.join(tmp, name);
+    await fs.writeFile(file, await planJson(p));
+    return { text: await p.textContent('#error'), field: await p.getAttribute('#error', 'title'), cli: cliError(['plan', file]) };
+  };
+  // A negative length, typed.
+  await p.fill('#set-robot-shank_m', '-0.05');
+  const length = await refused('negative-length.json');
+  assert.deepEqual([length.text, length.field], [length.cli.message, length.cli.field]);
+  assert.equal(length.field, 'robot.shank_m');
+  await p.fill('#set-robot-shank_m', '0.1');
+  await p.waitForSelector('#error[hidden]', { state: 'attached' });
+  // A footprint on the other foot's side, typed: the page adds which footprint it marks.
+  await p.evaluate(() => window.playground.app.select(4));
+  await p.fill('#sel-y', '0.04');
+  const footprint = await refused('bad-footprint.json');
+  assert.deepEqual([footprint.text, footprint.field], [`${footprint.cli.message} (footprint 5 highlighted)`, footprint.cli.field]);
+  assert.equal(footprint.field, 'footprints[4].y_m');
+  await p.fill('#sel-y', '-0.04');
+  await p.waitForSelector('#error[hidden]', { state: 'attached' });
+  // An unknown field, imported: the status line says why, in the CLI's words (its line and
+  // column are the file's).
+  const unknown = path.join(tmp, 'unknown-field.json');
+  await fs.writeFile(unknown, JSON.stringify({ ...JSON.parse(await planJson(p)), robot: { shank_mm: 0.1 } }, null, 2));
+  await imported(unknown);
+  const status = await p.textContent('#status');
+  const { message } = cliError(['plan', unknown]);
+  assert.match(message, /unknown field `shank_mm`/);
+  assert.ok(status.endsWith(`: ${message}`), `${status}\ndoes not end with the CLI's\n${message}`);
+  // The example plans, imported.
+  const dir = path.join(ROOT, 'examples', 'plans');
+  const examples = (await fs.readdir(dir)).filter((f) => f.endsWith('.json'));
+  assert.ok(examples.length >= 2, examples.join());
+  for (const name of examples) {
+    await imported(path.join(dir, name));
+    assert.equal(await summary(p, 'verdict'), cliLine(cli(['plan', path.join(dir, name)]), 'verdict'), name);
+  }
+  await ctx.close();
   assertNoProblems();
 });
 
@@ -1212,10 +1322,10 @@ test('the settings form is the core\'s schema; a refused field is marked from it
   assertNoProblems();
 });
 
-test('a stored plan unlike the default opens with every setting showing its value, in all four steps', async () => {
-  // The inputs are built showing their fields' defaults, the settings of steps 3 and 4 after the
-  // first frame, and a value is written only where the plan's differs: every field must still
-  // show the plan's value (or be empty where the plan leaves an optional field out).
+test('a stored plan unlike the default opens with every setting showing its value, in all four steps, also back from another page', async () => {
+  // The inputs are built showing their fields' defaults, and a value is written only where the
+  // plan's differs: every field must still show the plan's value (or be empty where the plan
+  // leaves an optional field out).
   const ctx = await browser.newContext({ viewport: { width: 1280, height: 800 } });
   const p = await watchedPage(ctx);
   await open(p);
@@ -1234,7 +1344,51 @@ test('a stored plan unlike the default opens with every setting showing its valu
   await p.evaluate((json) => localStorage.setItem('zmpwalk.plan', json), stored);
   await open(p); // without the link (the default walk's, which would open instead)
   assert.deepEqual(JSON.parse(await planJson(p)), JSON.parse(stored));
-  const { checked, wrong } = await p.evaluate(() => {
+  const { checked, wrong } = await fieldsShowing(p);
+  assert.deepEqual(wrong, []);
+  for (const path of ['robot.shank_m', 'robot.hip_yaw', 'robot.servo.joints.r_knee.stall_torque_nm', 'timing.single_support_s',
+    'controller.kind', 'verify.multibody_correction', 'export.board', 'export.servo.joints.l_knee.zero']) {
+    assert.ok(checked.includes(path), `${path} is among the fields checked`);
+  }
+  assert.equal(await p.inputValue('#set-export-servo-joints-l_knee-zero'), '1520');
+  // The per-joint table, folded for a plan without overrides, is open for this one.
+  assert.equal(await p.$eval('#servo-joints-box', (d) => d.open), true);
+  assert.equal(await p.textContent('#servo-joints-box summary'), 'Per joint: 1 set (empty: the value above)');
+  // Back from another page the browser may restore what the fields held when the page was left
+  // (the form's state) over the plan the page opens: here the stored plan changed meanwhile (as
+  // another tab's edit does) and the link is gone, so the fields held other values.
+  await p.fill('#set-robot-shank_m', '0.12');
+  await p.press('#set-robot-shank_m', 'Tab');
+  await p.selectOption('#set-controller-kind', 'preview');
+  await p.uncheck('#set-verify-multibody_correction');
+  await p.fill('#set-export-servo-joints-l_knee-zero', '1480');
+  await p.press('#set-export-servo-joints-l_knee-zero', 'Tab');
+  await p.evaluate(() => window.playground.app.select(2));
+  await p.fill('#sel-x', '0.13');
+  await p.press('#sel-x', 'Tab');
+  await p.selectOption('#speed', '2');
+  assert.notDeepEqual(JSON.parse(await planJson(p)), JSON.parse(stored));
+  await p.evaluate((json) => {
+    history.replaceState(null, '', location.pathname);
+    localStorage.setItem('zmpwalk.plan', json);
+  }, stored);
+  await p.goto('about:blank'); // (a page of the origin without an icon of its own asks for /favicon.ico)
+  await p.goBack();
+  await p.waitForSelector('body[data-ready="true"]');
+  assert.deepEqual(JSON.parse(await planJson(p)), JSON.parse(stored));
+  assert.deepEqual((await fieldsShowing(p)).wrong, [], 'back from another page');
+  // Nothing selected: the selected footprint's fields are empty. The players play at the speed
+  // shown (the speed chosen before went with the page).
+  assert.deepEqual(await p.$$eval('#selection input', (els) => els.map((el) => el.value).filter((v) => v !== '')), []);
+  assert.equal(await p.inputValue('#speed'), String(await p.evaluate(() => window.playground.app.speed)));
+  await ctx.close();
+  assertNoProblems();
+});
+
+/** The settings' inputs (and the calibration table's) and those that do not show the plan's
+ * value (or its default, or empty where the plan leaves an optional field out). */
+function fieldsShowing(p) {
+  return p.evaluate(() => {
     const plan = window.playground.app.plan;
     const get = (path) => path.split('.').reduce((o, key) => o?.[key], plan);
     const schema = new Map(window.playground.core.plan_schema().flatMap((g) => g.fields).map((f) => [f.path, f]));
@@ -1247,18 +1401,7 @@ test('a stored plan unlike the default opens with every setting showing its valu
     });
     return { checked: inputs.map((el) => el.dataset.path), wrong };
   });
-  assert.deepEqual(wrong, []);
-  for (const path of ['robot.shank_m', 'robot.hip_yaw', 'robot.servo.joints.r_knee.stall_torque_nm', 'timing.single_support_s',
-    'controller.kind', 'verify.multibody_correction', 'export.board', 'export.servo.joints.l_knee.zero']) {
-    assert.ok(checked.includes(path), `${path} is among the fields checked`);
-  }
-  assert.equal(await p.inputValue('#set-export-servo-joints-l_knee-zero'), '1520');
-  // The per-joint table, folded for a plan without overrides, is open for this one.
-  assert.equal(await p.$eval('#servo-joints-box', (d) => d.open), true);
-  assert.equal(await p.textContent('#servo-joints-box summary'), 'Per joint: 1 set (empty: the value above)');
-  await ctx.close();
-  assertNoProblems();
-});
+}
 
 test('the page at 390, 1280 and 1440 px wide: one column on a phone, nothing wider than the screen', async () => {
   for (const width of [390, 1280, 1440]) {
