@@ -2,8 +2,9 @@
 //! and its message names the field or footprint.
 
 use zmpwalk::error::{FieldPath, Holds, InputError, WalkError};
+use zmpwalk::footsteps::MAX_FOOTPRINTS;
 use zmpwalk::footsteps::{self, Footprint, Side};
-use zmpwalk::plan::{MAX_FOOTPRINTS, MAX_SAMPLES};
+use zmpwalk::plan::MAX_SAMPLES;
 use zmpwalk::{Plan, PlanError};
 
 mod edit;
@@ -648,89 +649,6 @@ fn physics_step_longer_than_a_millisecond() {
     assert!(e.to_string().contains("physics step"), "{e}");
 }
 
-/// The replay's refusal of a plan that plans (the table's period is the planner's business
-/// until the plan is simulated).
-#[cfg(feature = "physics")]
-fn sim_err(plan: &Plan) -> PlanError {
-    let walk = zmpwalk::plan(plan).expect("the plan plans");
-    let table = zmpwalk::table::JointTable::new(&walk);
-    zmpwalk::physics::simulate(&walk, &table)
-        .expect_err("the replay must refuse it")
-        .into()
-}
-
-#[cfg(feature = "physics")]
-#[test]
-fn export_period_not_a_multiple_of_the_physics_step() {
-    let mut p = Plan::default();
-    p.sim.dt_s = 0.0003;
-    let e = sim_err(&p);
-    assert_eq!(
-        e,
-        PlanError::Input(InputError::SimStep {
-            export_period_s: 0.01,
-            dt_s: 0.0003,
-        })
-    );
-    assert_eq!(e.field().unwrap(), "sim.dt_s");
-    assert!(e.to_string().contains("0.0003"), "{e}");
-}
-
-#[cfg(feature = "physics")]
-#[test]
-fn too_many_physics_steps() {
-    // Settle 0.5 s and the 7.5 s walk at a 0.1 µs step: 8·10⁷ steps.
-    let mut p = Plan::default();
-    p.sim.dt_s = 1e-7;
-    let e = sim_err(&p);
-    match e {
-        PlanError::Input(InputError::TooManySimSteps {
-            steps, dt_s, limit, ..
-        }) => {
-            assert_eq!(dt_s, 1e-7);
-            assert_eq!(limit, zmpwalk::plan::MAX_SIM_STEPS);
-            assert!(steps > limit as f64, "{steps}");
-        }
-        other => panic!("{other}"),
-    }
-}
-
-#[cfg(feature = "physics")]
-#[test]
-fn a_rotor_inertia_below_the_replays_least_armature() {
-    use zmpwalk::body::MIN_ARMATURE_KG_M2;
-    // For all joints: the field for all joints, the first joint named.
-    let mut p = Plan::default();
-    p.robot.servo.rotor_inertia_kg_m2 = Some(0.0);
-    let e = sim_err(&p);
-    assert_eq!(
-        e,
-        PlanError::Input(InputError::SimArmature {
-            field: FieldPath::new("robot.servo.rotor_inertia_kg_m2"),
-            joint: "r_hip_roll",
-            value: 0.0,
-            limit: MIN_ARMATURE_KG_M2,
-        })
-    );
-    assert_eq!(e.field().unwrap(), "robot.servo.rotor_inertia_kg_m2");
-    assert!(e.to_string().contains("0.0005"), "{e}");
-    // One joint's override: that joint's field.
-    let mut p = Plan::default();
-    *p.robot.servo.joints.get_mut("l_knee").unwrap() = Some(zmpwalk::servo::Overrides {
-        rotor_inertia_kg_m2: Some(1e-4),
-        ..Default::default()
-    });
-    let e = sim_err(&p);
-    assert_eq!(
-        e.field().unwrap(),
-        "robot.servo.joints.l_knee.rotor_inertia_kg_m2"
-    );
-    assert!(
-        e.to_string().starts_with("left knee rotor inertia: "),
-        "{e}"
-    );
-}
-
 #[test]
 fn negative_servo_friction() {
     let mut p = Plan::default();
@@ -919,7 +837,7 @@ fn a_stance_turned_beyond_the_hip_yaws_limit() {
 
 #[test]
 fn the_turn_generators_refuse_bad_numbers() {
-    let robot = zmpwalk::plan::Robot {
+    let robot = zmpwalk::robot::Robot {
         hip_yaw: true,
         ..Default::default()
     };

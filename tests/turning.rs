@@ -9,7 +9,7 @@ use std::f64::consts::{FRAC_PI_2, PI};
 use zmpwalk::error::InputError;
 use zmpwalk::export::{Exports, File};
 use zmpwalk::footsteps::{self, Turn};
-use zmpwalk::plan::Robot;
+use zmpwalk::robot::Robot;
 use zmpwalk::swing::blend;
 use zmpwalk::table::JointTable;
 use zmpwalk::verify::Verdict;
@@ -293,80 +293,5 @@ fn a_straight_walk_of_the_twelve_dof_robot_is_the_ten_dof_walk_with_yaws_at_zero
         (ten.verification.multibody.min_margin_m - twelve.verification.multibody.min_margin_m)
             .abs()
             < 1e-12
-    );
-}
-
-#[test]
-fn the_quarter_turn_in_place_walks_in_the_physics_replay() {
-    let walk = zmpwalk::plan(&quarter_turn()).unwrap();
-    let table = JointTable::new(&walk);
-    let sim = zmpwalk::physics::simulate(&walk, &table).unwrap();
-    let last = sim.samples.last().unwrap();
-    let planned = walk.poses.last().unwrap().pelvis_yaw_rad;
-    println!(
-        "physics replay of the 90° turn: {}, {} joints, final pelvis {:.1} mm from the plan's, heading {:.2}° (planned {:.2}°), first failure {:?}",
-        sim.verdict.name(),
-        sim.joints.len(),
-        1e3 * (sim.final_pelvis_m[0] - sim.planned_pelvis_m[0])
-            .hypot(sim.final_pelvis_m[1] - sim.planned_pelvis_m[1]),
-        last.pelvis_rpy_rad[2].to_degrees(),
-        planned.to_degrees(),
-        sim.first_failure
-    );
-    assert_eq!(sim.verdict, zmpwalk::physics::Verdict::Walks);
-    assert_eq!(sim.joints[0].name, "r_hip_yaw");
-    // The robot turns as planned: its commands take up the hip yaws' give under the yaw moment
-    // of the turn (the compliance compensation), which uncompensated twists the standing soles
-    // on the floor (the next test). Asserted within 2°.
-    assert!((last.pelvis_rpy_rad[2] - planned).abs() < 2f64.to_radians());
-}
-
-#[test]
-fn a_turn_the_soles_did_not_follow_slips_on_its_final_heading() {
-    // The quarter turn without compliance compensation, judged against a heading error of
-    // 0.05 rad (2.9°): the hip yaws give way under the turn's yaw moment and the standing soles
-    // twist, it ends degrees short, which is a slip at the last row, with the measured error
-    // against that limit.
-    let mut plan = quarter_turn();
-    plan.export.compensate_compliance = false;
-    plan.sim.max_final_heading_error_rad = 0.05;
-    let walk = zmpwalk::plan(&plan).unwrap();
-    let sim = zmpwalk::physics::simulate(&walk, &JointTable::new(&walk)).unwrap();
-    let last = sim.samples.last().unwrap();
-    let short = walk.poses.last().unwrap().pelvis_yaw_rad - last.pelvis_rpy_rad[2];
-    assert_eq!(sim.verdict, zmpwalk::physics::Verdict::Slips);
-    let failure = sim.first_failure.unwrap();
-    assert_eq!(failure.cause, zmpwalk::physics::Cause::FinalHeading);
-    assert_eq!(
-        failure.cause.threshold_field(),
-        "sim.max_final_heading_error_rad"
-    );
-    assert_eq!(failure.t_s, last.t_s);
-    assert_eq!(failure.limit, 0.05);
-    assert!(
-        (failure.value - short.abs()).abs() < 1e-12,
-        "{failure:?}, short by {short}"
-    );
-    assert!(short > 0.05 && short < 10f64.to_radians(), "{short}");
-}
-
-/// The 90° left turn in place, as the generator makes it for the default robot with hip yaw.
-fn quarter_turn() -> Plan {
-    plan_on(footsteps::turn_in_place(FRAC_PI_2, Turn::Left, 0.08, &robot()).unwrap())
-}
-
-#[test]
-fn the_quarter_turn_example_plan_is_the_generators_turn() {
-    // examples/plans/quarter_turn.json: a plan a 12-DOF builder can start from, and the MuJoCo
-    // cross-check's turning plan (tests/mujoco/crosscheck.py). Written by `Plan::to_json`.
-    let path = concat!(
-        env!("CARGO_MANIFEST_DIR"),
-        "/examples/plans/quarter_turn.json"
-    );
-    let written = std::fs::read_to_string(path).unwrap();
-    assert_eq!(
-        written,
-        quarter_turn().to_json(),
-        "{path} is not the generator's quarter turn (write it from Plan::to_json)"
     );
 }

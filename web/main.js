@@ -1,6 +1,6 @@
 // The playground's start-up and wiring: the order is written once, in start() below. JS owns the
 // DOM, events and animation frames; every number comes from the Rust core through
-// ./pkg/zmpwalk.js (crate/src/wasm.rs). The page loads them as one script, app.js, which
+// ./pkg/zmpwalk.js (crate/web/src/lib.rs). The page loads them as one script, app.js, which
 // scripts/bundle.mjs bundles from this module and its imports, after index.html's inline script
 // (it starts compiling the .wasm before app.js arrives). The modules:
 //   adapter.js   the typed-array layouts of the binding, read through named accessors

@@ -21,13 +21,13 @@
 //!    optional multi-body correction ([`verify`]) — and finds the fastest stable gait per
 //!    controller ([`frontier`]); [`scene`] holds the geometry the browser page draws;
 //! 6. describes the robot as rigid bodies ([`body`]) for the robot-model exports and the
-//!    physics replay, which plays the joint table on the servos in rapier3d and says whether the
-//!    robot walks, falls, rocks or slips (`physics`, feature `physics`), and [`fix`] (the same
-//!    feature) finds the nearest plan that walks on them.
+//!    physics replay, the crate `zmpwalk-physics` (crate/physics), which plays the joint table
+//!    on the servos in rapier3d, says whether the robot walks, falls, rocks or slips, and finds
+//!    the nearest plan that walks on them.
 //!
 //! [`walk::plan`] runs the whole pipeline. The core is pure computation: no I/O, no clocks, no
-//! web types; the command-line tool (`main.rs`) and the WebAssembly binding (`wasm.rs`, built for
-//! `wasm32` only) wrap it.
+//! web types; the command-line tool (crate/cli) and the WebAssembly bindings (crate/web, the
+//! page's planner module, and crate/physics-web) wrap it.
 
 pub mod body;
 pub mod com;
@@ -36,15 +36,14 @@ pub mod compliance;
 pub mod dynamics;
 pub mod error;
 pub mod export;
-#[cfg(feature = "physics")]
-pub mod fix;
 pub mod footsteps;
 pub mod frontier;
 pub mod kinematics;
-#[cfg(feature = "physics")]
-pub mod physics;
+pub mod messages;
+pub mod names;
 pub mod plan;
 pub mod pose;
+pub mod robot;
 pub mod scene;
 pub mod servo;
 pub mod support;
@@ -53,9 +52,6 @@ pub mod table;
 pub mod verify;
 pub mod walk;
 pub mod zmp_reference;
-
-#[cfg(all(target_arch = "wasm32", feature = "web"))]
-pub mod wasm;
 
 /// The unit tests' property-test settings: `cases` cases from a fixed seed, so that CI is
 /// reproducible. Native only: proptest does not build for wasm32.
