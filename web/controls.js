@@ -2,6 +2,7 @@
 // (file picker, drop, a plan in the link), the keyboard, the footprint generator and the player.
 import { arc_footprints, export_file_names, generate_footprints, generated_distance_m, generator_texts, read_number, shown_number, steps_for_distance, turn_footprints } from './pkg/zmpwalk.js';
 import { showStatus } from './panels.js';
+import { fill, words } from './words.js';
 
 const $ = (id) => document.getElementById(id);
 
@@ -15,7 +16,7 @@ let filesModule;
  * next download. */
 export function files(what = 'Export') {
   if (!filesModule) {
-    const note = `${what}: fetching the module that writes the files (once)…`;
+    const note = fill(words('downloads').fetching, { what });
     showStatus(note);
     filesModule = import('./pkg-physics/zmpwalk_physics_web.js')
       .then(async (m) => {
@@ -66,7 +67,7 @@ export function buildDownloads(app) {
   for (const name of export_file_names()) {
     const button = document.createElement('button');
     button.type = 'button';
-    button.textContent = `Download ${name}`;
+    button.textContent = fill(words('downloads').download, { name });
     button.dataset.file = name;
     button.addEventListener('click', async () => {
       const type = name.endsWith('.json') ? 'application/json' : name.endsWith('.csv') ? 'text/csv' : 'text/plain';
@@ -78,7 +79,7 @@ export function buildDownloads(app) {
         // the flash budget): say why instead of downloading.
         text = (await files(name)).export_file(plan, name);
       } catch (e) {
-        showStatus(`${name}: ${e.message}`, true);
+        showStatus(fill(words('downloads').file_failed, { name, message: e.message }), true);
         return;
       }
       download(name, text, type);
@@ -87,7 +88,7 @@ export function buildDownloads(app) {
   }
   const plan = document.createElement('button');
   plan.type = 'button';
-  plan.textContent = 'Download plan.json';
+  plan.textContent = fill(words('downloads').download, { name: 'plan.json' });
   plan.addEventListener('click', () => download('plan.json', app.walk.planned.plan_json(), 'application/json'));
   box.append(plan);
 }
@@ -98,8 +99,7 @@ export function showDownloads(app) {
   for (const b of $('downloads').querySelectorAll('button')) b.disabled = Boolean(app.error);
   const note = $('downloads-note');
   note.textContent = app.error
-    ? 'Downloads are off: the edited plan is refused (see the status line). Fix it or Undo.'
-    : 'The files of the walk shown, as the CLI writes them.';
+? words('downloads').off : words('downloads').on;
   note.classList.toggle('bad', Boolean(app.error));
 }
 
@@ -249,11 +249,11 @@ export function wireGenerator(app, editor) {
         footprints = generate_footprints(steps, stride, width, direction);
       }
     } catch (err) {
-      showStatus(`Generator: ${err.message}`, true);
+      showStatus(fill(words('downloads').generator_failed, { message: err.message }), true);
       return;
     }
     app.change((plan) => (plan.footprints = footprints));
-    showStatus(`Generator: ${footprints.length} footprints (${footprints.length - 2} steps).`);
+    showStatus(fill(words('downloads').generated, { footprints: footprints.length, steps: footprints.length - 2 }));
     app.select(null);
     if (app.walk && !app.error) editor.fit(app.walk.summary.bounds.ground_m);
   });

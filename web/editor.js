@@ -15,6 +15,7 @@
 import { editor_hints } from './pkg/zmpwalk.js';
 import { soles } from './adapter.js';
 import { COLORS, LEGEND_LINE, axis, ticks, tickLabel, fitCanvas, legend, legendLines } from './draw.js';
+import { fill, words } from './words.js';
 
 const DRAG_THRESHOLD_PX = 4;
 /** A heading arrow's length, of the foot length; the rotate handle sits at its tip. */
@@ -312,7 +313,7 @@ export class Editor {
       ctx.fillStyle = COLORS.bad;
       ctx.font = '600 12px system-ui, sans-serif';
       ctx.textAlign = 'right';
-      ctx.fillText('plan refused: paths show the last valid walk', w - 10, this.legendY + 20);
+      ctx.fillText(words('legend').refused, w - 10, this.legendY + 20);
     }
   }
 
@@ -331,15 +332,16 @@ export class Editor {
       };
       const [under, u] = layer();
       const [over, o] = layer();
+      const t = words('legend');
       const entries = [
-        { color: COLORS.zmpRef, label: 'ZMP reference', dash: [5, 3] },
-        { color: COLORS.zmp, label: 'model ZMP' },
-        { color: COLORS.multibody, label: 'ZMP of all masses (multi-mass)' },
-        { color: COLORS.com, label: 'COM' },
-        { color: COLORS.supportEdge, label: 'support area now' },
-        { color: COLORS.text, label: 'hips, heading now' },
-        { color: COLORS.right, label: 'right foot' },
-        { color: COLORS.left, label: 'left foot' },
+        { color: COLORS.zmpRef, label: t.zmp_ref, dash: [5, 3] },
+        { color: COLORS.zmp, label: t.zmp },
+        { color: COLORS.multibody, label: t.multibody },
+        { color: COLORS.com, label: t.com },
+        { color: COLORS.supportEdge, label: t.support },
+        { color: COLORS.text, label: t.hips },
+        { color: COLORS.right, label: t.right_foot },
+        { color: COLORS.left, label: t.left_foot },
       ];
       // The middle of the legend's last line (it takes two or three on a phone): what is drawn
       // under it starts below.
@@ -620,9 +622,9 @@ export class Editor {
       ctx.stroke();
     }
     legend(ctx, 10, 44, [
-      { color: COLORS.sim, label: 'simulated pelvis' },
-      { color: COLORS.axis, label: 'soles as they landed', dash: [3, 2] },
-      ...(fall ? [{ color: COLORS.fall, label: `falls, t = ${fall.t_s.toFixed(3)} s` }] : []),
+      { color: COLORS.sim, label: words('legend').sim_pelvis },
+      { color: COLORS.axis, label: words('legend').soles, dash: [3, 2] },
+      ...(fall ? [{ color: COLORS.fall, label: fill(words('legend').falls, { t: fall.t_s.toFixed(3) }) }] : []),
     ]);
     ctx.restore();
   }
@@ -633,7 +635,7 @@ export class Editor {
     const f = walk.verification.first_failure;
     const dpr = this.canvas.width / w;
     if (!this.app.error) {
-      const text = f ? `UNSTABLE: first failure at t = ${f.t_s.toFixed(3)} s` : 'STABLE';
+      const text = f ? fill(words('legend').unstable, { t: f.t_s.toFixed(3) }) : words('legend').stable;
       const b = this.textBox('verdict', text, f ? COLORS.bad : COLORS.good, dpr);
       ctx.drawImage(b.canvas, w - 4 - b.w, this.legendY + 10, b.w, b.h);
     }
@@ -658,7 +660,7 @@ export class Editor {
     ctx.fillStyle = COLORS.bad;
     ctx.fill();
     ctx.restore();
-    const b = this.textBox('failure', `first failure, t = ${f.t_s.toFixed(3)} s`, COLORS.bad, dpr);
+    const b = this.textBox('failure', fill(words('legend').failure, { t: f.t_s.toFixed(3) }), COLORS.bad, dpr);
     ctx.drawImage(b.canvas, x + 10, y - 28, b.w, b.h);
   }
 

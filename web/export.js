@@ -10,15 +10,16 @@
 import { allJointNames, jointWords } from './adapter.js';
 import { download, files } from './controls.js';
 import { showStatus } from './panels.js';
+import { fill, words } from './words.js';
 
 const $ = (id) => document.getElementById(id);
 
 /** The columns of the calibration table: the keys of a joint's servo override. */
 const COLUMNS = [
-  { key: 'zero', kind: 'number', doc: 'the command at angle 0: the servo centre plus the horn trim' },
-  { key: 'sign', kind: 'integer', doc: '+1, or -1 for a servo mounted the other way round' },
-  { key: 'min', kind: 'integer', doc: 'the smallest command the servo takes' },
-  { key: 'max', kind: 'integer', doc: 'the largest command the servo takes' },
+  { key: 'zero', kind: 'number' },
+  { key: 'sign', kind: 'integer' },
+  { key: 'min', kind: 'integer' },
+  { key: 'max', kind: 'integer' },
 ];
 /** A code as the check shows it: one decimal (it is the code before rounding). */
 const code = (v) => v.toFixed(1);
@@ -48,7 +49,7 @@ export class ExportPanel {
         input.autocomplete = 'off'; // it shows the plan (index.html, <main>)
         input.id = `set-${path.replaceAll('.', '-')}`;
         input.dataset.path = path;
-        input.title = `${path}: ${c.doc}; empty: the servo's value`;
+        input.title = fill(words('export').field, { path, doc: words('export')[c.key] });
         input.setAttribute('aria-label', `${jointWords(joint)} ${c.key}`);
         settings.wire({ field, input, msg: null, typo: null, placeholder: () => this.calibration(joint)?.[c.key] ?? null });
         row.insertCell().append(input);
@@ -89,7 +90,7 @@ export class ExportPanel {
       const c = this.calibration(joint);
       const cell = this.checks.get(joint);
       if (!c) {
-        cell.textContent = 'no hip yaw joints (Your robot)';
+        cell.textContent = words('export').no_hip_yaw;
         cell.title = cell.textContent;
         cell.classList.remove('bad');
         cell.parentElement.previousElementSibling.classList.remove('failing');
@@ -101,11 +102,13 @@ export class ExportPanel {
         // The core's message names the joint and which of its fields.
         text = error.message;
       } else {
+        const t = words('export');
         const fails = [
-          c.lowest_fits ? '' : `${code(c.lowest)} at t = ${c.lowest_t_s.toFixed(3)} s, below min ${c.min}`,
-          c.highest_fits ? '' : `${code(c.highest)} at t = ${c.highest_t_s.toFixed(3)} s, above max ${c.max}`,
+          c.lowest_fits ? '' : fill(t.below, { command: code(c.lowest), t: c.lowest_t_s.toFixed(3), min: c.min }),
+          c.highest_fits ? '' : fill(t.above, { command: code(c.highest), t: c.highest_t_s.toFixed(3), max: c.max }),
         ].filter(Boolean);
-        text = fails.length ? `commands ${fails.join('; ')}` : `commands ${code(c.lowest)} … ${code(c.highest)}, within ${c.min} … ${c.max}`;
+        text = fails.length ? fill(t.fail, { fails: fails.join('; ') })
+          : fill(t.within, { lowest: code(c.lowest), highest: code(c.highest), min: c.min, max: c.max });
       }
       const bad = own || !(c.lowest_fits && c.highest_fits);
       cell.textContent = text;
@@ -117,7 +120,7 @@ export class ExportPanel {
     const refused = walk.exportError();
     const msg = $('export-msg');
     msg.textContent = error
-      ? 'The edited plan is refused (see the status line): the bundle is the last valid walk\'s, off until it is fixed.'
+      ? words('export').refused
       : refused ? `${refused.message}` : '';
     msg.classList.toggle('bad', Boolean(error || refused));
     $('bundle').disabled = Boolean(error || refused);
@@ -143,17 +146,17 @@ export class ExportPanel {
     let bytes;
     let plan;
     try {
-      const module = await files('Firmware bundle');
+      const module = await files(words('export').bundle);
       const texts = await this.examples();
       // The walk whose board those texts are for (read in the same task).
       plan = app.walk.planned.plan_json();
       bytes = module.firmware_bundle(plan, texts.map((t) => `${t}\0`).join(''));
     } catch (e) {
-      showStatus(`Firmware bundle: ${e.message}`, true);
+      showStatus(fill(words('export').bundle_failed, { message: e.message }), true);
       return;
     }
     const board = JSON.parse(plan).export.board;
     download(`zmpwalk-${board}.zip`, bytes, 'application/zip');
-    showStatus(`Downloaded the firmware bundle for ${board} (${bytes.length} bytes).`);
+    showStatus(fill(words('export').downloaded, { board, bytes: bytes.length }));
   }
 }

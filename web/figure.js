@@ -8,6 +8,7 @@
 // turns shows its hips and soles turning in them, and its heading in words.
 import { COLORS, axis, degrees, fitCanvas, ticks, tickLabel } from './draw.js';
 import { jointPoint, jointWords } from './adapter.js';
+import { fill, words } from './words.js';
 
 export class Figure {
   constructor(canvas, app) {
@@ -31,8 +32,8 @@ export class Figure {
     const failure = walk.verification.first_failure;
     const failing = failure?.joint ? jointPoint(failure.joint) : null;
     const views = [
-      { title: 'side (x–z)', axis: 0, left: 0 },
-      { title: 'front (y–z)', axis: 1, left: w / 2 },
+      { title: words('figure').side, axis: 0, left: 0 },
+      { title: words('figure').front, axis: 1, left: w / 2 },
     ];
     for (const v of views) {
       const vw = w / 2;
@@ -80,7 +81,7 @@ export class Figure {
     ctx.lineTo(w / 2 + 0.5, h);
     ctx.stroke();
     // The key, beside the front view's title where it fits, else under it (a narrow screen).
-    const key = '▲ model ZMP  ● COM';
+    const key = words('figure').key;
     ctx.font = '600 11px system-ui, sans-serif';
     const titleEnd = w / 2 + 6 + ctx.measureText(views[1].title).width;
     ctx.font = '11px system-ui, sans-serif';
@@ -90,12 +91,12 @@ export class Figure {
     ctx.fillText(key, w - 6, y);
     if (simPoint) {
       ctx.fillStyle = COLORS.fall;
-      ctx.fillText(sim.fall && k >= sim.rows - 1 ? `simulated: fell at t = ${sim.fall.t_s.toFixed(3)} s; faint: planned` : 'simulated; faint: planned', w - 6, h - 4);
+      ctx.fillText(sim.fall && k >= sim.rows - 1 ? fill(words('figure').fell, { t: sim.fall.t_s.toFixed(3) }) : words('figure').simulated, w - 6, h - 4);
     }
     if (walk.has('pelvis_yaw_rad')) {
       ctx.fillStyle = COLORS.text;
       ctx.textAlign = 'left';
-      ctx.fillText(`pelvis heading ${degrees(walk.series('pelvis_yaw_rad')[k])}`, 6, 26);
+      ctx.fillText(fill(words('figure').heading, { angle: degrees(walk.series('pelvis_yaw_rad')[k]) }), 6, 26);
       ctx.textAlign = 'right';
     }
     if (failing) {

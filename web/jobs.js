@@ -2,6 +2,7 @@
 // Worker (worker.js) with the page's own compiled WebAssembly module, so that the page's thread
 // stays free to draw and answer input. A `Jobs` owns one worker, started on its first job;
 // `cancel()` terminates it (with whatever it was doing) and the next job starts a new one.
+import { fill, words } from './words.js';
 
 /** The rejection of a job that `cancel()` ended. */
 export class Cancelled extends Error {
@@ -55,7 +56,7 @@ export class Jobs {
     });
     this.worker.addEventListener('error', (e) => {
       // The worker itself failed (it could not load): every job of it fails with that.
-      const error = new Error(`the background worker failed: ${e.message}`);
+      const error = new Error(fill(words('start').worker_failed, { message: e.message }));
       this.stop(error);
     });
   }

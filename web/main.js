@@ -36,6 +36,7 @@ import { createProbes } from './probes.js';
 import { AnswerPanel } from './answer.js';
 import { RobotDrawing } from './robot.js';
 import { fitted } from './draw.js';
+import { fill, words } from './words.js';
 
 performance.mark('zmpwalk:script');
 
@@ -171,9 +172,18 @@ async function start() {
   document.body.dataset.ready = 'true';
 }
 
+/** Why the page could not start, in the module's words when it got as far as loading it. */
+const started = (message) => {
+  try {
+    return fill(words('start').failed, { message });
+  } catch {
+    return message;
+  }
+};
+
 start().catch((e) => {
   const err = $('error');
-  err.textContent = `The playground could not start: ${e.message}`;
+  err.textContent = started(e.message);
   err.hidden = false;
   throw e;
 });

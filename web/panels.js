@@ -7,6 +7,7 @@ import { frontierBracket, jointWords } from './adapter.js';
 import { Cancelled } from './jobs.js';
 import { degrees } from './draw.js';
 import { readNumber, schema, showValue, write } from './settings.js';
+import { fill, words } from './words.js';
 
 const $ = (id) => document.getElementById(id);
 const mm = (m) => `${(m * 1e3).toFixed(3)} mm`;
@@ -14,7 +15,7 @@ const mm = (m) => `${(m * 1e3).toFixed(3)} mm`;
 /** The text of a link or stored plan that could not be opened, offered to copy in a dialog
  * beside the page (not modal: the user's plan stays usable behind it). */
 export function showUnopened(where, text, message) {
-  $('unopened-why').textContent = `From the ${where}: ${message}`;
+  $('unopened-why').textContent = fill(words('panels').unopened, { where, message });
   $('unopened-text').value = text;
   $('unopened').show();
 }
@@ -29,7 +30,7 @@ export function wireUnopened() {
       area.select();
       document.execCommand('copy');
     }
-    showStatus(`Copied the ${area.value.length} characters of the plan that could not be opened.`);
+    showStatus(fill(words('panels').copied, { chars: area.value.length }));
   });
 }
 
@@ -46,8 +47,8 @@ export function showStatus(message, bad = false) {
 export function showError(error) {
   const err = $('error');
   if (error) {
-    const which = error.footprint === null ? '' : ` (footprint ${error.footprint + 1} highlighted)`;
-    err.textContent = `${error.message}${which}`;
+    err.textContent = error.footprint === null ? error.message
+      : fill(words('panels').highlighted, { message: error.message, footprint: error.footprint + 1 });
     // The field's path in the plan JSON, on hover (the message names it in words).
     err.title = error.field ?? '';
     err.hidden = false;
@@ -78,21 +79,23 @@ export function showSummary(app) {
   const peak = s.peak_joint_speed_rad_s.reduce((best, v, i) => (v > best.v ? { v, i } : best), { v: -1, i: 0 });
   const inside = s.min_support_margin_m >= 0;
   const [comX, comY] = walk.track('com').map((s) => s.at(-1));
+  const t = words('summary');
   const rows = [
-    ['controller', 'controller', controllerWords(s.controller)],
-    ['footprints', 'footprints', `${s.footprints} (${s.steps} steps)`],
-    ['duration', 'duration', `${s.duration_s.toFixed(3)} s`],
-    ['samples', 'samples', `${s.samples} at dt ${s.dt_s} s, ${s.export_samples} every ${s.export_period_s} s`],
-    ['zmp-error', 'max |ZMP − ref|', `x ${mm(s.max_zmp_error_m[0])}, y ${mm(s.max_zmp_error_m[1])}`],
-    ['margin', 'support margin', `${mm(s.min_support_margin_m)} at t = ${s.min_support_margin_t_s.toFixed(3)} s (${inside ? 'inside' : 'OUTSIDE'} the support area)`, !inside],
+    ['controller', t.controller, controllerWords(s.controller)],
+    ['footprints', t.footprints, fill(t.footprints_text, { footprints: s.footprints, steps: s.steps })],
+    ['duration', t.duration, `${s.duration_s.toFixed(3)} s`],
+    ['samples', t.samples, fill(t.samples_text, { samples: s.samples, dt: s.dt_s, exported: s.export_samples, period: s.export_period_s })],
+    ['zmp-error', t.zmp_error, `x ${mm(s.max_zmp_error_m[0])}, y ${mm(s.max_zmp_error_m[1])}`],
+    ['margin', t.margin, fill(inside ? t.inside : t.outside, { margin: mm(s.min_support_margin_m), t: s.min_support_margin_t_s.toFixed(3) }), !inside],
     ...verificationRows(walk.verification, app.error),
-    ['com-end', 'COM at the end', `x ${comX.toFixed(4)} m, y ${comY.toFixed(4)} m`],
-    ['peak-speed', 'peak joint speed', `${peak.v.toFixed(3)} rad/s = ${degrees(peak.v)}/s (${walk.joints[peak.i]})`],
+    ['com-end', t.com_end, `x ${comX.toFixed(4)} m, y ${comY.toFixed(4)} m`],
+    ['peak-speed', t.peak_speed, `${peak.v.toFixed(3)} rad/s = ${degrees(peak.v)}/s (${walk.joints[peak.i]})`],
     servoRow(app.plan.robot.servo.preset, walk.verification),
-    ['fk', 'Table rows checked by FK', `max ankle error ${s.fk_max_error_m.toExponential(1)} m${s.fk_max_sole_error_rad === undefined ? '' : `, sole ${s.fk_max_sole_error_rad.toExponential(1)} rad`}`],
+    ['fk', t.fk, s.fk_max_sole_error_rad === undefined ? fill(t.fk_text, { ankle: s.fk_max_error_m.toExponential(1) })
+      : fill(t.fk_sole, { ankle: s.fk_max_error_m.toExponential(1), sole: s.fk_max_sole_error_rad.toExponential(1) })],
     flashRow(s),
   ];
-  if (app.error) rows.unshift(['stale', 'shown', 'the last valid walk (the edited plan is refused)', true]);
+  if (app.error) rows.unshift(['stale', t.shown, t.stale, true]);
   $('summary-panel').classList.toggle('refused', Boolean(app.error));
   for (const [key, term, value, bad, good] of rows) {
     const dt = document.createElement('dt');
@@ -110,9 +113,10 @@ export function showSummary(app) {
 /** The servo the joints have and what the worst of them carries (the CLI's "servos" line). */
 function servoRow(preset, v) {
   const worst = v.servo_worst_first[0];
-  const load = worst.torque_ratio === null && worst.speed_ratio === null ? 'no limits (ideal servos)'
-    : `the ${jointWords(worst.joint)} is the most loaded (table below)`;
-  return ['servo', 'servos', `${preset}, usable torque ${v.servo.torque_fraction} of stall; ${load}`];
+  const t = words('summary');
+  const load = worst.torque_ratio === null && worst.speed_ratio === null ? t.ideal
+    : fill(t.most_loaded, { joint: jointWords(worst.joint) });
+  return ['servo', t.servos, fill(t.servo_text, { preset, fraction: v.servo.torque_fraction, load })];
 }
 
 /** A limit and the ratio to it: `–` where there is none (an ideal servo). */
@@ -148,11 +152,12 @@ function showServoLoads(v) {
 /** The firmware table's bytes and the boards whose flash it fits (the CLI's "flash fit"). */
 function flashRow(s) {
   const fit = s.flash.filter((f) => f.fits).map((f) => f.board);
-  const over = s.flash.filter((f) => !f.fits).map((f) => `${f.board} (${f.table_flash_bytes} of ${f.free_bytes} bytes)`);
-  const text = [fit.length ? `fits ${fit.join(', ')}` : '', over.length ? `does NOT fit ${over.join(', ')}` : '']
+  const t = words('summary');
+  const over = s.flash.filter((f) => !f.fits).map((f) => fill(t.board_over, { board: f.board, bytes: f.table_flash_bytes, free: f.free_bytes }));
+  const text = [fit.length ? fill(t.fits, { boards: fit.join(', ') }) : '', over.length ? fill(t.does_not_fit, { boards: over.join(', ') }) : '']
     .filter(Boolean)
     .join('; ');
-  return ['flash', 'gait.h table', `${s.table_bytes} bytes of flash: ${text}`, over.length > 0];
+  return ['flash', t.flash, fill(t.flash_text, { bytes: s.table_bytes, fit: text }), over.length > 0];
 }
 
 /** The verification rows of the summary, the facts of the CLI summary: the multi-mass ZMP,
@@ -161,23 +166,32 @@ function verificationRows(v, refused) {
   const mb = v.multibody;
   const stable = v.verdict === 'stable';
   const f = v.first_failure;
+  const t = words('summary');
   const rows = [
-    ['mb-error', 'ZMP of all masses (multi-mass)', `max |ZMP − ref| x ${mm(mb.max_zmp_error_m[0])}, y ${mm(mb.max_zmp_error_m[1])}; ` +
-      `off the model ZMP by up to x ${mm(mb.max_model_error_m[0])}, y ${mm(mb.max_model_error_m[1])}`],
+    ['mb-error', t.multibody, fill(t.multibody_text, {
+      x: mm(mb.max_zmp_error_m[0]), y: mm(mb.max_zmp_error_m[1]), model_x: mm(mb.max_model_error_m[0]), model_y: mm(mb.max_model_error_m[1]),
+    })],
     // Marked when it is the ZMP that fails, not a servo.
-    ['mb-margin', 'its margin', `${mm(mb.min_margin_m)} at t = ${mb.min_margin_t_s.toFixed(3)} s (required ${mm(v.min_margin_m)})`, !stable && !f.joint],
+    ['mb-margin', t.multibody_margin, fill(t.multibody_margin_text, { margin: mm(mb.min_margin_m), t: mb.min_margin_t_s.toFixed(3), required: mm(v.min_margin_m) }), !stable && !f.joint],
     refused
-      ? ['verdict', 'verdict', `REFUSED: the edited plan cannot be planned (see the status line); the last valid walk was ${stable ? 'stable' : 'unstable'}`, true]
-      : ['verdict', 'verdict', v.verdict_text, !stable, stable],
+      ? ['verdict', t.verdict, stable ? t.refused_stable : t.refused_unstable, true]
+      : ['verdict', t.verdict, v.verdict_text, !stable, stable],
   ];
   const c = v.correction;
   if (c) {
-    rows.push(['correction', 'correction', `${c.passes} pass(es): max |ZMP − ref| x ${mm(c.before.max_zmp_error_m[0])} → ` +
-      `${mm(c.after.max_zmp_error_m[0])}, y ${mm(c.before.max_zmp_error_m[1])} → ${mm(c.after.max_zmp_error_m[1])}; ` +
-      `margin ${mm(c.before.min_margin_m)} → ${mm(c.after.min_margin_m)} (${c.before_stable ? 'stable' : 'unstable'} before)`]);
+    rows.push(['correction', t.correction, fill(t.correction_text, {
+      passes: c.passes,
+      x_before: mm(c.before.max_zmp_error_m[0]),
+      x_after: mm(c.after.max_zmp_error_m[0]),
+      y_before: mm(c.before.max_zmp_error_m[1]),
+      y_after: mm(c.after.max_zmp_error_m[1]),
+      margin_before: mm(c.before.min_margin_m),
+      margin_after: mm(c.after.min_margin_m),
+      before: c.before_stable ? t.stable : t.unstable,
+    })]);
   }
   // What can help the failure, in the core's words (the CLI's "advice" line).
-  if (v.advice) rows.push(['hint', 'try', v.advice]);
+  if (v.advice) rows.push(['hint', t.try, v.advice]);
   return rows;
 }
 
@@ -202,7 +216,7 @@ const footprintPath = (i, key) => `footprints[${i}].${key}`;
  * (app.typo), else the refused plan's message when it is about this footprint. */
 export function showSelection(app) {
   const f = app.selected === null ? null : app.plan.footprints[app.selected];
-  write($('selection-title'), 'textContent', f ? `footprint ${app.selected + 1} (${f.side})` : 'no footprint selected');
+  write($('selection-title'), 'textContent', f ? fill(words('panels').selection, { number: app.selected + 1, side: f.side }) : words('panels').no_selection);
   let typo = null;
   for (const [id, key] of Object.entries(SELECTION_FIELDS)) {
     const input = $(id);
@@ -222,7 +236,7 @@ export function showSelection(app) {
   const error = app.error;
   const about = f && error && error.footprint === app.selected;
   const msg = $('selection-msg');
-  const text = typo ?? (about ? error.message : f ? '' : 'click a footprint to edit it here');
+  const text = typo ?? (about ? error.message : f ? '' : words('panels').select);
   write(msg, 'textContent', text);
   write(msg, 'title', text);
   msg.classList.toggle('bad', Boolean(typo || about));
@@ -328,7 +342,7 @@ export class Comparison {
         const td = tr.insertCell();
         td.colSpan = 5;
         td.className = r.error ? 'refused' : 'pending';
-        td.textContent = r.error ? `refused: ${r.error}` : 'comparing …';
+        td.textContent = r.error ? fill(words('panels').compare_refused, { message: r.error }) : words('panels').comparing;
         td.title = td.textContent;
         if (r.pending) tr.dataset.pending = '';
         continue;
@@ -399,14 +413,15 @@ export class Frontier {
     const bar = $('frontier-progress');
     bar.max = controllers;
     bar.value = index + Math.min(trial, trials_max) / trials_max;
-    const what = `${probe.single_support_s.toFixed(3)} s ${probe.result}`;
-    this.status(`Searching ${controller} (${index + 1} of ${controllers}): walk ${trial}, ${what} …`);
+    this.status(fill(words('panels').search_progress, {
+      controller, number: index + 1, controllers, trial, time: probe.single_support_s.toFixed(3), result: probe.result,
+    }));
   }
 
   async run() {
     const json = this.app.planJson();
     this.running(true);
-    this.status('Searching: dozens of walks per controller …');
+    this.status(words('panels').searching);
     $('frontier-progress').removeAttribute('value'); // indeterminate until the first walk
     let rows;
     try {
@@ -416,14 +431,14 @@ export class Frontier {
         (p) => this.progress(p),
       );
     } catch (e) {
-      this.status(e instanceof Cancelled ? 'Search cancelled.' : e.message, !(e instanceof Cancelled));
+      this.status(e instanceof Cancelled ? words('panels').search_cancelled : e.message, !(e instanceof Cancelled));
       return;
     } finally {
       this.running(false);
     }
     this.searched = new Set([json]);
     const trials = rows.reduce((n, r) => n + r.trials, 0);
-    this.status(`${trials} walks planned.`);
+    this.status(fill(words('panels').searched, { trials }));
     this.show(rows);
   }
 
@@ -443,13 +458,13 @@ export class Frontier {
       const note = body.insertRow().insertCell();
       note.colSpan = 5;
       note.className = 'note';
-      note.textContent = p && r.nearest_not_stable ? `faster: ${r.note}` : r.note;
+      note.textContent = p && r.nearest_not_stable ? fill(words('panels').faster, { note: r.note }) : r.note;
       note.classList.toggle('bad', !p);
       if (p) {
         const b = document.createElement('button');
         b.type = 'button';
         b.textContent = 'Apply';
-        b.title = `Use ${r.controller} with single support ${p.single_support_s.toFixed(3)} s`;
+        b.title = fill(words('panels').use, { controller: r.controller, single: p.single_support_s.toFixed(3) });
         b.addEventListener('click', () => this.apply(r.controller, p));
         apply.append(b);
       }
@@ -470,7 +485,7 @@ export class Frontier {
     this.app.change((plan) => Object.assign(plan, next));
     this.searched.add(this.app.planJson());
     this.showState();
-    showStatus(`Applied ${controller}: single support ${probe.single_support_s.toFixed(3)} s, double support ${probe.double_support_s.toFixed(3)} s.`);
+    showStatus(fill(words('panels').applied, { controller, single: probe.single_support_s.toFixed(3), double: probe.double_support_s.toFixed(3) }));
   }
 
   /** Dims the table and disables "Apply" once the plan is not the one searched. */

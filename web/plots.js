@@ -9,6 +9,7 @@
 // each frame adds the cursor.
 import { COLORS, Frame, LEGEND_LINE, axis, curve, degrees, fitCanvas, legend, legendLines, ticks } from './draw.js';
 import { jointWords } from './adapter.js';
+import { fill, words } from './words.js';
 
 const JOINT_COLORS = {
   hip_yaw: '#e377c2', // only with hip yaw joints
@@ -88,6 +89,8 @@ export class Plots {
     const { summary, verification } = walk;
     const failure = verification.first_failure;
     const b = summary.bounds;
+    const t = words('plots');
+    const l = words('legend');
     const left = 58;
     const right = 10;
     const ticksH = 16;
@@ -102,10 +105,10 @@ export class Plots {
     const stall = sim ? [...new Set(sim.joints.map((j) => j.limit_nm).filter((l) => l !== null))] : [];
     const maxTilt = this.app.plan.sim.max_pelvis_tilt_rad;
     const simPanels = sim ? [
-      { range: symmetric([...sim.joints.map((j) => j.peak_torque_nm), ...stall]), title: 'sim. τ [N·m]', sim: 'torque_nm' },
+      { range: symmetric([...sim.joints.map((j) => j.peak_torque_nm), ...stall]), title: t.sim_torque, sim: 'torque_nm' },
       {
         range: symmetric([maxTilt, ...['roll', 'pitch'].flatMap((a) => Array.from(sim.series(`pelvis_${a}_rad`), Math.abs))]),
-        title: 'pelvis [rad]',
+        title: t.pelvis,
         sim: 'tilt',
       },
     ] : [];
@@ -113,59 +116,59 @@ export class Plots {
     const tAxis = axis(0, summary.duration_s, Math.max(4, Math.floor((w - left) / 55)));
     const time = walk.series('t_s');
     const panels = [
-      { range: b.x_m, title: 'x [m]', axis: 'x' },
-      { range: b.y_m, title: 'y [m]', axis: 'y' },
-      { range: b.joints_rad, title: 'joint angle [rad]', load: 'rad', degrees: true },
-      { range: symmetric([...servo.peak_torque_nm, ...usable]), title: 'torque [N·m]', load: 'torque_nm' },
-      { range: symmetric([...servo.peak_speed_rad_s, ...speedLimits]), title: 'speed [rad/s]', load: 'speed_rad_s' },
-      { range: b.margin_m, title: 'margin [m]', margins: true },
+      { range: b.x_m, title: t.x, axis: 'x' },
+      { range: b.y_m, title: t.y, axis: 'y' },
+      { range: b.joints_rad, title: t.angle, load: 'rad', degrees: true },
+      { range: symmetric([...servo.peak_torque_nm, ...usable]), title: t.torque, load: 'torque_nm' },
+      { range: symmetric([...servo.peak_speed_rad_s, ...speedLimits]), title: t.speed, load: 'speed_rad_s' },
+      { range: b.margin_m, title: t.margin, margins: true },
       ...simPanels,
     ];
     const fall = sim?.fall;
     const simTime = sim?.series('t_s');
-    const fallEntry = fall ? [{ color: COLORS.fall, label: `falls, t = ${fall.t_s.toFixed(3)} s`, dash: [2, 2] }] : [];
+    const fallEntry = fall ? [{ color: COLORS.fall, label: fill(l.falls, { t: fall.t_s.toFixed(3) }), dash: [2, 2] }] : [];
     // Each panel's legend, above it, in as many lines as the width needs.
     const legends = panels.map((p) => {
       if (p.sim === 'torque_nm') {
         return [
-          { color: COLORS.axis, label: 'simulated' },
-          ...(stall.length ? [{ color: COLORS.bad, label: `stall ±${stall.map((u) => u.toFixed(3)).join(', ')} N·m`, dash: LIMIT_DASH }] : []),
+          { color: COLORS.axis, label: t.simulated },
+          ...(stall.length ? [{ color: COLORS.bad, label: fill(t.stall, { torques: stall.map((u) => u.toFixed(3)).join(', ') }), dash: LIMIT_DASH }] : []),
           ...fallEntry,
         ];
       } else if (p.sim) {
         return [
-          { color: COLORS.right, label: 'roll' },
-          { color: COLORS.left, label: 'pitch' },
-          { color: COLORS.bad, label: `threshold ±${maxTilt.toFixed(3)} rad`, dash: LIMIT_DASH },
+          { color: COLORS.right, label: t.roll },
+          { color: COLORS.left, label: t.pitch },
+          { color: COLORS.bad, label: fill(t.threshold, { rad: maxTilt.toFixed(3) }), dash: LIMIT_DASH },
           ...fallEntry,
         ];
       } else if (p.axis) {
         return [
-          { color: COLORS.zmpRef, label: `ZMP reference ${p.axis}`, dash: [5, 3] },
-          { color: COLORS.zmp, label: `model ZMP ${p.axis}` },
-          { color: COLORS.multibody, label: `ZMP of all masses (multi-mass) ${p.axis}` },
-          { color: COLORS.com, label: `COM ${p.axis}` },
+          { color: COLORS.zmpRef, label: `${l.zmp_ref} ${p.axis}`, dash: [5, 3] },
+          { color: COLORS.zmp, label: `${l.zmp} ${p.axis}` },
+          { color: COLORS.multibody, label: `${l.multibody} ${p.axis}` },
+          { color: COLORS.com, label: `${l.com} ${p.axis}` },
         ];
       } else if (p.margins) {
         return [
-          { color: COLORS.zmp, label: 'model ZMP margin' },
-          { color: COLORS.multibody, label: 'margin of the ZMP of all masses' },
-          { color: COLORS.bad, label: 'required margin', dash: [4, 3] },
-          ...(failure ? [{ color: COLORS.bad, label: `first failure, t = ${failure.t_s.toFixed(3)} s`, dash: [6, 3] }] : []),
+          { color: COLORS.zmp, label: t.zmp_margin },
+          { color: COLORS.multibody, label: t.multibody_margin },
+          { color: COLORS.bad, label: t.required_margin, dash: [4, 3] },
+          ...(failure ? [{ color: COLORS.bad, label: fill(l.failure, { t: failure.t_s.toFixed(3) }), dash: [6, 3] }] : []),
         ];
       } else if (p.load === 'rad') {
         return [
           ...jointColors(walk).map(([joint, color]) => ({ color, label: joint.replace('_', ' ') })),
-          { color: COLORS.axis, label: 'right leg' },
-          { color: COLORS.axis, label: 'left leg', dash: LEFT_DASH },
+          { color: COLORS.axis, label: t.right_leg },
+          { color: COLORS.axis, label: t.left_leg, dash: LEFT_DASH },
         ];
       } else {
         // Short labels: one line on a phone too, where it fits.
-        const failing = failure?.joint ? [{ color: COLORS.bad, label: `${jointWords(failure.joint)} fails (thick)` }] : [];
+        const failing = failure?.joint ? [{ color: COLORS.bad, label: fill(t.fails, { joint: jointWords(failure.joint) }) }] : [];
         const limits = p.load === 'torque_nm'
-          ? usable.length ? [{ color: COLORS.bad, label: `usable ±${usable.map((u) => u.toFixed(3)).join(', ')} N·m`, dash: LIMIT_DASH }] : []
-          : hasSpeedLimit ? [{ color: COLORS.bad, label: `limit (${jointWords(limiting)})`, dash: LIMIT_DASH }] : [];
-        return [...limits, ...(limits.length ? failing : [{ color: COLORS.axis, label: 'ideal servos: no limit' }])];
+          ? usable.length ? [{ color: COLORS.bad, label: fill(t.usable, { torques: usable.map((u) => u.toFixed(3)).join(', ') }), dash: LIMIT_DASH }] : []
+          : hasSpeedLimit ? [{ color: COLORS.bad, label: fill(t.limit, { joint: jointWords(limiting) }), dash: LIMIT_DASH }] : [];
+        return [...limits, ...(limits.length ? failing : [{ color: COLORS.axis, label: t.ideal }])];
       }
     });
     this.frames = panels.map((p, n) => {
@@ -178,7 +181,7 @@ export class Plots {
     });
     panels.forEach((p, n) => {
       const f = this.frames[n];
-      f.drawAxes(ctx, n === panels.length - 1 ? 't [s]' : '', p.title);
+      f.drawAxes(ctx, n === panels.length - 1 ? t.time : '', p.title);
       if (p.degrees) {
         // Degrees beside the radians: each tick's angle at the right edge.
         ctx.save();

@@ -16,6 +16,7 @@
 import { plan_schema, read_number, servo_preset } from './pkg/zmpwalk.js';
 import { allJointNames, jointWords } from './adapter.js';
 import { degrees } from './draw.js';
+import { fill, words } from './words.js';
 
 /** The servo fields the per-joint table has a column for (the ones that decide the checks). */
 const JOINT_FIELDS = ['stall_torque_nm', 'no_load_speed_rad_s'];
@@ -203,7 +204,7 @@ export class Settings {
   jointTable(group) {
     const table = document.createElement('table');
     table.id = 'servo-joints';
-    table.setAttribute('aria-label', 'Per-joint servo values');
+    table.setAttribute('aria-label', words('settings').joints);
     const columns = JOINT_FIELDS.map((key) => group.fields.find((f) => f.path === `${SERVO}.${key}`));
     const head = table.createTHead().insertRow();
     const th = (row, text) => {
@@ -212,7 +213,7 @@ export class Settings {
       row.append(cell);
       return cell;
     };
-    th(head, 'joint').scope = 'col';
+    th(head, words('settings').joint).scope = 'col';
     for (const f of columns) th(head, `${f.label} [${f.unit}]`).scope = 'col';
     const body = table.createTBody();
     const hipYaw = { path: 'robot.hip_yaw', values: [true] };
@@ -229,7 +230,7 @@ export class Settings {
         const el = input(field);
         el.id = `set-${field.path.replaceAll('.', '-')}`;
         el.dataset.path = field.path;
-        el.title = `${field.path}: ${joint}'s ${field.label}; empty: the value for all joints`;
+        el.title = fill(words('settings').joint_field, { path: field.path, joint, label: field.label });
         el.setAttribute('aria-label', `${joint} ${field.label} [${field.unit}]`);
         this.wire({ field, input: el, msg: null, typo: null });
         row.insertCell().append(el);
@@ -254,7 +255,7 @@ export class Settings {
     const { box, summary } = this.joints;
     if (set > 0 && this.joints.set === 0) box.open = true;
     this.joints.set = set;
-    const text = `Per joint: ${set === 0 ? 'none' : set} set (empty: the value above)`;
+    const text = fill(words('settings').set, { set: set === 0 ? words('settings').none : set });
     write(summary, 'textContent', text);
     summary.classList.toggle('bad', bad?.startsWith(`${SERVO}.joints.`) ?? false);
   }

@@ -6,8 +6,10 @@
 // result is kept with the plan it was run on and shown only while that is the plan on screen:
 // after an edit it is marked stale and the drawings leave it out. The drawings read it through
 // `app.sim.current` (figure.js, plots.js, editor.js); every number in it comes from Rust.
+import { answer_texts } from './pkg/zmpwalk.js';
 import { jointWords } from './adapter.js';
 import { download } from './controls.js';
+import { fill, words } from './words.js';
 
 const $ = (id) => document.getElementById(id);
 
@@ -221,13 +223,13 @@ export class Simulation {
     const bar = $('sim-progress');
     bar.removeAttribute('value'); // indeterminate while the module loads
     this.running(true);
-    this.status('Loading the physics module …');
+    this.status(answer_texts().loading);
     const t0 = performance.now();
     const worker = this.worker;
     worker.addEventListener('message', ({ data }) => {
       if (data.type === 'progress') {
         bar.value = data.fraction;
-        this.status(`Simulating: ${Math.round(100 * data.fraction)} % of the walk …`);
+        this.status(fill(words('sim').progress, { percent: Math.round(100 * data.fraction) }));
         return;
       }
       this.ended(worker);
@@ -239,14 +241,14 @@ export class Simulation {
       }
       this.keep(new SimResult(data.result, plan));
       const seconds = ((performance.now() - t0) / 1000).toFixed(1);
-      this.status(`Simulated ${data.result.steps} physics steps in ${seconds} s.`);
+      this.status(fill(words('sim').done, { steps: data.result.steps, seconds }));
       this.show();
       this.app.requestDraw();
       this.changed();
     });
     worker.addEventListener('error', (e) => {
       this.ended(worker);
-      this.failed = { plan, message: `The physics worker failed: ${e.message}` };
+      this.failed = { plan, message: fill(words('sim').worker_failed, { message: e.message }) };
       this.status(this.failed.message, true);
       this.changed();
     });
@@ -298,7 +300,7 @@ export class Simulation {
     clearTimeout(this.timer);
     this.scheduledFor = null;
     this.stop();
-    this.status('Simulation cancelled.');
+    this.status(words('sim').cancelled);
     this.changed();
   }
 
@@ -319,15 +321,14 @@ export class Simulation {
     const zmp = $('sim-zmp-verdict');
     const stable = walk.verification.verdict === 'stable';
     const f = walk.verification.first_failure;
-    zmp.textContent = this.app.error ? 'REFUSED' : stable ? 'STABLE' : `UNSTABLE at t = ${f.t_s.toFixed(3)} s`;
+    const t = words('sim');
+    zmp.textContent = this.app.error ? t.refused : stable ? t.stable : fill(t.unstable, { t: f.t_s.toFixed(3) });
     zmp.className = this.app.error || !stable ? 'bad' : 'good';
     const r = this.current;
     const stale = this.results.size > 0 && !r;
     $('sim-panel').classList.toggle('stale', stale);
     const phys = $('sim-verdict');
-    phys.textContent = r ? r.verdict_text
-      : stale ? 'the plan has changed since the last simulation: Simulate again'
-      : 'not simulated yet: press Simulate';
+    phys.textContent = r ? r.verdict_text : stale ? t.stale : t.not_yet;
     phys.className = r ? (r.verdict === 'walks' ? 'good' : 'bad') : '';
     phys.dataset.verdict = r ? r.verdict : '';
     const body = $('sim-joints').tBodies[0];

@@ -12,6 +12,7 @@
 import { delete_footprint, plan_walk } from './pkg/zmpwalk.js';
 import { Walk } from './adapter.js';
 import { Simulation } from './sim.js';
+import { fill, words } from './words.js';
 
 export const STORAGE_KEY = 'zmpwalk.plan';
 /** The undo / redo stacks: { undo: [plan JSON, …], redo: [plan JSON, …] }. */
@@ -298,13 +299,13 @@ export class State {
     try {
       planned = plan_walk(text);
     } catch (e) {
-      this.view.status(`Import of ${name} refused, the current plan is unchanged: ${e.message}`, true);
+      this.view.status(fill(words('state').import_refused, { name, message: e.message }), true);
       return e;
     }
     this.pushUndo();
     this.load(planned);
     this.commit();
-    this.view.status(`Imported ${name}.`);
+    this.view.status(fill(words('state').imported, { name }));
     return null;
   }
 
@@ -324,8 +325,8 @@ export class State {
       try {
         storedPlanned = plan_walk(stored);
       } catch (e) {
-        this.unopened('browser storage', stored, e);
-        messages.push(`The plan in this browser's storage could not be opened (${e.message}); it is kept aside, showing the default walk.`);
+        this.unopened(words('state').storage, stored, e);
+        messages.push(fill(words('state').stored_unopened, { message: e.message }));
       }
     }
     if (location.hash.startsWith(HASH_PREFIX)) {
@@ -335,16 +336,16 @@ export class State {
         text = decodeHash(raw);
         planned = plan_walk(text);
       } catch (e) {
-        this.unopened('link', text, e);
-        const kept = storedPlanned ? 'your stored plan is open, unchanged' : 'showing the default walk';
-        messages.unshift(`The plan in the link could not be opened (${e.message}); ${kept}.`);
+        this.unopened(words('state').link_where, text, e);
+        const t = words('state');
+        messages.unshift(fill(storedPlanned ? t.link_unopened_stored : t.link_unopened, { message: e.message }));
       }
     }
     if (planned && storedPlanned) {
       if (JSON.stringify(JSON.parse(planned.plan_json())) !== JSON.stringify(JSON.parse(storedPlanned.plan_json()))) {
         this.undoStack.push(JSON.stringify(JSON.parse(stored)));
         this.redoStack = [];
-        messages.push('Opened the plan in the link; Undo brings back the plan this browser had.');
+        messages.push(words('state').link_opened);
       }
       storedPlanned.free();
       storedPlanned = null;
@@ -379,13 +380,13 @@ export class State {
     try {
       json = decodeHash(raw);
     } catch (e) {
-      this.unopened('link', raw, e);
-      this.view.status(`The plan in the link could not be read (${e.message}); the current plan is unchanged.`, true);
+      this.unopened(words('state').link_where, raw, e);
+      this.view.status(fill(words('state').link_unread, { message: e.message }), true);
       return;
     }
     if (json === this.planJson()) return;
-    const refused = this.importText(json, 'the link');
-    if (refused) this.unopened('link', json, refused);
+    const refused = this.importText(json, words('state').link);
+    if (refused) this.unopened(words('state').link_where, json, refused);
   }
 
   // ---- undo / redo ----
@@ -397,12 +398,12 @@ export class State {
     try {
       const kept = JSON.parse(text);
       const plans = (a) => Array.isArray(a) && a.every((p) => typeof p === 'string' && Array.isArray(JSON.parse(p)?.footprints));
-      if (!plans(kept?.undo) || !plans(kept?.redo)) throw new Error('not two lists of plans');
+      if (!plans(kept?.undo) || !plans(kept?.redo)) throw new Error(words('state').not_lists);
       this.undoStack = kept.undo;
       this.redoStack = kept.redo;
     } catch (e) {
       localStorage.removeItem(UNDO_KEY);
-      messages.push(`The undo history in this browser's storage could not be read (${e.message}); it starts empty.`);
+      messages.push(fill(words('state').history_unread, { message: e.message }));
     }
   }
 
@@ -410,7 +411,7 @@ export class State {
     try {
       localStorage.setItem(UNDO_KEY, JSON.stringify({ undo: this.undoStack.slice(-UNDO_KEPT), redo: this.redoStack.slice(-UNDO_KEPT) }));
     } catch (e) {
-      this.view.status(`The undo history could not be kept in this browser's storage (${e.message}).`);
+      this.view.status(fill(words('state').history_unkept, { message: e.message }));
     }
   }
 
@@ -461,7 +462,7 @@ function save(json, view) {
   try {
     localStorage.setItem(STORAGE_KEY, json);
   } catch (e) {
-    view.status(`The plan could not be kept in this browser's storage (${e.message}); the link still has it.`);
+    view.status(fill(words('state').plan_unkept, { message: e.message }));
   }
   history.replaceState(null, '', HASH_PREFIX + encodeHash(json));
 }

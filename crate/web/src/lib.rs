@@ -22,7 +22,8 @@
 //! [`frontier_plan`]) come back as small plain objects, from the same core functions as the
 //! CLI's summary and its `frontier` subcommand. The answer panel's words for the times it has no
 //! answer of the physics module to show are [`answer_texts`], the footprint editor's hints
-//! [`editor_hints`].
+//! [`editor_hints`], and every other label, note and status line the page writes
+//! [`page_texts`] (web/ places them; none is written in its modules).
 #![cfg(target_arch = "wasm32")]
 
 use serde::Serialize;
@@ -479,6 +480,336 @@ pub fn robot_texts() -> Result<JsValue, js_sys::Error> {
         total_mass_doc: "The pelvis and both legs' hips, knees and ankles: put the built robot on \
                          a scale, it should read this.",
     })
+}
+
+/// The page's own words, one group per module of web/ that shows them (`page_texts()`): the
+/// labels, notes and status lines the page writes. A text with `{name}` in it is a template:
+/// the page puts in the number or name it has there (a count or a time it measured, a file's
+/// name, a message of the core's, a time the core gave formatted as the page already formats
+/// it) and nothing else (web/words.js `fill`).
+const PAGE_TEXTS: &[(&str, &[(&str, &str)])] = &[
+    (
+        "downloads",
+        &[
+            (
+                "fetching",
+                "{what}: fetching the module that writes the files (once)…",
+            ),
+            ("download", "Download {name}"),
+            ("file_failed", "{name}: {message}"),
+            (
+                "off",
+                "Downloads are off: the edited plan is refused (see the status line). Fix it \
+                 or Undo.",
+            ),
+            ("on", "The files of the walk shown, as the CLI writes them."),
+            ("generator_failed", "Generator: {message}"),
+            (
+                "generated",
+                "Generator: {footprints} footprints ({steps} steps).",
+            ),
+        ],
+    ),
+    (
+        "legend",
+        &[
+            ("zmp_ref", "ZMP reference"),
+            ("zmp", "model ZMP"),
+            ("multibody", "ZMP of all masses (multi-mass)"),
+            ("com", "COM"),
+            ("support", "support area now"),
+            ("hips", "hips, heading now"),
+            ("right_foot", "right foot"),
+            ("left_foot", "left foot"),
+            ("sim_pelvis", "simulated pelvis"),
+            ("soles", "soles as they landed"),
+            ("falls", "falls, t = {t} s"),
+            ("failure", "first failure, t = {t} s"),
+            ("refused", "plan refused: paths show the last valid walk"),
+            ("stable", "STABLE"),
+            ("unstable", "UNSTABLE: first failure at t = {t} s"),
+        ],
+    ),
+    (
+        "figure",
+        &[
+            ("side", "side (x–z)"),
+            ("front", "front (y–z)"),
+            ("key", "▲ model ZMP  ● COM"),
+            ("fell", "simulated: fell at t = {t} s; faint: planned"),
+            ("simulated", "simulated; faint: planned"),
+            ("heading", "pelvis heading {angle}"),
+        ],
+    ),
+    (
+        "plots",
+        &[
+            ("x", "x [m]"),
+            ("y", "y [m]"),
+            ("angle", "joint angle [rad]"),
+            ("torque", "torque [N·m]"),
+            ("speed", "speed [rad/s]"),
+            ("margin", "margin [m]"),
+            ("sim_torque", "sim. τ [N·m]"),
+            ("pelvis", "pelvis [rad]"),
+            ("time", "t [s]"),
+            ("simulated", "simulated"),
+            ("stall", "stall ±{torques} N·m"),
+            ("roll", "roll"),
+            ("pitch", "pitch"),
+            ("threshold", "threshold ±{rad} rad"),
+            ("zmp_margin", "model ZMP margin"),
+            ("multibody_margin", "margin of the ZMP of all masses"),
+            ("required_margin", "required margin"),
+            ("right_leg", "right leg"),
+            ("left_leg", "left leg"),
+            ("fails", "{joint} fails (thick)"),
+            ("usable", "usable ±{torques} N·m"),
+            ("limit", "limit ({joint})"),
+            ("ideal", "ideal servos: no limit"),
+        ],
+    ),
+    (
+        "export",
+        &[
+            (
+                "zero",
+                "the command at angle 0: the servo centre plus the horn trim",
+            ),
+            ("sign", "+1, or -1 for a servo mounted the other way round"),
+            ("min", "the smallest command the servo takes"),
+            ("max", "the largest command the servo takes"),
+            ("field", "{path}: {doc}; empty: the servo's value"),
+            ("no_hip_yaw", "no hip yaw joints (Your robot)"),
+            ("below", "{command} at t = {t} s, below min {min}"),
+            ("above", "{command} at t = {t} s, above max {max}"),
+            ("fail", "commands {fails}"),
+            (
+                "within",
+                "commands {lowest} … {highest}, within {min} … {max}",
+            ),
+            (
+                "refused",
+                "The edited plan is refused (see the status line): the bundle is the last \
+                 valid walk's, off until it is fixed.",
+            ),
+            ("bundle", "Firmware bundle"),
+            ("bundle_failed", "Firmware bundle: {message}"),
+            (
+                "downloaded",
+                "Downloaded the firmware bundle for {board} ({bytes} bytes).",
+            ),
+        ],
+    ),
+    (
+        "sim",
+        &[
+            ("progress", "Simulating: {percent} % of the walk …"),
+            ("done", "Simulated {steps} physics steps in {seconds} s."),
+            ("worker_failed", "The physics worker failed: {message}"),
+            ("cancelled", "Simulation cancelled."),
+            ("refused", "REFUSED"),
+            ("stable", "STABLE"),
+            ("unstable", "UNSTABLE at t = {t} s"),
+            (
+                "stale",
+                "the plan has changed since the last simulation: Simulate again",
+            ),
+            ("not_yet", "not simulated yet: press Simulate"),
+        ],
+    ),
+    (
+        "panels",
+        &[
+            ("unopened", "From the {where}: {message}"),
+            (
+                "copied",
+                "Copied the {chars} characters of the plan that could not be opened.",
+            ),
+            (
+                "highlighted",
+                "{message} (footprint {footprint} highlighted)",
+            ),
+            ("no_selection", "no footprint selected"),
+            ("selection", "footprint {number} ({side})"),
+            ("select", "click a footprint to edit it here"),
+            ("searching", "Searching: dozens of walks per controller …"),
+            (
+                "search_progress",
+                "Searching {controller} ({number} of {controllers}): walk {trial}, {time} s \
+                 {result} …",
+            ),
+            ("search_cancelled", "Search cancelled."),
+            ("searched", "{trials} walks planned."),
+            ("faster", "faster: {note}"),
+            ("use", "Use {controller} with single support {single} s"),
+            (
+                "applied",
+                "Applied {controller}: single support {single} s, double support {double} s.",
+            ),
+            ("comparing", "comparing …"),
+            ("compare_refused", "refused: {message}"),
+        ],
+    ),
+    (
+        "summary",
+        &[
+            ("controller", "controller"),
+            ("footprints", "footprints"),
+            ("footprints_text", "{footprints} ({steps} steps)"),
+            ("duration", "duration"),
+            ("samples", "samples"),
+            (
+                "samples_text",
+                "{samples} at dt {dt} s, {exported} every {period} s",
+            ),
+            ("zmp_error", "max |ZMP − ref|"),
+            ("margin", "support margin"),
+            ("inside", "{margin} at t = {t} s (inside the support area)"),
+            (
+                "outside",
+                "{margin} at t = {t} s (OUTSIDE the support area)",
+            ),
+            ("com_end", "COM at the end"),
+            ("peak_speed", "peak joint speed"),
+            ("fk", "Table rows checked by FK"),
+            ("fk_text", "max ankle error {ankle} m"),
+            ("fk_sole", "max ankle error {ankle} m, sole {sole} rad"),
+            ("shown", "shown"),
+            ("stale", "the last valid walk (the edited plan is refused)"),
+            ("servos", "servos"),
+            ("ideal", "no limits (ideal servos)"),
+            (
+                "most_loaded",
+                "the {joint} is the most loaded (table below)",
+            ),
+            (
+                "servo_text",
+                "{preset}, usable torque {fraction} of stall; {load}",
+            ),
+            ("flash", "gait.h table"),
+            ("flash_text", "{bytes} bytes of flash: {fit}"),
+            ("fits", "fits {boards}"),
+            ("does_not_fit", "does NOT fit {boards}"),
+            ("board_over", "{board} ({bytes} of {free} bytes)"),
+            ("multibody", "ZMP of all masses (multi-mass)"),
+            (
+                "multibody_text",
+                "max |ZMP − ref| x {x}, y {y}; off the model ZMP by up to x {model_x}, y \
+                 {model_y}",
+            ),
+            ("multibody_margin", "its margin"),
+            (
+                "multibody_margin_text",
+                "{margin} at t = {t} s (required {required})",
+            ),
+            ("verdict", "verdict"),
+            (
+                "refused_stable",
+                "REFUSED: the edited plan cannot be planned (see the status line); the last \
+                 valid walk was stable",
+            ),
+            (
+                "refused_unstable",
+                "REFUSED: the edited plan cannot be planned (see the status line); the last \
+                 valid walk was unstable",
+            ),
+            ("correction", "correction"),
+            (
+                "correction_text",
+                "{passes} pass(es): max |ZMP − ref| x {x_before} → {x_after}, y {y_before} → \
+                 {y_after}; margin {margin_before} → {margin_after} ({before} before)",
+            ),
+            ("stable", "stable"),
+            ("unstable", "unstable"),
+            ("try", "try"),
+        ],
+    ),
+    (
+        "settings",
+        &[
+            ("joints", "Per-joint servo values"),
+            ("joint", "joint"),
+            (
+                "joint_field",
+                "{path}: {joint}'s {label}; empty: the value for all joints",
+            ),
+            ("set", "Per joint: {set} set (empty: the value above)"),
+            ("none", "none"),
+        ],
+    ),
+    (
+        "state",
+        &[
+            (
+                "import_refused",
+                "Import of {name} refused, the current plan is unchanged: {message}",
+            ),
+            ("imported", "Imported {name}."),
+            ("storage", "browser storage"),
+            ("link", "the link"),
+            ("link_where", "link"),
+            (
+                "stored_unopened",
+                "The plan in this browser's storage could not be opened ({message}); it is \
+                 kept aside, showing the default walk.",
+            ),
+            (
+                "link_unopened_stored",
+                "The plan in the link could not be opened ({message}); your stored plan is \
+                 open, unchanged.",
+            ),
+            (
+                "link_unopened",
+                "The plan in the link could not be opened ({message}); showing the default \
+                 walk.",
+            ),
+            (
+                "link_opened",
+                "Opened the plan in the link; Undo brings back the plan this browser had.",
+            ),
+            (
+                "link_unread",
+                "The plan in the link could not be read ({message}); the current plan is \
+                 unchanged.",
+            ),
+            ("not_lists", "not two lists of plans"),
+            (
+                "history_unread",
+                "The undo history in this browser's storage could not be read ({message}); it \
+                 starts empty.",
+            ),
+            (
+                "history_unkept",
+                "The undo history could not be kept in this browser's storage ({message}).",
+            ),
+            (
+                "plan_unkept",
+                "The plan could not be kept in this browser's storage ({message}); the link \
+                 still has it.",
+            ),
+        ],
+    ),
+    (
+        "start",
+        &[
+            ("failed", "The playground could not start: {message}"),
+            ("worker_failed", "the background worker failed: {message}"),
+        ],
+    ),
+];
+
+/// The page's own words ([`PAGE_TEXTS`]): `{ group: { name: text } }`, a group per module of
+/// web/ (`downloads`, `legend`, `figure`, `plots`, `export`, `sim`, `panels`, `summary`,
+/// `settings`, `state`, `start`).
+#[wasm_bindgen]
+pub fn page_texts() -> Result<JsValue, js_sys::Error> {
+    let groups: std::collections::BTreeMap<&str, std::collections::BTreeMap<&str, &str>> =
+        PAGE_TEXTS
+            .iter()
+            .map(|(group, texts)| (*group, texts.iter().copied().collect()))
+            .collect();
+    to_js(&groups)
 }
 
 #[derive(Serialize)]

@@ -972,3 +972,59 @@ fn firmware_examples_are_the_boards_and_exports_are_refused_by_field() {
         0.0
     );
 }
+
+#[wasm_bindgen_test]
+fn page_texts_are_one_object_per_module_of_named_templates() {
+    let texts = wasm::page_texts().unwrap();
+    let groups: Vec<String> = js_sys::Object::keys(texts.unchecked_ref::<js_sys::Object>())
+        .iter()
+        .filter_map(|k| k.as_string())
+        .collect();
+    let mut expected = [
+        "downloads",
+        "legend",
+        "figure",
+        "plots",
+        "export",
+        "sim",
+        "panels",
+        "summary",
+        "settings",
+        "state",
+        "start",
+    ]
+    .map(String::from)
+    .to_vec();
+    expected.sort();
+    assert_eq!(groups, expected);
+    for group in &groups {
+        let words = get(&texts, group);
+        for entry in js_sys::Object::entries(words.unchecked_ref::<js_sys::Object>()).iter() {
+            let entry = entry.unchecked_into::<js_sys::Array>();
+            let (name, text) = (
+                entry.get(0).as_string().unwrap(),
+                entry.get(1).as_string().unwrap(),
+            );
+            assert!(!text.trim().is_empty(), "{group}.{name} is empty");
+            // Every brace opens a `{name}` placeholder the page fills (web/words.js fill).
+            let mut rest = text.as_str();
+            while let Some(open) = rest.find('{') {
+                let close = rest[open..].find('}').map(|c| open + c);
+                let close = close.unwrap_or_else(|| panic!("{group}.{name}: an unclosed {{"));
+                let key = &rest[open + 1..close];
+                assert!(
+                    !key.is_empty() && key.chars().all(|c| c.is_ascii_lowercase() || c == '_'),
+                    "{group}.{name}: {{{key}}} is no placeholder name"
+                );
+                rest = &rest[close + 1..];
+            }
+            assert!(!rest.contains('}'), "{group}.{name}: a stray }}");
+        }
+    }
+    // A template as the page fills it.
+    let sim = get(&texts, "sim");
+    assert_eq!(
+        get(&sim, "progress").as_string().unwrap(),
+        "Simulating: {percent} % of the walk …"
+    );
+}
