@@ -3,25 +3,14 @@
 // joints, or 12 and the headings with hip yaw), the stick figure's points, the support-polygon
 // rows, the multi-mass rows, the joints' loads. Every other module reads a walk through the named
 // accessors of `Walk` below and never indexes a raw array.
-import { all_joint_names, figure_points, frontier_bracket, nice_axis, sole_rectangles } from './pkg/zmpwalk.js';
+import { all_joint_names, figure_points, frontier_bracket, layout as layout_of_arrays, nice_axis, sole_rectangles } from './pkg/zmpwalk.js';
 
-/** Values per row of `support_polygons()`: start_s, end_s, n, then POLYGON_VERTICES × (x, y). */
-const POLYGON_VERTICES = 8;
-const POLYGON_ROW = 3 + 2 * POLYGON_VERTICES;
-/** Values per row of `multibody()`: the multi-mass ZMP x, y [m] and its support margin [m]. */
-const MULTIBODY_ROW = 3;
-/** Values per row of `loads()`: per joint (the table's joint order) the torque [N·m], then the
- * speed [rad/s], then the torque–speed line at that torque [rad/s] (Infinity: no limit). */
-const LOADS = ['torque_nm', 'speed_rad_s', 'speed_limit_rad_s'];
-/** The values per joint of `calibration()`, in order, in its servo's units: the lowest command
- * the walk gives it (before rounding) and when [s], the highest and when, the servo's range,
- * whether each end rounds into it (1 or 0), the joint's zero and sign. */
-const CALIBRATION = ['lowest', 'lowest_t_s', 'highest', 'highest_t_s', 'min', 'max', 'lowest_fits', 'highest_fits', 'zero', 'sign'];
-/** Values per point of `figure()`: x, y, z [m]. */
-const POINT = 3;
-/** Corners per footprint of `sole_rectangles()`, each x, y [m]; a footprint goes in as x, y, yaw. */
-const SOLE_CORNERS = 4;
-const POSE = 3;
+/** The arrays' layouts, from the binding (`layout()`): `polygon_stride` values per row of
+ * `support_polygons()` (start_s, end_s, n, then `polygon_vertices` × (x, y)); the column names
+ * of a `multibody()` row and of a joint's `calibration()` values; the blocks of a `loads()` row
+ * (each one value per joint); `point` values per point of `figure()`; `pose` values per
+ * footprint into `sole_rectangles()`, `sole_corners` corners (x, y) per footprint out of it. */
+let layout = null;
 
 /** The ground tracks the page draws, by name: the series of their x and y. */
 const TRACKS = {
@@ -30,15 +19,14 @@ const TRACKS = {
   com: ['pelvis_x_m', 'pelvis_y_m'], // the cart-table COM is the pelvis centre
   multibody: ['multibody_x_m', 'multibody_y_m'],
 };
-/** The entries of a `multibody()` row. */
-const MULTIBODY = { multibody_x_m: 0, multibody_y_m: 1, multibody_margin_m: 2 };
 
 let points = null; // name → offset in a figure row
 let allJoints = null;
 
 /** Reads the layouts from the binding once, after the module is initialised. */
 export function readLayouts() {
-  points = new Map(figure_points().map((p, i) => [p, POINT * i]));
+  layout = layout_of_arrays();
+  points = new Map(figure_points().map((p, i) => [p, layout.point * i]));
   allJoints = all_joint_names();
 }
 
@@ -73,20 +61,21 @@ export function frontierBracket() {
 /** The sole of each footprint at the robot's foot size, turned by its `yaw_rad` (absent: 0): per
  * footprint its 4 corners [[x, y], …] counter-clockwise from the back right one [m]. */
 export function soles(footprints, foot_length_m, foot_width_m) {
-  const poses = new Float64Array(POSE * footprints.length);
+  const { pose, sole_corners: corners } = layout;
+  const poses = new Float64Array(pose * footprints.length);
   footprints.forEach((f, i) => {
-    poses.set([f.x_m, f.y_m, f.yaw_rad ?? 0], POSE * i);
+    poses.set([f.x_m, f.y_m, f.yaw_rad ?? 0], pose * i);
   });
   const s = sole_rectangles(poses, foot_length_m, foot_width_m);
   return footprints.map((_, i) =>
-    Array.from({ length: SOLE_CORNERS }, (_, c) => [s[2 * (SOLE_CORNERS * i + c)], s[2 * (SOLE_CORNERS * i + c) + 1]]),
+    Array.from({ length: corners }, (_, c) => [s[2 * (corners * i + c)], s[2 * (corners * i + c) + 1]]),
   );
 }
 
 /** The offset of a joint's load series (`r_knee_torque_nm`, …) in a `loads()` row of the walk's
  * `joints`, or null. */
 function loadColumn(joints, name) {
-  for (const [k, suffix] of LOADS.entries()) {
+  for (const [k, suffix] of layout.loads.entries()) {
     const j = name.endsWith(`_${suffix}`) ? joints.indexOf(name.slice(0, -suffix.length - 1)) : -1;
     if (j >= 0) return k * joints.length + j;
   }
@@ -129,16 +118,17 @@ export class Walk {
     this.#polygons = planned.support_polygons();
     this.#mb = planned.multibody();
     this.#loads = planned.loads();
-    this.#figureRow = POINT * points.size;
+    this.#figureRow = layout.point * points.size;
   }
 
   /** The calibration check per joint (the table's joint order): { lowest, lowest_t_s, highest,
-   * highest_t_s, min, max, lowest_fits, highest_fits (booleans), zero, sign } (CALIBRATION). */
+   * highest_t_s, min, max, lowest_fits, highest_fits (booleans), zero, sign } (the layout's). */
   calibration() {
     if (!this.#calibration) {
       const c = this.planned.calibration();
       this.#calibration = this.joints.map((_, j) => {
-        const row = Object.fromEntries(CALIBRATION.map((name, k) => [name, c[j * CALIBRATION.length + k]]));
+        const names = layout.calibration;
+        const row = Object.fromEntries(names.map((name, k) => [name, c[j * names.length + k]]));
         row.lowest_fits = row.lowest_fits === 1;
         row.highest_fits = row.highest_fits === 1;
         return row;
@@ -175,8 +165,8 @@ export class Walk {
   #extract(name) {
     if (name === 'margin_m') return this.#margins;
     const [data, stride, offset] =
-      name in MULTIBODY ? [this.#mb, MULTIBODY_ROW, MULTIBODY[name]]
-      : loadColumn(this.joints, name) !== null ? [this.#loads, LOADS.length * this.joints.length, loadColumn(this.joints, name)]
+      layout.multibody.includes(name) ? [this.#mb, layout.multibody.length, layout.multibody.indexOf(name)]
+      : loadColumn(this.joints, name) !== null ? [this.#loads, layout.loads.length * this.joints.length, loadColumn(this.joints, name)]
       : [this.#table, this.#width, this.#column(name)];
     const out = new Float64Array(this.rows);
     for (let i = 0; i < out.length; i++) out[i] = data[i * stride + offset];
@@ -216,7 +206,7 @@ export class Walk {
   /** The support polygon of a phase: its vertices [[x, y], …] counter-clockwise [m]. */
   supportPolygon(phase) {
     const p = this.#polygons;
-    const o = phase * POLYGON_ROW;
+    const o = phase * layout.polygon_stride;
     return Array.from({ length: p[o + 2] }, (_, v) => [p[o + 3 + 2 * v], p[o + 4 + 2 * v]]);
   }
 }

@@ -47,13 +47,66 @@ use zmpwalk::verify::{Verdict, Verification};
 use zmpwalk::walk::{self, Metrics, Walk};
 use zmpwalk_bind::{error, from_js, plan_error, to_js, typed_error};
 
-/// Values per row of `support_polygons()`: start, end, vertex count and 8 vertices.
-const POLYGON_STRIDE: usize = 3 + 2 * 8;
-/// Values per row of `multibody()`: multi-mass ZMP x, y and its support margin.
-const MULTIBODY_STRIDE: usize = 3;
-/// Values per joint of `calibration()`: the servo's commands, its range, whether they fit, its
-/// zero and sign.
-const CALIBRATION_STRIDE: usize = 10;
+/// Vertices per row of `support_polygons()` (the first `n` used).
+const POLYGON_VERTICES: usize = 8;
+/// Values per row of `support_polygons()`: start, end, vertex count and the vertices.
+const POLYGON_STRIDE: usize = 3 + 2 * POLYGON_VERTICES;
+/// The values of a `multibody()` row: the multi-mass ZMP and its support margin.
+const MULTIBODY_COLUMNS: [&str; 3] = ["multibody_x_m", "multibody_y_m", "multibody_margin_m"];
+const MULTIBODY_STRIDE: usize = MULTIBODY_COLUMNS.len();
+/// The values per joint of `calibration()`: the servo's commands and when, its range, whether
+/// each end fits (1 or 0), its zero and sign.
+const CALIBRATION_COLUMNS: [&str; 10] = [
+    "lowest",
+    "lowest_t_s",
+    "highest",
+    "highest_t_s",
+    "min",
+    "max",
+    "lowest_fits",
+    "highest_fits",
+    "zero",
+    "sign",
+];
+const CALIBRATION_STRIDE: usize = CALIBRATION_COLUMNS.len();
+/// The blocks of a `loads()` row, each one value per joint.
+const LOADS_BLOCKS: [&str; 3] = ["torque_nm", "speed_rad_s", "speed_limit_rad_s"];
+/// Values per point of `figure()`: x, y, z.
+const POINT: usize = 3;
+/// Values per footprint going into `sole_rectangles()`: x, y, yaw.
+const POSE: usize = 3;
+/// Corners per footprint coming out of `sole_rectangles()`, each x, y.
+const SOLE_CORNERS: usize = 4;
+
+/// The layouts of the typed arrays (the table above), for web/adapter.js to read them by.
+#[derive(Serialize)]
+struct Layout {
+    polygon_vertices: usize,
+    polygon_stride: usize,
+    multibody: [&'static str; MULTIBODY_STRIDE],
+    calibration: [&'static str; CALIBRATION_STRIDE],
+    loads: [&'static str; 3],
+    point: usize,
+    pose: usize,
+    sole_corners: usize,
+}
+
+/// The arrays' layouts ([`Layout`]): `{ polygon_vertices, polygon_stride, multibody,
+/// calibration, loads, point, pose, sole_corners }`, the named ones as their column names in
+/// order.
+#[wasm_bindgen]
+pub fn layout() -> Result<JsValue, js_sys::Error> {
+    to_js(&Layout {
+        polygon_vertices: POLYGON_VERTICES,
+        polygon_stride: POLYGON_STRIDE,
+        multibody: MULTIBODY_COLUMNS,
+        calibration: CALIBRATION_COLUMNS,
+        loads: LOADS_BLOCKS,
+        point: POINT,
+        pose: POSE,
+        sole_corners: SOLE_CORNERS,
+    })
+}
 
 /// The plan's settings in their groups, for the page's form (see [`zmpwalk::plan::schema`]): an
 /// array of `{ id, legend, note, fields: [{ path, label, unit, kind: "number" | "integer" |
@@ -230,8 +283,8 @@ fn generator_input(plan_json: &str, turn: &str) -> Result<(Plan, Turn), js_sys::
 /// `x, y` per footprint, counter-clockwise from the back right one.
 #[wasm_bindgen]
 pub fn sole_rectangles(poses: &[f64], foot_length_m: f64, foot_width_m: f64) -> Vec<f64> {
-    let mut out = Vec::with_capacity(8 * poses.len() / 3);
-    for p in poses.chunks_exact(3) {
+    let mut out = Vec::with_capacity(2 * SOLE_CORNERS * poses.len() / POSE);
+    for p in poses.chunks_exact(POSE) {
         for corner in sole_corners([p[0], p[1]], p[2], foot_length_m, foot_width_m) {
             out.extend(corner);
         }
@@ -1097,7 +1150,7 @@ impl PlannedWalk {
             let v = poly.vertices();
             out.extend_from_slice(&[phase.start_s, phase.end_s, v.len() as f64]);
             out.extend(v.iter().flatten());
-            out.resize(out.len() + 2 * (8 - v.len()), 0.0);
+            out.resize(out.len() + 2 * (POLYGON_VERTICES - v.len()), 0.0);
         }
         out
     }

@@ -1028,3 +1028,43 @@ fn page_texts_are_one_object_per_module_of_named_templates() {
         "Simulating: {percent} % of the walk …"
     );
 }
+
+#[wasm_bindgen_test]
+fn layout_is_the_arrays_real_shape() {
+    let layout = wasm::layout().unwrap();
+    let size = |key: &str| number(&layout, key) as usize;
+    let names = |key: &str| strings(get(&layout, key).unchecked_into());
+    let planned = default_walk();
+    let walk = zmpwalk::plan(&Plan::default()).unwrap();
+    let rows = walk.metrics.export_samples;
+    let joints = walk.plan.robot.joints().count();
+    assert_eq!(
+        planned.support_polygons().len(),
+        walk.support.len() * size("polygon_stride")
+    );
+    assert_eq!(size("polygon_stride"), 3 + 2 * size("polygon_vertices"));
+    let most = walk.support.iter().map(|p| p.vertices().len()).max();
+    assert!(most.unwrap() <= size("polygon_vertices"));
+    assert_eq!(
+        names("multibody"),
+        ["multibody_x_m", "multibody_y_m", "multibody_margin_m"]
+    );
+    let mb = planned.multibody();
+    assert_eq!(mb.len(), rows * 3);
+    // The margin column is the multi-mass margin of the first exported sample.
+    assert_eq!(mb[2], walk.multibody.margin_m[0]);
+    assert_eq!(planned.loads().len(), rows * names("loads").len() * joints);
+    assert_eq!(
+        planned.calibration().len(),
+        joints * names("calibration").len()
+    );
+    assert_eq!(
+        planned.figure().len(),
+        rows * FIGURE_POINTS.len() * size("point")
+    );
+    let poses = [0.0, 0.05, 0.0, 0.1, -0.05, 0.3];
+    assert_eq!(
+        wasm::sole_rectangles(&poses, 0.1, 0.05).len(),
+        poses.len() / size("pose") * size("sole_corners") * 2
+    );
+}
