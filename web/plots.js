@@ -101,7 +101,6 @@ export class Plots {
     const limiting = failure?.joint ?? verification.servo_worst_first[0].joint;
     const speedLimit = walk.series(`${limiting}_speed_limit_rad_s`);
     const hasSpeedLimit = speedLimit.every(Number.isFinite);
-    const speedLimits = servo.speed_limit_rad_s.filter((l) => l !== null);
     const stall = sim ? [...new Set(sim.joints.map((j) => j.limit_nm).filter((l) => l !== null))] : [];
     const maxTilt = this.app.plan.sim.max_pelvis_tilt_rad;
     const simPanels = sim ? [
@@ -119,8 +118,8 @@ export class Plots {
       { range: b.x_m, title: t.x, axis: 'x' },
       { range: b.y_m, title: t.y, axis: 'y' },
       { range: b.joints_rad, title: t.angle, load: 'rad', degrees: true },
-      { range: symmetric([...servo.peak_torque_nm, ...usable]), title: t.torque, load: 'torque_nm' },
-      { range: symmetric([...servo.peak_speed_rad_s, ...speedLimits]), title: t.speed, load: 'speed_rad_s' },
+      { range: b.torque_nm, title: t.torque, load: 'torque_nm' },
+      { range: b.speed_rad_s, title: t.speed, load: 'speed_rad_s' },
       { range: b.margin_m, title: t.margin, margins: true },
       ...simPanels,
     ];

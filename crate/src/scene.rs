@@ -81,8 +81,24 @@ pub struct Bounds {
     pub margin_m: [f64; 2],
     /// The joint angles \[rad\].
     pub joints_rad: [f64; 2],
+    /// The joints' torques: their peaks and usable torques, symmetric about zero \[N·m\].
+    pub torque_nm: [f64; 2],
+    /// The joints' speeds: their peaks and speed limits, symmetric about zero \[rad/s\].
+    pub speed_rad_s: [f64; 2],
     /// Highest point of the figure \[m\].
     pub height_m: f64,
+}
+
+/// `±` the largest of `values` (the finite ones), a little wider to leave room for the curve
+/// at the top; `±1` when none is above zero.
+fn symmetric(values: impl IntoIterator<Item = f64>) -> [f64; 2] {
+    let m = values
+        .into_iter()
+        .filter(|v| v.is_finite())
+        .fold(0.0, f64::max)
+        * 1.08;
+    let m = if m > 0.0 { m } else { 1.0 };
+    [-m, m]
 }
 
 fn widen(range: &mut [f64; 2], v: f64) {
@@ -131,12 +147,27 @@ impl Bounds {
                 height_m = height_m.max(p[2]);
             }
         }
+        let servo = &walk.verification.servo;
         Bounds {
             ground_m: [gx[0], gx[1], gy[0], gy[1]],
             x_m: x,
             y_m: y,
             margin_m: margin,
             joints_rad: joints,
+            torque_nm: symmetric(
+                servo
+                    .peak_torque_nm
+                    .iter()
+                    .copied()
+                    .chain(servo.usable_torque_nm.iter().flatten().copied()),
+            ),
+            speed_rad_s: symmetric(
+                servo
+                    .peak_speed_rad_s
+                    .iter()
+                    .copied()
+                    .chain(servo.speed_limit_rad_s.iter().flatten().copied()),
+            ),
             height_m,
         }
     }

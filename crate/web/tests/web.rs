@@ -568,6 +568,35 @@ fn multibody_rows_are_the_core_multi_mass_zmp_at_the_export_samples() {
     let b = scene::Bounds::new(&walk);
     assert_eq!(pair(&bounds, "margin_m"), b.margin_m);
     assert_eq!(pair(&bounds, "x_m"), b.x_m);
+    // The torque and speed plots' ranges: symmetric, over every peak and limit.
+    let servo = &walk.verification.servo;
+    for (key, range, values) in [
+        (
+            "torque_nm",
+            b.torque_nm,
+            servo
+                .peak_torque_nm
+                .iter()
+                .chain(servo.usable_torque_nm.iter().flatten()),
+        ),
+        (
+            "speed_rad_s",
+            b.speed_rad_s,
+            servo
+                .peak_speed_rad_s
+                .iter()
+                .chain(servo.speed_limit_rad_s.iter().flatten()),
+        ),
+    ] {
+        assert_eq!(pair(&bounds, key), range);
+        assert_eq!(range[0], -range[1]);
+        assert!(
+            values
+                .filter(|v| v.is_finite())
+                .all(|v| v.abs() <= range[1]),
+            "{key}"
+        );
+    }
 }
 
 /// A probe object equals the core's probe.
