@@ -52,6 +52,14 @@ export function niceAxis(lo, hi, maxTicks) {
   return { min, max, step };
 }
 
+/** The `offset`-th value of each of `rows` rows of `stride` values in `data`: a column of a
+ * row-major array. */
+export function column(data, stride, offset, rows) {
+  const out = new Float64Array(rows);
+  for (let i = 0; i < rows; i++) out[i] = data[i * stride + offset];
+  return out;
+}
+
 /** The default bracket of the fastest-stable-gait search: { min_s, max_s } [s]. */
 export function frontierBracket() {
   const [min_s, max_s] = frontier_bracket();
@@ -168,9 +176,7 @@ export class Walk {
       layout.multibody.includes(name) ? [this.#mb, layout.multibody.length, layout.multibody.indexOf(name)]
       : loadColumn(this.joints, name) !== null ? [this.#loads, layout.loads.length * this.joints.length, loadColumn(this.joints, name)]
       : [this.#table, this.#width, this.#column(name)];
-    const out = new Float64Array(this.rows);
-    for (let i = 0; i < out.length; i++) out[i] = data[i * stride + offset];
-    return out;
+    return column(data, stride, offset, this.rows);
   }
 
   #column(name) {

@@ -7,7 +7,7 @@
 // after an edit it is marked stale and the drawings leave it out. The drawings read it through
 // `app.sim.current` (figure.js, plots.js, editor.js); every number in it comes from Rust.
 import { answer_texts } from './pkg/zmpwalk.js';
-import { jointWords } from './adapter.js';
+import { column, jointWords } from './adapter.js';
 import { download } from './controls.js';
 import { fill, words } from './words.js';
 
@@ -24,6 +24,7 @@ export class SimResult {
   #figure;
   #points;
   #figureRow;
+  #contactOff;
 
   constructor(result, plan) {
     this.plan = plan; // the plan JSON it was run on
@@ -46,8 +47,9 @@ export class SimResult {
     // The simulated stick figure per sample (crate/src/physics/figure.rs): `figure_points` ×
     // [x, y, z] [m].
     this.#figure = result.figure ?? null;
-    this.#points = new Map((result.figure_points ?? []).map((p, i) => [p, 3 * i]));
-    this.#figureRow = 3 * this.#points.size;
+    this.#points = new Map((result.figure_points ?? []).map((p, i) => [p, result.point * i]));
+    this.#figureRow = result.point * this.#points.size;
+    this.#contactOff = result.contact_off;
   }
 
   /** Whether the result has the simulated stick figure. */
@@ -70,8 +72,7 @@ export class SimResult {
     if (!s) {
       const c = this.#columns.get(name);
       if (c === undefined) throw new Error(`sim.csv has no column ${name}`);
-      s = new Float64Array(this.rows);
-      for (let i = 0; i < s.length; i++) s[i] = this.#samples[i * this.#width + c];
+      s = column(this.#samples, this.#width, c, this.rows);
       this.#cache.set(name, s);
     }
     return s;
@@ -92,7 +93,7 @@ export class SimResult {
         const [xs, ys] = ['x', 'y'].map((a) => this.series(`${side}_sole_${a}_m`));
         const yaws = this.series(`${side}_sole_yaw_rad`);
         for (let k = 0; k < this.rows; k++) {
-          if (contact[k] !== CONTACT_OFF && (k === 0 || contact[k - 1] === CONTACT_OFF)) {
+          if (contact[k] !== this.#contactOff && (k === 0 || contact[k - 1] === this.#contactOff)) {
             this.landed.push({ side, k, x_m: xs[k], y_m: ys[k], yaw_rad: yaws[k] });
           }
         }
@@ -107,8 +108,6 @@ export class SimResult {
   }
 }
 
-/** A contact code of `sample_values` (crate/src/physics): off the floor. */
-export const CONTACT_OFF = 2;
 
 /** The answers kept in localStorage, newest first: [{ plan, answer }] (the plan JSON it is of
  * and the physics module's answer). A reload shows the answer of the plan it opens. */

@@ -23,7 +23,8 @@
 //! | `columns` | [`zmpwalk_physics::sample_columns`] (= `sim.csv`'s header) |
 //! | `samples` | `Float64Array`, one row of `columns.length` per sample ([`zmpwalk_physics::sample_values`]: a contact as 0 flat, 1 tilted, 2 off) |
 //! | `figure_points` | the simulated stick figure's points ([`zmpwalk::scene::FIGURE_POINTS`] without `zmp`) |
-//! | `figure` | `Float64Array`, per sample `figure_points.length` × `[x, y, z]` \[m\] ([`zmpwalk_physics::figure`]) |
+//! | `figure` | `Float64Array`, per sample `figure_points.length` × `point` values `[x, y, z]` \[m\] ([`zmpwalk_physics::figure`]) |
+//! | `contact_off`, `point` | the layouts: the `*_contact` code of a sole off the floor, the values per point of `figure` |
 //! | `sim_csv`, `sim_json` | the files, byte-identical to `zmpwalk simulate --out` |
 //! | `robot_xml`, `robot_urdf` | the plan's robot models ([`zmpwalk::export::ROBOT_MODELS`]), byte-identical to `zmpwalk plan --out` |
 //! | `answer` | `{ verdict, headline, meaning, usual_causes, why: [line], advice, lines: [line] }`, the CLI's answer ([`zmpwalk_physics::Answer`]; `lines` as the CLI prints it, [`zmpwalk_physics::Answer::lines`]) |
@@ -69,7 +70,11 @@ struct Summary<'a> {
     joints: &'a [JointLoad],
     steps: usize,
     columns: Vec<String>,
+    /// The code of a sole off the floor in the `*_contact` columns ([`physics::Contact::code`]).
+    contact_off: f64,
     figure_points: &'static [&'static str],
+    /// Values per point of `figure`: x, y, z.
+    point: usize,
     sim_csv: String,
     sim_json: String,
     robot_xml: String,
@@ -154,7 +159,9 @@ pub fn simulate(plan_json: &str) -> Result<JsValue, js_sys::Error> {
         joints: &sim.joints,
         steps: sim.steps,
         columns: physics::sample_columns(&sim),
+        contact_off: physics::Contact::Off.code(),
         figure_points: &zmpwalk::scene::FIGURE_POINTS[..physics::SIM_FIGURE_POINTS],
+        point: 3,
         sim_csv: physics::sim_csv(&sim),
         sim_json: physics::sim_json(&plan, &sim),
         robot_xml: zmpwalk::export::mjcf::robot_xml(&plan),

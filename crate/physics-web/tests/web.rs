@@ -43,6 +43,18 @@ fn the_default_walk_walks_with_the_native_digest() {
     let columns = js_sys::Array::from(&get(&result, "columns")).length();
     let samples = js_sys::Float64Array::from(get(&result, "samples"));
     assert_eq!(samples.length(), columns * (csv.lines().count() as u32 - 1));
+    // The layouts the result gives: `point` values per figure point, and the contact code of a
+    // sole off the floor, which the swing foot's column takes.
+    let rows = samples.length() / columns;
+    let points = js_sys::Array::from(&get(&result, "figure_points")).length();
+    let point = get(&result, "point").as_f64().unwrap() as u32;
+    let figure = js_sys::Float64Array::from(get(&result, "figure"));
+    assert_eq!(figure.length(), rows * points * point);
+    let off = get(&result, "contact_off").as_f64().unwrap();
+    let names = js_sys::Array::from(&get(&result, "columns"));
+    let contact = names.index_of(&"r_contact".into(), 0) as u32;
+    assert!((0..rows).any(|k| samples.get_index(k * columns + contact) == off));
+    assert!((0..rows).any(|k| samples.get_index(k * columns + contact) != off));
 }
 
 #[wasm_bindgen_test]
