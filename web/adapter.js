@@ -3,7 +3,7 @@
 // joints, or 12 and the headings with hip yaw), the stick figure's points, the support-polygon
 // rows, the multi-mass rows, the joints' loads. Every other module reads a walk through the named
 // accessors of `Walk` below and never indexes a raw array.
-import { all_joint_names, figure_points, frontier_bracket, layout as layout_of_arrays, nice_axis, sole_rectangles } from './pkg/zmpwalk.js';
+import { all_joint_names, all_joint_words, figure_points, frontier_bracket, layout as layout_of_arrays, nice_axis, sole_rectangles } from './pkg/zmpwalk.js';
 
 /** The arrays' layouts, from the binding (`layout()`): `polygon_stride` values per row of
  * `support_polygons()` (start_s, end_s, n, then `polygon_vertices` × (x, y)); the column names
@@ -22,12 +22,15 @@ const TRACKS = {
 
 let points = null; // name → offset in a figure row
 let allJoints = null;
+let jointNames = null; // joint → its name in words
 
 /** Reads the layouts from the binding once, after the module is initialised. */
 export function readLayouts() {
   layout = layout_of_arrays();
   points = new Map(figure_points().map((p, i) => [p, layout.point * i]));
   allJoints = all_joint_names();
+  const words = all_joint_words();
+  jointNames = new Map(allJoints.map((joint, i) => [joint, words[i]]));
 }
 
 /** Every joint a robot may have (`r_hip_yaw`, `r_hip_roll`, …): one without hip yaw has them
@@ -36,9 +39,9 @@ export function allJointNames() {
   return allJoints;
 }
 
-/** The joint's name in words: `r_knee` → `right knee`. */
+/** The joint's name in words, the core's: `r_knee` → `right knee`. */
 export function jointWords(joint) {
-  return joint.replace(/^r_/, 'right ').replace(/^l_/, 'left ').replaceAll('_', ' ');
+  return jointNames.get(joint);
 }
 
 /** The stick-figure point a joint turns about: `r_knee` → `r_knee`, `r_hip_pitch` → `r_hip`. */

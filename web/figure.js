@@ -102,7 +102,7 @@ export class Figure {
     if (failing) {
       ctx.fillStyle = COLORS.bad;
       ctx.font = '600 11px system-ui, sans-serif';
-      ctx.fillText(`◉ ${jointWords(failure.joint)}: servo ${failure.cause === 'torque_limit' ? 'torque' : 'speed'} limit`, w - 6, y + 14);
+      ctx.fillText(fill(words('figure')[failure.cause], { joint: jointWords(failure.joint) }), w - 6, y + 14);
     }
   }
 

@@ -36,7 +36,7 @@ use zmpwalk::footsteps::MAX_FOOTPRINTS;
 use zmpwalk::footsteps::sole_corners;
 use zmpwalk::footsteps::{self, Direction, Footprint, Turn};
 use zmpwalk::frontier::{self, Bracket, Probe};
-use zmpwalk::kinematics::{ALL_JOINT_NAMES, Joints};
+use zmpwalk::kinematics::{ALL_JOINT_NAMES, Joints, joint_words};
 use zmpwalk::names::by_name;
 use zmpwalk::plan::{ControllerKind, Plan, schema};
 use zmpwalk::robot::Masses;
@@ -304,6 +304,16 @@ pub fn nice_axis(lo: f64, hi: f64, max_ticks: u32) -> Vec<f64> {
 #[wasm_bindgen]
 pub fn all_joint_names() -> js_sys::Array {
     strings(&ALL_JOINT_NAMES)
+}
+
+/// Each of [`all_joint_names`] in words, as the core's messages name it (`r_knee` is `right
+/// knee`, [`joint_words`]).
+#[wasm_bindgen]
+pub fn all_joint_words() -> js_sys::Array {
+    ALL_JOINT_NAMES
+        .iter()
+        .map(|n| JsValue::from_str(&joint_words(n)))
+        .collect()
 }
 
 /// Point names of `figure()`; each point is three values `x, y, z` \[m\].
@@ -592,6 +602,8 @@ const PAGE_TEXTS: &[(&str, &[(&str, &str)])] = &[
             ("fell", "simulated: fell at t = {t} s; faint: planned"),
             ("simulated", "simulated; faint: planned"),
             ("heading", "pelvis heading {angle}"),
+            ("torque_limit", "◉ {joint}: servo torque limit"),
+            ("speed_limit", "◉ {joint}: servo speed limit"),
         ],
     ),
     (

@@ -1097,3 +1097,17 @@ fn layout_is_the_arrays_real_shape() {
         poses.len() / size("pose") * size("sole_corners") * 2
     );
 }
+
+#[wasm_bindgen_test]
+fn joint_words_are_the_cores_for_every_joint_name() {
+    let names = strings(wasm::all_joint_names());
+    let words = strings(wasm::all_joint_words());
+    assert_eq!(names.len(), words.len());
+    for (name, words) in names.iter().zip(&words) {
+        assert_eq!(*words, zmpwalk::kinematics::joint_words(name));
+    }
+    assert_eq!(
+        words[names.iter().position(|n| n == "r_knee").unwrap()],
+        "right knee"
+    );
+}
