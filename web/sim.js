@@ -6,8 +6,10 @@
 // result is kept with the plan it was run on and shown only while that is the plan on screen:
 // after an edit it is marked stale and the drawings leave it out. The drawings read it through
 // `app.sim.current` (figure.js, plots.js, editor.js); every number in it comes from Rust.
-import { jointWords } from './adapter.js';
+import { answer_texts } from './pkg/zmpwalk.js';
+import { column, jointWords } from './adapter.js';
 import { download } from './controls.js';
+import { fill, words } from './words.js';
 
 const $ = (id) => document.getElementById(id);
 
@@ -22,6 +24,7 @@ export class SimResult {
   #figure;
   #points;
   #figureRow;
+  #contactOff;
 
   constructor(result, plan) {
     this.plan = plan; // the plan JSON it was run on
@@ -44,8 +47,9 @@ export class SimResult {
     // The simulated stick figure per sample (crate/src/physics/figure.rs): `figure_points` ×
     // [x, y, z] [m].
     this.#figure = result.figure ?? null;
-    this.#points = new Map((result.figure_points ?? []).map((p, i) => [p, 3 * i]));
-    this.#figureRow = 3 * this.#points.size;
+    this.#points = new Map((result.figure_points ?? []).map((p, i) => [p, result.point * i]));
+    this.#figureRow = result.point * this.#points.size;
+    this.#contactOff = result.contact_off;
   }
 
   /** Whether the result has the simulated stick figure. */
@@ -68,8 +72,7 @@ export class SimResult {
     if (!s) {
       const c = this.#columns.get(name);
       if (c === undefined) throw new Error(`sim.csv has no column ${name}`);
-      s = new Float64Array(this.rows);
-      for (let i = 0; i < s.length; i++) s[i] = this.#samples[i * this.#width + c];
+      s = column(this.#samples, this.#width, c, this.rows);
       this.#cache.set(name, s);
     }
     return s;
@@ -90,7 +93,7 @@ export class SimResult {
         const [xs, ys] = ['x', 'y'].map((a) => this.series(`${side}_sole_${a}_m`));
         const yaws = this.series(`${side}_sole_yaw_rad`);
         for (let k = 0; k < this.rows; k++) {
-          if (contact[k] !== CONTACT_OFF && (k === 0 || contact[k - 1] === CONTACT_OFF)) {
+          if (contact[k] !== this.#contactOff && (k === 0 || contact[k - 1] === this.#contactOff)) {
             this.landed.push({ side, k, x_m: xs[k], y_m: ys[k], yaw_rad: yaws[k] });
           }
         }
@@ -105,8 +108,6 @@ export class SimResult {
   }
 }
 
-/** A contact code of `sample_values` (crate/src/physics): off the floor. */
-export const CONTACT_OFF = 2;
 
 /** The answers kept in localStorage, newest first: [{ plan, answer }] (the plan JSON it is of
  * and the physics module's answer). A reload shows the answer of the plan it opens. */
@@ -221,13 +222,13 @@ export class Simulation {
     const bar = $('sim-progress');
     bar.removeAttribute('value'); // indeterminate while the module loads
     this.running(true);
-    this.status('Loading the physics module …');
+    this.status(answer_texts().loading);
     const t0 = performance.now();
     const worker = this.worker;
     worker.addEventListener('message', ({ data }) => {
       if (data.type === 'progress') {
         bar.value = data.fraction;
-        this.status(`Simulating: ${Math.round(100 * data.fraction)} % of the walk …`);
+        this.status(fill(words('sim').progress, { percent: Math.round(100 * data.fraction) }));
         return;
       }
       this.ended(worker);
@@ -239,14 +240,14 @@ export class Simulation {
       }
       this.keep(new SimResult(data.result, plan));
       const seconds = ((performance.now() - t0) / 1000).toFixed(1);
-      this.status(`Simulated ${data.result.steps} physics steps in ${seconds} s.`);
+      this.status(fill(words('sim').done, { steps: data.result.steps, seconds }));
       this.show();
       this.app.requestDraw();
       this.changed();
     });
     worker.addEventListener('error', (e) => {
       this.ended(worker);
-      this.failed = { plan, message: `The physics worker failed: ${e.message}` };
+      this.failed = { plan, message: fill(words('sim').worker_failed, { message: e.message }) };
       this.status(this.failed.message, true);
       this.changed();
     });
@@ -298,7 +299,7 @@ export class Simulation {
     clearTimeout(this.timer);
     this.scheduledFor = null;
     this.stop();
-    this.status('Simulation cancelled.');
+    this.status(words('sim').cancelled);
     this.changed();
   }
 
@@ -319,15 +320,14 @@ export class Simulation {
     const zmp = $('sim-zmp-verdict');
     const stable = walk.verification.verdict === 'stable';
     const f = walk.verification.first_failure;
-    zmp.textContent = this.app.error ? 'REFUSED' : stable ? 'STABLE' : `UNSTABLE at t = ${f.t_s.toFixed(3)} s`;
+    const t = words('sim');
+    zmp.textContent = this.app.error ? t.refused : stable ? t.stable : fill(t.unstable, { t: f.t_s.toFixed(3) });
     zmp.className = this.app.error || !stable ? 'bad' : 'good';
     const r = this.current;
     const stale = this.results.size > 0 && !r;
     $('sim-panel').classList.toggle('stale', stale);
     const phys = $('sim-verdict');
-    phys.textContent = r ? r.verdict_text
-      : stale ? 'the plan has changed since the last simulation: Simulate again'
-      : 'not simulated yet: press Simulate';
+    phys.textContent = r ? r.verdict_text : stale ? t.stale : t.not_yet;
     phys.className = r ? (r.verdict === 'walks' ? 'good' : 'bad') : '';
     phys.dataset.verdict = r ? r.verdict : '';
     const body = $('sim-joints').tBodies[0];

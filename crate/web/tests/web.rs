@@ -568,6 +568,35 @@ fn multibody_rows_are_the_core_multi_mass_zmp_at_the_export_samples() {
     let b = scene::Bounds::new(&walk);
     assert_eq!(pair(&bounds, "margin_m"), b.margin_m);
     assert_eq!(pair(&bounds, "x_m"), b.x_m);
+    // The torque and speed plots' ranges: symmetric, over every peak and limit.
+    let servo = &walk.verification.servo;
+    for (key, range, values) in [
+        (
+            "torque_nm",
+            b.torque_nm,
+            servo
+                .peak_torque_nm
+                .iter()
+                .chain(servo.usable_torque_nm.iter().flatten()),
+        ),
+        (
+            "speed_rad_s",
+            b.speed_rad_s,
+            servo
+                .peak_speed_rad_s
+                .iter()
+                .chain(servo.speed_limit_rad_s.iter().flatten()),
+        ),
+    ] {
+        assert_eq!(pair(&bounds, key), range);
+        assert_eq!(range[0], -range[1]);
+        assert!(
+            values
+                .filter(|v| v.is_finite())
+                .all(|v| v.abs() <= range[1]),
+            "{key}"
+        );
+    }
 }
 
 /// A probe object equals the core's probe.
@@ -970,5 +999,115 @@ fn firmware_examples_are_the_boards_and_exports_are_refused_by_field() {
     assert_eq!(
         number(&default_walk().summary().unwrap(), "board_flash"),
         0.0
+    );
+}
+
+#[wasm_bindgen_test]
+fn page_texts_are_one_object_per_module_of_named_templates() {
+    let texts = wasm::page_texts().unwrap();
+    let groups: Vec<String> = js_sys::Object::keys(texts.unchecked_ref::<js_sys::Object>())
+        .iter()
+        .filter_map(|k| k.as_string())
+        .collect();
+    let mut expected = [
+        "downloads",
+        "legend",
+        "figure",
+        "plots",
+        "export",
+        "sim",
+        "panels",
+        "summary",
+        "settings",
+        "state",
+        "start",
+    ]
+    .map(String::from)
+    .to_vec();
+    expected.sort();
+    assert_eq!(groups, expected);
+    for group in &groups {
+        let words = get(&texts, group);
+        for entry in js_sys::Object::entries(words.unchecked_ref::<js_sys::Object>()).iter() {
+            let entry = entry.unchecked_into::<js_sys::Array>();
+            let (name, text) = (
+                entry.get(0).as_string().unwrap(),
+                entry.get(1).as_string().unwrap(),
+            );
+            assert!(!text.trim().is_empty(), "{group}.{name} is empty");
+            // Every brace opens a `{name}` placeholder the page fills (web/words.js fill).
+            let mut rest = text.as_str();
+            while let Some(open) = rest.find('{') {
+                let close = rest[open..].find('}').map(|c| open + c);
+                let close = close.unwrap_or_else(|| panic!("{group}.{name}: an unclosed {{"));
+                let key = &rest[open + 1..close];
+                assert!(
+                    !key.is_empty() && key.chars().all(|c| c.is_ascii_lowercase() || c == '_'),
+                    "{group}.{name}: {{{key}}} is no placeholder name"
+                );
+                rest = &rest[close + 1..];
+            }
+            assert!(!rest.contains('}'), "{group}.{name}: a stray }}");
+        }
+    }
+    // A template as the page fills it.
+    let sim = get(&texts, "sim");
+    assert_eq!(
+        get(&sim, "progress").as_string().unwrap(),
+        "Simulating: {percent} % of the walk …"
+    );
+}
+
+#[wasm_bindgen_test]
+fn layout_is_the_arrays_real_shape() {
+    let layout = wasm::layout().unwrap();
+    let size = |key: &str| number(&layout, key) as usize;
+    let names = |key: &str| strings(get(&layout, key).unchecked_into());
+    let planned = default_walk();
+    let walk = zmpwalk::plan(&Plan::default()).unwrap();
+    let rows = walk.metrics.export_samples;
+    let joints = walk.plan.robot.joints().count();
+    assert_eq!(
+        planned.support_polygons().len(),
+        walk.support.len() * size("polygon_stride")
+    );
+    assert_eq!(size("polygon_stride"), 3 + 2 * size("polygon_vertices"));
+    let most = walk.support.iter().map(|p| p.vertices().len()).max();
+    assert!(most.unwrap() <= size("polygon_vertices"));
+    assert_eq!(
+        names("multibody"),
+        ["multibody_x_m", "multibody_y_m", "multibody_margin_m"]
+    );
+    let mb = planned.multibody();
+    assert_eq!(mb.len(), rows * 3);
+    // The margin column is the multi-mass margin of the first exported sample.
+    assert_eq!(mb[2], walk.multibody.margin_m[0]);
+    assert_eq!(planned.loads().len(), rows * names("loads").len() * joints);
+    assert_eq!(
+        planned.calibration().len(),
+        joints * names("calibration").len()
+    );
+    assert_eq!(
+        planned.figure().len(),
+        rows * FIGURE_POINTS.len() * size("point")
+    );
+    let poses = [0.0, 0.05, 0.0, 0.1, -0.05, 0.3];
+    assert_eq!(
+        wasm::sole_rectangles(&poses, 0.1, 0.05).len(),
+        poses.len() / size("pose") * size("sole_corners") * 2
+    );
+}
+
+#[wasm_bindgen_test]
+fn joint_words_are_the_cores_for_every_joint_name() {
+    let names = strings(wasm::all_joint_names());
+    let words = strings(wasm::all_joint_words());
+    assert_eq!(names.len(), words.len());
+    for (name, words) in names.iter().zip(&words) {
+        assert_eq!(*words, zmpwalk::kinematics::joint_words(name));
+    }
+    assert_eq!(
+        words[names.iter().position(|n| n == "r_knee").unwrap()],
+        "right knee"
     );
 }
