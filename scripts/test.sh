@@ -16,7 +16,7 @@ step() { printf '\n== [%d:%02d] %s\n' $((SECONDS / 60)) $((SECONDS % 60)) "$*"; 
 # that this one command is all a newcomer or CI runs.
 bash scripts/setup.sh
 
-step "cargo fmt --check (the package and the page's physics module)"
+step "cargo fmt --check (the workspace and the page's physics module)"
 cargo fmt --all --check
 (cd crate/physics-web && cargo fmt --check)
 
