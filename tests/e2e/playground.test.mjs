@@ -2080,6 +2080,79 @@ test('the simulation\'s downloads (sim.csv, sim.json, robot.xml, robot.urdf) equ
   assertNoProblems();
 });
 
+test('the physics module, called as the page calls it: the replay\'s layouts, its refusals in the planner\'s error shape and the CLI\'s words, a refused export, fix', async () => {
+  const ctx = await browser.newContext({ viewport: { width: 1280, height: 800 } });
+  const p = await watchedPage(ctx);
+  await open(p);
+  const plan = JSON.parse(await planJson(p));
+  const withSim = (sim) => JSON.stringify({ ...plan, sim: { ...plan.sim, ...sim } });
+  // The knee's servo zero at 1800 us takes its highest command past the servo's max.
+  const overloaded = JSON.stringify({ ...plan, export: { ...plan.export, format: 'servo', servo: { ...plan.export.servo, joints: { r_knee: { zero: 1800 } } } } });
+  const plans = { refused: withSim({ dt_s: 0.002 }), unstepped: withSim({ dt_s: 0.0003 }), overloaded };
+  const got = await p.evaluate(async (plans) => {
+    const m = await window.playground.files();
+    const thrown = (call) => {
+      try {
+        call();
+        return null;
+      } catch (e) {
+        return { name: e.name, field: e.field ?? null, message: e.message };
+      }
+    };
+    const sim = m.simulate(window.playground.planJson());
+    const width = sim.columns.length;
+    const rows = sim.samples.length / width;
+    const contact = sim.columns.indexOf('r_contact');
+    const contacts = Array.from({ length: rows }, (_, k) => sim.samples[k * width + contact]);
+    const fixed = m.fix(window.playground.planJson());
+    return {
+      verdict: sim.verdict,
+      csvRows: sim.sim_csv.trimEnd().split('\n').length - 1,
+      rows,
+      figure: [sim.figure.length, rows * sim.figure_points.length * sim.point],
+      swing: [contacts.some((c) => c === sim.contact_off), contacts.some((c) => c !== sim.contact_off)],
+      refused: thrown(() => m.simulate(plans.refused)),
+      unstepped: thrown(() => m.simulate(plans.unstepped)),
+      unknownFile: thrown(() => m.export_file(plans.refused, 'gait.c')),
+      export: thrown(() => m.export_file(plans.overloaded, 'gait.h')),
+      bundle: thrown(() => m.firmware_bundle(plans.overloaded, '')),
+      shortBundle: thrown(() => m.firmware_bundle(JSON.stringify({ ...JSON.parse(plans.overloaded), export: { ...JSON.parse(plans.overloaded).export, board: 'generic_c', format: 'q15' } }), 'a\0b\0c\0')),
+      fix: { found: fixed.found, tried: fixed.tried.map((t) => t.text), text: fixed.text, same: fixed.plan_json === window.playground.app.walk.planned.plan_json() },
+    };
+  }, plans);
+  // The samples, the figure and the contact codes in the layouts the result gives.
+  assert.equal(got.verdict, 'walks');
+  assert.equal(got.rows, got.csvRows);
+  assert.equal(got.figure[0], got.figure[1]);
+  assert.deepEqual(got.swing, [true, true]);
+  // Refused by the replay: the planner's error shape, the CLI's message and field.
+  for (const key of ['refused', 'unstepped']) {
+    const file = path.join(tmp, `physics-${key}.json`);
+    await fs.writeFile(file, plans[key]);
+    const cliSaid = cliError(['simulate', file]);
+    assert.deepEqual(got[key], { name: 'PlanError', field: cliSaid.field, message: cliSaid.message }, key);
+  }
+  assert.equal(got.refused.field, 'sim.dt_s');
+  assert.match(got.unstepped.message, /does not divide the table period/);
+  assert.equal(got.unknownFile.message, 'no export file named "gait.c"');
+  // An export the core refuses: both calls throw the CLI's message.
+  const file = path.join(tmp, 'physics-overloaded.json');
+  await fs.writeFile(file, overloaded);
+  const cliSaid = cliError(['plan', file]);
+  assert.equal(got.export.message, cliSaid.message);
+  assert.equal(got.bundle.message, cliSaid.message);
+  assert.equal(got.shortBundle.message, 'firmware bundle for generic_c: 3 example files given, the board takes 4');
+  // The default walk needs no fix: the first candidate, the plan as it is, in the CLI's words.
+  const planPath = await planFile(p, 'physics-fix.json');
+  const cliLines = cli(['fix', planPath]).trimEnd().split('\n');
+  // (The CLI's lines: what it searches, each candidate tried after its count, what it found.)
+  const tried = cliLines.slice(1, -1).map((l) => l.replace(/^\s*\d+\/\d+ /, ''));
+  assert.deepEqual(got.fix, { found: 0, tried, text: cliLines.at(-1), same: true });
+  assert.match(tried[0], /^as planned \(size 0\.000\): walks/);
+  await ctx.close();
+  assertNoProblems();
+});
+
 // ---- issue 27: what a first-time user tripped over on the page ----
 
 test('a typed unit is read when it is one of the field\'s quantity, else refused; refused text never enters the plan', async () => {

@@ -139,7 +139,7 @@ fn figure_margins_phases_and_polygons_have_their_documented_layout() {
     }
 }
 
-/// The files themselves come from the physics module (crate/physics-web/tests/web.rs checks
+/// The files themselves come from the physics module (the page's end-to-end tests check
 /// their bytes); this module names them and gives the plan back.
 #[wasm_bindgen_test]
 fn export_file_names_are_the_cli_files_and_the_plan_comes_back() {
