@@ -3,9 +3,9 @@
 # docs, the native tests of every crate (with the firmware examples on simulated microcontrollers,
 # tests/mcu.rs: `scripts/setup.sh firmware` installs the tools; and tests/generated.rs, which fails
 # while a generated file is stale), the MuJoCo cross-check of the physics replay
-# (tests/mujoco/crosscheck.py, `scripts/setup.sh mujoco`), the WebAssembly build, both modules'
-# tests in headless Chromium, the page's end-to-end tests and the user guide (scripts/book.sh
-# check: links, paths).
+# (tests/mujoco/crosscheck.py, `scripts/setup.sh mujoco`), the WebAssembly build, the planner
+# module's tests in headless Chromium, the page's end-to-end tests (the physics module's calls
+# among them) and the user guide (scripts/book.sh check: links, paths).
 set -euo pipefail
 cd "$(dirname "$0")/.."
 
@@ -49,7 +49,8 @@ step "cargo clippy (native, all targets)"
 cargo clippy --locked --workspace --all-targets -- -D warnings
 
 step "cargo clippy (wasm32: the core, the binding layer, the planner's module and its browser test)"
-cargo clippy --locked --target wasm32-unknown-unknown -p zmpwalk -p zmpwalk-bind --lib -- -D warnings
+# The core and the binding layer are linted as the planner's module builds them: clippy lints
+# every member of the workspace it compiles.
 cargo clippy --locked --target wasm32-unknown-unknown -p zmpwalk-web --lib --test web -- -D warnings
 # The physics module is a workspace of its own, with rapier3d patched (scripts/patch-rapier.sh).
 bash scripts/patch-rapier.sh
@@ -65,23 +66,34 @@ bash scripts/book.sh check
 step "cargo test (native)"
 cargo test --locked
 
-step "MuJoCo cross-check: the plans in rapier (zmpwalk simulate) and in MuJoCo (robot.xml)"
-# The CLI that cargo test built (the dev profile keeps IEEE arithmetic: the release binary's
-# numbers, and rapier3d and its maths are optimised in it, Cargo.toml), not a second build.
-.venv-mujoco/bin/python tests/mujoco/crosscheck.py target/debug/zmpwalk test-output/mujoco
+# The CLI that cargo test built, for the steps below that compare with it (the dev profile keeps
+# IEEE arithmetic: the release binary's numbers, and rapier3d and its maths are optimised in it,
+# Cargo.toml), not a second build.
+export ZMPWALK_CLI=target/debug/zmpwalk
+
+# The cross-check runs one Python process beside the WebAssembly build, which leaves a core idle
+# through its long single-crate compiles; its output is printed when both are done.
+step "MuJoCo cross-check (the plans in rapier and in MuJoCo's robot.xml), beside the next step"
+mkdir -p test-output
+.venv-mujoco/bin/python tests/mujoco/crosscheck.py "$ZMPWALK_CLI" test-output/mujoco \
+    >test-output/mujoco.log 2>&1 &
+mujoco=$!
+trap 'kill "$mujoco" 2>/dev/null || true' EXIT
 
 step "the page's WebAssembly (wasm-pack build, wasm-opt: web/pkg)"
 bash scripts/build-web.sh
+
+step "MuJoCo cross-check: its output"
+status=0
+wait "$mujoco" || status=$?
+cat test-output/mujoco.log
+[ "$status" -eq 0 ]
 
 step "wasm-pack test: the page's planner module in headless Chromium"
 # crate/web/tests/web.rs in Debian's chromium through its chromedriver (never a downloaded
 # driver). (No `-- --locked` after a package path: wasm-pack hands it to the test runner, which
 # refuses it.)
 wasm-pack test --headless --chrome --chromedriver "$(command -v chromedriver)" crate/web
-
-step "wasm-pack test: the page's physics module in headless Chromium (the native sim.csv digest)"
-WASM_BINDGEN_TEST_TIMEOUT=300 wasm-pack test --headless --chrome \
-    --chromedriver "$(command -v chromedriver)" crate/physics-web
 
 step "end-to-end: the playground in headless Chromium (playwright-core)"
 node --test tests/e2e/

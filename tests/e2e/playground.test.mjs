@@ -72,9 +72,11 @@ async function countColour(p, id, [r, g, b], tol = 40) {
   }, [id, r, g, b, tol]);
 }
 
-/** The CLI binary, built once (the dev profile: the test command's `cargo test` has built it, and
- * its numbers are the release build's); the page's numbers are checked against it. */
-let cliBinary = null;
+/** The CLI binary the page's numbers are checked against: $ZMPWALK_CLI (the test command gives
+ * the one its `cargo test` built: a `cargo build` here would build it again, with the features of
+ * one package rather than the workspace's), else built once (the dev profile's numbers are the
+ * release build's). */
+let cliBinary = process.env.ZMPWALK_CLI ? path.resolve(ROOT, process.env.ZMPWALK_CLI) : null;
 function cli(args) {
   if (!cliBinary) {
     execFileSync('cargo', ['build', '--locked', '--quiet', '--bin', 'zmpwalk'], { cwd: ROOT, stdio: 'inherit' });
