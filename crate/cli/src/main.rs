@@ -55,12 +55,8 @@ struct Cli {
 enum Command {
     /// Plan a walk. With --example and no --out, print the default plan instead.
     Plan {
-        /// The plan JSON (format zmpwalk-plan/1).
-        #[arg(required_unless_present = "example", conflicts_with = "example")]
-        plan: Option<PathBuf>,
-        /// Use the default plan (9 steps: 8 of 5 cm and the closing step).
-        #[arg(long)]
-        example: bool,
+        #[command(flatten)]
+        plan: PlanSource,
         /// Folder to write joints.csv, result.json, gait.h, joints_fixed.csv, loads.csv and the
         /// robot models robot.xml (MuJoCo) and robot.urdf into (created if missing).
         #[arg(long)]
@@ -76,12 +72,8 @@ enum Command {
     /// overrides scaled in the same ratio) whose multi-mass ZMP verdict is still stable,
     /// found by bisection to 10 ms.
     Frontier {
-        /// The plan JSON (format zmpwalk-plan/1).
-        #[arg(required_unless_present = "example", conflicts_with = "example")]
-        plan: Option<PathBuf>,
-        /// Use the default plan (9 steps: 8 of 5 cm and the closing step).
-        #[arg(long)]
-        example: bool,
+        #[command(flatten)]
+        plan: PlanSource,
         /// Fastest single-support time to try [s].
         #[arg(long, default_value_t = frontier::DEFAULT_BRACKET_S[0])]
         min_s: f64,
@@ -95,12 +87,8 @@ enum Command {
     /// Replay the plan's joint table on its servos in a rigid-body simulation (rapier3d) and
     /// say whether the robot walks, falls, rocks or slips (thresholds in the plan's `sim`).
     Simulate {
-        /// The plan JSON (format zmpwalk-plan/1).
-        #[arg(required_unless_present = "example", conflicts_with = "example")]
-        plan: Option<PathBuf>,
-        /// Use the default plan (9 steps: 8 of 5 cm and the closing step).
-        #[arg(long)]
-        example: bool,
+        #[command(flatten)]
+        plan: PlanSource,
         /// Folder to write sim.csv and sim.json into (created if missing).
         #[arg(long)]
         out: Option<PathBuf>,
@@ -110,12 +98,8 @@ enum Command {
     /// and whose physics replay walks, also with the pelvis's mass 1 cm ahead of and behind the
     /// plan's.
     Fix {
-        /// The plan JSON (format zmpwalk-plan/1).
-        #[arg(required_unless_present = "example", conflicts_with = "example")]
-        plan: Option<PathBuf>,
-        /// Use the default plan (9 steps: 8 of 5 cm and the closing step).
-        #[arg(long)]
-        example: bool,
+        #[command(flatten)]
+        plan: PlanSource,
         /// Write the plan found to this file.
         #[arg(long, value_name = "FILE")]
         out: Option<PathBuf>,
@@ -133,6 +117,31 @@ enum Command {
 }
 
 /// Overrides of the plan's `export` section.
+/// The plan a command reads: a file, or `--example`.
+#[derive(clap::Args)]
+struct PlanSource {
+    /// The plan JSON (format zmpwalk-plan/1).
+    #[arg(required_unless_present = "example", conflicts_with = "example")]
+    plan: Option<PathBuf>,
+    /// Use the default plan (9 steps: 8 of 5 cm and the closing step).
+    #[arg(long)]
+    example: bool,
+}
+
+impl PlanSource {
+    /// The plan in the file, or the default plan for `--example`.
+    fn read(&self) -> Result<Plan, String> {
+        match &self.plan {
+            Some(path) => {
+                let text = std::fs::read_to_string(path)
+                    .map_err(|e| format!("{}: {e}", path.display()))?;
+                Plan::from_json(&text).map_err(refused)
+            }
+            None => Ok(Plan::default()),
+        }
+    }
+}
+
 #[derive(clap::Args)]
 struct ExportArgs {
     /// Board of the firmware bundle and the flash fit: arduino_uno, arduino_mega, generic_c or
@@ -217,14 +226,13 @@ fn run(command: Command) -> Result<(), String> {
         }
         Command::Plan {
             plan,
-            example,
             out,
             bundle,
             export,
         } => {
             // `--example` alone prints the default plan (with any export overrides).
-            let print_plan = plan.is_none() && out.is_none() && bundle.is_none();
-            let mut plan = read_plan(plan, example)?;
+            let print_plan = plan.plan.is_none() && out.is_none() && bundle.is_none();
+            let mut plan = plan.read()?;
             export.apply(&mut plan)?;
             if print_plan {
                 println!("{}", plan.to_json());
@@ -234,33 +242,12 @@ fn run(command: Command) -> Result<(), String> {
         }
         Command::Frontier {
             plan,
-            example,
             min_s,
             max_s,
             json,
-        } => run_frontier(&read_plan(plan, example)?, min_s, max_s, json),
-        Command::Simulate { plan, example, out } => run_simulate(&read_plan(plan, example)?, out),
-        Command::Fix {
-            plan,
-            example,
-            out,
-            json,
-        } => run_fix(&read_plan(plan, example)?, out, json),
-    }
-}
-
-/// The plan at `path`, or the default plan for `--example`.
-fn read_plan(path: Option<PathBuf>, example: bool) -> Result<Plan, String> {
-    match path {
-        Some(path) => {
-            let text =
-                std::fs::read_to_string(&path).map_err(|e| format!("{}: {e}", path.display()))?;
-            Plan::from_json(&text).map_err(refused)
-        }
-        None => {
-            debug_assert!(example);
-            Ok(Plan::default())
-        }
+        } => run_frontier(&plan.read()?, min_s, max_s, json),
+        Command::Simulate { plan, out } => run_simulate(&plan.read()?, out),
+        Command::Fix { plan, out, json } => run_fix(&plan.read()?, out, json),
     }
 }
 
