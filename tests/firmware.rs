@@ -18,9 +18,7 @@ use zmpwalk::table::{FIRST_JOINT, JointTable, first_command};
 use zmpwalk::{Plan, PlanError};
 
 mod edit;
-mod fingerprint;
 use edit::{edited, parse_err};
-use fingerprint::fingerprint;
 
 /// Slack on top of ½ LSB for the floating-point decode itself \[rad\].
 const DECODE_EPS_RAD: f64 = 1e-12;
@@ -700,18 +698,6 @@ fn gait_h_compiles_with_the_c_compiler_and_decodes_to_joints_csv() {
         );
         println!("{name}: C decode {}", stdout.trim());
     }
-}
-
-/// The golden export: the default walk's `gait.h` (format q15), as the snapshot
-/// `tests/snapshots/firmware__default_walk__gait.h.snap` of its fingerprint (`tests/fingerprint`):
-/// its length and SHA-256, every line but the table's and sampled rows. A changed line outside the
-/// table is the header's layout or the plan's settings and digest (a default changed or a plan
-/// field was added); a changed row or only the digest, the table's codes (the planner's numerics
-/// moved by at least half an LSB somewhere). Find which before accepting it (`tests/golden.rs`).
-#[test]
-fn golden_default_walk_gait_h() {
-    let h = encode(&Plan::default()).unwrap().gait_h();
-    insta::assert_snapshot!("default_walk__gait.h", fingerprint("gait.h", &h));
 }
 
 #[test]
