@@ -188,6 +188,11 @@ impl ExportArgs {
 }
 
 fn main() -> ExitCode {
+    // SAFETY: called first, before any thread or handler exists; SIG_DFL is a valid disposition.
+    #[cfg(unix)]
+    unsafe {
+        libc::signal(libc::SIGPIPE, libc::SIG_DFL);
+    }
     let cli = Cli::parse();
     match run(cli.command) {
         Ok(()) => ExitCode::SUCCESS,

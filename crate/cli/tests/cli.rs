@@ -40,6 +40,31 @@ fn example_prints_the_default_plan() {
     assert_eq!(plan.footprints.len(), 11);
 }
 
+/// A reader that leaves after the first line (`zmpwalk plan … | head -1`): the CLI ends by the
+/// signal, as a Unix filter does, without a panic's message.
+#[cfg(unix)]
+#[test]
+fn a_reader_that_leaves_early_ends_the_cli_quietly() {
+    use std::io::{BufRead, BufReader};
+    use std::os::unix::process::ExitStatusExt;
+    use std::process::Stdio;
+    let dir = scratch("pipe");
+    let mut child = Command::new(env!("CARGO_BIN_EXE_zmpwalk"))
+        .args(["plan", "--example", "--out", dir.to_str().unwrap()])
+        .stdout(Stdio::piped())
+        .stderr(Stdio::piped())
+        .spawn()
+        .unwrap();
+    let mut first = String::new();
+    BufReader::new(child.stdout.take().unwrap())
+        .read_line(&mut first)
+        .unwrap();
+    assert!(first.starts_with("plan sha256"), "{first}");
+    let out = child.wait_with_output().unwrap();
+    assert_eq!(out.status.signal(), Some(libc::SIGPIPE), "{:?}", out.status);
+    assert_eq!(String::from_utf8_lossy(&out.stderr), "");
+}
+
 #[test]
 fn example_walk_writes_table_result_and_summary() {
     let dir = scratch("example");
