@@ -23,8 +23,9 @@ use zmpwalk::error::InputError;
 use zmpwalk::footsteps::MAX_COORDINATE_M;
 use zmpwalk::footsteps::{Footprint, Side};
 use zmpwalk::frontier::{self, Bracket};
-use zmpwalk::plan::{ControllerKind, MAX_LENGTH_M, MAX_MASS_KG};
-use zmpwalk::robot::Masses;
+use zmpwalk::plan::ControllerKind;
+use zmpwalk::robot::{MAX_MASS_KG, Masses};
+use zmpwalk::setting::MAX_LENGTH_M;
 use zmpwalk::{Plan, PlanError, Walk};
 
 const CASES_PLANS: u32 = 4_000;

@@ -41,7 +41,7 @@ impl Side {
     }
 
     /// Lower-case name as in the plan JSON.
-    pub fn name(self) -> &'static str {
+    pub const fn name(self) -> &'static str {
         match self {
             Side::Left => "left",
             Side::Right => "right",

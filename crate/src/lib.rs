@@ -46,6 +46,7 @@ pub mod pose;
 pub mod robot;
 pub mod scene;
 pub mod servo;
+pub mod setting;
 pub mod support;
 pub mod swing;
 pub mod table;

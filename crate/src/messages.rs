@@ -60,7 +60,7 @@ impl fmt::Display for Named<'_> {
 
 /// Whether `path` is a pair of joint limits (`robot.joint_limits_rad.knee`), which the schema
 /// finds by its lower limit (`s`).
-fn is_limit_pair(path: &FieldPath, s: &crate::plan::schema::Field) -> bool {
+fn is_limit_pair(path: &FieldPath, s: &crate::setting::Field) -> bool {
     s.path.ends_with(".0") && matches!(path.segments().last(), Some(Segment::Key(_)))
 }
 
@@ -115,7 +115,7 @@ impl fmt::Display for Label {
 /// The schema row of a path; a joint-limit pair (`robot.joint_limits_rad.knee`) by its lower one.
 /// A joint's servo override (`robot.servo.joints.r_knee.stall_torque_nm`) by the setting it
 /// overrides (`robot.servo.stall_torque_nm`): its label, unit and range.
-fn schema_field(path: &FieldPath) -> Option<&'static crate::plan::schema::Field> {
+fn schema_field(path: &FieldPath) -> Option<&'static crate::setting::Field> {
     use crate::plan::schema::field;
     if let [
         Segment::Key(robot),

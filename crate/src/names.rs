@@ -1,10 +1,19 @@
 //! Enums written by name: the plan's JSON, the command line and the page read a value such as
 //! `controller.kind` by its name, and print it by the same name. `by_name_serde` gives such an
 //! enum (`ALL` and `name`) `FromStr`, `Deserialize` and `Serialize`, worded as serde's derived
-//! enum words them.
+//! enum words them, and [`Names`], by which the schema lists its names.
 
 use serde::de::{self, Visitor};
 use std::fmt;
+
+/// An enum written by name, as the schema reads it: every name, and a value's.
+pub trait Names: Copy {
+    /// Every value's name, in the order the page offers them (the enum's `ALL`).
+    const NAMES: &'static [&'static str];
+
+    /// The value's name, as the plan JSON writes it.
+    fn name(self) -> &'static str;
+}
 
 /// The one of `values` whose `name` is `s`, or serde's message listing the names (for the
 /// command line's and the page's names, worded as the plan reader words them).
@@ -23,8 +32,8 @@ pub fn by_name<T: Copy>(values: &[T], name: fn(T) -> &'static str, s: &str) -> R
     }
 }
 
-/// `FromStr` (by [`by_name`]), `Deserialize` and `Serialize` for enums of names (`ALL`, `name`):
-/// read from a JSON string, written as their name. The same JSON and the same messages ("unknown
+/// `FromStr` (by [`by_name`]), `Deserialize`, `Serialize` and [`Names`] for enums of names
+/// (`ALL`, `name`): read from a JSON string, written as their name. The same JSON and the same messages ("unknown
 /// variant `x`, expected one of …", raised where the string is, so the path names it) as serde's
 /// derived enum, in a smaller module (serde's derived enums of `BoardKind`, `ControllerKind`,
 /// `SimCommand`, `ServoPreset`, `servo::Preset` and `footsteps::Side`, `BoardKind` read through
@@ -49,6 +58,22 @@ macro_rules! by_name_serde {
         impl serde::Serialize for $t {
             fn serialize<S: serde::Serializer>(&self, s: S) -> Result<S::Ok, S::Error> {
                 s.serialize_str(self.name())
+            }
+        }
+
+        impl $crate::names::Names for $t {
+            const NAMES: &'static [&'static str] = &{
+                let mut names = [""; <$t>::ALL.len()];
+                let mut i = 0;
+                while i < names.len() {
+                    names[i] = <$t>::ALL[i].name();
+                    i += 1;
+                }
+                names
+            };
+
+            fn name(self) -> &'static str {
+                <$t>::name(self)
             }
         }
     )+};

@@ -4,10 +4,12 @@
 //! Every field has a default (an empty object `{}` is the default walk) and unknown fields are an
 //! error. [`Plan::from_json`] parses and validates; [`Plan::validate`] checks a plan built in code.
 
-use crate::error::{ANY, FieldPath, Holds, InputError, POSITIVE, PlanError, Segment};
+use crate::error::{ANY, FieldPath, Holds, InputError, POSITIVE, PlanError, Range, Segment};
 use crate::footsteps::{self, Direction, Footprint, StepTiming};
 use crate::kinematics::{ALL_JOINT_NAMES, ByJoint, Joints, PerJoint};
+use crate::names::Names;
 use crate::robot::Robot;
+use crate::setting::{LENGTH, NON_NEGATIVE, Schema, at_most};
 use serde::de::{self, DeserializeSeed, Deserializer, MapAccess, SeqAccess, Visitor};
 use serde::{Deserialize, Serialize};
 use std::borrow::Cow;
@@ -22,11 +24,6 @@ pub const MAX_SAMPLES: usize = 1_000_000;
 /// Longest preview horizon \[s\]: far beyond what preview control needs (Kajita uses 1.6 s), and a
 /// bound on the size of the preview-gain table.
 pub const MAX_PREVIEW_S: f64 = 10.0;
-/// Largest robot dimension or step height \[m\]: far beyond any biped, and small enough that
-/// squares and sums of lengths stay exact to well below a nanometre.
-pub const MAX_LENGTH_M: f64 = 100.0;
-/// Largest point mass \[kg\].
-pub const MAX_MASS_KG: f64 = 1e6;
 /// Most passes of the multi-body correction a plan may ask for.
 pub const MAX_CORRECTION_PASSES: u32 = 10;
 
@@ -35,100 +32,159 @@ pub const MAX_CORRECTION_PASSES: u32 = 10;
 const SAMPLE_EPS: f64 = 1e-9;
 
 /// A walk to plan: robot, timing, controller and footprints.
-#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize, Schema)]
 #[serde(default, deny_unknown_fields)]
 pub struct Plan {
+    #[schema(skip)]
     pub format: String,
     pub robot: Robot,
     pub timing: Timing,
     pub controller: Controller,
     pub export: Export,
+    #[schema(skip)]
     pub footprints: Vec<Footprint>,
     pub verify: Verify,
     pub sim: Sim,
 }
 
 /// Step timing and sampling.
-#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize, Schema)]
 #[serde(default, deny_unknown_fields)]
+#[schema(group = Timing)]
 pub struct Timing {
-    /// Planner sample period \[s\].
+    /// planner sample period.
+    #[schema(label = "planner time step, dt", unit = "s", range = POSITIVE, step = 0.001)]
+    #[schema(before = "export_period_s")]
     pub dt_s: f64,
-    /// Default single-support time of a step \[s\].
+    /// single-support time of a step (a footprint may override it).
+    #[schema(label = "single support", unit = "s", range = POSITIVE, step = 0.05)]
     pub single_support_s: f64,
-    /// Default double-support time before a step \[s\].
+    /// double-support time before a step (a footprint may override it).
+    #[schema(label = "double support", unit = "s", range = POSITIVE, step = 0.05)]
     pub double_support_s: f64,
-    /// Standing time before the first step \[s\].
+    /// standing before the first step.
+    #[schema(label = "stand before", unit = "s", range = POSITIVE, step = 0.1)]
     pub start_s: f64,
-    /// Standing time after the last step \[s\].
+    /// standing after the last step.
+    #[schema(label = "stand after", unit = "s", range = POSITIVE, step = 0.1)]
     pub end_s: f64,
-    /// Peak lift of the swing foot's sole \[m\].
+    /// peak lift of the swing foot.
+    #[schema(label = "step height", unit = "m", range = LENGTH, step = 0.005)]
     pub step_height_m: f64,
-    /// Period of the exported joint table, an integer multiple of `dt_s` \[s\] (the paper's Tc).
+    /// period of the exported table (the paper's Tc), an integer multiple of dt_s.
+    #[schema(label = "table period, Tc", unit = "s", range = POSITIVE, step = 0.005)]
     pub export_period_s: f64,
 }
 
 /// Which COM generator to run, and its weights.
-#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize, Schema)]
 #[serde(default, deny_unknown_fields)]
+#[schema(group = Controller)]
 pub struct Controller {
+    /// lq_servo (the paper), preview (Kajita 2003) or exact.
+    #[schema(label = "body path generator (COM)")]
     pub kind: ControllerKind,
-    /// Weight on the ZMP tracking error.
+    /// weight on the ZMP tracking error.
+    #[schema(label = "ZMP error weight, qe", range = POSITIVE, step = 0.1)]
+    #[schema(applies(path = "controller.kind", values = ["lq_servo", "preview"]))]
     pub qe: f64,
-    /// Weight on the input (jerk for `preview`, its derivative for `lq_servo`).
+    /// weight on the input (jerk for preview, its derivative for lq_servo).
+    #[schema(label = "input weight (jerk), r", range = POSITIVE, step = 1e-7)]
+    #[schema(applies(path = "controller.kind", values = ["lq_servo", "preview"]))]
     pub r: f64,
-    /// Preview horizon of `preview` \[s\].
+    /// preview horizon, between dt_s and 10 s.
+    #[schema(label = "preview horizon", unit = "s", range = at_most(POSITIVE, MAX_PREVIEW_S))]
+    #[schema(step = 0.1, applies(path = "controller.kind", values = ["preview"]))]
     pub preview_s: f64,
-    /// `lq_servo` only: feed the reference this much early \[s\] (0 = the paper's method).
+    /// feed the reference this much early (0 = the paper's method).
+    #[schema(label = "lead", unit = "s", range = NON_NEGATIVE, step = 0.05)]
+    #[schema(applies(path = "controller.kind", values = ["lq_servo"]))]
     pub lead_s: f64,
 }
 
 /// Stability verification of the planned walk with the legs' masses ([`crate::verify`]).
-#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize, Schema)]
 #[serde(default, deny_unknown_fields)]
+#[schema(group = Verification)]
 pub struct Verify {
-    /// Smallest distance the multi-mass ZMP must keep inside the support area for the verdict
-    /// "stable" \[m\].
+    /// distance the multi-mass ZMP must keep inside the support area for "stable" (at most half
+    /// the sole's smaller side).
+    #[schema(label = "required margin", unit = "m", range = NON_NEGATIVE, step = 0.001)]
     pub min_margin_m: f64,
-    /// Kajita et al. 2003's two-stage scheme: run the controller again on the reference minus
-    /// the multi-mass ZMP error, so that the ZMP of the robot with heavy legs follows the
-    /// reference too.
+    /// run the controller again on the multi-mass ZMP error (Kajita 2003's two-stage scheme).
+    ///
+    /// The controller runs on the reference minus the multi-mass ZMP error, so that the ZMP of
+    /// the robot with heavy legs follows the reference too.
+    #[schema(label = "multi-body correction")]
     pub multibody_correction: bool,
-    /// Passes of the correction (each re-runs the controller and the IK), when it is on.
+    /// passes of the correction when it is on.
+    ///
+    /// Each re-runs the controller and the IK.
+    #[schema(label = "correction passes", range = CORRECTION_PASSES, step = 1.0)]
+    #[schema(applies(path = "verify.multibody_correction", values = [true]))]
     pub correction_passes: u32,
-    /// Fraction of each servo's stall torque that the walk may ask of it (ROBOTIS: stable
-    /// motion at 1/5 of stall or less, [`crate::servo`]).
+    /// fraction of stall torque a servo may carry (ROBOTIS: stable motion at 1/5 of stall or
+    /// less).
+    ///
+    /// Of each servo's stall torque ([`crate::servo`]).
+    #[schema(label = "usable torque", unit = "of stall", range = at_most(POSITIVE, 1.0))]
+    #[schema(step = 0.05, before = "min_margin_m")]
     pub torque_fraction: f64,
 }
 
+/// `verify.correction_passes`: `[1, MAX_CORRECTION_PASSES]`.
+const CORRECTION_PASSES: Range = Range {
+    min: Some(1.0),
+    min_exclusive: false,
+    max: Some(MAX_CORRECTION_PASSES as f64),
+};
+
 /// The physics replay of the joint table (`zmpwalk simulate`, the crate `zmpwalk_physics`): the
 /// step, the floor, how the rows are played, and the thresholds of its verdict.
-#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize, Schema)]
 #[serde(default, deny_unknown_fields)]
+#[schema(group = Simulation)]
 pub struct Sim {
-    /// Physics step, at most [`MAX_SIM_DT_S`]; the replay needs `timing.export_period_s` to be
-    /// an integer multiple of it (`zmpwalk_physics::check_plan`) \[s\].
+    /// physics step, at most 1 ms; timing.export_period_s an integer multiple of it.
+    ///
+    /// At most [`MAX_SIM_DT_S`]; the replay checks the multiple (`zmpwalk_physics::check_plan`).
+    #[schema(label = "physics step", unit = "s", range = at_most(POSITIVE, MAX_SIM_DT_S))]
+    #[schema(step = 0.0001)]
     pub dt_s: f64,
     /// Coulomb friction coefficient between the soles and the floor.
+    #[schema(label = "floor friction", range = at_most(NON_NEGATIVE, 10.0), step = 0.05)]
     pub friction: f64,
-    /// How the rows become servo commands.
+    /// hold: row k commanded for export_period_s (as the firmware plays it); linear: from row k
+    /// to row k + 1.
+    #[schema(label = "command")]
     pub command: SimCommand,
-    /// Time the first row is held before the walk starts, the robot standing in its pose \[s\].
+    /// the first row held before the walk, the robot standing in its pose.
+    #[schema(label = "settle", unit = "s", range = at_most(NON_NEGATIVE, 10.0), step = 0.1)]
     pub settle_s: f64,
-    /// `falls` when the pelvis drops this far below the plan's pelvis height \[m\].
+    /// falls when the pelvis drops this far below the plan's pelvis height.
+    #[schema(label = "fall: pelvis drop", unit = "m", range = LENGTH, step = 0.005)]
     pub max_pelvis_drop_m: f64,
-    /// `falls` when the pelvis tilts this far from upright \[rad\].
+    /// falls when the pelvis tilts this far from upright.
+    #[schema(label = "fall: pelvis tilt", unit = "rad", range = ANGLE, step = 0.05)]
     pub max_pelvis_tilt_rad: f64,
-    /// `rocks` when a sole the plan has on the ground tilts this far from flat \[rad\].
+    /// rocks when a sole the plan has on the ground tilts this far from flat.
+    #[schema(label = "rock: sole tilt", unit = "rad", range = ANGLE, step = 0.01)]
     pub max_sole_tilt_rad: f64,
-    /// `slips` when a sole the plan has on the ground slides this far while it stands \[m\].
+    /// slips when a sole the plan has on the ground slides this far while it stands.
+    #[schema(label = "slip: sole slide", unit = "m", range = LENGTH, step = 0.001)]
     pub max_sole_slip_m: f64,
-    /// `slips` when the final pelvis lies this far (horizontally) from the plan's \[m\].
+    /// slips when the final pelvis lies this far (horizontally) from the plan's.
+    #[schema(label = "slip: final error", unit = "m", range = LENGTH, step = 0.005)]
     pub max_final_error_m: f64,
-    /// `slips` when the final pelvis heading is this far from the plan's \[rad\] (a turn the
-    /// soles did not follow: they twisted on the floor).
+    /// slips when the final pelvis heading is this far from the plan's.
+    ///
+    /// A turn the soles did not follow: they twisted on the floor.
+    #[schema(label = "slip: final heading", unit = "rad", range = ANGLE, step = 0.01)]
     pub max_final_heading_error_rad: f64,
 }
+
+/// An angle threshold: `(0, π]`.
+const ANGLE: Range = at_most(POSITIVE, std::f64::consts::PI);
 
 /// Largest physics step \[s\] (1 kHz: the servos' position loops run at about that rate).
 pub const MAX_SIM_DT_S: f64 = 0.001;
@@ -206,22 +262,31 @@ impl ControllerKind {
 
 /// The firmware export (`gait.h`, `joints_fixed.csv`, see [`crate::export::firmware`]): how each
 /// joint angle becomes a 16-bit integer, and how much flash the table may take.
-#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize, Schema)]
 #[serde(default, deny_unknown_fields)]
+#[schema(group = Export)]
 pub struct Export {
-    /// The board the firmware bundle is for ([`crate::export::bundle`]) and whose flash the
-    /// table is fitted to ([`crate::export::board`]).
+    /// the board of the firmware bundle (gait.h, the example program for it and a README) and
+    /// of the flash fit.
+    ///
+    /// See [`crate::export::bundle`] and [`crate::export::board`].
+    #[schema(label = "board")]
     pub board: BoardKind,
-    /// Number format of the table.
+    /// number format of gait.h: q15 (angle/π), qN (radians with N fraction bits) or servo.
+    #[schema(label = "number format")]
     pub format: ExportFormat,
     /// Servo maps of the `servo` format (checked always, used only by `servo`).
     pub servo: Servo,
-    /// Largest table `gait.h` may hold \[bytes\]. The default, 131072, is about what a
-    /// dsPIC30F6014 has free.
+    /// largest table gait.h may hold (131072: about what a dsPIC30F6014 has free).
+    #[schema(label = "flash budget", unit = "bytes", range = POSITIVE, step = 1024.0)]
     pub flash_budget_bytes: u64,
-    /// Command each joint its planned angle plus what its servo gives way under the joint's
-    /// load ([`crate::compliance`]), in the firmware table, the command columns of
-    /// `joints.csv` and the physics replay; false commands the planned angles.
+    /// command each joint its planned angle plus what its servo gives way under its load,
+    /// (torque + damping × speed) / stiffness, so that a soft servo lands on the plan (user
+    /// guide: Servo give).
+    ///
+    /// In the firmware table, the command columns of `joints.csv` and the physics replay
+    /// ([`crate::compliance`]); false commands the planned angles.
+    #[schema(label = "compensate servo give")]
     pub compensate_compliance: bool,
 }
 
@@ -309,6 +374,29 @@ impl std::str::FromStr for ExportFormat {
     }
 }
 
+/// The formats' names, in the page's order: `q15`, then `qN` at index N + 1, `servo` last (a test
+/// checks that each reads back as the format whose name it is).
+impl Names for ExportFormat {
+    const NAMES: &'static [&'static str] = &[
+        "q15", "q0", "q1", "q2", "q3", "q4", "q5", "q6", "q7", "q8", "q9", "q10", "q11", "q12",
+        "q13", "q14", "servo",
+    ];
+
+    /// The name; a `qN` beyond [`MAX_FRAC_BITS`] has none (no plan text reads as one).
+    fn name(self) -> &'static str {
+        match self {
+            ExportFormat::Q15 => Self::NAMES[0],
+            ExportFormat::Radians { frac_bits } if frac_bits <= MAX_FRAC_BITS => {
+                Self::NAMES[1 + usize::from(frac_bits)]
+            }
+            ExportFormat::Radians { frac_bits } => {
+                unreachable!("q{frac_bits}: formats end at q{MAX_FRAC_BITS}")
+            }
+            ExportFormat::Servo => Self::NAMES[Self::NAMES.len() - 1],
+        }
+    }
+}
+
 impl<'de> Deserialize<'de> for ExportFormat {
     fn deserialize<D: Deserializer<'de>>(d: D) -> Result<Self, D::Error> {
         d.deserialize_str(crate::names::Parse(std::marker::PhantomData))
@@ -322,12 +410,17 @@ impl Serialize for ExportFormat {
 }
 
 /// The servos of the `servo` format: a preset for all joints and per-joint changes to it.
-#[derive(Debug, Clone, PartialEq, Default, Serialize, Deserialize)]
+#[derive(Debug, Clone, PartialEq, Default, Serialize, Deserialize, Schema)]
 #[serde(default, deny_unknown_fields)]
+#[schema(group = Export)]
 pub struct Servo {
+    /// the servos' units: of the servo format, and of the calibration check
+    /// (export.servo.joints: per-joint zero, sign, units_per_rad, min, max).
+    #[schema(label = "servo units")]
     pub preset: ServoPreset,
     /// Per-joint changes to the preset: the zero offsets and sign flips a robot needs after
     /// assembly, or another servo on some joint.
+    #[schema(skip)]
     pub joints: ByJoint<ServoOverride>,
 }
 

@@ -2,33 +2,52 @@
 //! limits and the servos, as the paper models the biped (Huy et al. 2013, section 2: shank l1,
 //! thigh l2, hip width l3, the COM at the pelvis centre at height zc).
 
+use crate::error::POSITIVE;
 use crate::kinematics::Joints;
 use crate::servo::Servos;
+use crate::setting::{LENGTH, NON_NEGATIVE, Schema, at_most};
 use serde::{Deserialize, Serialize};
 
+/// Largest point mass \[kg\].
+pub const MAX_MASS_KG: f64 = 1e6;
+
 /// Geometry, masses and joint limits of the biped: the paper's 10-DOF legs, or 12-DOF legs with
-/// a hip yaw (`hip_yaw`).
-#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+/// a hip yaw (`hip_yaw`). The lengths in metres.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize, Schema)]
 #[serde(default, deny_unknown_fields)]
+#[schema(group = Geometry)]
 pub struct Robot {
-    /// l1: ankle–knee length \[m\].
+    /// l1, ankle–knee length.
+    #[schema(label = "shank length (ankle to knee), l1", unit = "m", range = LENGTH, step = 0.005)]
     pub shank_m: f64,
-    /// l2: knee–hip length \[m\].
+    /// l2, knee–hip length.
+    #[schema(label = "thigh length (knee to hip), l2", unit = "m", range = LENGTH, step = 0.005)]
     pub thigh_m: f64,
-    /// l3: distance between the two hip joints \[m\].
+    /// l3, distance between the hip joints.
+    #[schema(label = "hip width (hip joint to hip joint), l3", unit = "m", range = LENGTH)]
+    #[schema(step = 0.005)]
     pub hip_width_m: f64,
-    /// Height of the ankle joint above the sole \[m\].
+    /// ankle joint above the sole.
+    #[schema(label = "ankle height", unit = "m", range = LENGTH, step = 0.005)]
     pub ankle_height_m: f64,
-    /// Sole length along x \[m\].
+    /// sole length along x, centred on the footprint.
+    #[schema(label = "foot length", unit = "m", range = LENGTH, step = 0.005)]
     pub foot_length_m: f64,
-    /// Sole width along y \[m\].
+    /// sole width along y, centred on the footprint.
+    #[schema(label = "foot width", unit = "m", range = LENGTH, step = 0.005)]
     pub foot_width_m: f64,
-    /// zc: height of the pelvis centre (the COM, by the paper's assumption) above the ground \[m\].
+    /// zc, height of the pelvis centre (the COM, by the paper's assumption); above the ankle
+    /// joint.
+    #[schema(label = "pelvis height (the centre of mass), zc", unit = "m", range = LENGTH)]
+    #[schema(step = 0.005)]
     pub com_height_m: f64,
-    /// A hip yaw joint (about +z) first in each leg, `r_hip_yaw` and `l_hip_yaw`: the 12-DOF legs
-    /// of most hobby kits, which turn their feet ([`crate::kinematics`]). Written only when true
-    /// (see [`crate::Plan::to_json`]).
+    /// a hip yaw joint first in each leg (12-DOF legs): the feet can turn, footprints take
+    /// yaw_rad.
+    ///
+    /// The joint turns about +z, `r_hip_yaw` and `l_hip_yaw`: the legs of most hobby kits
+    /// ([`crate::kinematics`]). Written only when true (see [`crate::Plan::to_json`]).
     #[serde(skip_serializing_if = "std::ops::Not::not")]
+    #[schema(label = "hip yaw joints")]
     pub hip_yaw: bool,
     pub mass_kg: Masses,
     pub joint_limits_rad: JointLimits,
@@ -37,12 +56,24 @@ pub struct Robot {
 }
 
 /// Point masses at the pelvis centre and at each hip, knee and ankle joint (per joint, per leg) \[kg\].
-#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize, Schema)]
 #[serde(default, deny_unknown_fields)]
+#[schema(group = Masses)]
 pub struct Masses {
+    /// point mass at the pelvis centre.
+    #[schema(label = "pelvis", unit = "kg", range = at_most(POSITIVE, MAX_MASS_KG), step = 0.05)]
     pub pelvis: f64,
+    /// point mass at each hip joint.
+    #[schema(label = "each hip", unit = "kg", range = at_most(NON_NEGATIVE, MAX_MASS_KG))]
+    #[schema(step = 0.01)]
     pub hip: f64,
+    /// point mass at each knee.
+    #[schema(label = "each knee", unit = "kg", range = at_most(NON_NEGATIVE, MAX_MASS_KG))]
+    #[schema(step = 0.01)]
     pub knee: f64,
+    /// point mass at each ankle joint.
+    #[schema(label = "each ankle", unit = "kg", range = at_most(NON_NEGATIVE, MAX_MASS_KG))]
+    #[schema(step = 0.01)]
     pub ankle: f64,
 }
 
@@ -64,17 +95,32 @@ impl Robot {
 }
 
 /// `[lower, upper]` limits of each joint, the same for both legs \[rad\].
-#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize, Schema)]
 #[serde(default, deny_unknown_fields)]
+#[schema(group = JointLimits)]
 pub struct JointLimits {
-    /// The hip yaw's (used with `robot.hip_yaw`). Written only when it is not the default (see
+    /// limit of the hip yaw (both legs).
+    ///
+    /// Used with `robot.hip_yaw`. Written only when it is not the default (see
     /// [`crate::Plan::to_json`]).
     #[serde(skip_serializing_if = "JointLimits::is_default_hip_yaw")]
+    #[schema(label = "hip yaw", unit = "rad", step = 0.05)]
+    #[schema(applies(path = "robot.hip_yaw", values = [true]))]
     pub hip_yaw: [f64; 2],
+    /// limit of the hip roll (both legs).
+    #[schema(label = "hip roll", unit = "rad", step = 0.05)]
     pub hip_roll: [f64; 2],
+    /// limit of the hip pitch (both legs).
+    #[schema(label = "hip pitch", unit = "rad", step = 0.05)]
     pub hip_pitch: [f64; 2],
+    /// limit of the knee (both legs).
+    #[schema(label = "knee", unit = "rad", step = 0.05)]
     pub knee: [f64; 2],
+    /// limit of the ankle pitch (both legs).
+    #[schema(label = "ankle pitch", unit = "rad", step = 0.05)]
     pub ankle_pitch: [f64; 2],
+    /// limit of the ankle roll (both legs).
+    #[schema(label = "ankle roll", unit = "rad", step = 0.05)]
     pub ankle_roll: [f64; 2],
 }
 

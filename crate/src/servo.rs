@@ -99,8 +99,10 @@
 //! replay can step ([`crate::body::MIN_ARMATURE_KG_M2`]): they take the identified armature of
 //! the XL-320, a micro servo of their size (16.7 g, 238:1, cored motor).
 
+use crate::error::{POSITIVE, Range};
 use crate::kinematics::{ByJoint, Joints, MAX_JOINTS, PerJoint};
 use crate::names::by_name_serde;
+use crate::setting::{NON_NEGATIVE, Schema, at_most};
 use serde::{Deserialize, Serialize};
 
 /// kgf·cm in N·m (the unit of RC and Kondo servo datasheets).
@@ -506,32 +508,59 @@ impl Overrides {
 /// The eight fields for all joints are [`Overrides`]' fields written out again: the plan puts them
 /// beside `preset` and `joints` (`robot.servo.stall_torque_nm`), and serde cannot `flatten` a
 /// struct into one that has `deny_unknown_fields`. `Servos::overrides` gathers them.
-#[derive(Debug, Clone, Copy, PartialEq, Default, Serialize, Deserialize)]
+#[derive(Debug, Clone, Copy, PartialEq, Default, Serialize, Deserialize, Schema)]
 #[serde(default, deny_unknown_fields)]
+#[schema(group = Servo)]
 pub struct Servos {
+    /// the servo of every joint: a preset from datasheets and identifications (user guide: Can
+    /// the servos carry it?), or ideal (infinitely strong and fast).
+    #[schema(label = "servo")]
     pub preset: Preset,
+    /// stall torque at the supply voltage (the torque–speed line's end).
     #[serde(skip_serializing_if = "Option::is_none")]
+    #[schema(label = "stall torque", unit = "N·m", range = SERVO_VALUE)]
     pub stall_torque_nm: Option<f64>,
+    /// speed without load at the supply voltage (the line's other end).
     #[serde(skip_serializing_if = "Option::is_none")]
+    #[schema(label = "no-load speed", unit = "rad/s", range = SERVO_VALUE)]
     pub no_load_speed_rad_s: Option<f64>,
+    /// armature inertia seen at the output shaft.
     #[serde(skip_serializing_if = "Option::is_none")]
+    #[schema(label = "rotor inertia", unit = "kg·m²")]
+    #[schema(range = at_most(NON_NEGATIVE, MAX_SERVO_VALUE))]
     pub rotor_inertia_kg_m2: Option<f64>,
+    /// position loop as a spring (physics replay).
     #[serde(skip_serializing_if = "Option::is_none")]
+    #[schema(label = "stiffness", unit = "N·m/rad", range = SERVO_VALUE)]
     pub stiffness_nm_per_rad: Option<f64>,
+    /// position loop as a damper (physics replay).
     #[serde(skip_serializing_if = "Option::is_none")]
+    #[schema(label = "damping", unit = "N·m·s/rad", range = at_most(NON_NEGATIVE, MAX_SERVO_VALUE))]
     pub damping_nm_s_per_rad: Option<f64>,
+    /// play of the gear train (physics replay).
     #[serde(skip_serializing_if = "Option::is_none")]
+    #[schema(label = "backlash", unit = "rad", range = at_most(NON_NEGATIVE, std::f64::consts::PI))]
     pub backlash_rad: Option<f64>,
+    /// dry friction of the gear train, MuJoCo's frictionloss (physics replay).
     #[serde(skip_serializing_if = "Option::is_none")]
+    #[schema(label = "Coulomb friction", unit = "N·m")]
+    #[schema(range = at_most(NON_NEGATIVE, MAX_SERVO_VALUE))]
     pub coulomb_friction_nm: Option<f64>,
+    /// time a command takes to reach the servo's loop, bus and firmware (physics replay).
     #[serde(skip_serializing_if = "Option::is_none")]
+    #[schema(label = "command delay", unit = "s")]
+    #[schema(range = at_most(NON_NEGATIVE, MAX_COMMAND_DELAY_S))]
     pub command_delay_s: Option<f64>,
+    #[schema(skip)]
     pub joints: ByJoint<Overrides>,
 }
 
 /// Largest stall torque \[N·m\], speed \[rad/s\], stiffness and damping a plan may give: far
 /// beyond any servo, and small enough that no product of the checks overflows.
 pub const MAX_SERVO_VALUE: f64 = 1e9;
+
+/// A servo value that must be positive: `(0, MAX_SERVO_VALUE]`.
+const SERVO_VALUE: Range = at_most(POSITIVE, MAX_SERVO_VALUE);
 
 /// Longest command delay a plan may give \[s\]: a hundred times the slowest bus servo's (a
 /// few milliseconds), and a bound on the commands the replays keep in flight.

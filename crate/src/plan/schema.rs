@@ -1,85 +1,26 @@
 //! The plan's schema: every setting of the plan (each scalar field outside the footprint list and
 //! the per-joint servo overrides) with its JSON path, label, unit, kind, range and group, in one
-//! table, [`FIELDS`].
+//! table, [`FIELDS`]. Each section of the plan lists its own settings (`#[derive(Schema)]` on its
+//! struct, [`crate::setting`]), so that a setting is written once: its field, type, default and
+//! doc comment, and a `#[schema(...)]` attribute.
 //!
 //! - [`crate::Plan::validate`] checks each field's range from it ([`check`]); only the checks
 //!   that relate two fields (the COM above the ankle, the preview horizon above `dt_s`, …) are
 //!   written out in `plan.rs`.
 //! - The page builds its settings form from [`groups`] (the binding's `plan_schema()`), with
-//!   each field's default read from [`crate::Plan::default`] through serde.
+//!   each field's default read from [`crate::Plan::default`].
 //! - The user guide's field table is [`markdown`] (`zmpwalk schema` prints it;
 //!   `cargo test --test generated` writes it into `docs/book/src/generated/settings.md`).
 //!
-//! The struct definitions with serde's derives stay the one place for names and types; a test
-//! checks that [`FIELDS`] lists exactly the leaves of the default plan's JSON.
+//! A test checks that [`FIELDS`] lists exactly the leaves of the default plan's JSON.
 
-use super::{MAX_CORRECTION_PASSES, MAX_LENGTH_M, MAX_MASS_KG, MAX_SIM_DT_S, Plan};
-use crate::error::{ANY, FieldPath, InputError, POSITIVE, Range};
+use super::Plan;
+use crate::error::{FieldPath, InputError};
 use crate::kinematics::{ALL_JOINT_NAMES, Joints};
 use crate::servo::{Overrides, Servos};
+use crate::setting::{Applies, Field, Group, Kind, Schema, Value};
 use serde::Serialize;
-
-/// What a field holds, as the page edits it.
-#[derive(Debug, Clone, Copy, PartialEq, Serialize)]
-#[serde(rename_all = "snake_case")]
-pub enum Kind {
-    Number,
-    Integer,
-    Boolean,
-    /// One of the names of `options`.
-    Enum,
-}
-
-/// `>= 0`.
-const NON_NEGATIVE: Range = Range {
-    min: Some(0.0),
-    min_exclusive: false,
-    max: None,
-};
-const fn at_most(range: Range, max: f64) -> Range {
-    Range {
-        max: Some(max),
-        ..range
-    }
-}
-
-/// A robot length: `(0, 100 m]`.
-const LENGTH: Range = at_most(POSITIVE, MAX_LENGTH_M);
-
-/// A field's value: its default ([`FieldInfo::default`]), or one another field must hold for
-/// this one to apply (`controller.qe` only for `lq_servo` and `preview`). Serialised as the plain
-/// JSON value.
-#[derive(Debug, Clone, Copy, PartialEq, Serialize)]
-#[serde(untagged)]
-pub enum Value {
-    Name(&'static str),
-    Bool(bool),
-    Number(f64),
-    Integer(u64),
-    /// Absent: the preset's value.
-    Null,
-}
-
-/// When a field applies: the value at `path` is one of `values`.
-#[derive(Debug, Clone, Copy, PartialEq, Serialize)]
-pub struct Applies {
-    pub path: &'static str,
-    pub values: &'static [Value],
-}
-
-/// A group of settings, as the page shows them.
-#[derive(Debug, Clone, Copy, PartialEq, Eq)]
-pub enum Group {
-    Geometry,
-    Masses,
-    Timing,
-    Controller,
-    Servo,
-    Verification,
-    Export,
-    Simulation,
-    JointLimits,
-}
+use std::sync::LazyLock;
 
 impl Group {
     /// In the page's order, the order of its steps: the robot (geometry, masses, joint limits,
@@ -137,755 +78,14 @@ impl Group {
     }
 }
 
-/// One setting of the plan.
-#[derive(Debug, Clone, Copy)]
-pub struct Field {
-    /// Dotted JSON path; an array element by its index (`robot.joint_limits_rad.knee.0`).
-    pub path: &'static str,
-    pub group: Group,
-    /// Short label for a form.
-    pub label: &'static str,
-    /// `m`, `s`, `kg`, `rad`, `bytes`, or empty.
-    pub unit: &'static str,
-    pub kind: Kind,
-    /// The names an `Enum` takes.
-    pub options: &'static [&'static str],
-    /// The range a number must lie in (always finite).
-    pub range: Range,
-    /// Step of the page's number input.
-    pub step: Option<f64>,
-    pub applies: Option<Applies>,
-    /// What it means, one line (the user guide's table).
-    pub doc: &'static str,
-    /// The field may be absent (`null`): then a preset gives its value. Its range is checked
-    /// where the preset is applied ([`check`]).
-    pub optional: bool,
-    /// The field's value of a plan, for a number that is always present.
-    value: Option<fn(&Plan) -> f64>,
-    /// The field's value of a plan, for a name or a flag.
-    choice: Option<fn(&Plan) -> Value>,
-}
-
-impl Field {
-    /// The field's value in `plan` (`Null` for an optional field, whose value the preset gives).
-    pub fn value_in(&self, plan: &Plan) -> Value {
-        match (self.value, self.choice) {
-            (Some(v), _) if self.kind == Kind::Integer => Value::Integer(v(plan) as u64),
-            (Some(v), _) => Value::Number(v(plan)),
-            (None, Some(c)) => c(plan),
-            (None, None) => Value::Null,
-        }
-    }
-}
-
-// One row of the table below: the arguments are its columns.
-#[allow(clippy::too_many_arguments)]
-const fn number(
-    path: &'static str,
-    group: Group,
-    label: &'static str,
-    unit: &'static str,
-    range: Range,
-    step: f64,
-    doc: &'static str,
-    value: fn(&Plan) -> f64,
-) -> Field {
-    Field {
-        path,
-        group,
-        label,
-        unit,
-        kind: Kind::Number,
-        options: &[],
-        range,
-        step: Some(step),
-        applies: None,
-        doc,
-        optional: false,
-        value: Some(value),
-        choice: None,
-    }
-}
-
-/// A number that may be absent (a change to a preset), with the range its check applies.
-const fn optional(
-    path: &'static str,
-    group: Group,
-    label: &'static str,
-    unit: &'static str,
-    range: Range,
-    doc: &'static str,
-) -> Field {
-    Field {
-        path,
-        group,
-        label,
-        unit,
-        kind: Kind::Number,
-        options: &[],
-        range,
-        step: None,
-        applies: None,
-        doc,
-        optional: true,
-        value: None,
-        choice: None,
-    }
-}
-
-const fn integer(field: Field) -> Field {
-    Field {
-        kind: Kind::Integer,
-        ..field
-    }
-}
-
-const fn applies(field: Field, path: &'static str, values: &'static [Value]) -> Field {
-    Field {
-        applies: Some(Applies { path, values }),
-        ..field
-    }
-}
-
-const fn choice(
-    path: &'static str,
-    group: Group,
-    label: &'static str,
-    kind: Kind,
-    options: &'static [&'static str],
-    doc: &'static str,
-    value: fn(&Plan) -> Value,
-) -> Field {
-    Field {
-        path,
-        group,
-        label,
-        unit: "",
-        kind,
-        options,
-        range: ANY,
-        step: None,
-        applies: None,
-        doc,
-        optional: false,
-        value: None,
-        choice: Some(value),
-    }
-}
-
-/// The names of an enum's `ALL`, in its order, by its const `name()`: the options of the enum's
-/// field. A macro because a const fn cannot call a method of a type parameter.
-macro_rules! names {
-    ($t:ty) => {{
-        let mut names = [""; <$t>::ALL.len()];
-        let mut i = 0;
-        while i < names.len() {
-            names[i] = <$t>::ALL[i].name();
-            i += 1;
-        }
-        names
-    }};
-}
-
-const CONTROLLERS: &[&str] = &names!(super::ControllerKind);
-const BOARDS: &[&str] = &names!(super::BoardKind);
-const SERVO_PRESETS: &[&str] = &names!(super::ServoPreset);
-const ROBOT_SERVOS: &[&str] = &names!(crate::servo::Preset);
-const SIM_COMMANDS: &[&str] = &names!(super::SimCommand);
-/// The names of `export.format`, which has no `ALL` (`q0` … `q14` are one variant; each name
-/// parses and reads back, a test checks).
-const EXPORT_FORMATS: &[&str] = &[
-    "q15", "q0", "q1", "q2", "q3", "q4", "q5", "q6", "q7", "q8", "q9", "q10", "q11", "q12", "q13",
-    "q14", "servo",
-];
-/// Largest servo value a plan may give ([`crate::servo::MAX_SERVO_VALUE`]).
-const SERVO_VALUE: Range = at_most(POSITIVE, crate::servo::MAX_SERVO_VALUE);
-/// An angle threshold: `(0, π]`.
-const ANGLE: Range = at_most(POSITIVE, std::f64::consts::PI);
-
-/// A joint-limit pair as two fields, lower and upper.
-macro_rules! joint_limit {
-    ($joint:ident, $label:literal) => {
-        [
-            number(
-                concat!("robot.joint_limits_rad.", stringify!($joint), ".0"),
-                Group::JointLimits,
-                concat!($label, " lower"),
-                "rad",
-                ANY,
-                0.05,
-                concat!("lower limit of the ", $label, " (both legs)"),
-                |p| p.robot.joint_limits_rad.$joint[0],
-            ),
-            number(
-                concat!("robot.joint_limits_rad.", stringify!($joint), ".1"),
-                Group::JointLimits,
-                concat!($label, " upper"),
-                "rad",
-                ANY,
-                0.05,
-                concat!("upper limit of the ", $label, " (both legs)"),
-                |p| p.robot.joint_limits_rad.$joint[1],
-            ),
-        ]
-    };
-}
-
-const LQ_OR_PREVIEW: &[Value] = &[Value::Name("lq_servo"), Value::Name("preview")];
-
-const HIP_YAW: &[Value] = &[Value::Bool(true)];
-
-/// Every setting of the plan, in the page's order.
-pub const FIELDS: &[Field] = &{
-    use Group::*;
-    let [hy0, hy1] = joint_limit!(hip_yaw, "hip yaw");
-    let [hr0, hr1] = joint_limit!(hip_roll, "hip roll");
-    let [hp0, hp1] = joint_limit!(hip_pitch, "hip pitch");
-    let [k0, k1] = joint_limit!(knee, "knee");
-    let [ap0, ap1] = joint_limit!(ankle_pitch, "ankle pitch");
-    let [ar0, ar1] = joint_limit!(ankle_roll, "ankle roll");
-    [
-        number(
-            "robot.shank_m",
-            Geometry,
-            "shank length (ankle to knee), l1",
-            "m",
-            LENGTH,
-            0.005,
-            "l1, ankle–knee length",
-            |p| p.robot.shank_m,
-        ),
-        number(
-            "robot.thigh_m",
-            Geometry,
-            "thigh length (knee to hip), l2",
-            "m",
-            LENGTH,
-            0.005,
-            "l2, knee–hip length",
-            |p| p.robot.thigh_m,
-        ),
-        number(
-            "robot.hip_width_m",
-            Geometry,
-            "hip width (hip joint to hip joint), l3",
-            "m",
-            LENGTH,
-            0.005,
-            "l3, distance between the hip joints",
-            |p| p.robot.hip_width_m,
-        ),
-        number(
-            "robot.ankle_height_m",
-            Geometry,
-            "ankle height",
-            "m",
-            LENGTH,
-            0.005,
-            "ankle joint above the sole",
-            |p| p.robot.ankle_height_m,
-        ),
-        number(
-            "robot.foot_length_m",
-            Geometry,
-            "foot length",
-            "m",
-            LENGTH,
-            0.005,
-            "sole length along x, centred on the footprint",
-            |p| p.robot.foot_length_m,
-        ),
-        number(
-            "robot.foot_width_m",
-            Geometry,
-            "foot width",
-            "m",
-            LENGTH,
-            0.005,
-            "sole width along y, centred on the footprint",
-            |p| p.robot.foot_width_m,
-        ),
-        number(
-            "robot.com_height_m",
-            Geometry,
-            "pelvis height (the centre of mass), zc",
-            "m",
-            LENGTH,
-            0.005,
-            "zc, height of the pelvis centre (the COM, by the paper's assumption); above the ankle joint",
-            |p| p.robot.com_height_m,
-        ),
-        choice(
-            "robot.hip_yaw",
-            Geometry,
-            "hip yaw joints",
-            Kind::Boolean,
-            &[],
-            "a hip yaw joint first in each leg (12-DOF legs): the feet can turn, footprints take yaw_rad",
-            |p| Value::Bool(p.robot.hip_yaw),
-        ),
-        number(
-            "robot.mass_kg.pelvis",
-            Masses,
-            "pelvis",
-            "kg",
-            at_most(POSITIVE, MAX_MASS_KG),
-            0.05,
-            "point mass at the pelvis centre",
-            |p| p.robot.mass_kg.pelvis,
-        ),
-        number(
-            "robot.mass_kg.hip",
-            Masses,
-            "each hip",
-            "kg",
-            at_most(NON_NEGATIVE, MAX_MASS_KG),
-            0.01,
-            "point mass at each hip joint",
-            |p| p.robot.mass_kg.hip,
-        ),
-        number(
-            "robot.mass_kg.knee",
-            Masses,
-            "each knee",
-            "kg",
-            at_most(NON_NEGATIVE, MAX_MASS_KG),
-            0.01,
-            "point mass at each knee",
-            |p| p.robot.mass_kg.knee,
-        ),
-        number(
-            "robot.mass_kg.ankle",
-            Masses,
-            "each ankle",
-            "kg",
-            at_most(NON_NEGATIVE, MAX_MASS_KG),
-            0.01,
-            "point mass at each ankle joint",
-            |p| p.robot.mass_kg.ankle,
-        ),
-        number(
-            "timing.single_support_s",
-            Timing,
-            "single support",
-            "s",
-            POSITIVE,
-            0.05,
-            "single-support time of a step (a footprint may override it)",
-            |p| p.timing.single_support_s,
-        ),
-        number(
-            "timing.double_support_s",
-            Timing,
-            "double support",
-            "s",
-            POSITIVE,
-            0.05,
-            "double-support time before a step (a footprint may override it)",
-            |p| p.timing.double_support_s,
-        ),
-        number(
-            "timing.start_s",
-            Timing,
-            "stand before",
-            "s",
-            POSITIVE,
-            0.1,
-            "standing before the first step",
-            |p| p.timing.start_s,
-        ),
-        number(
-            "timing.end_s",
-            Timing,
-            "stand after",
-            "s",
-            POSITIVE,
-            0.1,
-            "standing after the last step",
-            |p| p.timing.end_s,
-        ),
-        number(
-            "timing.step_height_m",
-            Timing,
-            "step height",
-            "m",
-            LENGTH,
-            0.005,
-            "peak lift of the swing foot",
-            |p| p.timing.step_height_m,
-        ),
-        number(
-            "timing.dt_s",
-            Timing,
-            "planner time step, dt",
-            "s",
-            POSITIVE,
-            0.001,
-            "planner sample period",
-            |p| p.timing.dt_s,
-        ),
-        number(
-            "timing.export_period_s",
-            Timing,
-            "table period, Tc",
-            "s",
-            POSITIVE,
-            0.005,
-            "period of the exported table (the paper's Tc), an integer multiple of dt_s",
-            |p| p.timing.export_period_s,
-        ),
-        choice(
-            "controller.kind",
-            Controller,
-            "body path generator (COM)",
-            Kind::Enum,
-            CONTROLLERS,
-            "lq_servo (the paper), preview (Kajita 2003) or exact",
-            |p| Value::Name(p.controller.kind.name()),
-        ),
-        applies(
-            number(
-                "controller.qe",
-                Controller,
-                "ZMP error weight, qe",
-                "",
-                POSITIVE,
-                0.1,
-                "weight on the ZMP tracking error",
-                |p| p.controller.qe,
-            ),
-            "controller.kind",
-            LQ_OR_PREVIEW,
-        ),
-        applies(
-            number(
-                "controller.r",
-                Controller,
-                "input weight (jerk), r",
-                "",
-                POSITIVE,
-                1e-7,
-                "weight on the input (jerk for preview, its derivative for lq_servo)",
-                |p| p.controller.r,
-            ),
-            "controller.kind",
-            LQ_OR_PREVIEW,
-        ),
-        applies(
-            number(
-                "controller.preview_s",
-                Controller,
-                "preview horizon",
-                "s",
-                at_most(POSITIVE, super::MAX_PREVIEW_S),
-                0.1,
-                "preview horizon, between dt_s and 10 s",
-                |p| p.controller.preview_s,
-            ),
-            "controller.kind",
-            &[Value::Name("preview")],
-        ),
-        applies(
-            number(
-                "controller.lead_s",
-                Controller,
-                "lead",
-                "s",
-                NON_NEGATIVE,
-                0.05,
-                "feed the reference this much early (0 = the paper's method)",
-                |p| p.controller.lead_s,
-            ),
-            "controller.kind",
-            &[Value::Name("lq_servo")],
-        ),
-        choice(
-            "robot.servo.preset",
-            Servo,
-            "servo",
-            Kind::Enum,
-            ROBOT_SERVOS,
-            "the servo of every joint: a preset from datasheets and identifications (user guide: Can the servos carry it?), or ideal (infinitely strong and fast)",
-            |p| Value::Name(p.robot.servo.preset.name()),
-        ),
-        optional(
-            "robot.servo.stall_torque_nm",
-            Servo,
-            "stall torque",
-            "N·m",
-            SERVO_VALUE,
-            "stall torque at the supply voltage (the torque–speed line's end)",
-        ),
-        optional(
-            "robot.servo.no_load_speed_rad_s",
-            Servo,
-            "no-load speed",
-            "rad/s",
-            SERVO_VALUE,
-            "speed without load at the supply voltage (the line's other end)",
-        ),
-        optional(
-            "robot.servo.rotor_inertia_kg_m2",
-            Servo,
-            "rotor inertia",
-            "kg·m²",
-            at_most(NON_NEGATIVE, crate::servo::MAX_SERVO_VALUE),
-            "armature inertia seen at the output shaft",
-        ),
-        optional(
-            "robot.servo.stiffness_nm_per_rad",
-            Servo,
-            "stiffness",
-            "N·m/rad",
-            SERVO_VALUE,
-            "position loop as a spring (physics replay)",
-        ),
-        optional(
-            "robot.servo.damping_nm_s_per_rad",
-            Servo,
-            "damping",
-            "N·m·s/rad",
-            at_most(NON_NEGATIVE, crate::servo::MAX_SERVO_VALUE),
-            "position loop as a damper (physics replay)",
-        ),
-        optional(
-            "robot.servo.backlash_rad",
-            Servo,
-            "backlash",
-            "rad",
-            at_most(NON_NEGATIVE, std::f64::consts::PI),
-            "play of the gear train (physics replay)",
-        ),
-        optional(
-            "robot.servo.coulomb_friction_nm",
-            Servo,
-            "Coulomb friction",
-            "N·m",
-            at_most(NON_NEGATIVE, crate::servo::MAX_SERVO_VALUE),
-            "dry friction of the gear train, MuJoCo's frictionloss (physics replay)",
-        ),
-        optional(
-            "robot.servo.command_delay_s",
-            Servo,
-            "command delay",
-            "s",
-            at_most(NON_NEGATIVE, crate::servo::MAX_COMMAND_DELAY_S),
-            "time a command takes to reach the servo's loop, bus and firmware (physics replay)",
-        ),
-        number(
-            "verify.torque_fraction",
-            Verification,
-            "usable torque",
-            "of stall",
-            at_most(POSITIVE, 1.0),
-            0.05,
-            "fraction of stall torque a servo may carry (ROBOTIS: stable motion at 1/5 of stall or less)",
-            |p| p.verify.torque_fraction,
-        ),
-        number(
-            "verify.min_margin_m",
-            Verification,
-            "required margin",
-            "m",
-            NON_NEGATIVE,
-            0.001,
-            "distance the multi-mass ZMP must keep inside the support area for \"stable\" (at most half the sole's smaller side)",
-            |p| p.verify.min_margin_m,
-        ),
-        choice(
-            "verify.multibody_correction",
-            Verification,
-            "multi-body correction",
-            Kind::Boolean,
-            &[],
-            "run the controller again on the multi-mass ZMP error (Kajita 2003's two-stage scheme)",
-            |p| Value::Bool(p.verify.multibody_correction),
-        ),
-        applies(
-            integer(number(
-                "verify.correction_passes",
-                Verification,
-                "correction passes",
-                "",
-                Range {
-                    min: Some(1.0),
-                    min_exclusive: false,
-                    max: Some(MAX_CORRECTION_PASSES as f64),
-                },
-                1.0,
-                "passes of the correction when it is on",
-                |p| f64::from(p.verify.correction_passes),
-            )),
-            "verify.multibody_correction",
-            &[Value::Bool(true)],
-        ),
-        choice(
-            "export.board",
-            Export,
-            "board",
-            Kind::Enum,
-            BOARDS,
-            "the board of the firmware bundle (gait.h, the example program for it and a README) and of the flash fit",
-            |p| Value::Name(p.export.board.name()),
-        ),
-        choice(
-            "export.format",
-            Export,
-            "number format",
-            Kind::Enum,
-            EXPORT_FORMATS,
-            "number format of gait.h: q15 (angle/π), qN (radians with N fraction bits) or servo",
-            |p| named(EXPORT_FORMATS, &p.export.format.to_string()),
-        ),
-        choice(
-            "export.servo.preset",
-            Export,
-            "servo units",
-            Kind::Enum,
-            SERVO_PRESETS,
-            "the servos' units: of the servo format, and of the calibration check (export.servo.joints: per-joint zero, sign, units_per_rad, min, max)",
-            |p| Value::Name(p.export.servo.preset.name()),
-        ),
-        integer(number(
-            "export.flash_budget_bytes",
-            Export,
-            "flash budget",
-            "bytes",
-            POSITIVE,
-            1024.0,
-            "largest table gait.h may hold (131072: about what a dsPIC30F6014 has free)",
-            |p| p.export.flash_budget_bytes as f64,
-        )),
-        choice(
-            "export.compensate_compliance",
-            Export,
-            "compensate servo give",
-            Kind::Boolean,
-            &[],
-            "command each joint its planned angle plus what its servo gives way under its load, (torque + damping × speed) / stiffness, so that a soft servo lands on the plan (user guide: Servo give)",
-            |p| Value::Bool(p.export.compensate_compliance),
-        ),
-        number(
-            "sim.dt_s",
-            Simulation,
-            "physics step",
-            "s",
-            at_most(POSITIVE, MAX_SIM_DT_S),
-            0.0001,
-            "physics step, at most 1 ms; timing.export_period_s an integer multiple of it",
-            |p| p.sim.dt_s,
-        ),
-        number(
-            "sim.friction",
-            Simulation,
-            "floor friction",
-            "",
-            at_most(NON_NEGATIVE, 10.0),
-            0.05,
-            "Coulomb friction coefficient between the soles and the floor",
-            |p| p.sim.friction,
-        ),
-        choice(
-            "sim.command",
-            Simulation,
-            "command",
-            Kind::Enum,
-            SIM_COMMANDS,
-            "hold: row k commanded for export_period_s (as the firmware plays it); linear: from row k to row k + 1",
-            |p| Value::Name(p.sim.command.name()),
-        ),
-        number(
-            "sim.settle_s",
-            Simulation,
-            "settle",
-            "s",
-            at_most(NON_NEGATIVE, 10.0),
-            0.1,
-            "the first row held before the walk, the robot standing in its pose",
-            |p| p.sim.settle_s,
-        ),
-        number(
-            "sim.max_pelvis_drop_m",
-            Simulation,
-            "fall: pelvis drop",
-            "m",
-            LENGTH,
-            0.005,
-            "falls when the pelvis drops this far below the plan's pelvis height",
-            |p| p.sim.max_pelvis_drop_m,
-        ),
-        number(
-            "sim.max_pelvis_tilt_rad",
-            Simulation,
-            "fall: pelvis tilt",
-            "rad",
-            ANGLE,
-            0.05,
-            "falls when the pelvis tilts this far from upright",
-            |p| p.sim.max_pelvis_tilt_rad,
-        ),
-        number(
-            "sim.max_sole_tilt_rad",
-            Simulation,
-            "rock: sole tilt",
-            "rad",
-            ANGLE,
-            0.01,
-            "rocks when a sole the plan has on the ground tilts this far from flat",
-            |p| p.sim.max_sole_tilt_rad,
-        ),
-        number(
-            "sim.max_sole_slip_m",
-            Simulation,
-            "slip: sole slide",
-            "m",
-            LENGTH,
-            0.001,
-            "slips when a sole the plan has on the ground slides this far while it stands",
-            |p| p.sim.max_sole_slip_m,
-        ),
-        number(
-            "sim.max_final_error_m",
-            Simulation,
-            "slip: final error",
-            "m",
-            LENGTH,
-            0.005,
-            "slips when the final pelvis lies this far (horizontally) from the plan's",
-            |p| p.sim.max_final_error_m,
-        ),
-        number(
-            "sim.max_final_heading_error_rad",
-            Simulation,
-            "slip: final heading",
-            "rad",
-            ANGLE,
-            0.01,
-            "slips when the final pelvis heading is this far from the plan's",
-            |p| p.sim.max_final_heading_error_rad,
-        ),
-        applies(hy0, "robot.hip_yaw", HIP_YAW),
-        applies(hy1, "robot.hip_yaw", HIP_YAW),
-        hr0,
-        hr1,
-        hp0,
-        hp1,
-        k0,
-        k1,
-        ap0,
-        ap1,
-        ar0,
-        ar1,
-    ]
-};
-
-/// The one of `options` that is `name` (an export format's name, made at run time).
-fn named(options: &'static [&'static str], name: &str) -> Value {
-    options
-        .iter()
-        .find(|o| **o == name)
-        .map_or(Value::Null, |o| Value::Name(o))
-}
+/// Every setting of the plan: the rows of the plan's sections (`#[derive(Schema)]`, in each
+/// section's order), by group in [`Group`]'s order, the order [`check`] tries them in.
+pub static FIELDS: LazyLock<Vec<Field>> = LazyLock::new(|| {
+    let mut rows = Vec::new();
+    Plan::rows("", &mut rows);
+    rows.sort_by_key(|f| f.group);
+    rows
+});
 
 /// The field at a dotted path.
 pub fn field(path: &str) -> Option<&'static Field> {
@@ -896,11 +96,15 @@ pub fn field(path: &str) -> Option<&'static Field> {
 /// and for each joint too (`check_servo`). The error names the field by its path (a
 /// joint-limit pair by the pair's path, `robot.joint_limits_rad.knee`).
 pub fn check(plan: &Plan) -> Result<(), InputError> {
-    for f in FIELDS {
-        let Some(value) = f.value else { continue };
+    for f in FIELDS.iter().filter(|f| !f.optional) {
+        let value = match plan.value_at(&f.path) {
+            Value::Number(v) => v,
+            Value::Integer(n) => n as f64,
+            Value::Name(_) | Value::Bool(_) | Value::Null => continue,
+        };
         let path = f.path.strip_suffix(".0").or(f.path.strip_suffix(".1"));
         f.range
-            .check(&|| FieldPath::new(path.unwrap_or(f.path)), value(plan))?;
+            .check(&|| FieldPath::new(path.unwrap_or(&f.path)), value)?;
     }
     check_servo(&plan.robot.servo, plan.robot.joints())
 }
@@ -1000,14 +204,14 @@ pub fn groups() -> Vec<GroupInfo> {
                 .iter()
                 .filter(|f| f.group == g)
                 .map(|f| FieldInfo {
-                    path: f.path,
+                    path: &f.path,
                     label: f.label,
                     unit: f.unit,
                     kind: f.kind,
                     options: (f.kind == Kind::Enum).then_some(f.options),
                     option_words: (f.kind == Kind::Enum)
-                        .then(|| f.options.iter().map(|o| option_words(f.path, o)).collect()),
-                    default: f.value_in(&defaults),
+                        .then(|| f.options.iter().map(|o| option_words(&f.path, o)).collect()),
+                    default: defaults.value_at(&f.path),
                     min: f.range.min,
                     min_exclusive: f.range.min_exclusive,
                     max: f.range.max,
@@ -1341,7 +545,9 @@ pub fn shown_number(value: f64, unit: &str) -> String {
 #[cfg(test)]
 mod tests {
     use super::*;
+    use crate::names::Names;
     use crate::plan::ExportFormat;
+    use crate::setting::MAX_LENGTH_M;
 
     const TEN: Joints = Joints { hip_yaw: false };
 
@@ -1390,13 +596,18 @@ mod tests {
         assert_eq!(have, want);
     }
 
+    /// A number of the schema that is always present.
+    fn is_number(f: &Field) -> bool {
+        matches!(f.kind, Kind::Number | Kind::Integer) && !f.optional
+    }
+
     #[test]
     fn numbers_read_the_field_at_their_path() {
         // A plan whose every number differs, so that a getter reading another field shows.
         let mut plan = every_field_written();
         let mut v = serde_json::to_value(&plan).unwrap();
         for (i, f) in FIELDS.iter().enumerate() {
-            if f.value.is_some() {
+            if is_number(f) {
                 let keys: Vec<&str> = f.path.split('.').collect();
                 let mut at = &mut v;
                 for k in &keys {
@@ -1409,10 +620,14 @@ mod tests {
             }
         }
         plan = serde_json::from_value(v).unwrap();
-        for (i, f) in FIELDS.iter().enumerate() {
-            if let Some(value) = f.value {
-                assert_eq!(value(&plan), (1000 + i) as f64, "{}", f.path);
-            }
+        for (i, f) in FIELDS.iter().enumerate().filter(|(_, f)| is_number(f)) {
+            let want = 1000 + i as u64;
+            let value = plan.value_at(&f.path);
+            assert!(
+                value == Value::Number(want as f64) || value == Value::Integer(want),
+                "{}: {value:?}",
+                f.path
+            );
         }
     }
 
@@ -1432,7 +647,7 @@ mod tests {
                 serde_json::Value::Array(a) => &a[k.parse::<usize>().unwrap()],
                 _ => &v[k],
             });
-            let default = serde_json::to_value(f.value_in(&Plan::default())).unwrap();
+            let default = serde_json::to_value(Plan::default().value_at(&f.path)).unwrap();
             assert_eq!(&default, at, "{}", f.path);
         }
     }
@@ -1455,12 +670,13 @@ mod tests {
 
     #[test]
     fn export_format_options_are_the_names_the_plan_reads() {
-        for f in EXPORT_FORMATS {
+        for f in ExportFormat::NAMES {
             let format: ExportFormat = f.parse().unwrap();
             assert_eq!(format.to_string(), *f);
+            assert_eq!(format.name(), *f);
         }
         assert_eq!(
-            EXPORT_FORMATS.len(),
+            ExportFormat::NAMES.len(),
             2 + usize::from(super::super::MAX_FRAC_BITS) + 1
         );
     }

@@ -18,6 +18,7 @@ use zmpwalk::plan::ControllerKind;
 use zmpwalk::robot::Masses;
 use zmpwalk::scene::{self, FIGURE_POINTS};
 use zmpwalk::servo::Preset;
+use zmpwalk::setting::Schema;
 use zmpwalk::table::JointTable;
 use zmpwalk::verify::Verdict;
 use zmpwalk::{Plan, PlanError};
@@ -238,11 +239,11 @@ fn schema_lists_every_setting_with_its_default() {
                 }
                 // A field the plan's JSON writes only away from its default (robot.hip_yaw, its limits):
                 // the default plan's value.
-                serde_json::Value::Null => match core.value_in(&Plan::default()) {
-                    zmpwalk::plan::schema::Value::Bool(b) => {
+                serde_json::Value::Null => match Plan::default().value_at(&path) {
+                    zmpwalk::setting::Value::Bool(b) => {
                         assert_eq!(js.as_bool(), Some(b), "{path}")
                     }
-                    zmpwalk::plan::schema::Value::Number(x) => {
+                    zmpwalk::setting::Value::Number(x) => {
                         assert_eq!(js.as_f64(), Some(x), "{path}")
                     }
                     other => panic!("{path}: {other:?}"),
