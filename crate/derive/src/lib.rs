@@ -7,7 +7,9 @@
 //!
 //! Give the field its type, its default (the struct's `Default`), a doc comment and a
 //! `#[schema(...)]` attribute; then run `cargo test --test generated`, which rewrites the files
-//! made from the schema (the settings table, the example plans, the fuzz seed) and fails once:
+//! made from the plan and its schema (the settings table, the example plan, the fuzz seed) and
+//! fails once, and accept the golden snapshots of the outputs that carry the plan (the user
+//! guide's developers page says how):
 //!
 //! ```ignore
 //! #[derive(Serialize, Deserialize, Schema)]
