@@ -8,18 +8,41 @@
 
 use crate::error::{POSITIVE, Range};
 use serde::Serialize;
+use std::borrow::Cow;
 
 pub use zmpwalk_derive::Schema;
 
 /// A section of the plan: its settings as rows, and a setting's value by its path.
 pub trait Schema {
-    /// Appends the section's rows to `out`, each path after `prefix` (`"robot.mass_kg."`), in
-    /// the page's order within the section.
-    fn rows(prefix: &str, out: &mut Vec<Field>);
+    /// The section's rows, in the page's order within the section (data, not code: the page's
+    /// module stays small).
+    const ROWS: &'static [Row];
 
     /// The value of the setting at `path` below this section (`"mass_kg.pelvis"` of the robot;
     /// `Null` for an absent optional one). `path` is one of the rows' paths.
     fn value_at(&self, path: &str) -> Value;
+}
+
+/// A row of a section ([`Schema::ROWS`]).
+pub enum Row {
+    /// A setting, its path the one within the section (`shank_m`, `knee.0`).
+    Setting(Field),
+    /// A section within the section, at `key`, and its rows.
+    Section(&'static str, &'static [Row]),
+}
+
+/// Appends every setting of `rows` to `out`, each path after `prefix` (`"robot."`), the rows of
+/// a section within them at its place.
+pub fn settings(prefix: &str, rows: &[Row], out: &mut Vec<Field>) {
+    for row in rows {
+        match row {
+            Row::Setting(f) => out.push(Field {
+                path: format!("{prefix}{}", f.path).into(),
+                ..f.clone()
+            }),
+            Row::Section(key, rows) => settings(&format!("{prefix}{key}."), rows, out),
+        }
+    }
 }
 
 /// What a field holds, as the page edits it.
@@ -72,7 +95,7 @@ pub enum Group {
 #[derive(Debug, Clone)]
 pub struct Field {
     /// Dotted JSON path; an array element by its index (`robot.joint_limits_rad.knee.0`).
-    pub path: String,
+    pub path: Cow<'static, str>,
     pub group: Group,
     /// Short label for a form.
     pub label: &'static str,

@@ -139,9 +139,7 @@ fn expand(input: &DeriveInput) -> syn::Result<Tokens> {
     let type_name = ty.to_string();
     Ok(quote! {
         impl crate::setting::Schema for #ty {
-            fn rows(prefix: &str, out: &mut ::std::vec::Vec<crate::setting::Field>) {
-                #(#rows)*
-            }
+            const ROWS: &'static [crate::setting::Row] = &[#(#rows)*];
 
             fn value_at(&self, path: &str) -> crate::setting::Value {
                 let (key, rest) = path.split_once('.').unwrap_or((path, ""));
@@ -395,7 +393,7 @@ fn page_order(items: &[Item]) -> syn::Result<Vec<usize>> {
     Ok(order)
 }
 
-/// The code that appends an item's rows to `out`.
+/// An item's entries of `ROWS`, each followed by a comma.
 fn rows(item: &Item, group: Option<&Ident>) -> syn::Result<Tokens> {
     let name = &item.name;
     let s = match &item.what {
@@ -403,7 +401,7 @@ fn rows(item: &Item, group: Option<&Ident>) -> syn::Result<Tokens> {
         What::Section => {
             let ty = &item.ty;
             return Ok(quote! {
-                <#ty as crate::setting::Schema>::rows(&::std::format!("{prefix}{}.", #name), out);
+                crate::setting::Row::Section(#name, <#ty as crate::setting::Schema>::ROWS),
             });
         }
         What::Setting(s) => s,
@@ -457,8 +455,8 @@ fn rows(item: &Item, group: Option<&Ident>) -> syn::Result<Tokens> {
     let row = |suffix: &str, label: &str, doc: &str| {
         let path = format!("{name}{suffix}");
         quote! {
-            out.push(crate::setting::Field {
-                path: ::std::format!("{prefix}{}", #path),
+            crate::setting::Row::Setting(crate::setting::Field {
+                path: ::std::borrow::Cow::Borrowed(#path),
                 group: crate::setting::Group::#group,
                 label: #label,
                 unit: #unit,
@@ -469,7 +467,7 @@ fn rows(item: &Item, group: Option<&Ident>) -> syn::Result<Tokens> {
                 applies: #applies,
                 doc: #doc,
                 optional: #optional,
-            });
+            }),
         }
     };
     Ok(match s.kind {

@@ -18,7 +18,7 @@ use super::Plan;
 use crate::error::{FieldPath, InputError};
 use crate::kinematics::{ALL_JOINT_NAMES, Joints};
 use crate::servo::{Overrides, Servos};
-use crate::setting::{Applies, Field, Group, Kind, Schema, Value};
+use crate::setting::{Applies, Field, Group, Kind, Schema, Value, settings};
 use serde::Serialize;
 use std::sync::LazyLock;
 
@@ -81,10 +81,10 @@ impl Group {
 /// Every setting of the plan: the rows of the plan's sections (`#[derive(Schema)]`, in each
 /// section's order), by group in [`Group`]'s order, the order [`check`] tries them in.
 pub static FIELDS: LazyLock<Vec<Field>> = LazyLock::new(|| {
-    let mut rows = Vec::new();
-    Plan::rows("", &mut rows);
-    rows.sort_by_key(|f| f.group);
-    rows
+    let mut fields = Vec::new();
+    settings("", Plan::ROWS, &mut fields);
+    fields.sort_by_key(|f| f.group);
+    fields
 });
 
 /// The field at a dotted path.
