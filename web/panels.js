@@ -90,7 +90,7 @@ export function showSummary(app) {
     ...verificationRows(walk.verification, app.error),
     ['com-end', t.com_end, `x ${comX.toFixed(4)} m, y ${comY.toFixed(4)} m`],
     ['peak-speed', t.peak_speed, `${peak.v.toFixed(3)} rad/s = ${degrees(peak.v)}/s (${walk.joints[peak.i]})`],
-    servoRow(app.plan.robot.servo.preset, walk.verification),
+    ['servo', t.servos, walk.verification.servo_text],
     ['fk', t.fk, s.fk_max_sole_error_rad === undefined ? fill(t.fk_text, { ankle: s.fk_max_error_m.toExponential(1) })
       : fill(t.fk_sole, { ankle: s.fk_max_error_m.toExponential(1), sole: s.fk_max_sole_error_rad.toExponential(1) })],
     flashRow(s),
@@ -108,15 +108,6 @@ export function showSummary(app) {
     dl.append(dt, dd);
   }
   showServoLoads(walk.verification);
-}
-
-/** The servo the joints have and what the worst of them carries (the CLI's "servos" line). */
-function servoRow(preset, v) {
-  const worst = v.servo_worst_first[0];
-  const t = words('summary');
-  const load = worst.torque_ratio === null && worst.speed_ratio === null ? t.ideal
-    : fill(t.most_loaded, { joint: jointWords(worst.joint) });
-  return ['servo', t.servos, fill(t.servo_text, { preset, fraction: v.servo.torque_fraction, load })];
 }
 
 /** A limit and the ratio to it: `–` where there is none (an ideal servo). */
@@ -149,15 +140,9 @@ function showServoLoads(v) {
 }
 
 
-/** The firmware table's bytes and the boards whose flash it fits (the CLI's "flash fit"). */
+/** How the firmware table fits each board's flash, the CLI's "flash fit" lines, one per line. */
 function flashRow(s) {
-  const fit = s.flash.filter((f) => f.fits).map((f) => f.board);
-  const t = words('summary');
-  const over = s.flash.filter((f) => !f.fits).map((f) => fill(t.board_over, { board: f.board, bytes: f.table_flash_bytes, free: f.free_bytes }));
-  const text = [fit.length ? fill(t.fits, { boards: fit.join(', ') }) : '', over.length ? fill(t.does_not_fit, { boards: over.join(', ') }) : '']
-    .filter(Boolean)
-    .join('; ');
-  return ['flash', t.flash, fill(t.flash_text, { bytes: s.table_bytes, fit: text }), over.length > 0];
+  return ['flash', words('summary').flash, s.flash_fit.join('\n'), s.flash.some((f) => !f.fits)];
 }
 
 /** The verification rows of the summary, the facts of the CLI summary: the multi-mass ZMP,

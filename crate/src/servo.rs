@@ -634,6 +634,24 @@ pub struct ServoSummary {
 }
 
 impl ServoSummary {
+    /// The servos in one line, the CLI summary's and the page's: the `preset`, the usable
+    /// torque and the most loaded of the joints `names` (the table of loads follows it).
+    pub fn line(&self, preset: &str, names: &[&str]) -> String {
+        let worst = self.worst_first()[0];
+        let load = if self.torque_ratio(worst).is_none() && self.speed_ratio(worst).is_none() {
+            "no limits (ideal servos)".to_string()
+        } else {
+            format!(
+                "the {} is the most loaded (table below)",
+                crate::kinematics::joint_words(names[worst])
+            )
+        };
+        format!(
+            "{preset}, usable torque {} of stall; {load}",
+            self.torque_fraction
+        )
+    }
+
     /// Joint `j`'s peak torque / usable torque; `None` without a limit (ideal), ∞ for a load
     /// on a limit of 0.
     pub fn torque_ratio(&self, j: usize) -> Option<f64> {

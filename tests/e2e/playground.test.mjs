@@ -462,7 +462,16 @@ test('the example plans: the page\'s verdict is the CLI\'s; a bad plan\'s error 
   assert.ok(examples.length >= 2, examples.join());
   for (const name of examples) {
     await imported(path.join(dir, name));
-    assert.equal(await summary(p, 'verdict'), cliLine(cli(['plan', path.join(dir, name)]), 'verdict'), name);
+    const text = cli(['plan', path.join(dir, name)]);
+    assert.equal(await summary(p, 'verdict'), cliLine(text, 'verdict'), name);
+    // The servos' and the flash fit's lines too (the flash fit one per board, under its label).
+    assert.equal(await summary(p, 'servo'), cliLine(text, 'servos'), name);
+    const lines = text.split('\n');
+    const fit = [];
+    for (let i = lines.findIndex((l) => l.startsWith('flash fit')); fit.length === 0 || lines[i].startsWith(' '.repeat(18)); i++) {
+      fit.push(lines[i].slice(18));
+    }
+    assert.equal(await summary(p, 'flash'), fit.join('\n'), name);
   }
   await ctx.close();
   assertNoProblems();

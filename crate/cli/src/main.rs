@@ -385,11 +385,8 @@ fn print_verification(walk: &Walk) {
 fn print_servos(walk: &Walk) {
     let s = &walk.verification.servo;
     let servo = &walk.plan.robot.servo;
-    println!(
-        "servos            {}, usable torque {} of stall; worst joint first",
-        servo.preset.name(),
-        s.torque_fraction
-    );
+    let names = walk.plan.robot.joints().names();
+    println!("servos            {}", s.line(servo.preset.name(), &names));
     println!(
         "  {:<14} {:>9} {:>9} {:>6}  {:>9} {:>9} {:>6}",
         "joint", "peak_Nm", "usable", "ratio", "peak_rad_s", "limit", "ratio"
@@ -400,7 +397,6 @@ fn print_servos(walk: &Walk) {
         Some(_) => "inf".to_string(),
         None => "-".to_string(),
     };
-    let names = walk.plan.robot.joints().names();
     for j in s.worst_first() {
         println!(
             "  {:<14} {:>9.3} {:>9} {:>6}  {:>10.3} {:>9} {:>6}",
@@ -637,16 +633,11 @@ fn print_summary(walk: &Walk, firmware: &Firmware, out: Option<&Path>, files: &[
         firmware.flash_bytes(),
         export.flash_budget_bytes
     );
-    for (i, (b, fit)) in board::BOARDS
+    for (i, line) in board::fit_lines(firmware.len(), firmware.joints)
         .iter()
-        .zip(board::fits(firmware.len(), firmware.joints))
         .enumerate()
     {
-        println!(
-            "{:<18}{fit} ({})",
-            if i == 0 { "flash fit" } else { "" },
-            b.kept_text()
-        );
+        println!("{:<18}{line}", if i == 0 { "flash fit" } else { "" });
     }
     if let Some(dir) = out {
         for (name, text) in files {

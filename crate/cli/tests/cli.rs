@@ -558,7 +558,10 @@ fn plan_out_writes_loads_csv_and_the_servo_table_worst_joint_first() {
     );
     let text = stdout(&o);
     assert!(
-        text.contains("servos            dynamixel_xm430_w350, usable torque 0.2 of stall"),
+        text.contains(
+            "servos            dynamixel_xm430_w350, usable torque 0.2 of stall; \
+             the right knee is the most loaded (table below)\n"
+        ),
         "{text}"
     );
     // The rows after the header, worst first: the knees carry the default robot's weight.

@@ -149,6 +149,16 @@ pub fn title(kind: BoardKind) -> &'static str {
     })
 }
 
+/// How the table of `rows` rows of `joints` fits each of [`BOARDS`], one line per board with how
+/// its flash is counted: the CLI summary's "flash fit" and the page's.
+pub fn fit_lines(rows: usize, joints: Joints) -> Vec<String> {
+    BOARDS
+        .iter()
+        .zip(fits(rows, joints))
+        .map(|(b, fit)| format!("{fit} ({})", b.kept_text()))
+        .collect()
+}
+
 /// How the table of `rows` rows of `joints` fits each of [`BOARDS`].
 pub fn fits(rows: usize, joints: Joints) -> [Fit; BOARDS.len()] {
     let entries = table_bytes(rows, joints) / 2;

@@ -743,20 +743,7 @@ const PAGE_TEXTS: &[(&str, &[(&str, &str)])] = &[
             ("shown", "shown"),
             ("stale", "the last valid walk (the edited plan is refused)"),
             ("servos", "servos"),
-            ("ideal", "no limits (ideal servos)"),
-            (
-                "most_loaded",
-                "the {joint} is the most loaded (table below)",
-            ),
-            (
-                "servo_text",
-                "{preset}, usable torque {fraction} of stall; {load}",
-            ),
-            ("flash", "gait.h table"),
-            ("flash_text", "{bytes} bytes of flash: {fit}"),
-            ("fits", "fits {boards}"),
-            ("does_not_fit", "does NOT fit {boards}"),
-            ("board_over", "{board} ({bytes} of {free} bytes)"),
+            ("flash", "flash fit"),
             ("multibody", "ZMP of all masses (multi-mass)"),
             (
                 "multibody_text",
@@ -1038,6 +1025,8 @@ struct Summary<'a> {
     board_flash: Option<usize>,
     /// The plan's board's flash fit in one line ([`board::flash_line`]).
     flash_text: String,
+    /// How the table fits each board, the CLI summary's lines ([`board::fit_lines`]).
+    flash_fit: Vec<String>,
 }
 
 #[derive(Serialize)]
@@ -1053,6 +1042,8 @@ struct VerificationView<'a> {
     advice: Option<String>,
     /// `verification.servo` per joint, the most loaded first (the CLI summary's table).
     servo_worst_first: Vec<ServoRow>,
+    /// The servos in one line, the CLI summary's ([`ServoSummary::line`]).
+    servo_text: String,
 }
 
 /// One joint of [`ServoSummary`], with its ratios.
@@ -1092,8 +1083,8 @@ impl PlannedWalk {
     /// samples, export_samples, max_zmp_error_m, min_support_margin_m, min_support_margin_t_s,
     /// peak_joint_speed_rad_s, fk_max_error_m, bounds: { ground_m, x_m, y_m, margin_m, joints_rad, height_m },
     /// table_bytes, flash: [{ board, table_flash_bytes, free_bytes, fits }], board_flash,
-    /// flash_text }` (`board_flash`: the index in `flash` of the plan's board, `null` for generic
-    /// C; `flash_text` its fit in words).
+    /// flash_text, flash_fit }` (`board_flash`: the index in `flash` of the plan's board, `null`
+    /// for generic C; `flash_text` its fit in words; `flash_fit` every board's, the CLI's lines).
     pub fn summary(&self) -> Result<JsValue, js_sys::Error> {
         let plan = &self.walk.plan;
         let walked = self.walk.walked();
@@ -1114,6 +1105,7 @@ impl PlannedWalk {
             flash,
             board_flash,
             flash_text: board::flash_line(board_flash.map(|i| &flash[i]), bytes),
+            flash_fit: board::fit_lines(self.walk.metrics.export_samples, self.table.joints),
         })
     }
 
@@ -1189,7 +1181,8 @@ impl PlannedWalk {
     /// torque_ratio, peak_speed_rad_s, speed_limit_rad_s, speed_ratio }] }` (a limit or ratio
     /// `null` for an ideal servo), `verdict_text` (the verdict in the CLI's words), and for an
     /// unstable walk `failure_phase` (the row of `support_polygons()` the failing sample stands on) and
-    /// `advice` (what can help it, [`zmpwalk::verify::Advice`]).
+    /// `advice` (what can help it, [`zmpwalk::verify::Advice`]); `servo_text`, the servos in the CLI
+    /// summary's words.
     pub fn verification(&self) -> Result<JsValue, js_sys::Error> {
         let v = &self.walk.verification;
         let failure = match &v.verdict {
@@ -1202,6 +1195,10 @@ impl PlannedWalk {
             failure_phase: failure.map(|f| self.walk.phase[f.sample]),
             advice: self.walk.advice().map(|a| a.to_string()),
             servo_worst_first: ServoRow::worst_first(&v.servo, self.walk.plan.robot.joints()),
+            servo_text: v.servo.line(
+                self.walk.plan.robot.servo.preset.name(),
+                self.walk.plan.robot.joints().names(),
+            ),
         })
     }
 
