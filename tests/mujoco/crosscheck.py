@@ -2,6 +2,7 @@
 in MuJoCo, this field's reference simulator, against `zmpwalk simulate` (rapier3d).
 
     .venv-mujoco/bin/python tests/mujoco/crosscheck.py ZMPWALK_BINARY OUT_DIR
+    .venv-mujoco/bin/python tests/mujoco/crosscheck.py --push-tolerance ZMPWALK_BINARY OUT_DIR [T]
 
 For each plan (built here: the default walk; the paper's `lq_servo` on it; a slow `lq_servo` gait;
 a robot too heavy for AX-12A servos; the default walk on the `ideal` servos, on MuJoCo Menagerie's
@@ -19,7 +20,10 @@ dry friction is the joints' `frictionloss`), judges the result with the threshol
 - both simulators agree on walks against not walks, in every case;
 - where both walk, their final pelvis positions lie within 2 cm.
 
-It prints a table of both verdicts, both final pelvis positions and their distance. Test tooling
+It prints a table of both verdicts, both final pelvis positions and their distance. With
+`--push-tolerance` it prints instead the default walk's open-loop push tolerance in MuJoCo (issue 29:
+per axis the largest push of the pelvis at T s, default 3.0, that it survives, by bisection to
+0.02 N s), to hold against `cargo run --release -p zmpwalk-cli --example push_tolerance`. Test tooling
 only: the product is the Rust crate; this needs `scripts/setup.sh mujoco`.
 """
 
@@ -345,10 +349,12 @@ def standing(table, n_rows, ankle_height_m):
     return out
 
 
-def mujoco_run(model, plan, table, n_rows):
+def mujoco_run(model, plan, table, n_rows, push=None):
     """Replays the table in MuJoCo and judges it as zmpwalk simulate does: the verdict, the first
     failure of its kind, the final pelvis and its heading, the planned final pelvis, and the
-    pelvis at every row replayed."""
+    pelvis at every row replayed. `push` is `(t_s, axis, impulse_ns)` as `zmpwalk simulate
+    --push` takes it: a constant horizontal force on the pelvis body (at its centre of mass,
+    MuJoCo's `xfrc_applied`) over the PUSH_DURATION_S of the steps that start from t_s."""
     sim = plan["sim"]
     replay = Replay(model, plan, table)
     replay.start()
@@ -375,6 +381,9 @@ def mujoco_run(model, plan, table, n_rows):
                     target = start
                 else:
                     target = start + (end - start) * (s / per_row)
+                if push is not None:
+                    replay.data.xfrc_applied[replay.pelvis, :3] = push_force(
+                        push, ((k - 1) * per_row + s) * replay.dt)
                 replay.step(target)
         last = k
         t = table["t_s"][k]
@@ -414,7 +423,55 @@ def mujoco_run(model, plan, table, n_rows):
     return verdict, failures.get(verdict), final, final_yaw, planned, np.array(path), max_tilt
 
 
+# A push lasts this long [s], and the bisection of its tolerance stops at this [N s] (issue 29,
+# crate/physics/src/push.rs).
+PUSH_DURATION_S = 0.1
+PUSH_RESOLUTION_NS = 0.02
+PUSH_AXES = {"+x": (1.0, 0.0), "-x": (-1.0, 0.0), "+y": (0.0, 1.0), "-y": (0.0, -1.0)}
+
+
+def push_force(push, t):
+    """The force [N] of `push` on the pelvis on a step that starts at t [s] of the table: the
+    world frame's x, y, z (the slack of push.rs's `acts_at` for steps written with rounding)."""
+    t_s, axis, impulse_ns = push
+    if t_s - 5e-7 <= t < t_s + PUSH_DURATION_S - 5e-7:
+        ux, uy = PUSH_AXES[axis]
+        f = impulse_ns / PUSH_DURATION_S
+        return (ux * f, uy * f, 0.0)
+    return (0.0, 0.0, 0.0)
+
+
+def push_tolerance(binary, out, t_s):
+    """Issue 29's open-loop push tolerance of the default walk in MuJoCo: per axis the largest
+    push at t_s that it survives (does not fall), by the bisection of push.rs's `tolerance`
+    (0 and 1 N s, doubled until it falls, then halved to PUSH_RESOLUTION_NS)."""
+    folder = out / "default"
+    plan_path = out / "default.json"
+    plan_path.write_text(run([binary, "plan", "--example"]))
+    run([binary, "plan", plan_path, "--out", folder])
+    used = json.loads((folder / "result.json").read_text())["plan"]
+    table, n_rows = read_table(folder / "joints.csv")
+    model = mujoco.MjModel.from_xml_path(str(folder / "robot.xml"))
+
+    def survives(axis, impulse_ns):
+        verdict, *_ = mujoco_run(model, used, table, n_rows, (t_s, axis, impulse_ns))
+        return verdict != "falls"
+
+    for axis in PUSH_AXES:
+        lo, hi = 0.0, 1.0
+        while survives(axis, hi):
+            lo, hi = hi, 2 * hi
+        while hi - lo > PUSH_RESOLUTION_NS:
+            mid = (lo + hi) / 2
+            lo, hi = (mid, hi) if survives(axis, mid) else (lo, mid)
+        print(f"{axis} at t = {t_s} s: MuJoCo survives {lo:.3f} N s, falls at {hi:.3f} N s")
+
+
 def main():
+    if sys.argv[1] == "--push-tolerance":
+        push_tolerance(sys.argv[2], Path(sys.argv[3]), float(sys.argv[4]) if len(sys.argv) > 4
+                       else 3.0)
+        return
     binary, out = sys.argv[1], Path(sys.argv[2])
     out.mkdir(parents=True, exist_ok=True)
     rows, problems, targets = [], [], []

@@ -13,6 +13,8 @@
 //! zmpwalk simulate PLAN.json [--out DIR] the joint table played in a rigid-body simulation:
 //!                                        a summary; with --out DIR/sim.csv and DIR/sim.json
 //! zmpwalk simulate --example [--out DIR] the same for the default plan
+//! zmpwalk simulate ... --push T,AXIS,IMPULSE
+//!                                        the same with the pelvis pushed (repeatable)
 //! zmpwalk schema [--json]                the plan's settings (the user guide's table)
 //! ```
 //! `--board`, `--format`, `--servo-preset` and `--flash-budget` override the plan's `export`
@@ -92,6 +94,10 @@ enum Command {
         /// Folder to write sim.csv and sim.json into (created if missing).
         #[arg(long)]
         out: Option<PathBuf>,
+        /// Push the pelvis: at T [s] of the table, along +x, -x, +y or -y, an impulse [N s]
+        /// applied as a constant force over 0.1 s (e.g. 3.0,+x,0.5). Repeatable.
+        #[arg(long, value_name = "T,AXIS,IMPULSE", allow_hyphen_values = true)]
+        push: Vec<String>,
     },
     /// Find the nearest plan that walks: the smallest change of COM height, step timing,
     /// stride, step height, COM generator or usable torque fraction whose planner checks pass
@@ -251,7 +257,7 @@ fn run(command: Command) -> Result<(), String> {
             max_s,
             json,
         } => run_frontier(&plan.read()?, min_s, max_s, json),
-        Command::Simulate { plan, out } => run_simulate(&plan.read()?, out),
+        Command::Simulate { plan, out, push } => run_simulate(&plan.read()?, out, &push),
         Command::Fix { plan, out, json } => run_fix(&plan.read()?, out, json),
     }
 }
@@ -466,10 +472,24 @@ fn run_frontier(plan: &Plan, min_s: f64, max_s: f64, json: bool) -> Result<(), S
     Ok(())
 }
 
-fn run_simulate(plan: &Plan, out: Option<PathBuf>) -> Result<(), String> {
+fn run_simulate(plan: &Plan, out: Option<PathBuf>, pushes: &[String]) -> Result<(), String> {
+    let pushes = pushes
+        .iter()
+        .map(|p| p.parse::<physics::Push>())
+        .collect::<Result<Vec<_>, _>>()
+        .map_err(|e| e.to_string())?;
     let walk = zmpwalk::plan(plan).map_err(refused)?;
     let table = JointTable::new(&walk);
-    let sim = physics::simulate(&walk, &table).map_err(refused)?;
+    let perturbation = physics::Perturbation {
+        pushes,
+        ..physics::Perturbation::default()
+    };
+    let sim = physics::simulate_perturbed(&walk, &table, &perturbation, &mut |_| {}).map_err(
+        |e| match e {
+            physics::ReplayError::Plan(e) => refused(e),
+            physics::ReplayError::Push(e) => e.to_string(),
+        },
+    )?;
     let files = [
         ("sim.csv", physics::sim_csv(&sim)),
         ("sim.json", physics::sim_json(plan, &sim)),
@@ -491,6 +511,16 @@ fn run_simulate(plan: &Plan, out: Option<PathBuf>) -> Result<(), String> {
         table.len(),
         sim.steps
     );
+    for p in &sim.pushes {
+        println!(
+            "push              {} N·s along {} at t = {} s over {} s ({:.1} N)",
+            p.impulse_ns,
+            p.axis.name(),
+            p.t_s,
+            physics::PUSH_DURATION_S,
+            p.impulse_ns / physics::PUSH_DURATION_S
+        );
+    }
     let mm = |v: f64| format!("{:.1} mm", v * 1e3);
     let at = |p: [f64; 3]| format!("({:.4}, {:.4}, {:.4}) m", p[0], p[1], p[2]);
     println!(

@@ -728,6 +728,56 @@ fn simulate_prints_a_fall_with_its_time_and_threshold() {
     std::fs::remove_dir_all(&dir).unwrap();
 }
 
+#[test]
+fn simulate_push_is_printed_and_written_and_a_bad_one_is_one_error_line() {
+    let dir = scratch("simulate-push");
+    let out = dir.join("out");
+    let run = zmpwalk(&[
+        "simulate",
+        "--example",
+        "--push",
+        "3.0,-y,0.2",
+        "--out",
+        out.to_str().unwrap(),
+    ]);
+    assert!(
+        run.status.success(),
+        "{}",
+        String::from_utf8_lossy(&run.stderr)
+    );
+    let text = stdout(&run);
+    assert!(
+        text.contains("push              0.2 N·s along -y at t = 3 s over 0.1 s (2.0 N)"),
+        "{text}"
+    );
+    let json: serde_json::Value =
+        serde_json::from_str(&std::fs::read_to_string(out.join("sim.json")).unwrap()).unwrap();
+    assert_eq!(
+        json["pushes"],
+        serde_json::json!([{"t_s": 3.0, "axis": "-y", "impulse_ns": 0.2}])
+    );
+    std::fs::remove_dir_all(&dir).unwrap();
+    // A push after the walk: one line naming the time and the range, exit 1, nothing written.
+    let dir = scratch("simulate-push-late");
+    let out = dir.join("out");
+    let run = zmpwalk(&[
+        "simulate",
+        "--example",
+        "--push",
+        "9,+x,0.5",
+        "--out",
+        out.to_str().unwrap(),
+    ]);
+    assert_eq!(run.status.code(), Some(1));
+    let err = String::from_utf8_lossy(&run.stderr);
+    assert_eq!(
+        err,
+        "error: push time 9 s is outside the walk: a push of 0.1 s must start in [0, 7.400] s\n"
+    );
+    assert!(!out.exists());
+    std::fs::remove_dir_all(&dir).unwrap();
+}
+
 // ---- the firmware bundle ----------------------------------------------------------------
 
 /// The entries of a zip, read and CRC-checked by Python's zipfile (an implementation other than

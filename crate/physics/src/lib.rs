@@ -102,6 +102,7 @@ mod figure;
 pub mod fix;
 mod model;
 mod outcome;
+mod push;
 mod report;
 
 use model::Model;
@@ -117,6 +118,7 @@ use zmpwalk::walk::Walk;
 pub use answer::Answer;
 pub use figure::{SIM_FIGURE_POINTS, figure};
 pub use outcome::{Cause, Contact, Failure, JointLoad, Sample, Simulation, Sole, Verdict};
+pub use push::{Axis, MAX_PUSH_IMPULSE_NS, PUSH_DURATION_S, Push, PushError, Tolerance, tolerance};
 pub use report::{SIM_FORMAT, sample_columns, sample_values, sim_csv, sim_json};
 
 /// What the physics replay needs beyond the `sim` fields' ranges (checked with the plan):
@@ -197,14 +199,78 @@ pub fn simulate_offset(
     pelvis_com_offset_m: [f64; 3],
     progress: &mut dyn FnMut(f64),
 ) -> Result<Simulation, InputError> {
+    let perturbation = Perturbation {
+        pelvis_com_offset_m,
+        ..Perturbation::default()
+    };
+    simulate_perturbed(walk, table, &perturbation, progress).map_err(|e| match e {
+        ReplayError::Plan(e) => e,
+        ReplayError::Push(e) => unreachable!("a replay without pushes refused one: {e}"),
+    })
+}
+
+/// What the replay does to the robot that the plan does not: the world not being the model.
+#[derive(Debug, Clone, Default, PartialEq)]
+pub struct Perturbation {
+    /// Where the pelvis's centre of mass lies from the plan's, in the pelvis's frame \[m\].
+    pub pelvis_com_offset_m: [f64; 3],
+    /// Pushes of the pelvis ([`Push`]), each checked against the walk ([`Push::check`]).
+    pub pushes: Vec<Push>,
+}
+
+/// Why a perturbed replay cannot run: the plan ([`check_plan`]) or a push ([`Push::check`]).
+#[derive(Debug, Clone, PartialEq)]
+pub enum ReplayError {
+    Plan(InputError),
+    Push(PushError),
+}
+
+impl std::fmt::Display for ReplayError {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        match self {
+            ReplayError::Plan(e) => e.fmt(f),
+            ReplayError::Push(e) => e.fmt(f),
+        }
+    }
+}
+
+impl std::error::Error for ReplayError {}
+
+impl From<InputError> for ReplayError {
+    fn from(e: InputError) -> ReplayError {
+        ReplayError::Plan(e)
+    }
+}
+
+impl From<PushError> for ReplayError {
+    fn from(e: PushError) -> ReplayError {
+        ReplayError::Push(e)
+    }
+}
+
+/// [`simulate_with_progress`] with a [`Perturbation`]: the pelvis's mass moved, and pushes.
+pub fn simulate_perturbed(
+    walk: &Walk,
+    table: &JointTable,
+    perturbation: &Perturbation,
+    progress: &mut dyn FnMut(f64),
+) -> Result<Simulation, ReplayError> {
+    let Perturbation {
+        pelvis_com_offset_m,
+        pushes,
+    } = perturbation;
     let plan = &walk.plan;
     check_plan(plan)?;
+    let rows: Vec<&[f64]> = table.rows().collect();
+    let duration_s = rows[rows.len() - 1][0];
+    for p in pushes {
+        p.check(duration_s)?;
+    }
     let sim = &plan.sim;
     let mut robot = body::Robot::new(plan);
-    for (com, offset) in robot.pelvis.com_m.iter_mut().zip(pelvis_com_offset_m) {
+    for (com, &offset) in robot.pelvis.com_m.iter_mut().zip(pelvis_com_offset_m) {
         *com += offset;
     }
-    let rows: Vec<&[f64]> = table.rows().collect();
     let names = plan.robot.joints().names();
     // The servos are commanded the command columns; the robot starts in the planned pose.
     let first_command = table::first_command(plan.robot.joints());
@@ -267,7 +333,18 @@ pub fn simulate_offset(
     for (k, row) in rows.iter().enumerate() {
         if k > 0 {
             for s in 0..per_row {
-                let target = arrived(((k - 1) * per_row + s) as isize, &servos);
+                let j = (k - 1) * per_row + s;
+                let target = arrived(j as isize, &servos);
+                // The pushes acting on this step, from its start.
+                let t_s = j as f64 * dt;
+                let force_n = pushes
+                    .iter()
+                    .filter(|p| p.acts_at(t_s))
+                    .fold([0.0; 2], |f, p| {
+                        let push = p.force_n();
+                        [f[0] + push[0], f[1] + push[1]]
+                    });
+                model.push_pelvis(force_n);
                 step(&mut model, &mut servos, &target, dt, true);
                 steps += 1;
             }
@@ -333,6 +410,7 @@ pub fn simulate_offset(
         planned_pelvis_yaw_rad,
         joints,
         steps,
+        pushes: pushes.clone(),
     })
 }
 
@@ -622,6 +700,38 @@ mod tests {
         for s in model.soles() {
             assert_eq!(s.loaded_points, 0);
             assert!(s.center_m[2] > 0.0, "{s:?}");
+        }
+    }
+
+    #[test]
+    fn a_push_adds_its_impulse_to_the_robots_momentum() {
+        // In the air (no contact), a push of the pelvis changes the whole robot's horizontal
+        // momentum by its impulse: the joints pass it on and nothing else acts horizontally.
+        // rapier's f32 arithmetic: within 0.2 % (measured: under 0.01 %); nothing along y.
+        let plan = Plan::default();
+        let robot = body::Robot::new(&plan);
+        let angles = [0.0, -0.3, 0.6, -0.3, 0.0, 0.0, -0.3, 0.6, -0.3, 0.0];
+        let dt = plan.sim.dt_s;
+        let mut model = Model::new(&robot, [0.0, 0.0, 0.5], 0.0, &angles, 0.8, dt);
+        let push = Push {
+            t_s: 0.0,
+            axis: Axis::PlusX,
+            impulse_ns: 0.5,
+        };
+        let before = model.momentum();
+        let steps = (2.0 * PUSH_DURATION_S / dt).round() as usize;
+        for j in 0..steps {
+            let on = push.acts_at(j as f64 * dt);
+            model.push_pelvis(if on { push.force_n() } else { [0.0; 2] });
+            model.command(&angles);
+            model.step();
+        }
+        let after = model.momentum();
+        let dp = [after[0] - before[0], after[1] - before[1]];
+        assert!((dp[0] - 0.5).abs() < 2e-3 * 0.5, "{dp:?}");
+        assert!(dp[1].abs() < 1e-6, "{dp:?}");
+        for s in model.soles() {
+            assert_eq!(s.loaded_points, 0, "in the air");
         }
     }
 

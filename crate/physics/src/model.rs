@@ -430,6 +430,17 @@ impl Model {
         }
     }
 
+    /// Sets the horizontal force on the pelvis, at its centre of mass, for the steps that
+    /// follow until it is set again \[N\] (`[x, y]`, world frame).
+    pub fn push_pelvis(&mut self, force_n: [f64; 2]) {
+        let b = &mut self.world.bodies[self.pelvis];
+        b.reset_forces(false);
+        b.add_force(
+            Vector::new(force_n[0] as f32, force_n[1] as f32, 0.0),
+            false,
+        );
+    }
+
     /// One physics step.
     pub fn step(&mut self) {
         self.world.step();
@@ -454,6 +465,20 @@ impl Model {
     pub fn pelvis(&self) -> ([f64; 3], Rotation) {
         let b = &self.world.bodies[self.pelvis];
         (to_f64(b.translation()), *b.rotation())
+    }
+
+    /// The robot's linear momentum \[kg·m/s\]: every link's mass times its centre of mass's
+    /// velocity (the floor, fixed, has none).
+    #[cfg(test)]
+    pub fn momentum(&self) -> [f64; 3] {
+        let mut p = [0.0; 3];
+        for (_, b) in self.world.bodies.iter() {
+            let v = to_f64(b.linvel());
+            for (p, v) in p.iter_mut().zip(v) {
+                *p += f64::from(b.mass()) * v;
+            }
+        }
+        p
     }
 
     /// Both soles, `[right, left]`.

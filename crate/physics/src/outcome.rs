@@ -212,4 +212,6 @@ pub struct Simulation {
     pub joints: Vec<JointLoad>,
     /// Physics steps taken (settle and walk).
     pub steps: usize,
+    /// The pushes of the pelvis the replay applied ([`crate::Perturbation`]).
+    pub pushes: Vec<crate::Push>,
 }

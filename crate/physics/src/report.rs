@@ -125,11 +125,16 @@ struct SimJson<'a> {
     settings: Settings,
     samples: usize,
     steps: usize,
+    /// Written only when the replay pushed the robot, so that an unpushed replay's file reads
+    /// as before pushes.
+    #[serde(skip_serializing_if = "<[_]>::is_empty")]
+    pushes: &'a [crate::Push],
 }
 
 /// `sim.json` (format [`SIM_FORMAT`]): the verdict and its first failure, the first failure
 /// of each kind, final and planned pelvis (position and heading), per joint the peak torque
-/// and the time at the torque limit, and the plan's `sim` thresholds and settings used.
+/// and the time at the torque limit, the plan's `sim` thresholds and settings used, and the
+/// pushes of the pelvis, if any (`{ t_s, axis, impulse_ns }`).
 pub fn sim_json(plan: &Plan, sim: &Simulation) -> String {
     let p = &plan.sim;
     let json = SimJson {
@@ -158,6 +163,7 @@ pub fn sim_json(plan: &Plan, sim: &Simulation) -> String {
         },
         samples: sim.samples.len(),
         steps: sim.steps,
+        pushes: &sim.pushes,
     };
     let mut text = serde_json::to_string_pretty(&json)
         .unwrap_or_else(|e| unreachable!("the replay's summary always serialises: {e}"));
