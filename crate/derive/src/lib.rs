@@ -30,9 +30,9 @@
 //! - **Path**: the field's serde name (`#[serde(rename = "…")]` when it has one) under its
 //!   section's (`sim.settle_s`).
 //! - **Kind**, from the type: `f64` a number, `u8` … `u64` an integer, `bool` a flag,
-//!   `Option<f64>` a number that may be absent (the preset's value), `[f64; 2]` a pair shown as
-//!   two rows `.0` and `.1` (the label and doc prefixed with lower and upper), and any other type
-//!   an enum whose options are its `zmpwalk::names::Names`.
+//!   `Option<f64>` a number that may be absent (the preset's value), `[f64; N]` an array shown
+//!   as one row per element (`.0`, `.1`, …; see `elements`), and any other type an enum whose
+//!   options are its `zmpwalk::names::Names`.
 //! - **Doc**: the first paragraph of the doc comment (its lines joined by spaces, a final
 //!   period dropped): the page's hint and the user guide's "meaning". Later paragraphs are for
 //!   rustdoc only.
@@ -47,6 +47,11 @@
 //! - `step = 0.005`: the step of the page's number input.
 //! - `applies(path = "controller.kind", values = ["lq_servo", "preview"])`: shown only when the
 //!   setting at `path` holds one of `values` (strings for names, `true` / `false` for flags).
+//! - `elements = ["roll", "pitch", "yaw"]`: an array's element names, one per element (by
+//!   default `lower`, `upper` for `[f64; 2]` and `x`, `y`, `z` for `[f64; 3]`). Element `i` is
+//!   the row `.i`, its label the field's followed by the name (`knee lower`, `gyro bias x`) and
+//!   its doc the field's preceded by it (`lower knee limit …`, `roll of the IMU's axes …`): write
+//!   the doc so that it reads after the name.
 //! - `before = "field"`: listed before that field of the same struct (the page's order where it
 //!   is not the JSON's).
 //! - `skip`: not a setting (the footprint list, the per-joint servo changes).
@@ -73,7 +78,8 @@ enum Kind {
     Integer,
     Boolean,
     Optional,
-    Pair,
+    /// `[f64; N]`: one number per element, named.
+    Array(Vec<String>),
     Enum,
 }
 
@@ -211,6 +217,7 @@ fn item(field: &syn::Field) -> syn::Result<Item> {
     let mut step = None;
     let mut applies = None;
     let mut before = None;
+    let mut elements = None;
     let mut any = false;
     for attr in &field.attrs {
         if attr.path().is_ident("serde") {
@@ -240,6 +247,13 @@ fn item(field: &syn::Field) -> syn::Result<Item> {
                 Some("range") => range = Some(meta.value()?.parse::<Expr>()?),
                 Some("step") => step = Some(meta.value()?.parse::<Expr>()?),
                 Some("before") => before = Some(meta.value()?.parse::<LitStr>()?),
+                Some("elements") => {
+                    let value = meta.value()?;
+                    let content;
+                    syn::bracketed!(content in value);
+                    let names = Punctuated::<LitStr, Token![,]>::parse_terminated(&content)?;
+                    elements = Some(names.iter().map(LitStr::value).collect());
+                }
                 Some("applies") => {
                     let mut path = None;
                     let mut values = Vec::new();
@@ -271,7 +285,7 @@ fn item(field: &syn::Field) -> syn::Result<Item> {
     let what = match (skip, label) {
         (true, _) => What::Skip,
         (false, Some(label)) => What::Setting(Box::new(Setting {
-            kind: kind(&field.ty),
+            kind: kind(field, elements)?,
             label,
             unit,
             range,
@@ -296,24 +310,49 @@ fn item(field: &syn::Field) -> syn::Result<Item> {
     })
 }
 
-/// The kind a field's type gives.
-fn kind(ty: &Type) -> Kind {
+/// The kind a field's type gives; an array's element names are `elements` (its
+/// `#[schema(elements = …)]`) or its length's defaults.
+fn kind(field: &syn::Field, elements: Option<Vec<String>>) -> syn::Result<Kind> {
+    let ty = &field.ty;
     if let Type::Array(a) = ty
         && named(&a.elem) == Some("f64")
         && let Expr::Lit(syn::ExprLit {
             lit: Lit::Int(n), ..
         }) = &a.len
-        && n.base10_digits() == "2"
     {
-        return Kind::Pair;
+        let names = |n: &[&str]| n.iter().map(|n| n.to_string()).collect();
+        let elements = match (elements, n.base10_digits()) {
+            (Some(e), _) => e,
+            (None, "2") => names(&["lower", "upper"]),
+            (None, "3") => names(&["x", "y", "z"]),
+            (None, _) => {
+                return Err(syn::Error::new_spanned(
+                    ty,
+                    "Schema: an array other than [f64; 2] or [f64; 3] needs `elements = [...]`",
+                ));
+            }
+        };
+        if n.base10_parse::<usize>()? != elements.len() {
+            return Err(syn::Error::new_spanned(
+                ty,
+                "Schema: `elements` names each element of the array once",
+            ));
+        }
+        return Ok(Kind::Array(elements));
     }
-    match named(ty) {
+    if elements.is_some() {
+        return Err(syn::Error::new_spanned(
+            field,
+            "Schema: `elements` is for an array of f64",
+        ));
+    }
+    Ok(match named(ty) {
         Some("f64") => Kind::Number,
         Some("u8" | "u16" | "u32" | "u64") => Kind::Integer,
         Some("bool") => Kind::Boolean,
         _ if optional_f64(ty) => Kind::Optional,
         _ => Kind::Enum,
-    }
+    })
 }
 
 /// The name of a type that is one plain name (`f64`).
@@ -413,7 +452,7 @@ fn rows(item: &Item, group: Option<&Ident>) -> syn::Result<Tokens> {
         ));
     };
     let kind = match &s.kind {
-        Kind::Number | Kind::Optional | Kind::Pair => quote!(Number),
+        Kind::Number | Kind::Optional | Kind::Array(_) => quote!(Number),
         Kind::Integer => quote!(Integer),
         Kind::Boolean => quote!(Boolean),
         Kind::Enum => quote!(Enum),
@@ -470,20 +509,18 @@ fn rows(item: &Item, group: Option<&Ident>) -> syn::Result<Tokens> {
             }),
         }
     };
-    Ok(match s.kind {
-        Kind::Pair => {
-            let lower = row(
-                ".0",
-                &format!("{} lower", s.label),
-                &format!("lower {}", s.doc),
-            );
-            let upper = row(
-                ".1",
-                &format!("{} upper", s.label),
-                &format!("upper {}", s.doc),
-            );
-            quote!(#lower #upper)
-        }
+    Ok(match &s.kind {
+        Kind::Array(elements) => elements
+            .iter()
+            .enumerate()
+            .map(|(i, e)| {
+                row(
+                    &format!(".{i}"),
+                    &format!("{} {e}", s.label),
+                    &format!("{e} {}", s.doc),
+                )
+            })
+            .collect(),
         _ => row("", &s.label, &s.doc),
     })
 }
@@ -497,17 +534,19 @@ fn value_arms(item: &Item) -> Tokens {
         What::Section => quote! {
             (#name, rest) => crate::setting::Schema::value_at(&self.#ident, rest),
         },
-        What::Setting(s) => match s.kind {
+        What::Setting(s) => match &s.kind {
             Kind::Number => quote!((#name, "") => #value::Number(self.#ident),),
             Kind::Integer => quote!((#name, "") => #value::Integer(u64::from(self.#ident)),),
             Kind::Boolean => quote!((#name, "") => #value::Bool(self.#ident),),
             Kind::Optional => {
                 quote!((#name, "") => self.#ident.map_or(#value::Null, #value::Number),)
             }
-            Kind::Pair => quote! {
-                (#name, "0") => #value::Number(self.#ident[0]),
-                (#name, "1") => #value::Number(self.#ident[1]),
-            },
+            Kind::Array(elements) => (0..elements.len())
+                .map(|i| {
+                    let key = i.to_string();
+                    quote!((#name, #key) => #value::Number(self.#ident[#i]),)
+                })
+                .collect(),
             Kind::Enum => {
                 quote!((#name, "") => #value::Name(crate::names::Names::name(self.#ident)),)
             }

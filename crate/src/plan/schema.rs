@@ -93,8 +93,8 @@ pub fn field(path: &str) -> Option<&'static Field> {
 }
 
 /// Checks every number of `plan` against its field's range, the servo's changes for all joints
-/// and for each joint too (`check_servo`). The error names the field by its path (a
-/// joint-limit pair by the pair's path, `robot.joint_limits_rad.knee`).
+/// and for each joint too (`check_servo`). The error names the field by its path (an array's
+/// element by the array's path: a joint-limit pair's, `robot.joint_limits_rad.knee`).
 pub fn check(plan: &Plan) -> Result<(), InputError> {
     for f in FIELDS.iter().filter(|f| !f.optional) {
         let value = match plan.value_at(&f.path) {
@@ -102,9 +102,12 @@ pub fn check(plan: &Plan) -> Result<(), InputError> {
             Value::Integer(n) => n as f64,
             Value::Name(_) | Value::Bool(_) | Value::Null => continue,
         };
-        let path = f.path.strip_suffix(".0").or(f.path.strip_suffix(".1"));
-        f.range
-            .check(&|| FieldPath::new(path.unwrap_or(&f.path)), value)?;
+        let path = f
+            .path
+            .rsplit_once('.')
+            .filter(|(_, i)| i.parse::<usize>().is_ok())
+            .map_or(&*f.path, |(array, _)| array);
+        f.range.check(&|| FieldPath::new(path), value)?;
     }
     check_servo(&plan.robot.servo, plan.robot.joints())
 }
