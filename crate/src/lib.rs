@@ -23,7 +23,10 @@
 //! 6. describes the robot as rigid bodies ([`body`]) for the robot-model exports and the
 //!    physics replay, the crate `zmpwalk-physics` (crate/physics), which plays the joint table
 //!    on the servos in rapier3d, says whether the robot walks, falls, rocks or slips, and finds
-//!    the nearest plan that walks on them.
+//!    the nearest plan that walks on them;
+//! 7. adds IMU feedback to the table's rows in the firmware's integers ([`stabilizer`]: the
+//!    pelvis's fused tilt to the support legs' ankles and hips; off by default), which the
+//!    physics replay plays with a modelled IMU.
 //!
 //! [`walk::plan`] runs the whole pipeline. The core is pure computation: no I/O, no clocks, no
 //! web types; the command-line tool (crate/cli) and the WebAssembly bindings (crate/web, the
@@ -47,6 +50,7 @@ pub mod robot;
 pub mod scene;
 pub mod servo;
 pub mod setting;
+pub mod stabilizer;
 pub mod support;
 pub mod swing;
 pub mod table;

@@ -45,6 +45,10 @@ pub struct Plan {
     pub footprints: Vec<Footprint>,
     pub verify: Verify,
     pub sim: Sim,
+    /// The IMU feedback added to the table's rows ([`crate::stabilizer`]); off by default, and
+    /// written only when not its default, so that a plan without it reads as before it.
+    #[serde(skip_serializing_if = "StabilizerSettings::is_default")]
+    pub stabilizer: StabilizerSettings,
 }
 
 /// Step timing and sampling.
@@ -181,6 +185,186 @@ pub struct Sim {
     /// A turn the soles did not follow: they twisted on the floor.
     #[schema(label = "slip: final heading", unit = "rad", range = ANGLE, step = 0.01)]
     pub max_final_heading_error_rad: f64,
+    /// The IMU on the pelvis, as the replay reads it for the stabilizer; written only when not
+    /// its default.
+    #[serde(skip_serializing_if = "Imu::is_default")]
+    pub imu: Imu,
+}
+
+/// The IMU on the pelvis, an MPU-6050-class part read at its lowest full scales (gyro ±250 °/s
+/// at 131 LSB per °/s, accelerometer ±2 g at 16 384 LSB per g: raw 16-bit counts), as the
+/// physics replay models it (`zmpwalk_physics`'s `imu` module: noise, bias, quantisation,
+/// saturation, latency). The defaults are the datasheet's (InvenSense PS-MPU-6000A-00 rev. 3.4,
+/// tables 6.1 and 6.2): the noise densities, and the initial zero-rate and zero-g tolerances as
+/// the bias of an uncalibrated part (the stabilizer calibrates both away while the robot
+/// stands at the start, [`crate::stabilizer`]).
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize, Schema)]
+#[serde(default, deny_unknown_fields)]
+#[schema(group = Simulation)]
+pub struct Imu {
+    /// coordinate of the IMU in the pelvis's frame.
+    #[schema(label = "IMU position", unit = "m", step = 0.005)]
+    pub position_m: [f64; 3],
+    /// of the IMU's axes against the pelvis's (R = Rz·Ry·Rx, sensor to pelvis).
+    ///
+    /// `R = Rz(yaw)·Ry(pitch)·Rx(roll)` takes a vector in the sensor's axes to the pelvis's
+    /// (zero: x forward, y left, z up).
+    #[schema(label = "IMU mounting", unit = "rad", step = 0.05)]
+    #[schema(elements = ["roll", "pitch", "yaw"])]
+    pub rpy_rad: [f64; 3],
+    /// gyro rate noise spectral density (MPU-6050: 0.005 °/s/√Hz), white, per reading over the
+    /// row.
+    #[schema(label = "gyro noise density", unit = "rad/s/√Hz")]
+    #[schema(range = at_most(NON_NEGATIVE, 1.0), step = 0.00001)]
+    pub gyro_noise_rad_s_rthz: f64,
+    /// accelerometer noise power spectral density (MPU-6050: 400 µg/√Hz), white, per reading
+    /// over the row.
+    #[schema(label = "accelerometer noise density", unit = "m/s²/√Hz")]
+    #[schema(range = at_most(NON_NEGATIVE, 10.0), step = 0.0001)]
+    pub accel_noise_m_s2_rthz: f64,
+    /// component of the constant gyro bias in the sensor's axes (MPU-6050: initial zero-rate
+    /// tolerance ±20 °/s), within ±250 °/s.
+    #[schema(label = "gyro bias", unit = "rad/s", range = GYRO_FULL_SCALE, step = 0.01)]
+    pub gyro_bias_rad_s: [f64; 3],
+    /// component of the constant accelerometer bias in the sensor's axes (MPU-6050: zero-g
+    /// tolerance ±50 mg in x, y, ±80 mg in z), within ±2 g.
+    #[schema(label = "accelerometer bias", unit = "m/s²", range = ACCEL_FULL_SCALE)]
+    #[schema(step = 0.01)]
+    pub accel_bias_m_s2: [f64; 3],
+    /// from a reading to its use by the stabilizer, in whole rows of the table.
+    ///
+    /// From the end of a reading's averaging, rounded to whole rows.
+    #[schema(label = "IMU latency", unit = "s", range = at_most(NON_NEGATIVE, 1.0), step = 0.01)]
+    pub latency_s: f64,
+    /// seed of the IMU's noise: the same seed, the same noise.
+    ///
+    /// The replay stays reproducible.
+    #[schema(label = "IMU noise seed", range = at_most(NON_NEGATIVE, u32::MAX as f64))]
+    #[schema(step = 1.0)]
+    pub seed: u32,
+}
+
+impl Imu {
+    fn is_default(&self) -> bool {
+        *self == Imu::default()
+    }
+}
+
+/// 20 °/s \[rad/s\] and 50 mg, 80 mg \[m/s²\]: the datasheet's initial tolerances ([`Imu`]).
+const GYRO_BIAS_RAD_S: f64 = 20.0 * std::f64::consts::PI / 180.0;
+const G_M_S2: f64 = 9.80665;
+
+impl Default for Imu {
+    fn default() -> Self {
+        Imu {
+            position_m: [0.0; 3],
+            rpy_rad: [0.0; 3],
+            gyro_noise_rad_s_rthz: 0.005 * std::f64::consts::PI / 180.0,
+            accel_noise_m_s2_rthz: 400e-6 * G_M_S2,
+            gyro_bias_rad_s: [GYRO_BIAS_RAD_S, -GYRO_BIAS_RAD_S, GYRO_BIAS_RAD_S],
+            accel_bias_m_s2: [0.05 * G_M_S2, -0.05 * G_M_S2, 0.08 * G_M_S2],
+            latency_s: 0.01,
+            seed: 1,
+        }
+    }
+}
+
+/// The stabilizer's gains ([`crate::stabilizer`]): corrections of the support legs' ankles and
+/// hips from the pelvis's fused pitch and roll and their rates. A positive gain opposes the
+/// tilt.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize, Schema)]
+#[serde(default, deny_unknown_fields)]
+#[schema(group = Simulation)]
+pub struct StabilizerSettings {
+    /// add the IMU feedback's corrections to the rows of the replay (off by default: user guide,
+    /// Stabilizer).
+    ///
+    /// The replay plays the table's integers through the stabilizer.
+    #[schema(label = "stabilizer")]
+    pub enabled: bool,
+    /// the complementary filter's: the accelerometer's tilt corrects the integrated gyro over
+    /// this; at least timing.export_period_s.
+    #[schema(label = "tilt filter time constant", unit = "s", range = at_most(POSITIVE, 100.0))]
+    #[schema(step = 0.1)]
+    pub filter_time_constant_s: f64,
+    /// the support legs' ankle pitch correction per pelvis pitch [rad/rad]; positive opposes
+    /// the tilt.
+    #[schema(label = "ankle pitch per tilt", range = GAIN, step = 0.05)]
+    pub ankle_pitch_kp: f64,
+    /// the support legs' ankle pitch correction per pelvis pitch rate [rad/(rad/s)]; positive
+    /// opposes the tilt.
+    #[schema(label = "ankle pitch per tilt rate", unit = "s", range = RATE_GAIN, step = 0.005)]
+    pub ankle_pitch_kd_s: f64,
+    /// the support legs' hip pitch correction per pelvis pitch [rad/rad]; positive opposes
+    /// the tilt.
+    #[schema(label = "hip pitch per tilt", range = GAIN, step = 0.05)]
+    pub hip_pitch_kp: f64,
+    /// the support legs' hip pitch correction per pelvis pitch rate [rad/(rad/s)]; positive
+    /// opposes the tilt.
+    #[schema(label = "hip pitch per tilt rate", unit = "s", range = RATE_GAIN, step = 0.005)]
+    pub hip_pitch_kd_s: f64,
+    /// the support legs' ankle roll correction per pelvis roll [rad/rad]; positive opposes
+    /// the tilt.
+    #[schema(label = "ankle roll per tilt", range = GAIN, step = 0.05)]
+    pub ankle_roll_kp: f64,
+    /// the support legs' ankle roll correction per pelvis roll rate [rad/(rad/s)]; positive
+    /// opposes the tilt.
+    #[schema(label = "ankle roll per tilt rate", unit = "s", range = RATE_GAIN, step = 0.005)]
+    pub ankle_roll_kd_s: f64,
+    /// the support legs' hip roll correction per pelvis roll [rad/rad]; positive opposes
+    /// the tilt.
+    #[schema(label = "hip roll per tilt", range = GAIN, step = 0.05)]
+    pub hip_roll_kp: f64,
+    /// the support legs' hip roll correction per pelvis roll rate [rad/(rad/s)]; positive
+    /// opposes the tilt.
+    #[schema(label = "hip roll per tilt rate", unit = "s", range = RATE_GAIN, step = 0.005)]
+    pub hip_roll_kd_s: f64,
+    /// the largest correction of one joint; the joint's limits hold too.
+    #[schema(label = "largest correction", unit = "rad", range = at_most(POSITIVE, 0.5))]
+    #[schema(step = 0.01)]
+    pub max_correction_rad: f64,
+}
+
+/// ±250 °/s \[rad/s\] and ±2 g \[m/s²\]: the IMU's full scales ([`Imu`]), the range of its
+/// biases.
+const GYRO_FULL_SCALE: Range = symmetric(250.0 * std::f64::consts::PI / 180.0);
+const ACCEL_FULL_SCALE: Range = symmetric(2.0 * G_M_S2);
+/// A stabilizer's gain per tilt \[rad/rad\] and per tilt rate \[s\]: the fixed point's ranges
+/// ([`crate::stabilizer`]).
+const GAIN: Range = symmetric(crate::stabilizer::MAX_KP);
+const RATE_GAIN: Range = symmetric(crate::stabilizer::MAX_KD_S);
+
+/// `[-max, max]`.
+const fn symmetric(max: f64) -> Range {
+    Range {
+        min: Some(-max),
+        min_exclusive: false,
+        max: Some(max),
+    }
+}
+
+impl StabilizerSettings {
+    fn is_default(&self) -> bool {
+        *self == StabilizerSettings::default()
+    }
+}
+
+impl Default for StabilizerSettings {
+    fn default() -> Self {
+        StabilizerSettings {
+            enabled: false,
+            filter_time_constant_s: 5.0,
+            ankle_pitch_kp: 0.0,
+            ankle_pitch_kd_s: 0.05,
+            hip_pitch_kp: 0.0,
+            hip_pitch_kd_s: 0.0,
+            ankle_roll_kp: 0.0,
+            ankle_roll_kd_s: 0.1,
+            hip_roll_kp: 0.5,
+            hip_roll_kd_s: 0.0,
+            max_correction_rad: 0.2,
+        }
+    }
 }
 
 /// An angle threshold: `(0, π]`.
@@ -228,6 +412,7 @@ impl Default for Sim {
             max_sole_slip_m: 0.01,
             max_final_error_m: 0.05,
             max_final_heading_error_rad: 0.2,
+            imu: Imu::default(),
         }
     }
 }
@@ -556,6 +741,7 @@ impl Default for Plan {
             footprints: footsteps::generate(9, 0.05, 0.08, Direction::Forward),
             verify: Verify::default(),
             sim: Sim::default(),
+            stabilizer: StabilizerSettings::default(),
         }
     }
 }
@@ -833,6 +1019,7 @@ impl Plan {
         self.validate_export()?;
         self.validate_footprints()?;
         self.validate_verify()?;
+        self.validate_stabilizer()?;
         let samples = (self.duration_s() / self.timing.dt_s + SAMPLE_EPS).floor() + 1.0;
         if samples.is_nan() || samples > MAX_SAMPLES as f64 {
             return Err(InputError::TooManySamples {
@@ -941,6 +1128,23 @@ impl Plan {
                 field: FieldPath::new("verify.min_margin_m"),
                 value: v.min_margin_m,
                 min: 0.0,
+                max,
+            });
+        }
+        Ok(())
+    }
+
+    fn validate_stabilizer(&self) -> Result<(), InputError> {
+        // The filter's fixed point takes one row's share of its time constant, at most 1.
+        let tau_s = self.stabilizer.filter_time_constant_s;
+        let max = schema::field("stabilizer.filter_time_constant_s")
+            .and_then(|f| f.range.max)
+            .unwrap_or(f64::INFINITY);
+        if tau_s < self.timing.export_period_s {
+            return Err(InputError::OutOfRange {
+                field: FieldPath::new("stabilizer.filter_time_constant_s"),
+                value: tau_s,
+                min: self.timing.export_period_s,
                 max,
             });
         }

@@ -122,6 +122,17 @@ impl Walk {
         }
     }
 
+    /// Which soles the plan has on the ground at sample `i`, `[right, left]`: the feet of its
+    /// phase's support.
+    pub fn standing(&self, i: usize) -> [bool; 2] {
+        let (a, b) = self.timeline.phases[self.phase[i]].support.contacts();
+        let mut on = [false; 2];
+        for f in std::iter::once(a).chain(b) {
+            on[usize::from(self.plan.footprints[f].side == Side::Left)] = true;
+        }
+        on
+    }
+
     /// Indices of the samples that go into the exported table (every `export_period_s`).
     pub fn export_indices(&self) -> std::iter::StepBy<std::ops::Range<usize>> {
         (0..self.t_s.len()).step_by(self.plan.export_stride())

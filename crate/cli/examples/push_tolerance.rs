@@ -1,7 +1,7 @@
 //! Push tolerance of a walk in the physics replay, by bisection (issue 29): `cargo run --release
 //! -p zmpwalk-cli --example push_tolerance -- [PLAN.json] [T]`.
 //!
-//! For each of +x, −x, +y, −y, the largest push of the pelvis at `T` s of the table (default
+//! For each of +x, −x, +y, −y (or those of the environment's `AXES`, `AXES=+x,-x`), the largest push of the pelvis at `T` s of the table (default
 //! 3.0; 0.1 s long, [`zmpwalk_physics::PUSH_DURATION_S`]) that the robot survives (does not
 //! fall), to 0.02 N·s, with the plan as given. A measurement, not a test: the replay runs about
 //! thirty times per direction.
@@ -35,7 +35,12 @@ fn main() {
     let table = JointTable::new(&walk);
     let start = Instant::now();
     let mut runs = 0;
-    for axis in Axis::ALL {
+    // AXES=+x,-x limits the search to those axes.
+    let axes = std::env::var("AXES").unwrap_or_default();
+    for axis in Axis::ALL
+        .into_iter()
+        .filter(|a| axes.is_empty() || axes.split(',').any(|n| n == a.name()))
+    {
         let tolerance = physics::tolerance(t_s, axis, RESOLUTION_NS, |push| {
             runs += 1;
             let perturbation = Perturbation {

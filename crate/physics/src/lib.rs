@@ -100,24 +100,31 @@
 mod answer;
 mod figure;
 pub mod fix;
+pub mod imu;
 mod model;
 mod outcome;
 mod push;
 mod report;
 
+use imu::ImuModel;
 use model::Model;
-use zmpwalk::Plan;
 use zmpwalk::body::{self, MIN_ARMATURE_KG_M2};
 use zmpwalk::error::{FieldPath, InputError};
-use zmpwalk::footsteps::{Side, wrap_angle};
+use zmpwalk::export::firmware::{Firmware, Quantizer};
+use zmpwalk::footsteps::wrap_angle;
 use zmpwalk::kinematics::ALL_JOINT_NAMES;
+use zmpwalk::kinematics::PerJoint;
 use zmpwalk::plan::{MAX_SIM_STEPS, SimCommand};
+use zmpwalk::stabilizer::Stabilizer;
 use zmpwalk::table::{self, FIRST_JOINT, JointTable};
 use zmpwalk::walk::Walk;
+use zmpwalk::{Plan, PlanError};
 
 pub use answer::Answer;
 pub use figure::{SIM_FIGURE_POINTS, figure};
-pub use outcome::{Cause, Contact, Failure, JointLoad, Sample, Simulation, Sole, Verdict};
+pub use outcome::{
+    Cause, Contact, Failure, JointLoad, Sample, Simulation, Sole, Stabilized, Verdict,
+};
 pub use push::{Axis, MAX_PUSH_IMPULSE_NS, PUSH_DURATION_S, Push, PushError, Tolerance, tolerance};
 pub use report::{SIM_FORMAT, sample_columns, sample_values, sim_csv, sim_json};
 
@@ -175,8 +182,9 @@ pub fn check_plan(plan: &Plan) -> Result<(), InputError> {
 }
 
 /// Replays `table` (the joint table of `walk`) on the robot of `walk.plan`. A plan the replay
-/// cannot step ([`check_plan`]) is an error; a fall is a result.
-pub fn simulate(walk: &Walk, table: &JointTable) -> Result<Simulation, InputError> {
+/// cannot step ([`check_plan`]) is an error, and so is, with the stabilizer on, a table the
+/// firmware export refuses; a fall is a result.
+pub fn simulate(walk: &Walk, table: &JointTable) -> Result<Simulation, PlanError> {
     simulate_with_progress(walk, table, &mut |_| {})
 }
 
@@ -185,7 +193,7 @@ pub fn simulate_with_progress(
     walk: &Walk,
     table: &JointTable,
     progress: &mut dyn FnMut(f64),
-) -> Result<Simulation, InputError> {
+) -> Result<Simulation, PlanError> {
     simulate_offset(walk, table, [0.0; 3], progress)
 }
 
@@ -198,7 +206,7 @@ pub fn simulate_offset(
     table: &JointTable,
     pelvis_com_offset_m: [f64; 3],
     progress: &mut dyn FnMut(f64),
-) -> Result<Simulation, InputError> {
+) -> Result<Simulation, PlanError> {
     let perturbation = Perturbation {
         pelvis_com_offset_m,
         ..Perturbation::default()
@@ -221,7 +229,9 @@ pub struct Perturbation {
 /// Why a perturbed replay cannot run: the plan ([`check_plan`]) or a push ([`Push::check`]).
 #[derive(Debug, Clone, PartialEq)]
 pub enum ReplayError {
-    Plan(InputError),
+    /// The plan's: what [`check_plan`] refuses, and with the stabilizer on (it plays the
+    /// table's integers) what the firmware export refuses.
+    Plan(PlanError),
     Push(PushError),
 }
 
@@ -238,7 +248,7 @@ impl std::error::Error for ReplayError {}
 
 impl From<InputError> for ReplayError {
     fn from(e: InputError) -> ReplayError {
-        ReplayError::Plan(e)
+        ReplayError::Plan(e.into())
     }
 }
 
@@ -297,44 +307,72 @@ pub fn simulate_perturbed(
         .collect();
     let dt = sim.dt_s;
     let per_row = plan.sim_steps_per_row();
+    let n = names.len();
+    // What each row commands: the table's command columns, or with the stabilizer on, what it
+    // made of the row (its codes decoded), written as each row's time comes.
+    let mut played: Vec<f64> = rows.iter().flat_map(|row| commands(row)).collect();
     // The target the replay gives joint `i` at step `j` of the walk (0 the first step after
     // the settle): row 0's command before it, then between rows k − 1 and k (steps
     // (k − 1)·per_row up to k·per_row) row k − 1's command held or moved linearly towards row
-    // k's.
-    let given = |j: isize, i: usize| -> f64 {
+    // k's (with the stabilizer's correction of row k − 1 kept).
+    let given = |j: isize, i: usize, played: &[f64]| -> f64 {
         let Ok(j) = usize::try_from(j) else {
             return start[i];
         };
         let (k, s) = (j / per_row + 1, j % per_row);
-        let (a, b) = (rows[k - 1][first_command + i], rows[k][first_command + i]);
+        let a = played[(k - 1) * n + i];
+        let b = rows[k][first_command + i] + (a - rows[k - 1][first_command + i]);
         match sim.command {
             SimCommand::Hold => a,
             SimCommand::Linear => a + (b - a) * (s as f64 / per_row as f64),
         }
     };
     // What arrives at step `j`: each joint's target given its command delay before.
-    let arrived = |j: isize, servos: &[JointServo]| -> Vec<f64> {
+    let arrived = |j: isize, servos: &[JointServo], played: &[f64]| -> Vec<f64> {
         servos
             .iter()
             .enumerate()
-            .map(|(i, s)| given(j - s.delay_steps as isize, i))
+            .map(|(i, s)| given(j - s.delay_steps as isize, i, played))
             .collect()
+    };
+    let period_s = plan.timing.export_period_s;
+    let mut feedback = if plan.stabilizer.enabled {
+        let firmware = Firmware::encode(plan, table).map_err(ReplayError::Plan)?;
+        let (_, v) = model.pelvis_motion(sim.imu.position_m);
+        Some(Feedback {
+            stabilizer: Stabilizer::new(walk, &firmware),
+            imu: ImuModel::new(&sim.imu, period_s, v),
+            quantizers: firmware.quantizers,
+            out: vec![0; n],
+            clamped: 0,
+        })
+    } else {
+        None
     };
     let mut steps = 0;
     let settle_steps = (sim.settle_s / dt).round() as usize;
     for j in 0..settle_steps {
-        let target = arrived(j as isize - settle_steps as isize, &servos);
+        let target = arrived(j as isize - settle_steps as isize, &servos, &played);
         step(&mut model, &mut servos, &target, dt, false);
         steps += 1;
+        if let Some(f) = &mut feedback {
+            // Readings every row period, the last at the settle's end (row 0's time).
+            f.accumulate(&model);
+            if (settle_steps - j - 1) % per_row == 0 {
+                f.read(&model, period_s);
+            }
+        }
     }
 
     let mut judge = Judge::new(walk);
     let mut samples = Vec::with_capacity(rows.len());
+    // The force on the pelvis now [N].
+    let mut pushing_n = [0.0; 2];
     for (k, row) in rows.iter().enumerate() {
         if k > 0 {
             for s in 0..per_row {
                 let j = (k - 1) * per_row + s;
-                let target = arrived(j as isize, &servos);
+                let target = arrived(j as isize, &servos, &played);
                 // The pushes acting on this step, from its start.
                 let t_s = j as f64 * dt;
                 let force_n = pushes
@@ -344,9 +382,20 @@ pub fn simulate_perturbed(
                         let push = p.force_n();
                         [f[0] + push[0], f[1] + push[1]]
                     });
-                model.push_pelvis(force_n);
+                // Set only when it changes: touching the pelvis body marks it modified for
+                // rapier's pipeline, which changes the digits of a replay without pushes.
+                if force_n != pushing_n {
+                    model.push_pelvis(force_n);
+                    pushing_n = force_n;
+                }
                 step(&mut model, &mut servos, &target, dt, true);
                 steps += 1;
+                if let Some(f) = &mut feedback {
+                    f.accumulate(&model);
+                }
+            }
+            if let Some(f) = &mut feedback {
+                f.read(&model, period_s);
             }
         }
         let torques: Vec<f64> = servos.iter().map(|s| s.torque_nm).collect();
@@ -356,6 +405,10 @@ pub fn simulate_perturbed(
         progress((k + 1) as f64 / rows.len() as f64);
         if fell {
             break;
+        }
+        if let Some(f) = &mut feedback {
+            // Row k's command, from the reading the IMU delivers now.
+            f.step(k, &mut played[k * n..(k + 1) * n]);
         }
     }
 
@@ -411,7 +464,45 @@ pub fn simulate_perturbed(
         joints,
         steps,
         pushes: pushes.clone(),
+        stabilized: feedback.map(|f| Stabilized {
+            latency_rows: f.imu.latency_rows(),
+            clamped: f.clamped,
+        }),
     })
+}
+
+/// The stabilizer in the loop: the IMU, the law, and the format its codes are in.
+struct Feedback {
+    stabilizer: Stabilizer,
+    imu: ImuModel,
+    quantizers: PerJoint<Quantizer>,
+    out: Vec<i32>,
+    /// Joint-rows whose correction was kept within the limits so far.
+    clamped: usize,
+}
+
+impl Feedback {
+    fn accumulate(&mut self, model: &Model) {
+        let (omega, _) = model.pelvis_motion(self.imu.position_m());
+        self.imu.accumulate(omega);
+    }
+
+    fn read(&mut self, model: &Model, period_s: f64) {
+        let (_, rotation) = model.pelvis();
+        let (_, v) = model.pelvis_motion(self.imu.position_m());
+        self.imu.read(&imu::matrix(rotation), v, period_s);
+    }
+
+    /// Row `k`'s commands from the stabilizer's codes \[rad\].
+    fn step(&mut self, k: usize, commands: &mut [f64]) {
+        let c = self
+            .stabilizer
+            .step(k, &self.imu.delivered(), &mut self.out);
+        self.clamped += c.clamped;
+        for ((q, &code), cmd) in self.quantizers.iter().zip(&self.out).zip(commands) {
+            *cmd = q.decode(code.into());
+        }
+    }
 }
 
 /// One joint's servo during the replay: its command delay, its command, its last torque, and
@@ -579,15 +670,7 @@ impl<'a> Judge<'a> {
 
     /// Which soles the plan has on the ground at row `k`, `[right, left]`.
     fn standing(&self, k: usize) -> [bool; 2] {
-        let w = self.walk;
-        let phase = w.phase[k * w.plan.export_stride()];
-        let (a, b) = w.timeline.phases[phase].support.contacts();
-        let mut on = [false; 2];
-        for f in std::iter::once(a).chain(b) {
-            let side = usize::from(w.plan.footprints[f].side == Side::Left);
-            on[side] = true;
-        }
-        on
+        self.walk.standing(k * self.walk.plan.export_stride())
     }
 
     /// Checks row `k`'s sample against the thresholds; true when the robot fell.

@@ -467,6 +467,14 @@ impl Model {
         (to_f64(b.translation()), *b.rotation())
     }
 
+    /// The pelvis's angular velocity \[rad/s\] and the velocity of the point `point_m` of the
+    /// pelvis's frame \[m/s\], both in the world frame.
+    pub fn pelvis_motion(&self, point_m: [f64; 3]) -> ([f64; 3], [f64; 3]) {
+        let b = &self.world.bodies[self.pelvis];
+        let point = b.position() * vector(point_m);
+        (to_f64(b.angvel()), to_f64(b.velocity_at_point(point)))
+    }
+
     /// The robot's linear momentum \[kg·m/s\]: every link's mass times its centre of mass's
     /// velocity (the floor, fixed, has none).
     #[cfg(test)]

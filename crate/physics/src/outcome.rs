@@ -214,4 +214,15 @@ pub struct Simulation {
     pub steps: usize,
     /// The pushes of the pelvis the replay applied ([`crate::Perturbation`]).
     pub pushes: Vec<crate::Push>,
+    /// With the plan's stabilizer on, what it did.
+    pub stabilized: Option<Stabilized>,
+}
+
+/// The stabilizer's part in a replay ([`zmpwalk::stabilizer`]).
+#[derive(Debug, Clone, Copy, PartialEq, Serialize)]
+pub struct Stabilized {
+    /// The IMU's latency in rows (`sim.imu.latency_s` rounded).
+    pub latency_rows: usize,
+    /// Joint-rows whose corrected command was kept within the joint's limits.
+    pub clamped: usize,
 }

@@ -129,6 +129,17 @@ struct SimJson<'a> {
     /// as before pushes.
     #[serde(skip_serializing_if = "<[_]>::is_empty")]
     pushes: &'a [crate::Push],
+    /// Written only with the stabilizer on: its gains and the IMU's settings, and what it did.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    stabilizer: Option<StabilizerJson<'a>>,
+}
+
+#[derive(Serialize)]
+struct StabilizerJson<'a> {
+    settings: &'a zmpwalk::plan::StabilizerSettings,
+    imu: &'a zmpwalk::plan::Imu,
+    #[serde(flatten)]
+    stabilized: crate::Stabilized,
 }
 
 /// `sim.json` (format [`SIM_FORMAT`]): the verdict and its first failure, the first failure
@@ -164,6 +175,11 @@ pub fn sim_json(plan: &Plan, sim: &Simulation) -> String {
         samples: sim.samples.len(),
         steps: sim.steps,
         pushes: &sim.pushes,
+        stabilizer: sim.stabilized.map(|stabilized| StabilizerJson {
+            settings: &plan.stabilizer,
+            imu: &p.imu,
+            stabilized,
+        }),
     };
     let mut text = serde_json::to_string_pretty(&json)
         .unwrap_or_else(|e| unreachable!("the replay's summary always serialises: {e}"));

@@ -1,5 +1,5 @@
 //! The replay's refusals: a plan that plans, but that the physics replay cannot step, is a typed
-//! `InputError` naming the field and the numbers (`check_plan`).
+//! `InputError` naming the field and the numbers (`check_plan`), as a `PlanError`.
 
 #![cfg(not(target_arch = "wasm32"))]
 
@@ -11,9 +11,7 @@ use zmpwalk::{Plan, PlanError};
 fn sim_err(plan: &Plan) -> PlanError {
     let walk = zmpwalk::plan(plan).expect("the plan plans");
     let table = zmpwalk::table::JointTable::new(&walk);
-    zmpwalk_physics::simulate(&walk, &table)
-        .expect_err("the replay must refuse it")
-        .into()
+    zmpwalk_physics::simulate(&walk, &table).expect_err("the replay must refuse it")
 }
 
 #[test]

@@ -374,6 +374,9 @@ const TYPED_UNITS: &[(&str, &[TypedUnit])] = &[
         &[typed(&["kg·m²", "kg·m^2", "kgm²", "kgm2"], 1.0, 1.0)],
     ),
     ("bytes", &[typed(&["bytes", "byte", "B"], 1.0, 1.0)]),
+    ("m/s²", &[typed(&["m/s²", "m/s^2", "m/s2"], 1.0, 1.0)]),
+    ("rad/s/√Hz", &[typed(&["rad/s/√Hz"], 1.0, 1.0)]),
+    ("m/s²/√Hz", &[typed(&["m/s²/√Hz"], 1.0, 1.0)]),
     ("of stall", &[typed(&["%"], 1.0, 100.0)]),
 ];
 
@@ -579,6 +582,8 @@ mod tests {
         let mut plan = Plan::default();
         plan.robot.hip_yaw = true;
         plan.robot.joint_limits_rad.hip_yaw = [-0.5, 0.5];
+        plan.sim.imu.seed = 2;
+        plan.stabilizer.enabled = true;
         plan
     }
 
@@ -641,6 +646,9 @@ mod tests {
         defaults["robot"]["hip_yaw"] = false.into();
         defaults["robot"]["joint_limits_rad"]["hip_yaw"] =
             serde_json::to_value(crate::robot::HIP_YAW_LIMITS_RAD).unwrap();
+        defaults["sim"]["imu"] = serde_json::to_value(super::super::Imu::default()).unwrap();
+        defaults["stabilizer"] =
+            serde_json::to_value(super::super::StabilizerSettings::default()).unwrap();
         assert_eq!(
             serde_json::from_value::<Plan>(defaults.clone()).unwrap(),
             Plan::default()

@@ -1,0 +1,259 @@
+//! The stabilizer's law ([`zmpwalk::stabilizer`]): level and still, the table's row unchanged;
+//! every output within the joint's limits, whatever the IMU says; a tilt and a tilt rate
+//! corrected against themselves; its settings' refusals.
+
+use zmpwalk::error::{FieldPath, InputError};
+use zmpwalk::export::firmware::Firmware;
+use zmpwalk::stabilizer::{ACCEL_LSB_PER_G, ImuCounts, Stabilizer};
+use zmpwalk::table::JointTable;
+use zmpwalk::{Plan, PlanError};
+
+/// The default walk with the stabilizer on (its default gains), its integer table and a fresh
+/// stabilizer.
+fn stabilizer(edit: impl FnOnce(&mut Plan)) -> (Firmware, Stabilizer) {
+    let mut plan = Plan::default();
+    plan.stabilizer.enabled = true;
+    edit(&mut plan);
+    let walk = zmpwalk::plan(&plan).unwrap();
+    let firmware = Firmware::encode(&plan, &JointTable::new(&walk)).unwrap();
+    let s = Stabilizer::new(&walk, &firmware);
+    (firmware, s)
+}
+
+const LEVEL: ImuCounts = ImuCounts {
+    gyro: [0; 3],
+    accel: [0, 0, ACCEL_LSB_PER_G as i16],
+};
+
+fn codes(firmware: &Firmware, row: usize) -> Vec<i32> {
+    let row = firmware.rows().nth(row).unwrap();
+    row[1..=firmware.joints.count()]
+        .iter()
+        .map(|&c| c as i32)
+        .collect()
+}
+
+#[test]
+fn level_and_still_every_row_is_the_tables() {
+    let (firmware, mut s) = stabilizer(|_| {});
+    let mut out = vec![0; firmware.joints.count()];
+    for row in 0..s.rows() {
+        let c = s.step(row, &LEVEL, &mut out);
+        assert_eq!(out, codes(&firmware, row), "row {row}");
+        assert_eq!(c.clamped, 0);
+    }
+}
+
+#[test]
+fn the_standing_rows_calibrate_the_bias_away() {
+    // A gyro bias of 20 °/s (2620 counts) and a level error of 50 mg on the standing rows of
+    // the start (1 s): removed, so that level and still with the same offsets is unchanged.
+    let (firmware, mut s) = stabilizer(|_| {});
+    let biased = ImuCounts {
+        gyro: [2620, -2620, 2620],
+        accel: [819, -819, ACCEL_LSB_PER_G as i16 + 1311],
+    };
+    let mut out = vec![0; firmware.joints.count()];
+    for row in 0..s.rows() {
+        s.step(row, &biased, &mut out);
+        assert_eq!(out, codes(&firmware, row), "row {row}");
+    }
+}
+
+/// The joints' indices in gait.h's order, by name.
+fn joint(firmware: &Firmware, name: &str) -> usize {
+    firmware.joints.index(name).unwrap()
+}
+
+#[test]
+fn a_forward_tilt_and_rate_turn_the_standing_ankles_back() {
+    // After the 100 standing rows of calibration, still in double support (rows 100–109): the
+    // pelvis pitched forward by 0.1 rad (the accelerometer's x reads −g·sin θ) and pitching
+    // forward at 10 °/s. REP-103: a standing leg's ankle pitch up turns its shank back over the
+    // foot, and its q15 code grows with the angle.
+    let (firmware, mut s) = stabilizer(|p| {
+        p.stabilizer.ankle_pitch_kp = 1.0;
+        p.stabilizer.filter_time_constant_s = 0.05;
+    });
+    let mut out = vec![0; firmware.joints.count()];
+    for row in 0..100 {
+        s.step(row, &LEVEL, &mut out);
+    }
+    let g = f64::from(ACCEL_LSB_PER_G);
+    let tilted = ImuCounts {
+        gyro: [0, 1310, 0],
+        accel: [
+            (-g * 0.1f64.sin()).round() as i16,
+            0,
+            (g * 0.1f64.cos()).round() as i16,
+        ],
+    };
+    for row in 100..106 {
+        s.step(row, &tilted, &mut out);
+    }
+    let [roll, pitch] = s.tilt_rad();
+    assert!(pitch > 0.05 && roll.abs() < 1e-3, "{pitch} {roll}");
+    for name in ["r_ankle_pitch", "l_ankle_pitch"] {
+        let j = joint(&firmware, name);
+        assert!(out[j] > codes(&firmware, 105)[j], "{name}: {out:?}");
+    }
+    // The knees are not the law's.
+    let k = joint(&firmware, "r_knee");
+    assert_eq!(out[k], codes(&firmware, 105)[k]);
+}
+
+#[test]
+fn a_right_lean_rolls_the_standing_ankles_and_hips_left() {
+    let (firmware, mut s) = stabilizer(|p| {
+        p.stabilizer.ankle_roll_kp = 1.0;
+        p.stabilizer.filter_time_constant_s = 0.05;
+    });
+    let mut out = vec![0; firmware.joints.count()];
+    for row in 0..100 {
+        s.step(row, &LEVEL, &mut out);
+    }
+    // Rolled right by 0.1 rad: the accelerometer's y reads +g·sin φ.
+    let g = f64::from(ACCEL_LSB_PER_G);
+    let leaning = ImuCounts {
+        gyro: [655, 0, 0],
+        accel: [
+            0,
+            (g * 0.1f64.sin()).round() as i16,
+            (g * 0.1f64.cos()).round() as i16,
+        ],
+    };
+    for row in 100..106 {
+        s.step(row, &leaning, &mut out);
+    }
+    assert!(s.tilt_rad()[0] > 0.05, "{:?}", s.tilt_rad());
+    let base = codes(&firmware, 105);
+    for name in ["r_ankle_roll", "l_ankle_roll", "r_hip_roll", "l_hip_roll"] {
+        let j = joint(&firmware, name);
+        assert!(out[j] > base[j], "{name}: {out:?} vs {base:?}");
+    }
+}
+
+/// A SplitMix64 stream for the random inputs (the test's own, seeded).
+fn splitmix(state: &mut u64) -> u64 {
+    *state = state.wrapping_add(0x9e37_79b9_7f4a_7c15);
+    let mut z = *state;
+    z = (z ^ (z >> 30)).wrapping_mul(0xbf58_476d_1ce4_e5b9);
+    z = (z ^ (z >> 27)).wrapping_mul(0x94d0_49bb_1331_11eb);
+    z ^ (z >> 31)
+}
+
+#[test]
+fn whatever_the_imu_reads_every_joint_stays_within_its_limits() {
+    // The largest gains the schema allows, and inputs from the whole i16 range (with its ends
+    // often): no overflow (debug builds check every operation), every code within the joint's
+    // limits or at the table's own, every correction within max_correction_rad (half a code of
+    // rounding), and the clamps counted.
+    let (firmware, mut s) = stabilizer(|p| {
+        let g = &mut p.stabilizer;
+        (
+            g.ankle_pitch_kp,
+            g.hip_pitch_kp,
+            g.ankle_roll_kp,
+            g.hip_roll_kp,
+        ) = (4.0, -4.0, 4.0, 4.0);
+        (g.ankle_pitch_kd_s, g.hip_pitch_kd_s) = (1.0, -1.0);
+        (g.ankle_roll_kd_s, g.hip_roll_kd_s) = (1.0, 1.0);
+        g.max_correction_rad = 0.5;
+        g.filter_time_constant_s = 0.01;
+    });
+    let plan = &firmware.plan;
+    let names = firmware.joints.names();
+    let limits = plan.robot.joint_limits_rad.as_array();
+    let limit = |name: &str| {
+        let kind = zmpwalk::kinematics::ALL_JOINT_NAMES
+            .iter()
+            .position(|&n| n == name)
+            .unwrap()
+            % (zmpwalk::kinematics::ALL_JOINT_NAMES.len() / 2);
+        limits[kind]
+    };
+    let lsb = std::f64::consts::PI / 32768.0;
+    let mut state = 29u64;
+    let mut value = || -> i16 {
+        let r = splitmix(&mut state);
+        match r % 8 {
+            0 => i16::MIN,
+            1 => i16::MAX,
+            _ => (r >> 16) as i16,
+        }
+    };
+    let mut out = vec![0; names.len()];
+    let (mut clamped, mut moved) = (0, 0);
+    for pass in 0..20 {
+        for row in 0..s.rows() {
+            let imu = ImuCounts {
+                gyro: [value(), value(), value()],
+                accel: [value(), value(), value()],
+            };
+            let c = s.step(row, &imu, &mut out);
+            clamped += c.clamped;
+            let base = codes(&firmware, row);
+            for (j, name) in names.iter().enumerate() {
+                let [lo, hi] = limit(name);
+                let angle = f64::from(out[j]) * lsb;
+                let within = angle >= lo - lsb && angle <= hi + lsb;
+                assert!(
+                    within || out[j] == base[j],
+                    "pass {pass} row {row} {name}: {angle}"
+                );
+                let delta = f64::from(out[j] - base[j]) * lsb;
+                assert!(delta.abs() <= 0.5 + lsb, "{name}: {delta}");
+                moved += usize::from(out[j] != base[j]);
+            }
+        }
+    }
+    // The law did act, and ran into the limits.
+    assert!(moved > 10_000 && clamped > 0, "{moved} {clamped}");
+}
+
+#[test]
+fn a_gain_outside_its_range_and_a_filter_faster_than_a_row_are_refused() {
+    let mut plan = Plan::default();
+    plan.stabilizer.hip_roll_kd_s = 1.5;
+    assert_eq!(
+        plan.validate(),
+        Err(PlanError::Input(InputError::OutOfRange {
+            field: FieldPath::new("stabilizer.hip_roll_kd_s"),
+            value: 1.5,
+            min: -1.0,
+            max: 1.0,
+        }))
+    );
+    let e = Plan::from_json(r#"{"stabilizer": {"ankle_pitch_kp": 5}}"#).unwrap_err();
+    assert_eq!(e.field().unwrap(), "stabilizer.ankle_pitch_kp");
+    let e = Plan::from_json(r#"{"stabilizer": {"filter_time_constant_s": 0.005}}"#).unwrap_err();
+    assert_eq!(
+        e,
+        PlanError::Input(InputError::OutOfRange {
+            field: FieldPath::new("stabilizer.filter_time_constant_s"),
+            value: 0.005,
+            min: 0.01,
+            max: 100.0,
+        })
+    );
+    let e = Plan::from_json(r#"{"sim": {"imu": {"latency_s": -0.01}}}"#).unwrap_err();
+    assert_eq!(e.field().unwrap(), "sim.imu.latency_s");
+}
+
+#[test]
+fn the_stabilizer_and_the_imu_are_written_only_when_not_their_defaults() {
+    let text = Plan::default().to_json();
+    assert!(
+        !text.contains("stabilizer") && !text.contains("imu"),
+        "{text}"
+    );
+    let mut plan = Plan::default();
+    plan.stabilizer.enabled = true;
+    plan.sim.imu.latency_s = 0.02;
+    let text = plan.to_json();
+    assert!(
+        text.contains("\"stabilizer\"") && text.contains("\"imu\""),
+        "{text}"
+    );
+    assert_eq!(Plan::from_json(&text).unwrap(), plan);
+}
