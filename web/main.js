@@ -108,6 +108,7 @@ async function start() {
     servo: $('robot-servos'),
     timing: $('steps-settings'),
     export: $('export-settings'),
+    stabilizer: $('stabilizer-settings'),
     default: $('walk-settings'),
   }, app);
   const exportPanel = new ExportPanel(app, settings);

@@ -274,7 +274,7 @@ impl Default for Imu {
 /// tilt.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize, Schema)]
 #[serde(default, deny_unknown_fields)]
-#[schema(group = Simulation)]
+#[schema(group = Stabilizer)]
 pub struct StabilizerSettings {
     /// add the IMU feedback's corrections to the rows of the replay (off by default: user guide,
     /// Stabilizer).

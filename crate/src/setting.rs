@@ -88,6 +88,7 @@ pub enum Group {
     Verification,
     Export,
     Simulation,
+    Stabilizer,
     JointLimits,
 }
 

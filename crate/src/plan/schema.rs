@@ -24,9 +24,9 @@ use std::sync::LazyLock;
 
 impl Group {
     /// In the page's order, the order of its steps: the robot (geometry, masses, joint limits,
-    /// servos), the steps' timing, the controller, the verification and the physics replay, the
-    /// export.
-    pub const ALL: [Group; 9] = [
+    /// servos), the steps' timing, the controller, the verification, the physics replay and its
+    /// stabilizer, the export.
+    pub const ALL: [Group; 10] = [
         Group::Geometry,
         Group::Masses,
         Group::JointLimits,
@@ -35,6 +35,7 @@ impl Group {
         Group::Controller,
         Group::Verification,
         Group::Simulation,
+        Group::Stabilizer,
         Group::Export,
     ];
 
@@ -72,6 +73,11 @@ impl Group {
                 "simulation",
                 "Physics replay",
                 "zmpwalk simulate: the joint table played on the servos in a rigid-body simulation (rapier3d); walks, or falls, rocks or slips by these thresholds.",
+            ),
+            Group::Stabilizer => (
+                "stabilizer",
+                "Stabilizer",
+                "Off by default: the pelvis's tilt, as the IMU of the physics replay reads it, corrects the support legs' ankles and hips in the replayed rows.",
             ),
             Group::JointLimits => ("joint_limits", "Joint limits [rad]", ""),
         }
