@@ -24,18 +24,19 @@ use std::sync::LazyLock;
 
 impl Group {
     /// In the page's order, the order of its steps: the robot (geometry, masses, joint limits,
-    /// servos), the steps' timing, the controller, the verification, the physics replay and its
-    /// stabilizer, the export.
+    /// servos), the steps' timing, the replay's stabilizer (in the main column of the third
+    /// step, before its side column), the controller, the verification and the physics replay,
+    /// the export.
     pub const ALL: [Group; 10] = [
         Group::Geometry,
         Group::Masses,
         Group::JointLimits,
         Group::Servo,
         Group::Timing,
+        Group::Stabilizer,
         Group::Controller,
         Group::Verification,
         Group::Simulation,
-        Group::Stabilizer,
         Group::Export,
     ];
 
