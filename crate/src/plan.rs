@@ -287,35 +287,35 @@ pub struct StabilizerSettings {
     #[schema(label = "tilt filter time constant", unit = "s", range = at_most(POSITIVE, 100.0))]
     #[schema(step = 0.1)]
     pub filter_time_constant_s: f64,
-    /// the support legs' ankle pitch correction per pelvis pitch [rad/rad]; positive opposes
+    /// the support legs' ankle pitch correction per pelvis pitch (rad/rad); positive opposes
     /// the tilt.
     #[schema(label = "ankle pitch per tilt", range = GAIN, step = 0.05)]
     pub ankle_pitch_kp: f64,
-    /// the support legs' ankle pitch correction per pelvis pitch rate [rad/(rad/s)]; positive
+    /// the support legs' ankle pitch correction per pelvis pitch rate (rad/(rad/s)); positive
     /// opposes the tilt.
     #[schema(label = "ankle pitch per tilt rate", unit = "s", range = RATE_GAIN, step = 0.005)]
     pub ankle_pitch_kd_s: f64,
-    /// the support legs' hip pitch correction per pelvis pitch [rad/rad]; positive opposes
+    /// the support legs' hip pitch correction per pelvis pitch (rad/rad); positive opposes
     /// the tilt.
     #[schema(label = "hip pitch per tilt", range = GAIN, step = 0.05)]
     pub hip_pitch_kp: f64,
-    /// the support legs' hip pitch correction per pelvis pitch rate [rad/(rad/s)]; positive
+    /// the support legs' hip pitch correction per pelvis pitch rate (rad/(rad/s)); positive
     /// opposes the tilt.
     #[schema(label = "hip pitch per tilt rate", unit = "s", range = RATE_GAIN, step = 0.005)]
     pub hip_pitch_kd_s: f64,
-    /// the support legs' ankle roll correction per pelvis roll [rad/rad]; positive opposes
+    /// the support legs' ankle roll correction per pelvis roll (rad/rad); positive opposes
     /// the tilt.
     #[schema(label = "ankle roll per tilt", range = GAIN, step = 0.05)]
     pub ankle_roll_kp: f64,
-    /// the support legs' ankle roll correction per pelvis roll rate [rad/(rad/s)]; positive
+    /// the support legs' ankle roll correction per pelvis roll rate (rad/(rad/s)); positive
     /// opposes the tilt.
     #[schema(label = "ankle roll per tilt rate", unit = "s", range = RATE_GAIN, step = 0.005)]
     pub ankle_roll_kd_s: f64,
-    /// the support legs' hip roll correction per pelvis roll [rad/rad]; positive opposes
+    /// the support legs' hip roll correction per pelvis roll (rad/rad); positive opposes
     /// the tilt.
     #[schema(label = "hip roll per tilt", range = GAIN, step = 0.05)]
     pub hip_roll_kp: f64,
-    /// the support legs' hip roll correction per pelvis roll rate [rad/(rad/s)]; positive
+    /// the support legs' hip roll correction per pelvis roll rate (rad/(rad/s)); positive
     /// opposes the tilt.
     #[schema(label = "hip roll per tilt rate", unit = "s", range = RATE_GAIN, step = 0.005)]
     pub hip_roll_kd_s: f64,
