@@ -24,14 +24,16 @@ use std::sync::LazyLock;
 
 impl Group {
     /// In the page's order, the order of its steps: the robot (geometry, masses, joint limits,
-    /// servos), the steps' timing, the controller, the verification and the physics replay, the
-    /// export.
-    pub const ALL: [Group; 9] = [
+    /// servos), the steps' timing, the replay's stabilizer (in the main column of the third
+    /// step, before its side column), the controller, the verification and the physics replay,
+    /// the export.
+    pub const ALL: [Group; 10] = [
         Group::Geometry,
         Group::Masses,
         Group::JointLimits,
         Group::Servo,
         Group::Timing,
+        Group::Stabilizer,
         Group::Controller,
         Group::Verification,
         Group::Simulation,
@@ -73,6 +75,11 @@ impl Group {
                 "Physics replay",
                 "zmpwalk simulate: the joint table played on the servos in a rigid-body simulation (rapier3d); walks, or falls, rocks or slips by these thresholds.",
             ),
+            Group::Stabilizer => (
+                "stabilizer",
+                "Stabilizer",
+                "Off by default: the pelvis's tilt, as the IMU of the physics replay reads it, corrects the support legs' ankles and hips in the replayed rows.",
+            ),
             Group::JointLimits => ("joint_limits", "Joint limits [rad]", ""),
         }
     }
@@ -93,8 +100,8 @@ pub fn field(path: &str) -> Option<&'static Field> {
 }
 
 /// Checks every number of `plan` against its field's range, the servo's changes for all joints
-/// and for each joint too (`check_servo`). The error names the field by its path (a
-/// joint-limit pair by the pair's path, `robot.joint_limits_rad.knee`).
+/// and for each joint too (`check_servo`). The error names the field by its path (an array's
+/// element by the array's path: a joint-limit pair's, `robot.joint_limits_rad.knee`).
 pub fn check(plan: &Plan) -> Result<(), InputError> {
     for f in FIELDS.iter().filter(|f| !f.optional) {
         let value = match plan.value_at(&f.path) {
@@ -102,9 +109,12 @@ pub fn check(plan: &Plan) -> Result<(), InputError> {
             Value::Integer(n) => n as f64,
             Value::Name(_) | Value::Bool(_) | Value::Null => continue,
         };
-        let path = f.path.strip_suffix(".0").or(f.path.strip_suffix(".1"));
-        f.range
-            .check(&|| FieldPath::new(path.unwrap_or(&f.path)), value)?;
+        let path = f
+            .path
+            .rsplit_once('.')
+            .filter(|(_, i)| i.parse::<usize>().is_ok())
+            .map_or(&*f.path, |(array, _)| array);
+        f.range.check(&|| FieldPath::new(path), value)?;
     }
     check_servo(&plan.robot.servo, plan.robot.joints())
 }
@@ -371,6 +381,9 @@ const TYPED_UNITS: &[(&str, &[TypedUnit])] = &[
         &[typed(&["kg·m²", "kg·m^2", "kgm²", "kgm2"], 1.0, 1.0)],
     ),
     ("bytes", &[typed(&["bytes", "byte", "B"], 1.0, 1.0)]),
+    ("m/s²", &[typed(&["m/s²", "m/s^2", "m/s2"], 1.0, 1.0)]),
+    ("rad/s/√Hz", &[typed(&["rad/s/√Hz"], 1.0, 1.0)]),
+    ("m/s²/√Hz", &[typed(&["m/s²/√Hz"], 1.0, 1.0)]),
     ("of stall", &[typed(&["%"], 1.0, 100.0)]),
 ];
 
@@ -576,6 +589,8 @@ mod tests {
         let mut plan = Plan::default();
         plan.robot.hip_yaw = true;
         plan.robot.joint_limits_rad.hip_yaw = [-0.5, 0.5];
+        plan.sim.imu.seed = 2;
+        plan.stabilizer.enabled = true;
         plan
     }
 
@@ -638,6 +653,9 @@ mod tests {
         defaults["robot"]["hip_yaw"] = false.into();
         defaults["robot"]["joint_limits_rad"]["hip_yaw"] =
             serde_json::to_value(crate::robot::HIP_YAW_LIMITS_RAD).unwrap();
+        defaults["sim"]["imu"] = serde_json::to_value(super::super::Imu::default()).unwrap();
+        defaults["stabilizer"] =
+            serde_json::to_value(super::super::StabilizerSettings::default()).unwrap();
         assert_eq!(
             serde_json::from_value::<Plan>(defaults.clone()).unwrap(),
             Plan::default()
