@@ -392,7 +392,7 @@ fn print_servos(walk: &Walk) {
     let s = &walk.verification.servo;
     let servo = &walk.plan.robot.servo;
     let names = walk.plan.robot.joints().names();
-    println!("servos            {}", s.line(servo.preset.name(), &names));
+    println!("servos            {}", s.line(servo.preset.name(), names));
     println!(
         "  {:<14} {:>9} {:>9} {:>6}  {:>9} {:>9} {:>6}",
         "joint", "peak_Nm", "usable", "ratio", "peak_rad_s", "limit", "ratio"
