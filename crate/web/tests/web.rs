@@ -237,14 +237,17 @@ fn schema_lists_every_setting_with_its_default() {
                 serde_json::Value::String(s) => {
                     assert_eq!(js.as_string().as_ref(), Some(s), "{path}")
                 }
-                // A field the plan's JSON writes only away from its default (robot.hip_yaw, its limits):
-                // the default plan's value.
+                // A field the plan's JSON writes only away from its default (robot.hip_yaw, its
+                // limits, the sections sim.imu and stabilizer): the default plan's value.
                 serde_json::Value::Null => match Plan::default().value_at(&path) {
                     zmpwalk::setting::Value::Bool(b) => {
                         assert_eq!(js.as_bool(), Some(b), "{path}")
                     }
                     zmpwalk::setting::Value::Number(x) => {
                         assert_eq!(js.as_f64(), Some(x), "{path}")
+                    }
+                    zmpwalk::setting::Value::Integer(n) => {
+                        assert_eq!(js.as_f64(), Some(n as f64), "{path}")
                     }
                     other => panic!("{path}: {other:?}"),
                 },
