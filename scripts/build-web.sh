@@ -27,8 +27,10 @@ planner() {
     # module is crate/web, the core without the physics replay (rapier3d), which is the page's
     # second module (crate/physics-web), fetched only when the user simulates. --out-name: the
     # page imports zmpwalk.js and zmpwalk_bg.wasm.
-    wasm-pack build crate/web --target web --profile wasm-release --no-pack --out-dir ../../web/pkg \
-        --out-name zmpwalk -- --locked
+    # In its own target folder (target/wasm32 unless $WASM_TARGET_DIR says another), so that it
+    # can build while a native build runs in target/ (scripts/test.sh).
+    CARGO_TARGET_DIR=${WASM_TARGET_DIR:-$PWD/target/wasm32} wasm-pack build crate/web --target web \
+        --profile wasm-release --no-pack --out-dir ../../web/pkg --out-name zmpwalk -- --locked
     # After wasm-bindgen, which reads the module's descriptors. wasm-opt drops the name section
     # (no -g); --strip-producers drops the toolchain's producers section. The features are those
     # rustc's wasm32-unknown-unknown target enables. --converge repeats -Oz while the module shrinks

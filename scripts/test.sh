@@ -45,55 +45,73 @@ if (stray.length) {
 step "the modules of the core and the physics replay import each other without a cycle"
 bash scripts/modules.sh
 
-step "cargo clippy (native, all targets)"
-cargo clippy --locked --workspace --all-targets -- -D warnings
+# Two lanes from here to the end-to-end tests, side by side: the native one (target/) and the
+# WebAssembly one (the planner's module in target/wasm32, the physics module in its workspace's
+# crate/physics-web/target). They share no artifact but a few host build scripts, and each has
+# stretches that keep one core busy (a link with LTO, the test binaries, wasm-opt, MuJoCo) that
+# the other fills. Each lane's output is printed when both are done, in order.
+export WASM_TARGET_DIR="$PWD/target/wasm32"
 
-step "cargo clippy (wasm32: the core, the binding layer, the planner's module and its browser test)"
-# The core and the binding layer are linted as the planner's module builds them: clippy lints
-# every member of the workspace it compiles.
-cargo clippy --locked --target wasm32-unknown-unknown -p zmpwalk-web --lib --test web -- -D warnings
-# The physics module is a workspace of its own, with rapier3d patched (scripts/patch-rapier.sh).
-bash scripts/patch-rapier.sh
-(cd crate/physics-web &&
-    cargo clippy --locked --target wasm32-unknown-unknown --all-targets -- -D warnings)
+native() {
+    step "cargo clippy (native, all targets)"
+    cargo clippy --locked --workspace --all-targets -- -D warnings
 
-step "cargo doc (the core and the physics replay, which the user guide links to)"
-RUSTDOCFLAGS="-D warnings" cargo doc --locked --no-deps -p zmpwalk -p zmpwalk-physics
+    step "cargo doc (the core and the physics replay, which the user guide links to)"
+    RUSTDOCFLAGS="-D warnings" cargo doc --locked --no-deps -p zmpwalk -p zmpwalk-physics
 
-step "the user guide (docs/book): mdbook with its links and paths checked"
-bash scripts/book.sh check
+    step "the user guide (docs/book): mdbook with its links and paths checked"
+    bash scripts/book.sh check
 
-step "cargo test (native)"
-cargo test --locked
+    step "cargo test (native)"
+    cargo test --locked
 
-# The CLI that cargo test built, for the steps below that compare with it (the dev profile keeps
-# IEEE arithmetic: the release binary's numbers, and rapier3d and its maths are optimised in it,
-# Cargo.toml), not a second build.
-export ZMPWALK_CLI=target/debug/zmpwalk
+    step "MuJoCo cross-check: the plans in rapier (zmpwalk simulate) and in MuJoCo (robot.xml)"
+    .venv-mujoco/bin/python tests/mujoco/crosscheck.py target/debug/zmpwalk test-output/mujoco
+}
 
-# The cross-check runs one Python process beside the WebAssembly build, which leaves a core idle
-# through its long single-crate compiles; its output is printed when both are done.
-step "MuJoCo cross-check (the plans in rapier and in MuJoCo's robot.xml), beside the next step"
+web() {
+    step "cargo clippy (wasm32: the core, the binding layer, the planner's module and its browser test)"
+    # The core and the binding layer are linted as the planner's module builds them: clippy lints
+    # every member of the workspace it compiles.
+    CARGO_TARGET_DIR=$WASM_TARGET_DIR cargo clippy --locked --target wasm32-unknown-unknown \
+        -p zmpwalk-web --lib --test web -- -D warnings
+    # The physics module is a workspace of its own, with rapier3d patched (scripts/patch-rapier.sh).
+    bash scripts/patch-rapier.sh
+    (cd crate/physics-web &&
+        cargo clippy --locked --target wasm32-unknown-unknown --all-targets -- -D warnings)
+
+    step "the page's WebAssembly (wasm-pack build, wasm-opt: web/pkg)"
+    bash scripts/build-web.sh
+
+    step "wasm-pack test: the page's planner module in headless Chromium"
+    # crate/web/tests/web.rs in Debian's chromium through its chromedriver (never a downloaded
+    # driver). (No `-- --locked` after a package path: wasm-pack hands it to the test runner,
+    # which refuses it.)
+    CARGO_TARGET_DIR=$WASM_TARGET_DIR wasm-pack test --headless --chrome \
+        --chromedriver "$(command -v chromedriver)" crate/web
+}
+
 mkdir -p test-output
-.venv-mujoco/bin/python tests/mujoco/crosscheck.py "$ZMPWALK_CLI" test-output/mujoco \
-    >test-output/mujoco.log 2>&1 &
-mujoco=$!
-trap 'kill "$mujoco" 2>/dev/null || true' EXIT
+native >test-output/lane-native.log 2>&1 &
+native_pid=$!
+web >test-output/lane-web.log 2>&1 &
+web_pid=$!
+trap 'kill "$native_pid" "$web_pid" 2>/dev/null || true' EXIT
+native_status=0
+wait "$native_pid" || native_status=$?
+web_status=0
+wait "$web_pid" || web_status=$?
+cat test-output/lane-native.log test-output/lane-web.log
+if [ "$native_status" -ne 0 ] || [ "$web_status" -ne 0 ]; then
+    echo "test.sh: a lane failed (native: exit $native_status, WebAssembly: exit $web_status;" \
+        "its output above)" >&2
+    exit 1
+fi
 
-step "the page's WebAssembly (wasm-pack build, wasm-opt: web/pkg)"
-bash scripts/build-web.sh
-
-step "MuJoCo cross-check: its output"
-status=0
-wait "$mujoco" || status=$?
-cat test-output/mujoco.log
-[ "$status" -eq 0 ]
-
-step "wasm-pack test: the page's planner module in headless Chromium"
-# crate/web/tests/web.rs in Debian's chromium through its chromedriver (never a downloaded
-# driver). (No `-- --locked` after a package path: wasm-pack hands it to the test runner, which
-# refuses it.)
-wasm-pack test --headless --chrome --chromedriver "$(command -v chromedriver)" crate/web
+# The CLI that cargo test built, for the end-to-end tests to compare the page with (the dev
+# profile keeps IEEE arithmetic: the release binary's numbers, and rapier3d and its maths are
+# optimised in it, Cargo.toml), not a second build.
+export ZMPWALK_CLI=target/debug/zmpwalk
 
 step "end-to-end: the playground in headless Chromium (playwright-core)"
 node --test tests/e2e/
