@@ -76,20 +76,16 @@ pub struct Correction {
     pub clamped: usize,
 }
 
-/// What a joint's code gets: the plane and the joint's part in it, and its leg.
-#[derive(Debug, Clone, Copy, PartialEq, Eq)]
-enum Role {
-    AnklePitch,
-    HipPitch,
-    AnkleRoll,
-    HipRoll,
-    None,
-}
+/// The joints that get a correction, by their name without the side: the roles, in the order of
+/// the gains ([`Stabilizer`]'s `kp_q12`, `kd_q8`), and the plane each corrects (1 pitch, 0 roll).
+const ROLES: [&str; 4] = ["ankle_pitch", "hip_pitch", "ankle_roll", "hip_roll"];
+const ROLE_PLANES: [usize; 4] = [1, 1, 0, 0];
 
 /// A joint's fixed-point constants.
 #[derive(Debug, Clone, Copy)]
 struct JointMap {
-    role: Role,
+    /// The joint's index in [`ROLES`]; `None` for a joint the stabilizer leaves as it is.
+    role: Option<usize>,
     /// 0 right, 1 left.
     leg: usize,
     /// A Q16 correction in codes: `(correction · mul + half) >> shift`, `mul / 2^shift` the
@@ -192,13 +188,7 @@ impl Stabilizer {
             .iter()
             .zip(&firmware.quantizers)
             .map(|(&name, q)| {
-                let role = match &name[2..] {
-                    "ankle_pitch" => Role::AnklePitch,
-                    "hip_pitch" => Role::HipPitch,
-                    "ankle_roll" => Role::AnkleRoll,
-                    "hip_roll" => Role::HipRoll,
-                    _ => Role::None,
-                };
+                let role = ROLES.iter().position(|&r| r == &name[2..]);
                 // The limits are per joint kind, both legs alike (ALL_JOINT_NAMES: right, then left).
                 let kind = ALL_JOINT_NAMES
                     .iter()
@@ -310,32 +300,20 @@ impl Stabilizer {
         }
         // Per role: the plane's angle (Q16, ≤ 2^16) times kp (≤ 2^14), its rate (≤ 2^15)
         // times kd (≤ 2^11.2).
-        let corrections = [1, 1, 0, 0].map(|plane| (plane, self.angle[plane] >> 4, rates[plane]));
-        let corrections: Vec<i32> = corrections
-            .iter()
-            .zip(self.kp_q12.iter().zip(&self.kd_q8))
-            .map(|(&(_, angle, rate), (&kp, &kd))| {
-                (((kp * angle) >> 12) + ((kd * rate) >> 8))
-                    .clamp(-self.max_correction, self.max_correction)
-            })
-            .collect();
+        let corrections: [i32; 4] = std::array::from_fn(|r| {
+            let plane = ROLE_PLANES[r];
+            (((self.kp_q12[r] * (self.angle[plane] >> 4)) >> 12)
+                + ((self.kd_q8[r] * rates[plane]) >> 8))
+                .clamp(-self.max_correction, self.max_correction)
+        });
         let support = self.support[row];
         let mut clamped = 0;
         for ((j, &code), o) in self.joints.iter().zip(base).zip(out.iter_mut()) {
-            let role = match j.role {
-                Role::AnklePitch => 0,
-                Role::HipPitch => 1,
-                Role::AnkleRoll => 2,
-                Role::HipRoll => 3,
-                Role::None => {
-                    *o = code;
-                    continue;
-                }
-            };
-            if support & (1 << j.leg) == 0 {
+            // Only a role's joint of a leg on the ground.
+            let Some(role) = j.role.filter(|_| support & (1 << j.leg) != 0) else {
                 *o = code;
                 continue;
-            }
+            };
             // |correction| ≤ 2^15 (max_correction ≤ 0.5 rad), |mul| < 2^15: < 2^30.
             let delta = (corrections[role] * j.mul + (1 << (j.shift - 1))) >> j.shift;
             let wanted = code + delta;
