@@ -2379,59 +2379,66 @@ async function importMg996r(p) {
 }
 
 test('Make it walk on the MG996R build: Cancel stops the search; the change found is the CLI\'s, Apply puts it in (undoable), stable, and the answer walks', async () => {
-  for (const width of [390, 1280, 1440]) {
-    const ctx = await shiftContext(width);
-    const p = await watchedPage(ctx);
-    await open(p);
-    const t = await answerTexts(p);
-    await importMg996r(p);
-    const imported = await planJson(p);
-    assert.match(await summary(p, 'verdict'), /^UNSTABLE/);
-    // The planner's checks fail: the way to yes is offered.
-    await p.waitForSelector('#fix-run', { state: 'visible' });
-    await p.waitForSelector('#answer-headline:not([data-verdict=""])', { timeout: 60000 });
-    if (width === 1280) {
-      // Cancel: the worker ends, the plan is unchanged, nothing to apply.
-      await p.click('#fix-run');
-      await p.waitForFunction(() => /^tried \d+ of \d+$/.test(document.getElementById('fix-status').textContent), null, { timeout: 60000 });
-      assert.equal(await p.isVisible('#fix-cancel'), true);
-      await p.click('#fix-cancel');
-      assert.equal(await p.textContent('#fix-status'), t.fix_cancelled);
-      assert.equal(await p.isVisible('#fix-apply'), false);
-      assert.equal(await p.isEnabled('#fix-run'), true);
-      assert.equal(await p.evaluate(() => document.getElementById('fix-progress').hidden), true);
-      assert.equal(await planJson(p), imported);
-    }
-    await p.click('#fix-run');
-    await p.waitForFunction(() => /^tried \d+ of \d+$/.test(document.getElementById('fix-status').textContent), null, { timeout: 60000 });
-    assert.ok((await p.textContent('#fix-line')).length > 0, 'the last candidate\'s line');
-    await p.evaluate(() => window.scrollTo(0, 0));
-    await p.waitForSelector('#fix-apply', { state: 'visible', timeout: 120000 });
-    // The change found: the COM height and the usable torque fraction, as the CLI finds it.
-    const cliFound = cli(['fix', path.join(ROOT, 'examples', 'plans', 'mg996r_build.json')])
-      .split('\n').find((l) => l.startsWith('found '));
-    assert.equal(await p.textContent('#fix-status'), cliFound);
-    const line = await p.textContent('#fix-line');
-    assert.match(line, /pelvis height \(the centre of mass\), zc: 0\.2 → [\d.]+ \([+\d.]+ %\); usable torque: 0\.2 → [\d.]+ .*: walks/);
-    assert.equal(await planJson(p), imported, 'nothing changes before Apply');
-    await p.evaluate(() => window.scrollTo(0, 0));
-    await p.click('#fix-apply');
-    assert.equal(await summary(p, 'verdict'), 'STABLE');
-    assert.equal(await p.textContent('#fix-status'), t.fix_applied);
-    await p.waitForSelector('#answer-headline[data-verdict="walks"]', { timeout: 60000 });
-    assert.equal(await p.isVisible('#fix-run'), false);
-    await p.evaluate(() => window.scrollTo(0, 0));
-    const applied = JSON.parse(await planJson(p));
-    assert.ok(applied.robot.com_height_m > 0.2 && applied.verify.torque_fraction > 0.2, JSON.stringify(applied.verify));
-    // Undoable like any edit; the change found can then be applied again.
-    await p.click('#undo');
-    assert.equal(await planJson(p), imported);
-    assert.equal(await p.textContent('#fix-status'), cliFound);
-    assert.equal(await p.isVisible('#fix-apply'), true);
-    assert.deepEqual(await p.evaluate(() => window.shifts), [], `${width} px: layout shifts`);
+  // One search (the longest job of the page), at 1280 px; the panel it leaves is then looked at
+  // at 390 and 1440 px as well.
+  const ctx = await shiftContext(1280);
+  const p = await watchedPage(ctx);
+  await open(p);
+  const t = await answerTexts(p);
+  await importMg996r(p);
+  const imported = await planJson(p);
+  assert.match(await summary(p, 'verdict'), /^UNSTABLE/);
+  // The planner's checks fail: the way to yes is offered.
+  await p.waitForSelector('#fix-run', { state: 'visible' });
+  await p.waitForSelector('#answer-headline:not([data-verdict=""])', { timeout: 60000 });
+  // Cancel: the worker ends, the plan is unchanged, nothing to apply.
+  await p.click('#fix-run');
+  await p.waitForFunction(() => /^tried \d+ of \d+$/.test(document.getElementById('fix-status').textContent), null, { timeout: 60000 });
+  assert.equal(await p.isVisible('#fix-cancel'), true);
+  await p.click('#fix-cancel');
+  assert.equal(await p.textContent('#fix-status'), t.fix_cancelled);
+  assert.equal(await p.isVisible('#fix-apply'), false);
+  assert.equal(await p.isEnabled('#fix-run'), true);
+  assert.equal(await p.evaluate(() => document.getElementById('fix-progress').hidden), true);
+  assert.equal(await planJson(p), imported);
+  await p.click('#fix-run');
+  await p.waitForFunction(() => /^tried \d+ of \d+$/.test(document.getElementById('fix-status').textContent), null, { timeout: 60000 });
+  assert.ok((await p.textContent('#fix-line')).length > 0, 'the last candidate\'s line');
+  await p.evaluate(() => window.scrollTo(0, 0));
+  await p.waitForSelector('#fix-apply', { state: 'visible', timeout: 120000 });
+  // The change found: the COM height and the usable torque fraction, as the CLI finds it.
+  const cliFound = cli(['fix', path.join(ROOT, 'examples', 'plans', 'mg996r_build.json')])
+    .split('\n').find((l) => l.startsWith('found '));
+  assert.equal(await p.textContent('#fix-status'), cliFound);
+  const line = await p.textContent('#fix-line');
+  assert.match(line, /pelvis height \(the centre of mass\), zc: 0\.2 → [\d.]+ \([+\d.]+ %\); usable torque: 0\.2 → [\d.]+ .*: walks/);
+  assert.equal(await planJson(p), imported, 'nothing changes before Apply');
+  await p.evaluate(() => window.scrollTo(0, 0));
+  await p.click('#fix-apply');
+  assert.equal(await summary(p, 'verdict'), 'STABLE');
+  assert.equal(await p.textContent('#fix-status'), t.fix_applied);
+  await p.waitForSelector('#answer-headline[data-verdict="walks"]', { timeout: 60000 });
+  assert.equal(await p.isVisible('#fix-run'), false);
+  await p.evaluate(() => window.scrollTo(0, 0));
+  const applied = JSON.parse(await planJson(p));
+  assert.ok(applied.robot.com_height_m > 0.2 && applied.verify.torque_fraction > 0.2, JSON.stringify(applied.verify));
+  // Undoable like any edit; the change found can then be applied again.
+  await p.click('#undo');
+  assert.equal(await planJson(p), imported);
+  assert.equal(await p.textContent('#fix-status'), cliFound);
+  assert.equal(await p.isVisible('#fix-apply'), true);
+  assert.deepEqual(await p.evaluate(() => window.shifts), [], 'layout shifts');
+  // The change found and its Apply, at the narrow and the wide layout: nothing runs past the
+  // page, and the panel's texts are those of the search.
+  for (const width of [1280, 390, 1440]) {
+    await p.setViewportSize({ width, height: 900 });
+    await p.waitForFunction((w) => document.documentElement.clientWidth === w, width);
     assert.equal(await p.evaluate(() => document.documentElement.scrollWidth), width, `${width} px: no horizontal scroll`);
-    await ctx.close();
+    assert.equal(await p.isVisible('#fix-apply'), true, `${width} px: Apply`);
+    assert.equal(await p.textContent('#fix-status'), cliFound);
+    assert.equal(await p.textContent('#fix-line'), line);
   }
+  await ctx.close();
   assertNoProblems();
 });
 
