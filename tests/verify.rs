@@ -800,3 +800,63 @@ fn a_zmp_failure_is_advised_the_steps_and_a_stable_walk_none() {
     );
     assert_eq!(walk(&short_plan(ControllerKind::Preview)).advice(), None);
 }
+
+/// The summary's rows ([`zmpwalk::summary::rows`], the CLI's and the page's): the verdict's row is
+/// the verdict's `Display`, marked as it is; the hint only for an unstable walk, the advice's
+/// words; the correction only when it ran, and the margin row marked when the ZMP fails.
+#[test]
+fn summary_rows_say_the_verdict_and_only_the_rows_that_apply() {
+    use zmpwalk::summary::{Key, Mark, rows};
+    let keys = |w: &Walk| rows(w).iter().map(|r| r.key).collect::<Vec<_>>();
+    let row = |w: &Walk, key| rows(w).into_iter().find(|r| r.key == key);
+
+    let stable = walk(&short_plan(ControllerKind::Preview));
+    let verdict = row(&stable, Key::Verdict).expect("a verdict row");
+    assert_eq!(verdict.value, "STABLE");
+    assert_eq!(verdict.mark, Some(Mark::Good));
+    assert_eq!(
+        keys(&stable),
+        [
+            Key::Controller,
+            Key::Footprints,
+            Key::Duration,
+            Key::Samples,
+            Key::ZmpError,
+            Key::Margin,
+            Key::MbError,
+            Key::MbMargin,
+            Key::Verdict,
+            Key::ComEnd,
+            Key::PeakSpeed,
+            Key::Servo,
+            Key::Fk,
+            Key::Flash,
+        ]
+    );
+    assert!(rows(&stable).iter().all(|r| !r.value.is_empty()));
+
+    let mut p = short_plan(ControllerKind::Preview);
+    heavy_legs(&mut p);
+    let unstable = walk(&p);
+    let verdict = row(&unstable, Key::Verdict).expect("a verdict row");
+    assert_eq!(verdict.value, unstable.verification.verdict.to_string());
+    assert_eq!(verdict.mark, Some(Mark::Bad));
+    assert_eq!(row(&unstable, Key::MbMargin).unwrap().mark, Some(Mark::Bad));
+    let hint = row(&unstable, Key::Hint).expect("a hint for an unstable walk");
+    assert_eq!(hint.value, unstable.advice().unwrap().to_string());
+    assert!(row(&unstable, Key::Correction).is_none());
+
+    p.verify.multibody_correction = true;
+    let corrected = walk(&p);
+    let correction = row(&corrected, Key::Correction).expect("a correction row");
+    assert!(
+        correction.value.starts_with("1 pass(es)"),
+        "{}",
+        correction.value
+    );
+    assert!(
+        correction.value.ends_with("(unstable before)"),
+        "{}",
+        correction.value
+    );
+}

@@ -635,7 +635,7 @@ export class Editor {
     const f = walk.verification.first_failure;
     const dpr = this.canvas.width / w;
     if (!this.app.error) {
-      const text = f ? fill(words('legend').unstable, { t: f.t_s.toFixed(3) }) : words('legend').stable;
+      const text = walk.summary.verdict_headline;
       const b = this.textBox('verdict', text, f ? COLORS.bad : COLORS.good, dpr);
       ctx.drawImage(b.canvas, w - 4 - b.w, this.legendY + 10, b.w, b.h);
     }

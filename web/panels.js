@@ -5,12 +5,10 @@
 import { frontier_plan, shown_number } from './pkg/zmpwalk.js';
 import { frontierBracket, jointWords } from './adapter.js';
 import { Cancelled } from './jobs.js';
-import { degrees } from './draw.js';
 import { readNumber, schema, showValue, write } from './settings.js';
 import { fill, words } from './words.js';
 
 const $ = (id) => document.getElementById(id);
-const mm = (m) => `${(m * 1e3).toFixed(3)} mm`;
 
 /** The text of a link or stored plan that could not be opened, offered to copy in a dialog
  * beside the page (not modal: the user's plan stays usable behind it). */
@@ -69,42 +67,30 @@ function controllerWords(name) {
 
 // ---- summary and verdict ----
 
-/** The facts of the CLI summary for the walk shown. */
+/** The facts of the CLI summary for the walk shown: the core's rows (their words, marks and
+ * keys) under the page's terms; while the edited plan is refused, a row saying so above them
+ * and the verdict refused. */
 export function showSummary(app) {
   const dl = $('summary');
   dl.replaceChildren();
   const walk = app.walk;
   if (!walk) return;
-  const s = walk.summary;
-  const peak = s.peak_joint_speed_rad_s.reduce((best, v, i) => (v > best.v ? { v, i } : best), { v: -1, i: 0 });
-  const inside = s.min_support_margin_m >= 0;
-  const [comX, comY] = walk.track('com').map((s) => s.at(-1));
   const t = words('summary');
-  const rows = [
-    ['controller', t.controller, controllerWords(s.controller)],
-    ['footprints', t.footprints, fill(t.footprints_text, { footprints: s.footprints, steps: s.steps })],
-    ['duration', t.duration, `${s.duration_s.toFixed(3)} s`],
-    ['samples', t.samples, fill(t.samples_text, { samples: s.samples, dt: s.dt_s, exported: s.export_samples, period: s.export_period_s })],
-    ['zmp-error', t.zmp_error, `x ${mm(s.max_zmp_error_m[0])}, y ${mm(s.max_zmp_error_m[1])}`],
-    ['margin', t.margin, fill(inside ? t.inside : t.outside, { margin: mm(s.min_support_margin_m), t: s.min_support_margin_t_s.toFixed(3) }), !inside],
-    ...verificationRows(walk.verification, app.error),
-    ['com-end', t.com_end, `x ${comX.toFixed(4)} m, y ${comY.toFixed(4)} m`],
-    ['peak-speed', t.peak_speed, `${peak.v.toFixed(3)} rad/s = ${degrees(peak.v)}/s (${walk.joints[peak.i]})`],
-    ['servo', t.servos, walk.verification.servo_text],
-    ['fk', t.fk, s.fk_max_sole_error_rad === undefined ? fill(t.fk_text, { ankle: s.fk_max_error_m.toExponential(1) })
-      : fill(t.fk_sole, { ankle: s.fk_max_error_m.toExponential(1), sole: s.fk_max_sole_error_rad.toExponential(1) })],
-    flashRow(s),
-  ];
-  if (app.error) rows.unshift(['stale', t.shown, t.stale, true]);
+  const rows = walk.summary.rows.map((r) => ({ ...r, term: t[r.key] }));
+  if (app.error) {
+    const verdict = rows.find((r) => r.key === 'verdict');
+    verdict.value = walk.verification.verdict === 'stable' ? t.refused_stable : t.refused_unstable;
+    verdict.mark = 'bad';
+    rows.unshift({ key: 'stale', term: t.stale, value: t.stale_text, mark: 'bad' });
+  }
   $('summary-panel').classList.toggle('refused', Boolean(app.error));
-  for (const [key, term, value, bad, good] of rows) {
+  for (const { key, term, value, mark } of rows) {
     const dt = document.createElement('dt');
     dt.textContent = term;
     const dd = document.createElement('dd');
     dd.dataset.key = key;
     dd.textContent = value;
-    if (bad) dd.classList.add('bad');
-    if (good) dd.classList.add('good');
+    if (mark) dd.classList.add(mark);
     dl.append(dt, dd);
   }
   showServoLoads(walk.verification);
@@ -139,46 +125,6 @@ function showServoLoads(v) {
   }
 }
 
-
-/** How the firmware table fits each board's flash, the CLI's "flash fit" lines, one per line. */
-function flashRow(s) {
-  return ['flash', words('summary').flash, s.flash_fit.join('\n'), s.flash.some((f) => !f.fits)];
-}
-
-/** The verification rows of the summary, the facts of the CLI summary: the multi-mass ZMP,
- * its margin, the verdict and the correction's before and after. */
-function verificationRows(v, refused) {
-  const mb = v.multibody;
-  const stable = v.verdict === 'stable';
-  const f = v.first_failure;
-  const t = words('summary');
-  const rows = [
-    ['mb-error', t.multibody, fill(t.multibody_text, {
-      x: mm(mb.max_zmp_error_m[0]), y: mm(mb.max_zmp_error_m[1]), model_x: mm(mb.max_model_error_m[0]), model_y: mm(mb.max_model_error_m[1]),
-    })],
-    // Marked when it is the ZMP that fails, not a servo.
-    ['mb-margin', t.multibody_margin, fill(t.multibody_margin_text, { margin: mm(mb.min_margin_m), t: mb.min_margin_t_s.toFixed(3), required: mm(v.min_margin_m) }), !stable && !f.joint],
-    refused
-      ? ['verdict', t.verdict, stable ? t.refused_stable : t.refused_unstable, true]
-      : ['verdict', t.verdict, v.verdict_text, !stable, stable],
-  ];
-  const c = v.correction;
-  if (c) {
-    rows.push(['correction', t.correction, fill(t.correction_text, {
-      passes: c.passes,
-      x_before: mm(c.before.max_zmp_error_m[0]),
-      x_after: mm(c.after.max_zmp_error_m[0]),
-      y_before: mm(c.before.max_zmp_error_m[1]),
-      y_after: mm(c.after.max_zmp_error_m[1]),
-      margin_before: mm(c.before.min_margin_m),
-      margin_after: mm(c.after.min_margin_m),
-      before: c.before_stable ? t.stable : t.unstable,
-    })]);
-  }
-  // What can help the failure, in the core's words (the CLI's "advice" line).
-  if (v.advice) rows.push(['hint', t.try, v.advice]);
-  return rows;
-}
 
 // ---- the selected footprint ----
 
@@ -341,7 +287,7 @@ export class Comparison {
       torque.textContent = r.worst_torque_ratio === null ? '–' : r.worst_torque_ratio.toFixed(2);
       torque.classList.toggle('bad', r.worst_torque_ratio > 1);
       const verdict = tr.insertCell();
-      verdict.textContent = `${r.stable ? 'stable' : 'UNSTABLE'} (${mm1(r.multibody_margin_m)})`;
+      verdict.textContent = r.verdict_text;
       verdict.classList.toggle('bad', !r.stable);
     }
     this.showState();

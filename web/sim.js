@@ -319,9 +319,8 @@ export class Simulation {
     if (!walk) return;
     const zmp = $('sim-zmp-verdict');
     const stable = walk.verification.verdict === 'stable';
-    const f = walk.verification.first_failure;
     const t = words('sim');
-    zmp.textContent = this.app.error ? t.refused : stable ? t.stable : fill(t.unstable, { t: f.t_s.toFixed(3) });
+    zmp.textContent = this.app.error ? t.refused : walk.summary.verdict_headline;
     zmp.className = this.app.error || !stable ? 'bad' : 'good';
     const r = this.current;
     const stale = this.results.size > 0 && !r;

@@ -19,7 +19,8 @@
 //!    and a C header of 16-bit integers for the robot's firmware, [`export::firmware`]),
 //! 5. checks the walk with the legs' masses — multi-mass ZMP, support margins, a verdict and an
 //!    optional multi-body correction ([`verify`]) — and finds the fastest stable gait per
-//!    controller ([`frontier`]); [`scene`] holds the geometry the browser page draws;
+//!    controller ([`frontier`]); [`summary`] says the walk's facts in words for the CLI and the
+//!    page, [`scene`] holds the geometry the browser page draws;
 //! 6. describes the robot as rigid bodies ([`body`]) for the robot-model exports and the
 //!    physics replay, the crate `zmpwalk-physics` (crate/physics), which plays the joint table
 //!    on the servos in rapier3d, says whether the robot walks, falls, rocks or slips, and finds
@@ -51,6 +52,7 @@ pub mod scene;
 pub mod servo;
 pub mod setting;
 pub mod stabilizer;
+pub mod summary;
 pub mod support;
 pub mod swing;
 pub mod table;

@@ -263,6 +263,15 @@ impl Verdict {
     pub fn is_stable(&self) -> bool {
         matches!(self, Verdict::Stable)
     }
+
+    /// The verdict in a few words, for a label: `STABLE`, or `UNSTABLE at t = 1.234 s` (the
+    /// first failure's time); [`Display`](fmt::Display) says why and where.
+    pub fn headline(&self) -> String {
+        match self {
+            Verdict::Stable => "STABLE".to_string(),
+            Verdict::Unstable(x) => format!("UNSTABLE at t = {:.3} s", x.t_s),
+        }
+    }
 }
 
 /// The walk's multi-mass ZMP before and after the multi-body correction.

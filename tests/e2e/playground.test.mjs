@@ -107,11 +107,15 @@ async function planFile(p, name) {
   return file;
 }
 
-/** The text of a line of the CLI summary after its label column (`verdict           …`). */
+/** The text of a row of the CLI summary after its label column (`verdict           …`), with
+ * the lines under it that continue it (the flash fit's, one per board). */
 function cliLine(summaryText, label) {
-  const line = summaryText.split('\n').find((l) => l.startsWith(label.padEnd(18)));
-  assert.ok(line, `no ${label} line in\n${summaryText}`);
-  return line.slice(18);
+  const lines = summaryText.split('\n');
+  const first = lines.findIndex((l) => l.startsWith(label.padEnd(18)));
+  assert.ok(first >= 0, `no ${label} line in\n${summaryText}`);
+  let end = first + 1;
+  while (end < lines.length && lines[end].startsWith(' '.repeat(18))) end++;
+  return lines.slice(first, end).map((l) => l.slice(18)).join('\n');
 }
 
 const numbers = (text) => text.match(/-?\d+\.\d+/g).map(Number);
@@ -416,7 +420,7 @@ test('the start-up: its steps in order, the first plan drawn once, no layout shi
   assertNoProblems();
 });
 
-test('the example plans: the page\'s verdict is the CLI\'s; a bad plan\'s error is the CLI\'s error line', async () => {
+test('the example plans: the page\'s summary is the CLI\'s, row for row; a bad plan\'s error is the CLI\'s error line', async () => {
   const ctx = await browser.newContext({ viewport: { width: 1280, height: 800 } });
   const p = await watchedPage(ctx);
   await open(p);
@@ -460,18 +464,24 @@ test('the example plans: the page\'s verdict is the CLI\'s; a bad plan\'s error 
   const dir = path.join(ROOT, 'examples', 'plans');
   const examples = (await fs.readdir(dir)).filter((f) => f.endsWith('.json'));
   assert.ok(examples.length >= 2, examples.join());
+  // Every row of the page's summary is the CLI summary's line under its label (the flash fit
+  // one line per board); what can help a failed verdict the CLI says in its answer.
+  const CLI_LABELS = {
+    controller: 'controller', footprints: 'footprints', duration: 'duration', samples: 'samples',
+    'zmp-error': 'max |ZMP - ref|', margin: 'support margin', 'mb-error': 'multi-mass ZMP',
+    'mb-margin': 'multi-mass margin', verdict: 'verdict', correction: 'correction',
+    'com-end': 'COM at the end', 'peak-speed': 'peak joint speed', servo: 'servos',
+    fk: 'FK of the table', flash: 'flash fit',
+  };
   for (const name of examples) {
     await imported(path.join(dir, name));
     const text = cli(['plan', path.join(dir, name)]);
-    assert.equal(await summary(p, 'verdict'), cliLine(text, 'verdict'), name);
-    // The servos' and the flash fit's lines too (the flash fit one per board, under its label).
-    assert.equal(await summary(p, 'servo'), cliLine(text, 'servos'), name);
-    const lines = text.split('\n');
-    const fit = [];
-    for (let i = lines.findIndex((l) => l.startsWith('flash fit')); fit.length === 0 || lines[i].startsWith(' '.repeat(18)); i++) {
-      fit.push(lines[i].slice(18));
+    const rows = await p.$$eval('#summary dd', (dds) => dds.map((dd) => [dd.dataset.key, dd.textContent]));
+    assert.ok(rows.some(([key]) => key === 'verdict'), name);
+    for (const [key, value] of rows.filter(([key]) => key !== 'hint')) {
+      assert.ok(CLI_LABELS[key], `${name}: a summary row ${key} the CLI has no label for`);
+      assert.equal(value, cliLine(text, CLI_LABELS[key]), `${name}: ${key}`);
     }
-    assert.equal(await summary(p, 'flash'), fit.join('\n'), name);
   }
   await ctx.close();
   assertNoProblems();

@@ -33,6 +33,7 @@ use zmpwalk::export::firmware::Firmware;
 use zmpwalk::export::{Exports, File, ROBOT_MODELS, board, bundle};
 use zmpwalk::frontier::{self, Bracket, Trial};
 use zmpwalk::plan::{BoardKind, ExportFormat, ServoPreset};
+use zmpwalk::summary::{self, Key};
 use zmpwalk::table::JointTable;
 use zmpwalk::{Plan, Walk};
 use zmpwalk_physics as physics;
@@ -353,46 +354,11 @@ fn run_plan(plan: &Plan, out: Option<PathBuf>, bundle: Option<PathBuf>) -> Resul
     Ok(())
 }
 
-fn print_verification(walk: &Walk) {
-    let v = &walk.verification;
-    let mb = &v.multibody;
-    let mm = |m: f64| format!("{:.3} mm", m * 1e3);
-    println!(
-        "multi-mass ZMP    max |ZMP - ref| x {}, y {}; off the model ZMP by up to x {}, y {}",
-        mm(mb.max_zmp_error_m[0]),
-        mm(mb.max_zmp_error_m[1]),
-        mm(mb.max_model_error_m[0]),
-        mm(mb.max_model_error_m[1])
-    );
-    println!(
-        "multi-mass margin {} at t = {:.3} s (required {})",
-        mm(mb.min_margin_m),
-        mb.min_margin_t_s,
-        mm(v.min_margin_m)
-    );
-    println!("verdict           {}", v.verdict);
-    // What can help a failed verdict is in the answer, after the replay.
-    if let Some(c) = &v.correction {
-        println!(
-            "correction        {} pass(es): max |ZMP - ref| x {} -> {}, y {} -> {}; margin {} -> {}",
-            c.passes,
-            mm(c.before.max_zmp_error_m[0]),
-            mm(c.after.max_zmp_error_m[0]),
-            mm(c.before.max_zmp_error_m[1]),
-            mm(c.after.max_zmp_error_m[1]),
-            mm(c.before.min_margin_m),
-            mm(c.after.min_margin_m)
-        );
-    }
-}
-
 /// Per joint, the worst first: peak torque against the usable torque, peak speed against the
 /// torque-speed line at that sample's torque.
-fn print_servos(walk: &Walk) {
+fn print_servo_table(walk: &Walk) {
     let s = &walk.verification.servo;
-    let servo = &walk.plan.robot.servo;
     let names = walk.plan.robot.joints().names();
-    println!("servos            {}", s.line(servo.preset.name(), names));
     println!(
         "  {:<14} {:>9} {:>9} {:>6}  {:>9} {:>9} {:>6}",
         "joint", "peak_Nm", "usable", "ratio", "peak_rad_s", "limit", "ratio"
@@ -623,33 +589,52 @@ fn write_all(dir: &Path, files: &[(&str, String)]) -> Result<(), String> {
     Ok(())
 }
 
+/// The summary after planning: the plan's digest, the core's rows ([`summary::rows`]) under the
+/// CLI's labels with the walk's distance, the servos' table and the export among them, then the
+/// files written.
 fn print_summary(walk: &Walk, firmware: &Firmware, out: Option<&Path>, files: &[(&str, String)]) {
-    let m = &walk.metrics;
     println!("plan sha256       {}", firmware.plan_sha256);
-    println!("controller        {}", walk.plan.controller.kind.name());
-    println!("duration          {:.3} s", m.duration_s);
-    println!("walk              {}", walk.walked());
-    println!(
-        "samples           {} at dt {} s, {} exported every {} s",
-        m.samples, walk.plan.timing.dt_s, m.export_samples, walk.plan.timing.export_period_s
-    );
-    println!(
-        "max |ZMP - ref|   x {:.3} mm, y {:.3} mm",
-        m.max_zmp_error_m[0] * 1e3,
-        m.max_zmp_error_m[1] * 1e3
-    );
-    let where_ = if m.min_support_margin_m < 0.0 {
-        "OUTSIDE the support area"
-    } else {
-        "inside the support area"
-    };
-    println!(
-        "support margin    {:.3} mm at t = {:.3} s ({where_})",
-        m.min_support_margin_m * 1e3,
-        m.min_support_margin_t_s
-    );
-    print_verification(walk);
-    print_servos(walk);
+    for row in summary::rows(walk) {
+        let label = match row.key {
+            Key::Controller => "controller",
+            Key::Footprints => "footprints",
+            Key::Duration => "duration",
+            Key::Samples => "samples",
+            Key::ZmpError => "max |ZMP - ref|",
+            Key::Margin => "support margin",
+            Key::MbError => "multi-mass ZMP",
+            Key::MbMargin => "multi-mass margin",
+            Key::Verdict => "verdict",
+            Key::Correction => "correction",
+            // What can help a failed verdict is in the answer, after the replay.
+            Key::Hint => continue,
+            Key::ComEnd => "COM at the end",
+            Key::PeakSpeed => "peak joint speed",
+            Key::Servo => "servos",
+            Key::Fk => "FK of the table",
+            Key::Flash => "flash fit",
+        };
+        if row.key == Key::Flash {
+            print_export(walk, firmware);
+        }
+        for (i, line) in row.value.lines().enumerate() {
+            println!("{:<18}{line}", if i == 0 { label } else { "" });
+        }
+        match row.key {
+            Key::Duration => println!("walk              {}", walk.walked()),
+            Key::Servo => print_servo_table(walk),
+            _ => {}
+        }
+    }
+    if let Some(dir) = out {
+        for (name, text) in files {
+            println!("wrote {} ({} bytes)", dir.join(name).display(), text.len());
+        }
+    }
+}
+
+/// The table's number format, size and flash budget.
+fn print_export(walk: &Walk, firmware: &Firmware) {
     let export = &walk.plan.export;
     let preset = match export.format {
         ExportFormat::Servo => format!(" ({})", export.servo.preset.name()),
@@ -663,15 +648,4 @@ fn print_summary(walk: &Walk, firmware: &Firmware, out: Option<&Path>, files: &[
         firmware.flash_bytes(),
         export.flash_budget_bytes
     );
-    for (i, line) in board::fit_lines(firmware.len(), firmware.joints)
-        .iter()
-        .enumerate()
-    {
-        println!("{:<18}{line}", if i == 0 { "flash fit" } else { "" });
-    }
-    if let Some(dir) = out {
-        for (name, text) in files {
-            println!("wrote {} ({} bytes)", dir.join(name).display(), text.len());
-        }
-    }
 }

@@ -42,6 +42,7 @@ use zmpwalk::plan::{ControllerKind, Plan, schema};
 use zmpwalk::robot::Masses;
 use zmpwalk::scene::{self, Bounds, FIGURE_POINTS};
 use zmpwalk::servo::{Preset, ServoSummary};
+use zmpwalk::summary;
 use zmpwalk::table::JointTable;
 use zmpwalk::verify::{Verdict, Verification};
 use zmpwalk::walk::{self, Metrics, Walk};
@@ -399,6 +400,8 @@ struct ComparisonRow {
     /// Smallest margin of the multi-mass ZMP \[m\] and whether the verdict is stable.
     multibody_margin_m: Option<f64>,
     stable: Option<bool>,
+    /// The verdict and the multi-mass margin in millimetres, the table's cell (`stable (12.3)`).
+    verdict_text: Option<String>,
     /// The largest peak torque / usable torque over the joints (`null` for ideal servos or a
     /// refused walk).
     worst_torque_ratio: Option<f64>,
@@ -408,7 +411,7 @@ struct ComparisonRow {
 
 /// Plans the footprints with each of the three controllers: an array of `{ controller,
 /// max_zmp_error_m: [x, y], min_support_margin_m, peak_joint_speed_rad_s, multibody_margin_m,
-/// stable, worst_torque_ratio, error }` (the others `null` and `error` set when that controller's walk is refused).
+/// stable, verdict_text, worst_torque_ratio, error }` (the others `null` and `error` set when that controller's walk is refused).
 #[wasm_bindgen]
 pub fn compare_controllers(plan_json: &str) -> Result<JsValue, js_sys::Error> {
     let plan = Plan::from_json(plan_json).map_err(|e| plan_error(&e))?;
@@ -425,6 +428,15 @@ pub fn compare_controllers(plan_json: &str) -> Result<JsValue, js_sys::Error> {
             ),
             multibody_margin_m: Some(row.verification.multibody.min_margin_m),
             stable: Some(row.verification.verdict.is_stable()),
+            verdict_text: Some(format!(
+                "{} ({:.1})",
+                if row.verification.verdict.is_stable() {
+                    "stable"
+                } else {
+                    "UNSTABLE"
+                },
+                row.verification.multibody.min_margin_m * 1e3
+            )),
             worst_torque_ratio: row.verification.servo.worst_torque_ratio(),
             error: None,
         },
@@ -435,6 +447,7 @@ pub fn compare_controllers(plan_json: &str) -> Result<JsValue, js_sys::Error> {
             peak_joint_speed_rad_s: None,
             multibody_margin_m: None,
             stable: None,
+            verdict_text: None,
             worst_torque_ratio: None,
             error: Some(e.to_string()),
         },
@@ -589,8 +602,6 @@ const PAGE_TEXTS: &[(&str, &[(&str, &str)])] = &[
             ("falls", "falls, t = {t} s"),
             ("failure", "first failure, t = {t} s"),
             ("refused", "plan refused: paths show the last valid walk"),
-            ("stable", "STABLE"),
-            ("unstable", "UNSTABLE: first failure at t = {t} s"),
         ],
     ),
     (
@@ -674,8 +685,6 @@ const PAGE_TEXTS: &[(&str, &[(&str, &str)])] = &[
             ("worker_failed", "The physics worker failed: {message}"),
             ("cancelled", "Simulation cancelled."),
             ("refused", "REFUSED"),
-            ("stable", "STABLE"),
-            ("unstable", "UNSTABLE at t = {t} s"),
             (
                 "stale",
                 "the plan has changed since the last simulation: Simulate again",
@@ -719,43 +728,29 @@ const PAGE_TEXTS: &[(&str, &[(&str, &str)])] = &[
     (
         "summary",
         &[
+            // The terms of the summary's rows, by their keys ([`summary::Key`]).
             ("controller", "controller"),
             ("footprints", "footprints"),
-            ("footprints_text", "{footprints} ({steps} steps)"),
             ("duration", "duration"),
             ("samples", "samples"),
-            (
-                "samples_text",
-                "{samples} at dt {dt} s, {exported} every {period} s",
-            ),
-            ("zmp_error", "max |ZMP − ref|"),
+            ("zmp-error", "max |ZMP − ref|"),
             ("margin", "support margin"),
-            ("inside", "{margin} at t = {t} s (inside the support area)"),
-            (
-                "outside",
-                "{margin} at t = {t} s (OUTSIDE the support area)",
-            ),
-            ("com_end", "COM at the end"),
-            ("peak_speed", "peak joint speed"),
-            ("fk", "Table rows checked by FK"),
-            ("fk_text", "max ankle error {ankle} m"),
-            ("fk_sole", "max ankle error {ankle} m, sole {sole} rad"),
-            ("shown", "shown"),
-            ("stale", "the last valid walk (the edited plan is refused)"),
-            ("servos", "servos"),
-            ("flash", "flash fit"),
-            ("multibody", "ZMP of all masses (multi-mass)"),
-            (
-                "multibody_text",
-                "max |ZMP − ref| x {x}, y {y}; off the model ZMP by up to x {model_x}, y \
-                 {model_y}",
-            ),
-            ("multibody_margin", "its margin"),
-            (
-                "multibody_margin_text",
-                "{margin} at t = {t} s (required {required})",
-            ),
+            ("mb-error", "ZMP of all masses (multi-mass)"),
+            ("mb-margin", "its margin"),
             ("verdict", "verdict"),
+            ("correction", "correction"),
+            ("hint", "try"),
+            ("com-end", "COM at the end"),
+            ("peak-speed", "peak joint speed"),
+            ("servo", "servos"),
+            ("fk", "Table rows checked by FK"),
+            ("flash", "flash fit"),
+            // The row above them while the edited plan is refused, and the verdict then.
+            ("stale", "shown"),
+            (
+                "stale_text",
+                "the last valid walk (the edited plan is refused)",
+            ),
             (
                 "refused_stable",
                 "REFUSED: the edited plan cannot be planned (see the status line); the last \
@@ -766,15 +761,6 @@ const PAGE_TEXTS: &[(&str, &[(&str, &str)])] = &[
                 "REFUSED: the edited plan cannot be planned (see the status line); the last \
                  valid walk was unstable",
             ),
-            ("correction", "correction"),
-            (
-                "correction_text",
-                "{passes} pass(es): max |ZMP − ref| x {x_before} → {x_after}, y {y_before} → \
-                 {y_after}; margin {margin_before} → {margin_after} ({before} before)",
-            ),
-            ("stable", "stable"),
-            ("unstable", "unstable"),
-            ("try", "try"),
         ],
     ),
     (
@@ -1005,15 +991,16 @@ pub struct PlannedWalk {
 
 #[derive(Serialize)]
 struct Summary<'a> {
-    controller: &'static str,
-    footprints: usize,
+    /// The summary panel's rows, the CLI summary's facts in its words ([`summary::rows`]).
+    rows: Vec<summary::Row>,
+    /// The verdict for a label ([`Verdict::headline`]).
+    verdict_headline: String,
     /// The steps the footprints walk ([`footsteps::steps_of`]).
     steps: usize,
     /// How far the walk goes \[m\] ([`footsteps::walked_m`]), and its steps, distance, time and
     /// turn in words ([`walk::Walked`]).
     walked_m: f64,
     walked: String,
-    dt_s: f64,
     export_period_s: f64,
     #[serde(flatten)]
     metrics: &'a Metrics,
@@ -1025,25 +1012,16 @@ struct Summary<'a> {
     board_flash: Option<usize>,
     /// The plan's board's flash fit in one line ([`board::flash_line`]).
     flash_text: String,
-    /// How the table fits each board, the CLI summary's lines ([`board::fit_lines`]).
-    flash_fit: Vec<String>,
 }
 
 #[derive(Serialize)]
 struct VerificationView<'a> {
     #[serde(flatten)]
     verification: &'a Verification,
-    /// The verdict in one line, the CLI's words ([`Verdict`]'s `Display`).
-    verdict_text: String,
     #[serde(skip_serializing_if = "Option::is_none")]
     failure_phase: Option<usize>,
-    /// What can help the failure, in words ([`zmpwalk::verify::Advice`]).
-    #[serde(skip_serializing_if = "Option::is_none")]
-    advice: Option<String>,
     /// `verification.servo` per joint, the most loaded first (the CLI summary's table).
     servo_worst_first: Vec<ServoRow>,
-    /// The servos in one line, the CLI summary's ([`ServoSummary::line`]).
-    servo_text: String,
 }
 
 /// One joint of [`ServoSummary`], with its ratios.
@@ -1079,12 +1057,14 @@ impl ServoRow {
 
 #[wasm_bindgen]
 impl PlannedWalk {
-    /// `{ controller, footprints, steps, walked_m, walked, dt_s, export_period_s, duration_s,
-    /// samples, export_samples, max_zmp_error_m, min_support_margin_m, min_support_margin_t_s,
-    /// peak_joint_speed_rad_s, fk_max_error_m, bounds: { ground_m, x_m, y_m, margin_m, joints_rad, height_m },
-    /// table_bytes, flash: [{ board, table_flash_bytes, free_bytes, fits }], board_flash,
-    /// flash_text, flash_fit }` (`board_flash`: the index in `flash` of the plan's board, `null`
-    /// for generic C; `flash_text` its fit in words; `flash_fit` every board's, the CLI's lines).
+    /// `{ rows: [{ key, value, mark: "good" | "bad" | null }], verdict_headline, steps, walked_m, walked,
+    /// export_period_s, duration_s, samples, export_samples, max_zmp_error_m,
+    /// min_support_margin_m, min_support_margin_t_s, peak_joint_speed_rad_s, fk_max_error_m,
+    /// bounds: { ground_m, x_m, y_m, margin_m, joints_rad, height_m }, table_bytes, flash: [{
+    /// board, table_flash_bytes, free_bytes, fits }], board_flash, flash_text }` (`rows`: the
+    /// summary panel's facts in the CLI's words, [`summary::rows`], `key` its `data-key`;
+    /// `board_flash`: the index in `flash` of the plan's board, `null` for generic C;
+    /// `flash_text` its fit in words).
     pub fn summary(&self) -> Result<JsValue, js_sys::Error> {
         let plan = &self.walk.plan;
         let walked = self.walk.walked();
@@ -1092,12 +1072,11 @@ impl PlannedWalk {
         let flash = board::fits(self.walk.metrics.export_samples, self.table.joints);
         let board_flash = board::index(plan.export.board);
         to_js(&Summary {
-            controller: plan.controller.kind.name(),
-            footprints: plan.footprints.len(),
+            rows: summary::rows(&self.walk),
+            verdict_headline: self.walk.verification.verdict.headline(),
             steps: footsteps::steps_of(plan.footprints.len()),
             walked_m: walked.distance_m,
             walked: walked.to_string(),
-            dt_s: plan.timing.dt_s,
             export_period_s: plan.timing.export_period_s,
             metrics: &self.walk.metrics,
             bounds: Bounds::new(&self.walk),
@@ -1105,7 +1084,6 @@ impl PlannedWalk {
             flash,
             board_flash,
             flash_text: board::flash_line(board_flash.map(|i| &flash[i]), bytes),
-            flash_fit: board::fit_lines(self.walk.metrics.export_samples, self.table.joints),
         })
     }
 
@@ -1179,10 +1157,8 @@ impl PlannedWalk {
     /// speed_limit_rad_s } (arrays of one per joint), correction: { passes, before, before_stable, after } |
     /// null, servo_worst_first: [{ joint, peak_torque_nm, rms_torque_nm, usable_torque_nm,
     /// torque_ratio, peak_speed_rad_s, speed_limit_rad_s, speed_ratio }] }` (a limit or ratio
-    /// `null` for an ideal servo), `verdict_text` (the verdict in the CLI's words), and for an
-    /// unstable walk `failure_phase` (the row of `support_polygons()` the failing sample stands on) and
-    /// `advice` (what can help it, [`zmpwalk::verify::Advice`]); `servo_text`, the servos in the CLI
-    /// summary's words.
+    /// `null` for an ideal servo), and for an unstable walk `failure_phase` (the row of
+    /// `support_polygons()` the failing sample stands on). Its words are the summary's `rows`.
     pub fn verification(&self) -> Result<JsValue, js_sys::Error> {
         let v = &self.walk.verification;
         let failure = match &v.verdict {
@@ -1191,14 +1167,8 @@ impl PlannedWalk {
         };
         to_js(&VerificationView {
             verification: v,
-            verdict_text: v.verdict.to_string(),
             failure_phase: failure.map(|f| self.walk.phase[f.sample]),
-            advice: self.walk.advice().map(|a| a.to_string()),
             servo_worst_first: ServoRow::worst_first(&v.servo, self.walk.plan.robot.joints()),
-            servo_text: v.servo.line(
-                self.walk.plan.robot.servo.preset.name(),
-                self.walk.plan.robot.joints().names(),
-            ),
         })
     }
 
