@@ -4,6 +4,7 @@
 
 use zmpwalk::error::{FieldPath, InputError};
 use zmpwalk::export::firmware::Firmware;
+use zmpwalk::random::SplitMix64;
 use zmpwalk::stabilizer::{ACCEL_LSB_PER_G, ImuCounts, Stabilizer};
 use zmpwalk::table::JointTable;
 use zmpwalk::{Plan, PlanError};
@@ -133,15 +134,6 @@ fn a_right_lean_rolls_the_standing_ankles_and_hips_left() {
     }
 }
 
-/// A SplitMix64 stream for the random inputs (the test's own, seeded).
-fn splitmix(state: &mut u64) -> u64 {
-    *state = state.wrapping_add(0x9e37_79b9_7f4a_7c15);
-    let mut z = *state;
-    z = (z ^ (z >> 30)).wrapping_mul(0xbf58_476d_1ce4_e5b9);
-    z = (z ^ (z >> 27)).wrapping_mul(0x94d0_49bb_1331_11eb);
-    z ^ (z >> 31)
-}
-
 #[test]
 fn whatever_the_imu_reads_every_joint_stays_within_its_limits() {
     // The largest gains the schema allows, and inputs from the whole i16 range (with its ends
@@ -173,9 +165,9 @@ fn whatever_the_imu_reads_every_joint_stays_within_its_limits() {
         limits[kind]
     };
     let lsb = std::f64::consts::PI / 32768.0;
-    let mut state = 29u64;
+    let mut random = SplitMix64::new(29);
     let mut value = || -> i16 {
-        let r = splitmix(&mut state);
+        let r = random.next_u64();
         match r % 8 {
             0 => i16::MIN,
             1 => i16::MAX,

@@ -47,6 +47,7 @@ pub mod messages;
 pub mod names;
 pub mod plan;
 pub mod pose;
+pub mod random;
 pub mod robot;
 pub mod scene;
 pub mod servo;

@@ -20,46 +20,15 @@
 //! The bias is constant. The stabilizer at row k gets the reading taken `round(latency / T)`
 //! rows before (row 0's reading before the first; readings are taken through the settle too).
 //!
-//! **Noise source.** SplitMix64 (Steele, Lea & Flood 2014; the seeding generator of Java's
-//! `SplittableRandom` and of the xoshiro family), its uniforms through Box–Muller with libm's
-//! `log`, `sqrt` and `cos`. Not `rand`: its `StdRng` may change its stream between versions
-//! (its documentation says so), and the noise must stay byte-reproducible on every target and
-//! be reproducible in the MuJoCo cross-check's Python in a few lines.
+//! **Noise source.** [`zmpwalk::random::SplitMix64`], seeded by `sim.imu.seed`, so that the noise
+//! stays byte-reproducible on every target.
 
 use zmpwalk::plan::Imu;
+use zmpwalk::random::SplitMix64;
 use zmpwalk::stabilizer::{ACCEL_LSB_PER_G, GYRO_LSB_PER_DEG_S, ImuCounts, rotation};
 
 /// Standard gravity \[m/s²\] (the replay's, [`crate::model`]).
 const G_M_S2: f64 = 9.81;
-
-/// SplitMix64: one 64-bit state, each output a bijective mix of it.
-#[derive(Debug, Clone)]
-pub struct SplitMix64(u64);
-
-impl SplitMix64 {
-    pub fn new(seed: u64) -> SplitMix64 {
-        SplitMix64(seed)
-    }
-
-    pub fn next_u64(&mut self) -> u64 {
-        self.0 = self.0.wrapping_add(0x9e37_79b9_7f4a_7c15);
-        let mut z = self.0;
-        z = (z ^ (z >> 30)).wrapping_mul(0xbf58_476d_1ce4_e5b9);
-        z = (z ^ (z >> 27)).wrapping_mul(0x94d0_49bb_1331_11eb);
-        z ^ (z >> 31)
-    }
-
-    /// Uniform in (0, 1]: 53 bits.
-    fn uniform(&mut self) -> f64 {
-        ((self.next_u64() >> 11) + 1) as f64 / (1u64 << 53) as f64
-    }
-
-    /// A standard normal deviate (Box–Muller, the cosine branch).
-    pub fn normal(&mut self) -> f64 {
-        let (u1, u2) = (self.uniform(), self.uniform());
-        libm::sqrt(-2.0 * libm::log(u1)) * libm::cos(std::f64::consts::TAU * u2)
-    }
-}
 
 /// `mᵀ · v`.
 fn times_transposed(m: &[[f64; 3]; 3], v: [f64; 3]) -> [f64; 3] {
