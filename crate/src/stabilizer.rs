@@ -58,7 +58,7 @@ pub const MAX_KD_S: f64 = 1.0;
 pub const MAX_CALIBRATION_ROWS: usize = 1024;
 
 /// Angles in Q20 radians (`1 << 20` is 1 rad), held within ±1 rad.
-const ANGLE_ONE: i32 = 1 << 20;
+pub(crate) const ANGLE_ONE: i32 = 1 << 20;
 /// Corrections in Q16 radians.
 const CORRECTION_SHIFT: u32 = 16;
 
@@ -78,23 +78,23 @@ pub struct Correction {
 
 /// The joints that get a correction, by their name without the side: the roles, in the order of
 /// the gains ([`Stabilizer`]'s `kp_q12`, `kd_q8`), and the plane each corrects (1 pitch, 0 roll).
-const ROLES: [&str; 4] = ["ankle_pitch", "hip_pitch", "ankle_roll", "hip_roll"];
-const ROLE_PLANES: [usize; 4] = [1, 1, 0, 0];
+pub(crate) const ROLES: [&str; 4] = ["ankle_pitch", "hip_pitch", "ankle_roll", "hip_roll"];
+pub(crate) const ROLE_PLANES: [usize; 4] = [1, 1, 0, 0];
 
 /// A joint's fixed-point constants.
 #[derive(Debug, Clone, Copy)]
-struct JointMap {
+pub(crate) struct JointMap {
     /// The joint's index in [`ROLES`]; `None` for a joint the stabilizer leaves as it is.
-    role: Option<usize>,
+    pub(crate) role: Option<usize>,
     /// 0 right, 1 left.
-    leg: usize,
+    pub(crate) leg: usize,
     /// A Q16 correction in codes: `(correction · mul + half) >> shift`, `mul / 2^shift` the
     /// format's codes per Q16 rad (signed, `|mul| < 2¹⁵`, `shift ≥ 1`).
-    mul: i32,
-    shift: u32,
+    pub(crate) mul: i32,
+    pub(crate) shift: u32,
     /// The codes of the joint's limits within the format's range.
-    lo: i32,
-    hi: i32,
+    pub(crate) lo: i32,
+    pub(crate) hi: i32,
 }
 
 /// The stabilizer of one planned walk: its constants (the table's codes, the legs on the
@@ -102,24 +102,24 @@ struct JointMap {
 #[derive(Debug, Clone)]
 pub struct Stabilizer {
     /// Sensor to pelvis, Q14.
-    mount: [[i32; 3]; 3],
+    pub(crate) mount: [[i32; 3]; 3],
     /// Gyro counts to Q20 rad per row: `(ω · gyro_mul) >> gyro_shift`.
-    gyro_mul: i32,
-    gyro_shift: u32,
+    pub(crate) gyro_mul: i32,
+    pub(crate) gyro_shift: u32,
     /// T/τ in Q12.
-    filter_q12: i32,
+    pub(crate) filter_q12: i32,
     /// Per role (ankle pitch, hip pitch, ankle roll, hip roll): kp in Q12, kd in Q16 rad of
     /// correction per gyro count, Q8.
-    kp_q12: [i32; 4],
-    kd_q8: [i32; 4],
+    pub(crate) kp_q12: [i32; 4],
+    pub(crate) kd_q8: [i32; 4],
     /// The largest correction, Q16 rad.
-    max_correction: i32,
-    joints: Vec<JointMap>,
+    pub(crate) max_correction: i32,
+    pub(crate) joints: Vec<JointMap>,
     /// Per row, bit 0 the right sole on the ground, bit 1 the left.
-    support: Vec<u8>,
+    pub(crate) support: Vec<u8>,
     /// The table's codes, row-major.
     codes: Vec<i32>,
-    calibration_rows: usize,
+    pub(crate) calibration_rows: usize,
     // The state.
     /// Sums over the calibration: ω (x, y, z), a (x, y).
     sums: [i32; 5],

@@ -2,7 +2,8 @@
 //! `tests/firmware.rs`). A fingerprint starts with the file's length and SHA-256, so that any
 //! changed byte changes it, and then shows what a reviewer needs to see what changed: the plan
 //! JSON in full, a CSV's header and sampled rows, gait.h's every line but the table's rows
-//! (sampled), result.json's keys and scalars with its long arrays sampled.
+//! (sampled), stabilizer.h's every line but the support bytes' (sampled), result.json's keys and
+//! scalars with its long arrays sampled.
 
 use serde::de::{Deserialize, Deserializer, MapAccess, SeqAccess, Visitor};
 use sha2::{Digest, Sha256};
@@ -14,7 +15,8 @@ const EVERY: usize = 200;
 /// shorter one (a row, the footprints) is shown whole.
 const SHORT: usize = 64;
 
-/// The fingerprint of the file `name` (`plan.json`, `*.csv`, `gait.h` or `result.json`).
+/// The fingerprint of the file `name` (`plan.json`, `*.csv`, `gait.h`, `stabilizer.h` or
+/// `result.json`).
 pub fn fingerprint(name: &str, text: &str) -> String {
     let digest: String = Sha256::digest(text.as_bytes())
         .iter()
@@ -27,7 +29,8 @@ pub fn fingerprint(name: &str, text: &str) -> String {
             let json: Json = serde_json::from_str(text).unwrap();
             json.write(&mut out, "");
         }
-        "gait.h" => gait_h(&mut out, text),
+        "gait.h" => sampled_runs(&mut out, text, |line| line.starts_with("    {")),
+        "stabilizer.h" => sampled_runs(&mut out, text, |line| line.starts_with("    0x")),
         _ if name.ends_with(".csv") => csv(&mut out, text),
         _ => panic!("no fingerprint for {name}"),
     }
@@ -50,9 +53,9 @@ fn csv(out: &mut String, text: &str) {
     }
 }
 
-/// Every line, but of the table's rows (`    { … },`) their count and a sample.
-fn gait_h(out: &mut String, text: &str) {
-    let is_row = |line: &str| line.starts_with("    {");
+/// Every line, but of each run of rows (gait.h's table, `    { … },`; stabilizer.h's support
+/// bytes, `    0x…`) their count and a sample.
+fn sampled_runs(out: &mut String, text: &str, is_row: fn(&str) -> bool) {
     let lines: Vec<&str> = text.lines().collect();
     let mut k = 0;
     while k < lines.len() {

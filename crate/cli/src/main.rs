@@ -3,11 +3,13 @@
 //! ```text
 //! zmpwalk plan --example                 print the default plan
 //! zmpwalk plan PLAN.json --out DIR       plan it, write DIR/joints.csv, DIR/result.json,
-//!                                        DIR/gait.h, DIR/joints_fixed.csv, DIR/loads.csv
-//!                                        and the robot models DIR/robot.xml, DIR/robot.urdf
+//!                                        DIR/gait.h, DIR/stabilizer.h, DIR/joints_fixed.csv,
+//!                                        DIR/loads.csv and the robot models DIR/robot.xml,
+//!                                        DIR/robot.urdf
 //! zmpwalk plan --example --out DIR       the same for the default plan
-//! zmpwalk plan PLAN.json --bundle FILE   also write the firmware bundle (a .zip: gait.h, the
-//!                                        example program of export.board, a README)
+//! zmpwalk plan PLAN.json --bundle FILE   also write the firmware bundle (a .zip: gait.h,
+//!                                        stabilizer.h, the example program of export.board,
+//!                                        a README)
 //! zmpwalk frontier PLAN.json             fastest stable single support per controller
 //! zmpwalk frontier --example             the same for the default plan
 //! zmpwalk simulate PLAN.json [--out DIR] the joint table played in a rigid-body simulation:
@@ -60,12 +62,13 @@ enum Command {
     Plan {
         #[command(flatten)]
         plan: PlanSource,
-        /// Folder to write joints.csv, result.json, gait.h, joints_fixed.csv, loads.csv and the
-        /// robot models robot.xml (MuJoCo) and robot.urdf into (created if missing).
+        /// Folder to write joints.csv, result.json, gait.h, stabilizer.h, joints_fixed.csv,
+        /// loads.csv and the robot models robot.xml (MuJoCo) and robot.urdf into (created if
+        /// missing).
         #[arg(long)]
         out: Option<PathBuf>,
-        /// Also write the firmware bundle to this file: a .zip of gait.h, the example program of
-        /// the plan's board (export.board) and a README of three steps.
+        /// Also write the firmware bundle to this file: a .zip of gait.h, stabilizer.h, the
+        /// example program of the plan's board (export.board) and a README of three steps.
         #[arg(long, value_name = "FILE")]
         bundle: Option<PathBuf>,
         #[command(flatten)]

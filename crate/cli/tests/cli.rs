@@ -815,7 +815,7 @@ fn unzip(path: &Path) -> Vec<(String, Vec<u8>)> {
 }
 
 #[test]
-fn bundle_is_a_zip_of_gait_h_and_the_example_of_each_board() {
+fn bundle_is_a_zip_of_the_headers_and_the_example_of_each_board() {
     let root = Path::new(env!("CARGO_MANIFEST_DIR")).join("../..");
     let root = root.as_path();
     for (board, folder, files) in [
@@ -861,10 +861,9 @@ fn bundle_is_a_zip_of_gait_h_and_the_example_of_each_board() {
             String::from_utf8_lossy(&run.stderr)
         );
         assert!(stdout(&run).contains(&format!("wrote {} (", zip.display())));
-        let mut want = vec![(
-            format!("{folder}/gait.h"),
-            std::fs::read(out.join("gait.h")).unwrap(),
-        )];
+        let mut want: Vec<_> = ["gait.h", "stabilizer.h"]
+            .map(|h| (format!("{folder}/{h}"), std::fs::read(out.join(h)).unwrap()))
+            .into();
         for f in files {
             let name = f.rsplit('/').next().unwrap();
             let text = std::fs::read(root.join("examples/firmware").join(f)).unwrap();

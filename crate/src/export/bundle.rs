@@ -1,6 +1,6 @@
-//! The firmware bundle: one `.zip` with `gait.h` and, from `examples/firmware/`, the example
-//! program of the plan's board (`export.board`) and its `README.md` of three steps, all in one
-//! folder.
+//! The firmware bundle: one `.zip` with `gait.h`, `stabilizer.h` and, from `examples/firmware/`,
+//! the example program of the plan's board (`export.board`) and its `README.md` of three steps,
+//! all in one folder.
 //! The CLI (`zmpwalk plan --bundle FILE`) and the page make it here from the same example texts
 //! (the CLI holds them compiled in, the page fetches them), so both give the same bytes.
 //!
@@ -169,7 +169,8 @@ pub fn firmware_zip(exports: &Exports, texts: &[&str]) -> Result<Vec<u8>, PlanEr
         .into());
     }
     check(export)?;
-    let gait_h = exports.file(super::File::GaitH);
+    let [gait_h, stabilizer_h] =
+        [super::File::GaitH, super::File::StabilizerH].map(|f| exports.file(f));
     let joints = exports.walk.plan.robot.joints();
     let texts: Vec<String> = examples
         .names
@@ -184,7 +185,10 @@ pub fn firmware_zip(exports: &Exports, texts: &[&str]) -> Result<Vec<u8>, PlanEr
         })
         .collect::<Result<_, _>>()?;
     let path = |name: &str| format!("{}/{name}", examples.folder);
-    let mut entries = vec![(path("gait.h"), gait_h.as_bytes())];
+    let mut entries = vec![
+        (path("gait.h"), gait_h.as_bytes()),
+        (path("stabilizer.h"), stabilizer_h.as_bytes()),
+    ];
     entries.extend(
         examples
             .names

@@ -1,16 +1,18 @@
 //! Files written for a planned walk: `joints.csv`, `result.json` and `loads.csv` here, `gait.h`
-//! and `joints_fixed.csv` in [`firmware`]. The CLI writes them and the page offers them for
-//! download; both go through [`Exports`], so the bytes are the same. The robot models,
+//! and `joints_fixed.csv` in [`firmware`], `stabilizer.h` (the stabilizer's C, after `gait.h`) in
+//! [`stabilizer_h`]. The CLI writes them and the page offers them for download; both go through
+//! [`Exports`], so the bytes are the same. The robot models,
 //! `robot.xml` in [`mjcf`] and `robot.urdf` in [`urdf`], are files of the plan's robot rather
 //! than of its walk ([`ROBOT_MODELS`]): the CLI's `plan --out` writes them too, and the page
 //! serves them from its physics module, so that the planner's module does not carry them
 //! (4 459 bytes gzipped). [`board`] says which boards' flash the table
-//! fits; [`bundle`] zips `gait.h` with the example program of the plan's board.
+//! fits; [`bundle`] zips `gait.h` and `stabilizer.h` with the example program of the plan's board.
 
 pub mod board;
 pub mod bundle;
 pub mod firmware;
 pub mod mjcf;
+pub mod stabilizer_h;
 pub mod urdf;
 
 use crate::com::Gains;
@@ -33,15 +35,17 @@ pub enum File {
     JointsCsv,
     ResultJson,
     GaitH,
+    StabilizerH,
     JointsFixedCsv,
     LoadsCsv,
 }
 
 impl File {
-    pub const ALL: [File; 5] = [
+    pub const ALL: [File; 6] = [
         File::JointsCsv,
         File::ResultJson,
         File::GaitH,
+        File::StabilizerH,
         File::JointsFixedCsv,
         File::LoadsCsv,
     ];
@@ -52,6 +56,7 @@ impl File {
             File::JointsCsv => "joints.csv",
             File::ResultJson => "result.json",
             File::GaitH => "gait.h",
+            File::StabilizerH => "stabilizer.h",
             File::JointsFixedCsv => "joints_fixed.csv",
             File::LoadsCsv => "loads.csv",
         }
@@ -104,6 +109,7 @@ impl<'a> Exports<'a> {
             File::JointsCsv => joints_csv(self.table),
             File::ResultJson => result_json(self.walk, self.table),
             File::GaitH => self.firmware.gait_h(),
+            File::StabilizerH => stabilizer_h::stabilizer_h(self.walk, &self.firmware),
             File::JointsFixedCsv => self.firmware.joints_fixed_csv(),
             File::LoadsCsv => loads_csv(self.walk),
         }
