@@ -115,7 +115,7 @@ use zmpwalk::footsteps::wrap_angle;
 use zmpwalk::kinematics::ALL_JOINT_NAMES;
 use zmpwalk::kinematics::PerJoint;
 use zmpwalk::plan::{MAX_SIM_STEPS, SimCommand};
-use zmpwalk::stabilizer::Stabilizer;
+use zmpwalk::stabilizer::{ImuCounts, Stabilizer};
 use zmpwalk::table::{self, FIRST_JOINT, JointTable};
 use zmpwalk::walk::Walk;
 use zmpwalk::{Plan, PlanError};
@@ -345,6 +345,7 @@ pub fn simulate_perturbed(
             quantizers: firmware.quantizers,
             out: vec![0; n],
             clamped: 0,
+            readings: Vec::with_capacity(rows.len()),
         })
     } else {
         None
@@ -467,6 +468,7 @@ pub fn simulate_perturbed(
         stabilized: feedback.map(|f| Stabilized {
             latency_rows: f.imu.latency_rows(),
             clamped: f.clamped,
+            readings: f.readings,
         }),
     })
 }
@@ -479,6 +481,8 @@ struct Feedback {
     out: Vec<i32>,
     /// Joint-rows whose correction was kept within the limits so far.
     clamped: usize,
+    /// The reading each row's step got.
+    readings: Vec<ImuCounts>,
 }
 
 impl Feedback {
@@ -495,10 +499,10 @@ impl Feedback {
 
     /// Row `k`'s commands from the stabilizer's codes \[rad\].
     fn step(&mut self, k: usize, commands: &mut [f64]) {
-        let c = self
-            .stabilizer
-            .step(k, &self.imu.delivered(), &mut self.out);
+        let reading = self.imu.delivered();
+        let c = self.stabilizer.step(k, &reading, &mut self.out);
         self.clamped += c.clamped;
+        self.readings.push(reading);
         for ((q, &code), cmd) in self.quantizers.iter().zip(&self.out).zip(commands) {
             *cmd = q.decode(code.into());
         }

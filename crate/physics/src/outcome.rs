@@ -219,10 +219,14 @@ pub struct Simulation {
 }
 
 /// The stabilizer's part in a replay ([`zmpwalk::stabilizer`]).
-#[derive(Debug, Clone, Copy, PartialEq, Serialize)]
+#[derive(Debug, Clone, PartialEq, Serialize)]
 pub struct Stabilized {
     /// The IMU's latency in rows (`sim.imu.latency_s` rounded).
     pub latency_rows: usize,
     /// Joint-rows whose corrected command was kept within the joint's limits.
     pub clamped: usize,
+    /// Per row played, the IMU reading the stabilizer's step got: the trace the firmware's C
+    /// port is checked on (`tests/stabilizer_c.rs`); not in `sim.json`.
+    #[serde(skip)]
+    pub readings: Vec<zmpwalk::stabilizer::ImuCounts>,
 }

@@ -139,7 +139,7 @@ struct StabilizerJson<'a> {
     settings: &'a zmpwalk::plan::StabilizerSettings,
     imu: &'a zmpwalk::plan::Imu,
     #[serde(flatten)]
-    stabilized: crate::Stabilized,
+    stabilized: &'a crate::Stabilized,
 }
 
 /// `sim.json` (format [`SIM_FORMAT`]): the verdict and its first failure, the first failure
@@ -175,7 +175,7 @@ pub fn sim_json(plan: &Plan, sim: &Simulation) -> String {
         samples: sim.samples.len(),
         steps: sim.steps,
         pushes: &sim.pushes,
-        stabilizer: sim.stabilized.map(|stabilized| StabilizerJson {
+        stabilizer: sim.stabilized.as_ref().map(|stabilized| StabilizerJson {
             settings: &plan.stabilizer,
             imu: &p.imu,
             stabilized,
