@@ -490,7 +490,7 @@ test('the example plans: the page\'s summary is the CLI\'s, row for row; a bad p
 test('the downloaded files equal the CLI files for the same plan', async () => {
   const cliOut = path.join(tmp, 'cli');
   cli(['plan', await planFile(page, 'plan.json'), '--out', cliOut]);
-  for (const name of ['joints.csv', 'result.json', 'gait.h', 'joints_fixed.csv', 'loads.csv']) {
+  for (const name of ['joints.csv', 'result.json', 'gait.h', 'stabilizer.h', 'joints_fixed.csv', 'loads.csv']) {
     const [download] = await Promise.all([page.waitForEvent('download'), page.click(`#downloads button[data-file="${name}"]`)]);
     assert.equal(download.suggestedFilename(), name);
     const saved = path.join(tmp, `page-${name}`);
