@@ -114,5 +114,7 @@ fi
 export ZMPWALK_CLI=target/debug/zmpwalk
 
 step "end-to-end: the playground in headless Chromium (playwright-core)"
-node --test tests/e2e/
+# Its two files side by side, each with its own Chromium (node's default runs one file at a time
+# on two cores): their tests wait on workers and frames as much as they compute.
+node --test --test-concurrency=2 tests/e2e/
 step "done"
