@@ -135,6 +135,48 @@ fn a_right_lean_rolls_the_standing_ankles_and_hips_left() {
 }
 
 #[test]
+fn a_fall_towards_the_swing_foot_plays_the_table_ahead() {
+    // The first single support with the left leg swinging, after the calibration: rolling left
+    // (towards the swing foot) at 2 rad/s, beyond the 0.3 rad/s deadband by 1.7 rad/s, asks for
+    // 6 · 1.7 extra rows per row; the default caps it at 2. Falling right, away from the swing
+    // foot, keeps the table's pace. The corrections off, to see the rows whole.
+    let timing_only = |p: &mut Plan| {
+        let g = &mut p.stabilizer;
+        (g.ankle_pitch_kd_s, g.ankle_roll_kd_s, g.hip_roll_kp) = (0.0, 0.0, 0.0);
+    };
+    let mut plan = Plan::default();
+    plan.stabilizer.enabled = true;
+    let walk = zmpwalk::plan(&plan).unwrap();
+    let stride = plan.export_stride();
+    let (firmware, _) = stabilizer(|_| {});
+    let first = (100..firmware.len())
+        .find(|&k| (0..8).all(|i| walk.standing((k + i * 3) * stride) == [true, false]))
+        .unwrap();
+    let rolling = |rad_s: f64| ImuCounts {
+        gyro: [
+            (rad_s * 180.0 / std::f64::consts::PI * 131.0).round() as i16,
+            0,
+            0,
+        ],
+        accel: LEVEL.accel,
+    };
+    for (rad_s, ahead) in [(-2.0, 8), (2.0, 0)] {
+        let (_, mut s) = stabilizer(timing_only);
+        let mut out = vec![0; firmware.joints.count()];
+        for row in 0..first {
+            s.step(row, &LEVEL, &mut out);
+        }
+        for row in first..first + 4 {
+            s.step(row, &rolling(rad_s), &mut out);
+        }
+        let row = first + 4;
+        assert_eq!(s.table_row(row), row + ahead, "{rad_s} rad/s");
+        s.step(row, &LEVEL, &mut out);
+        assert_eq!(out, codes(&firmware, row + ahead));
+    }
+}
+
+#[test]
 fn whatever_the_imu_reads_every_joint_stays_within_its_limits() {
     // The largest gains the schema allows, and inputs from the whole i16 range (with its ends
     // often): no overflow (debug builds check every operation), every code within the joint's
@@ -152,6 +194,8 @@ fn whatever_the_imu_reads_every_joint_stays_within_its_limits() {
         (g.ankle_roll_kd_s, g.hip_roll_kd_s) = (1.0, 1.0);
         g.max_correction_rad = 0.5;
         g.filter_time_constant_s = 0.01;
+        (g.timing_roll_kd_s, g.timing_pitch_kd_s) = (10.0, 10.0);
+        (g.timing_deadband_rad_s, g.timing_max_speedup) = (0.0, 4.0);
     });
     let plan = &firmware.plan;
     let names = firmware.joints.names();
@@ -182,9 +226,9 @@ fn whatever_the_imu_reads_every_joint_stays_within_its_limits() {
                 gyro: [value(), value(), value()],
                 accel: [value(), value(), value()],
             };
+            let base = codes(&firmware, s.table_row(row));
             let c = s.step(row, &imu, &mut out);
             clamped += c.clamped;
-            let base = codes(&firmware, row);
             for (j, name) in names.iter().enumerate() {
                 let [lo, hi] = limit(name);
                 let angle = f64::from(out[j]) * lsb;
@@ -218,6 +262,16 @@ fn a_gain_outside_its_range_and_a_filter_faster_than_a_row_are_refused() {
     );
     let e = Plan::from_json(r#"{"stabilizer": {"ankle_pitch_kp": 5}}"#).unwrap_err();
     assert_eq!(e.field().unwrap(), "stabilizer.ankle_pitch_kp");
+    let e = Plan::from_json(r#"{"stabilizer": {"timing_roll_kd_s": 11}}"#).unwrap_err();
+    assert_eq!(
+        e,
+        PlanError::Input(InputError::OutOfRange {
+            field: FieldPath::new("stabilizer.timing_roll_kd_s"),
+            value: 11.0,
+            min: 0.0,
+            max: 10.0,
+        })
+    );
     let e = Plan::from_json(r#"{"stabilizer": {"filter_time_constant_s": 0.005}}"#).unwrap_err();
     assert_eq!(
         e,

@@ -270,8 +270,8 @@ impl Default for Imu {
 }
 
 /// The stabilizer's gains ([`crate::stabilizer`]): corrections of the support legs' ankles and
-/// hips from the pelvis's fused pitch and roll and their rates. A positive gain opposes the
-/// tilt.
+/// hips from the pelvis's fused pitch and roll and their rates (a positive gain opposes the
+/// tilt), and the step timing's speed-up of the table from the rates.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize, Schema)]
 #[serde(default, deny_unknown_fields)]
 #[schema(group = Stabilizer)]
@@ -319,6 +319,22 @@ pub struct StabilizerSettings {
     /// opposes the tilt.
     #[schema(label = "hip roll per tilt rate", unit = "s", range = RATE_GAIN, step = 0.005)]
     pub hip_roll_kd_s: f64,
+    /// in single support, the table's extra rows per row per pelvis roll rate towards the swing
+    /// foot beyond timing_deadband_rad_s ((rows/row)/(rad/s)): the swing is cut short and its
+    /// foot put down where the body falls.
+    #[schema(label = "step timing per roll rate", unit = "s", range = TIMING_GAIN, step = 0.5)]
+    pub timing_roll_kd_s: f64,
+    /// in single support, the table's extra rows per row per forward pelvis pitch rate beyond
+    /// timing_deadband_rad_s ((rows/row)/(rad/s)).
+    #[schema(label = "step timing per pitch rate", unit = "s", range = TIMING_GAIN, step = 0.5)]
+    pub timing_pitch_kd_s: f64,
+    /// the pelvis rate below which the step timing keeps the table's pace.
+    #[schema(label = "step timing deadband", unit = "rad/s", range = GYRO_RANGE, step = 0.05)]
+    pub timing_deadband_rad_s: f64,
+    /// the most extra rows per row the step timing plays (0 keeps the table's pace).
+    #[schema(label = "step timing's largest speed-up", range = at_most(NON_NEGATIVE, 4.0))]
+    #[schema(step = 0.5)]
+    pub timing_max_speedup: f64,
     /// the largest correction of one joint; the joint's limits hold too.
     #[schema(label = "largest correction", unit = "rad", range = at_most(POSITIVE, 0.5))]
     #[schema(step = 0.01)]
@@ -327,12 +343,17 @@ pub struct StabilizerSettings {
 
 /// ±250 °/s \[rad/s\] and ±2 g \[m/s²\]: the IMU's full scales ([`Imu`]), the range of its
 /// biases.
-const GYRO_FULL_SCALE: Range = symmetric(250.0 * std::f64::consts::PI / 180.0);
+const GYRO_FULL_SCALE_RAD_S: f64 = 250.0 * std::f64::consts::PI / 180.0;
+const GYRO_FULL_SCALE: Range = symmetric(GYRO_FULL_SCALE_RAD_S);
 const ACCEL_FULL_SCALE: Range = symmetric(2.0 * G_M_S2);
 /// A stabilizer's gain per tilt \[rad/rad\] and per tilt rate \[s\]: the fixed point's ranges
 /// ([`crate::stabilizer`]).
 const GAIN: Range = symmetric(crate::stabilizer::MAX_KP);
 const RATE_GAIN: Range = symmetric(crate::stabilizer::MAX_KD_S);
+/// The step timing's gain \[s\] and deadband \[rad/s\]: the fixed point's range, and the gyro's
+/// full scale.
+const TIMING_GAIN: Range = at_most(NON_NEGATIVE, crate::stabilizer::MAX_TIMING_KD_S);
+const GYRO_RANGE: Range = at_most(NON_NEGATIVE, GYRO_FULL_SCALE_RAD_S);
 
 /// `[-max, max]`.
 const fn symmetric(max: f64) -> Range {
@@ -362,6 +383,10 @@ impl Default for StabilizerSettings {
             ankle_roll_kd_s: 0.1,
             hip_roll_kp: 0.5,
             hip_roll_kd_s: 0.0,
+            timing_roll_kd_s: 6.0,
+            timing_pitch_kd_s: 6.0,
+            timing_deadband_rad_s: 0.3,
+            timing_max_speedup: 2.0,
             max_correction_rad: 0.2,
         }
     }

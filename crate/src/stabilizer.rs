@@ -3,7 +3,8 @@
 //!
 //! Once per row of `gait.h` (every `timing.export_period_s`, T), with the IMU read just before,
 //! [`Stabilizer::step`] writes the row in `gait.h`'s integers and joint order
-//! ([`crate::export::firmware`]) with corrections added to the support legs' ankles and hips.
+//! ([`crate::export::firmware`]) with corrections added to the support legs' ankles and hips,
+//! and plays the table faster while the body falls forwards or towards the swing foot.
 //! Its input is what the firmware has: an MPU-6050-class part's raw counts (gyro 131 LSB per °/s
 //! at ±250 °/s, accelerometer 16 384 LSB per g at ±2 g, [`crate::plan::Imu`]), in the sensor's
 //! axes; its output the table's codes. No floating point in the step: `i16` counts in, `i32`
@@ -23,6 +24,8 @@
 //!                                               the fused pitch and roll), when a_z > g/2
 //! θ̂ ← θ̂ + (T/τ)·(θ_a − θ̂)                     the complementary filter, time constant τ
 //! Δankle_pitch = kp_a·θ̂ + kd_a·ω_y,  Δhip_pitch = kp_h·θ̂ + kd_h·ω_y    (and roll alike)
+//! s = min(g_φ·max(ω_s − d, 0) + g_θ·max(ω_y − d, 0), s_max)   in single support, ω_s the roll
+//!                                               rate towards the swing foot's side
 //! ```
 //!
 //! each correction clamped to `±max_correction_rad`, added to the legs the plan has on the
@@ -32,6 +35,13 @@
 //! (θ > 0, REP-103), a standing leg's ankle pitch turns its shank back over the foot and its hip
 //! pitch turns the pelvis back over the leg; rolled right (φ > 0), the ankle and hip rolls lean
 //! the leg and the pelvis left. Zero tilt and rate give the table's row unchanged.
+//!
+//! **Step timing** (their timing feedback): a leg's step cannot catch a push that throws the body
+//! over the standing sole's edge if its foot comes down when the table says (user guide, Pushes
+//! and the stabilizer), so while the body falls forwards or towards the swing foot faster than
+//! the deadband d, the table is played 1 + s rows per row from the next row on: the swing is cut
+//! short and the foot put down where the body falls. The rows skipped are skipped for good; the
+//! walk ends early and stands on the table's last row.
 //!
 //! **For the C port.** Every `>>` is an arithmetic shift of a signed value (floor division by a
 //! power of two): C99 leaves it to the implementation for negative values, so the port writes
@@ -56,6 +66,13 @@ pub const MAX_KD_S: f64 = 1.0;
 
 /// Most rows the calibration averages (the sums stay below 2³¹).
 pub const MAX_CALIBRATION_ROWS: usize = 1024;
+
+/// Largest step timing gain \[(rows/row)/(rad/s)\] (the fixed point's bound).
+pub const MAX_TIMING_KD_S: f64 = 10.0;
+
+/// The step timing's advance is held at most this (Q8 rows), an `i32` with room for a row's
+/// extra: on a table of more than 2²² rows it stops skipping there.
+const MAX_ADVANCE_Q8: i32 = 1 << 30;
 
 /// Angles in Q20 radians (`1 << 20` is 1 rad), held within ±1 rad.
 pub(crate) const ANGLE_ONE: i32 = 1 << 20;
@@ -112,6 +129,11 @@ pub struct Stabilizer {
     /// correction per gyro count, Q8.
     pub(crate) kp_q12: [i32; 4],
     pub(crate) kd_q8: [i32; 4],
+    /// Per plane (roll, pitch): the step timing's extra rows per row per gyro count beyond the
+    /// deadband (Q8 rows), Q16; the deadband in gyro counts; the most extra rows per row, Q8.
+    pub(crate) timing_kd_q16: [i32; 2],
+    pub(crate) timing_deadband: i32,
+    pub(crate) timing_max_q8: i32,
     /// The largest correction, Q16 rad.
     pub(crate) max_correction: i32,
     pub(crate) joints: Vec<JointMap>,
@@ -128,6 +150,8 @@ pub struct Stabilizer {
     accel_level: [i32; 2],
     /// Roll and pitch, Q20 rad.
     angle: [i32; 2],
+    /// The rows the step timing has skipped, Q8.
+    advance_q8: i32,
 }
 
 /// `(m, s)` with `m = round(x · 2^s)` for the largest `s` in `[1, max_shift]` that keeps `|m|`
@@ -181,6 +205,10 @@ impl Stabilizer {
         let kp_q12 = kp.map(|k| (k * 4096.0).round() as i32);
         let kd_q8 = kd.map(|k| (k * rad_s_per_count * 65_536.0 * 256.0).round() as i32);
         let max_correction = (g.max_correction_rad * 65_536.0).round() as i32;
+        let timing_kd_q16 = [g.timing_roll_kd_s, g.timing_pitch_kd_s]
+            .map(|k| (k * rad_s_per_count * 256.0 * 65_536.0).round() as i32);
+        let timing_deadband = (g.timing_deadband_rad_s / rad_s_per_count).round() as i32;
+        let timing_max_q8 = (g.timing_max_speedup * 256.0).round() as i32;
 
         let names = firmware.joints.names();
         let limits = plan.robot.joint_limits_rad.as_array();
@@ -227,6 +255,9 @@ impl Stabilizer {
             filter_q12,
             kp_q12,
             kd_q8,
+            timing_kd_q16,
+            timing_deadband,
+            timing_max_q8,
             max_correction,
             joints,
             support,
@@ -236,12 +267,19 @@ impl Stabilizer {
             gyro_bias: [0; 3],
             accel_level: [0; 2],
             angle: [0; 2],
+            advance_q8: 0,
         }
     }
 
     /// The table's rows.
     pub fn rows(&self) -> usize {
         self.support.len()
+    }
+
+    /// The table's row that [`Stabilizer::step`] plays for `row` now: `row` and the rows the
+    /// step timing has skipped, at most the table's last.
+    pub fn table_row(&self, row: usize) -> usize {
+        (row + (self.advance_q8 >> 8) as usize).min(self.rows() - 1)
     }
 
     /// The estimated roll and pitch of the pelvis \[rad\] (for reports: the step has none of
@@ -252,10 +290,11 @@ impl Stabilizer {
 
     /// Row `row` of the table with the corrections from `imu` (read just before) added, in
     /// `gait.h`'s integers and joint order, into `out` (one code per joint). Rows are stepped
-    /// in order from 0; a row past the table's last is its last (the robot stands).
+    /// in order from 0; the step timing plays the table ahead of `row` by the rows it skipped,
+    /// and a row past the table's last is its last (the robot stands).
     pub fn step(&mut self, row: usize, imu: &ImuCounts, out: &mut [i32]) -> Correction {
         let n = self.joints.len();
-        let row = row.min(self.rows() - 1);
+        let row = self.table_row(row);
         let base = &self.codes[row * n..(row + 1) * n];
         // Into the pelvis's axes: |m| ≤ 2¹⁴, |count| ≤ 2¹⁵, three terms < 2^30.6.
         let rotate = |v: [i16; 3]| -> [i32; 3] {
@@ -307,6 +346,15 @@ impl Stabilizer {
                 .clamp(-self.max_correction, self.max_correction)
         });
         let support = self.support[row];
+        if support == 1 || support == 2 {
+            // Rolling left (ω_x < 0) is towards the swing foot when the left leg swings (bit 0:
+            // the right one stands). beyond < 2^15, kd < 2^15: < 2^30.
+            let towards = if support == 1 { -rates[0] } else { rates[0] };
+            let beyond = |rate: i32| (rate - self.timing_deadband).max(0);
+            let extra = ((beyond(towards) * self.timing_kd_q16[0]) >> 16)
+                + ((beyond(rates[1]) * self.timing_kd_q16[1]) >> 16);
+            self.advance_q8 = (self.advance_q8 + extra.min(self.timing_max_q8)).min(MAX_ADVANCE_Q8);
+        }
         let mut clamped = 0;
         for ((j, &code), o) in self.joints.iter().zip(base).zip(out.iter_mut()) {
             // Only a role's joint of a leg on the ground.

@@ -118,8 +118,10 @@ fn the_noise_has_the_datasheets_spread_and_its_seed_repeats_it() {
 
 /// The stabilized default walk's push tolerances at 3.0 s (default gains, the IMU's noise,
 /// bias and 10 ms latency on), measured once with `cargo run --release -p zmpwalk-cli
-/// --example push_tolerance` on a plan with `stabilizer.enabled`: the push to the right.
+/// --example push_tolerance` on a plan with `stabilizer.enabled`: the push to the right, and
+/// the push to the left, which the step timing takes beyond the open loop's 0.406 N·s.
 const STABILIZED_MINUS_Y_NS: f64 = 0.406;
+const STABILIZED_PLUS_Y_NS: f64 = 0.656;
 
 #[test]
 fn stabilized_the_default_walk_walks_ends_by_the_open_loop_and_takes_its_pushes() {
@@ -144,13 +146,18 @@ fn stabilized_the_default_walk_walks_ends_by_the_open_loop_and_takes_its_pushes(
     let stabilized = b.stabilized.unwrap();
     assert_eq!((stabilized.latency_rows, stabilized.clamped), (1, 0));
     assert_eq!(a.stabilized, None);
-    let push = |ratio: f64| Push {
-        t_s: 3.0,
-        axis: Axis::MinusY,
-        impulse_ns: ratio * STABILIZED_MINUS_Y_NS,
-    };
-    let survived = end(&plan, vec![push(0.8)]);
-    assert_ne!(survived.verdict, Verdict::Falls, "{:?}", survived.failures);
-    let fell = end(&plan, vec![push(1.2)]);
-    assert_eq!(fell.verdict, Verdict::Falls, "{:?}", fell.failures);
+    for (axis, tolerance_ns) in [
+        (Axis::MinusY, STABILIZED_MINUS_Y_NS),
+        (Axis::PlusY, STABILIZED_PLUS_Y_NS),
+    ] {
+        let push = |ratio: f64| Push {
+            t_s: 3.0,
+            axis,
+            impulse_ns: ratio * tolerance_ns,
+        };
+        let survived = end(&plan, vec![push(0.8)]);
+        assert_ne!(survived.verdict, Verdict::Falls, "{:?}", survived.failures);
+        let fell = end(&plan, vec![push(1.2)]);
+        assert_eq!(fell.verdict, Verdict::Falls, "{:?}", fell.failures);
+    }
 }
