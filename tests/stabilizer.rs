@@ -139,10 +139,11 @@ fn a_fall_towards_the_swing_foot_plays_the_table_ahead() {
     // The first single support with the left leg swinging, after the calibration: rolling left
     // (towards the swing foot) at 2 rad/s, beyond the 0.3 rad/s deadband by 1.7 rad/s, asks for
     // 6 · 1.7 extra rows per row; the default caps it at 2. Falling right, away from the swing
-    // foot, keeps the table's pace. The corrections off, to see the rows whole.
+    // foot, keeps the table's pace. The corrections and the step-out off, to see the rows whole.
     let timing_only = |p: &mut Plan| {
         let g = &mut p.stabilizer;
         (g.ankle_pitch_kd_s, g.ankle_roll_kd_s, g.hip_roll_kp) = (0.0, 0.0, 0.0);
+        g.step_roll_kd_s = 0.0;
     };
     let mut plan = Plan::default();
     plan.stabilizer.enabled = true;
@@ -177,6 +178,56 @@ fn a_fall_towards_the_swing_foot_plays_the_table_ahead() {
 }
 
 #[test]
+fn a_fall_towards_the_swing_foot_steps_it_out() {
+    // As above, the step timing and the corrections off: rolling left at 2 rad/s while the left
+    // leg swings turns its hip roll out (up, REP-103: the foot to the left) and its ankle roll
+    // back by as much (a code of rounding), the standing right leg as the table has it. Falling
+    // right, away from the swing foot, leaves the rows as they are.
+    let step_out_only = |p: &mut Plan| {
+        let g = &mut p.stabilizer;
+        (g.ankle_pitch_kd_s, g.ankle_roll_kd_s, g.hip_roll_kp) = (0.0, 0.0, 0.0);
+        g.timing_max_speedup = 0.0;
+    };
+    let mut plan = Plan::default();
+    plan.stabilizer.enabled = true;
+    let walk = zmpwalk::plan(&plan).unwrap();
+    let stride = plan.export_stride();
+    let (firmware, _) = stabilizer(step_out_only);
+    let first = (100..firmware.len())
+        .find(|&k| (0..5).all(|i| walk.standing((k + i) * stride) == [true, false]))
+        .unwrap();
+    let rolling = |rad_s: f64| ImuCounts {
+        gyro: [
+            (rad_s * 180.0 / std::f64::consts::PI * 131.0).round() as i16,
+            0,
+            0,
+        ],
+        accel: LEVEL.accel,
+    };
+    for rad_s in [-2.0, 2.0] {
+        let (_, mut s) = stabilizer(step_out_only);
+        let mut out = vec![0; firmware.joints.count()];
+        for row in 0..first {
+            s.step(row, &LEVEL, &mut out);
+        }
+        for row in first..first + 5 {
+            s.step(row, &rolling(rad_s), &mut out);
+        }
+        let base = codes(&firmware, first + 4);
+        let moved = |name: &str| out[joint(&firmware, name)] - base[joint(&firmware, name)];
+        let (hip, ankle) = (moved("l_hip_roll"), moved("l_ankle_roll"));
+        if rad_s < 0.0 {
+            assert!(hip > 0 && (hip + ankle).abs() <= 1, "{hip} {ankle}");
+        } else {
+            assert_eq!((hip, ankle), (0, 0));
+        }
+        for name in ["r_hip_roll", "r_ankle_roll", "l_hip_pitch", "l_knee"] {
+            assert_eq!(moved(name), 0, "{name}");
+        }
+    }
+}
+
+#[test]
 fn whatever_the_imu_reads_every_joint_stays_within_its_limits() {
     // The largest gains the schema allows, and inputs from the whole i16 range (with its ends
     // often): no overflow (debug builds check every operation), every code within the joint's
@@ -196,6 +247,7 @@ fn whatever_the_imu_reads_every_joint_stays_within_its_limits() {
         g.filter_time_constant_s = 0.01;
         (g.timing_roll_kd_s, g.timing_pitch_kd_s) = (10.0, 10.0);
         (g.timing_deadband_rad_s, g.timing_max_speedup) = (0.0, 4.0);
+        (g.step_roll_kd_s, g.step_time_constant_s) = (1.0, 0.01);
     });
     let plan = &firmware.plan;
     let names = firmware.joints.names();
@@ -280,6 +332,16 @@ fn a_gain_outside_its_range_and_a_filter_faster_than_a_row_are_refused() {
             value: 0.005,
             min: 0.01,
             max: 100.0,
+        })
+    );
+    let e = Plan::from_json(r#"{"stabilizer": {"step_time_constant_s": 0.005}}"#).unwrap_err();
+    assert_eq!(
+        e,
+        PlanError::Input(InputError::OutOfRange {
+            field: FieldPath::new("stabilizer.step_time_constant_s"),
+            value: 0.005,
+            min: 0.01,
+            max: 10.0,
         })
     );
     let e = Plan::from_json(r#"{"sim": {"imu": {"latency_s": -0.01}}}"#).unwrap_err();

@@ -335,6 +335,18 @@ pub struct StabilizerSettings {
     #[schema(label = "step timing's largest speed-up", range = at_most(NON_NEGATIVE, 4.0))]
     #[schema(step = 0.5)]
     pub timing_max_speedup: f64,
+    /// in single support, the swing leg's hip roll outwards per pelvis roll rate towards its
+    /// side (rad/(rad/s)), its ankle roll turning the sole back by as much: the foot steps out
+    /// where the body falls, never in (a swing foot cannot cross under the body).
+    ///
+    /// The offset follows over step_time_constant_s and is held while that leg stands.
+    #[schema(label = "step out per roll rate", unit = "s", range = STEP_GAIN, step = 0.01)]
+    pub step_roll_kd_s: f64,
+    /// the step-out follows its target with this time constant; at least
+    /// timing.export_period_s.
+    #[schema(label = "step out time constant", unit = "s", range = at_most(POSITIVE, 10.0))]
+    #[schema(step = 0.01)]
+    pub step_time_constant_s: f64,
     /// the largest correction of one joint; the joint's limits hold too.
     #[schema(label = "largest correction", unit = "rad", range = at_most(POSITIVE, 0.5))]
     #[schema(step = 0.01)]
@@ -353,6 +365,8 @@ const RATE_GAIN: Range = symmetric(crate::stabilizer::MAX_KD_S);
 /// The step timing's gain \[s\] and deadband \[rad/s\]: the fixed point's range, and the gyro's
 /// full scale.
 const TIMING_GAIN: Range = at_most(NON_NEGATIVE, crate::stabilizer::MAX_TIMING_KD_S);
+/// The step-out's gain \[s\]: outwards only, in the fixed point's range.
+const STEP_GAIN: Range = at_most(NON_NEGATIVE, crate::stabilizer::MAX_KD_S);
 const GYRO_RANGE: Range = at_most(NON_NEGATIVE, GYRO_FULL_SCALE_RAD_S);
 
 /// `[-max, max]`.
@@ -387,6 +401,8 @@ impl Default for StabilizerSettings {
             timing_pitch_kd_s: 6.0,
             timing_deadband_rad_s: 0.3,
             timing_max_speedup: 2.0,
+            step_roll_kd_s: 0.2,
+            step_time_constant_s: 0.05,
             max_correction_rad: 0.2,
         }
     }
@@ -1160,18 +1176,26 @@ impl Plan {
     }
 
     fn validate_stabilizer(&self) -> Result<(), InputError> {
-        // The filter's fixed point takes one row's share of its time constant, at most 1.
-        let tau_s = self.stabilizer.filter_time_constant_s;
-        let max = schema::field("stabilizer.filter_time_constant_s")
-            .and_then(|f| f.range.max)
-            .unwrap_or(f64::INFINITY);
-        if tau_s < self.timing.export_period_s {
-            return Err(InputError::OutOfRange {
-                field: FieldPath::new("stabilizer.filter_time_constant_s"),
-                value: tau_s,
-                min: self.timing.export_period_s,
-                max,
-            });
+        // The filters' fixed point takes one row's share of their time constants, at most 1.
+        let g = &self.stabilizer;
+        for (name, tau_s) in [
+            (
+                "stabilizer.filter_time_constant_s",
+                g.filter_time_constant_s,
+            ),
+            ("stabilizer.step_time_constant_s", g.step_time_constant_s),
+        ] {
+            let max = schema::field(name)
+                .and_then(|f| f.range.max)
+                .unwrap_or(f64::INFINITY);
+            if tau_s < self.timing.export_period_s {
+                return Err(InputError::OutOfRange {
+                    field: FieldPath::new(name),
+                    value: tau_s,
+                    min: self.timing.export_period_s,
+                    max,
+                });
+            }
         }
         Ok(())
     }

@@ -4,7 +4,8 @@
 //! Once per row of `gait.h` (every `timing.export_period_s`, T), with the IMU read just before,
 //! [`Stabilizer::step`] writes the row in `gait.h`'s integers and joint order
 //! ([`crate::export::firmware`]) with corrections added to the support legs' ankles and hips,
-//! and plays the table faster while the body falls forwards or towards the swing foot.
+//! and plays the table faster and steps the swing foot out while the body falls forwards or
+//! towards the swing foot.
 //! Its input is what the firmware has: an MPU-6050-class part's raw counts (gyro 131 LSB per °/s
 //! at ±250 °/s, accelerometer 16 384 LSB per g at ±2 g, [`crate::plan::Imu`]), in the sensor's
 //! axes; its output the table's codes. No floating point in the step: `i16` counts in, `i32`
@@ -26,6 +27,8 @@
 //! Δankle_pitch = kp_a·θ̂ + kd_a·ω_y,  Δhip_pitch = kp_h·θ̂ + kd_h·ω_y    (and roll alike)
 //! s = min(g_φ·max(ω_s − d, 0) + g_θ·max(ω_y − d, 0), s_max)   in single support, ω_s the roll
 //!                                               rate towards the swing foot's side
+//! σ ← σ + (T/τ_s)·(k_s·max(ω_s − d, 0) − σ)     the swing leg's step-out: its hip roll
+//!                                               outwards by σ, its ankle roll back by σ
 //! ```
 //!
 //! each correction clamped to `±max_correction_rad`, added to the legs the plan has on the
@@ -41,7 +44,10 @@
 //! and the stabilizer), so while the body falls forwards or towards the swing foot faster than
 //! the deadband d, the table is played 1 + s rows per row from the next row on: the swing is cut
 //! short and the foot put down where the body falls. The rows skipped are skipped for good; the
-//! walk ends early and stands on the table's last row.
+//! walk ends early and stands on the table's last row. **Step-out** (their step size feedback,
+//! sideways): the swing foot goes out towards the side the body falls to, its sole kept
+//! parallel to the pelvis, and stays out while that foot stands, until it swings again; never
+//! in, since a swing foot cannot cross under the body.
 //!
 //! **For the C port.** Every `>>` is an arithmetic shift of a signed value (floor division by a
 //! power of two): C99 leaves it to the implementation for negative values, so the port writes
@@ -97,6 +103,9 @@ pub struct Correction {
 /// the gains ([`Stabilizer`]'s `kp_q12`, `kd_q8`), and the plane each corrects (1 pitch, 0 roll).
 pub(crate) const ROLES: [&str; 4] = ["ankle_pitch", "hip_pitch", "ankle_roll", "hip_roll"];
 pub(crate) const ROLE_PLANES: [usize; 4] = [1, 1, 0, 0];
+/// How each role takes its leg's step-out: the hip roll turns the leg out, the ankle roll
+/// turns the sole back by as much.
+pub(crate) const ROLE_STEP_OUT: [i32; 4] = [0, 0, -1, 1];
 
 /// A joint's fixed-point constants.
 #[derive(Debug, Clone, Copy)]
@@ -134,6 +143,9 @@ pub struct Stabilizer {
     pub(crate) timing_kd_q16: [i32; 2],
     pub(crate) timing_deadband: i32,
     pub(crate) timing_max_q8: i32,
+    /// The step-out's hip roll per gyro count (Q16 rad), Q8; T/τ_s of its follow, Q12.
+    pub(crate) step_kd_q8: i32,
+    pub(crate) step_filter_q12: i32,
     /// The largest correction, Q16 rad.
     pub(crate) max_correction: i32,
     pub(crate) joints: Vec<JointMap>,
@@ -152,6 +164,9 @@ pub struct Stabilizer {
     angle: [i32; 2],
     /// The rows the step timing has skipped, Q8.
     advance_q8: i32,
+    /// Per leg (right, left): its hip roll's step-out, Q16 rad (the left's outwards positive,
+    /// the right's negative).
+    step_out: [i32; 2],
 }
 
 /// `(m, s)` with `m = round(x · 2^s)` for the largest `s` in `[1, max_shift]` that keeps `|m|`
@@ -209,6 +224,8 @@ impl Stabilizer {
             .map(|k| (k * rad_s_per_count * 256.0 * 65_536.0).round() as i32);
         let timing_deadband = (g.timing_deadband_rad_s / rad_s_per_count).round() as i32;
         let timing_max_q8 = (g.timing_max_speedup * 256.0).round() as i32;
+        let step_kd_q8 = (g.step_roll_kd_s * rad_s_per_count * 65_536.0 * 256.0).round() as i32;
+        let step_filter_q12 = (period_s / g.step_time_constant_s * 4096.0).round() as i32;
 
         let names = firmware.joints.names();
         let limits = plan.robot.joint_limits_rad.as_array();
@@ -258,6 +275,8 @@ impl Stabilizer {
             timing_kd_q16,
             timing_deadband,
             timing_max_q8,
+            step_kd_q8,
+            step_filter_q12,
             max_correction,
             joints,
             support,
@@ -268,6 +287,7 @@ impl Stabilizer {
             accel_level: [0; 2],
             angle: [0; 2],
             advance_q8: 0,
+            step_out: [0; 2],
         }
     }
 
@@ -354,16 +374,30 @@ impl Stabilizer {
             let extra = ((beyond(towards) * self.timing_kd_q16[0]) >> 16)
                 + ((beyond(rates[1]) * self.timing_kd_q16[1]) >> 16);
             self.advance_q8 = (self.advance_q8 + extra.min(self.timing_max_q8)).min(MAX_ADVANCE_Q8);
+            // The swing leg's step-out follows its target; the standing leg's is held.
+            // Outwards is the left leg's hip roll up and the right's down.
+            let swing = usize::from(support == 1);
+            let outwards = if swing == 1 { 1 } else { -1 };
+            // beyond < 2^15, step_kd ≤ 2^11.2: < 2^27.
+            let target =
+                outwards * ((self.step_kd_q8 * beyond(towards)) >> 8).min(self.max_correction);
+            let step = &mut self.step_out[swing];
+            // |target − step| ≤ 2^16, filter ≤ 2^12: < 2^29.
+            *step += ((target - *step) * self.step_filter_q12) >> 12;
         }
         let mut clamped = 0;
         for ((j, &code), o) in self.joints.iter().zip(base).zip(out.iter_mut()) {
-            // Only a role's joint of a leg on the ground.
-            let Some(role) = j.role.filter(|_| support & (1 << j.leg) != 0) else {
+            let Some(role) = j.role else {
                 *o = code;
                 continue;
             };
+            // A leg on the ground takes the corrections; either, its step-out.
+            let standing = support & (1 << j.leg) != 0;
+            let correction = (if standing { corrections[role] } else { 0 }
+                + ROLE_STEP_OUT[role] * self.step_out[j.leg])
+                .clamp(-self.max_correction, self.max_correction);
             // |correction| ≤ 2^15 (max_correction ≤ 0.5 rad), |mul| < 2^15: < 2^30.
-            let delta = (corrections[role] * j.mul + (1 << (j.shift - 1))) >> j.shift;
+            let delta = (correction * j.mul + (1 << (j.shift - 1))) >> j.shift;
             let wanted = code + delta;
             // Never further out than the table's own code.
             let kept = wanted.clamp(j.lo.min(code), j.hi.max(code));

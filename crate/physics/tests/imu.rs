@@ -119,9 +119,10 @@ fn the_noise_has_the_datasheets_spread_and_its_seed_repeats_it() {
 /// The stabilized default walk's push tolerances at 3.0 s (default gains, the IMU's noise,
 /// bias and 10 ms latency on), measured once with `cargo run --release -p zmpwalk-cli
 /// --example push_tolerance` on a plan with `stabilizer.enabled`: the push to the right, and
-/// the push to the left, which the step timing takes beyond the open loop's 0.406 N·s.
+/// the push to the left, which the step timing and the step-out take to twice the open loop's
+/// 0.406 N·s.
 const STABILIZED_MINUS_Y_NS: f64 = 0.406;
-const STABILIZED_PLUS_Y_NS: f64 = 0.656;
+const STABILIZED_PLUS_Y_NS: f64 = 0.828;
 
 #[test]
 fn stabilized_the_default_walk_walks_ends_by_the_open_loop_and_takes_its_pushes() {
