@@ -16,7 +16,7 @@ use std::process::Command;
 use zmpwalk::export::firmware::Firmware;
 use zmpwalk::plan::{ExportFormat, ServoPreset};
 use zmpwalk::random::SplitMix64;
-use zmpwalk::stabilizer::{ImuCounts, MAX_CALIBRATION_ROWS, MAX_KD_S, MAX_KP};
+use zmpwalk::stabilizer::{ImuCounts, MAX_CALIBRATION_ROWS, MAX_KD_S, MAX_KP, MAX_TIMING_KD_S};
 use zmpwalk::table::JointTable;
 use zmpwalk::{Plan, Walk};
 
@@ -134,9 +134,15 @@ fn random_gains(random: &mut SplitMix64, format: ExportFormat) -> Plan {
         *kd = between(random, -MAX_KD_S, MAX_KD_S);
     }
     g.max_correction_rad = between(random, 0.001, 0.5);
-    // Log-uniform from one row to the schema's 100 s.
+    // Log-uniform from one row to the schema's 100 s (the step-out's: 10 s).
     let period = plan.timing.export_period_s;
     g.filter_time_constant_s = period * (100.0 / period).powf(random.uniform());
+    g.step_time_constant_s = period * (10.0 / period).powf(random.uniform());
+    g.timing_roll_kd_s = between(random, 0.0, MAX_TIMING_KD_S);
+    g.timing_pitch_kd_s = between(random, 0.0, MAX_TIMING_KD_S);
+    g.timing_deadband_rad_s = between(random, 0.0, 1.0);
+    g.timing_max_speedup = between(random, 0.0, 4.0);
+    g.step_roll_kd_s = between(random, 0.0, MAX_KD_S);
     let pi = std::f64::consts::PI;
     plan.sim.imu.rpy_rad = [
         between(random, -pi, pi),

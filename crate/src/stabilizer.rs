@@ -78,7 +78,7 @@ pub const MAX_TIMING_KD_S: f64 = 10.0;
 
 /// The step timing's advance is held at most this (Q8 rows), an `i32` with room for a row's
 /// extra: on a table of more than 2²² rows it stops skipping there.
-const MAX_ADVANCE_Q8: i32 = 1 << 30;
+pub(crate) const MAX_ADVANCE_Q8: i32 = 1 << 30;
 
 /// Angles in Q20 radians (`1 << 20` is 1 rad), held within ±1 rad.
 pub(crate) const ANGLE_ONE: i32 = 1 << 20;

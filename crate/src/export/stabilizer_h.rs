@@ -20,7 +20,8 @@
 use super::firmware::Firmware;
 use crate::error::Num;
 use crate::stabilizer::{
-    ACCEL_LSB_PER_G, ANGLE_ONE, GYRO_LSB_PER_DEG_S, ROLE_PLANES, ROLES, Stabilizer,
+    ACCEL_LSB_PER_G, ANGLE_ONE, GYRO_LSB_PER_DEG_S, MAX_ADVANCE_Q8, ROLE_PLANES, ROLE_STEP_OUT,
+    ROLES, Stabilizer,
 };
 use crate::walk::Walk;
 use std::fmt::Write;
@@ -72,6 +73,21 @@ fn write_comment(h: &mut String, firmware: &Firmware, s: &Stabilizer) {
             "         tilt filter time constant {} s; largest correction {} rad, and the joint limits",
             Num(g.filter_time_constant_s),
             Num(g.max_correction_rad)
+        ),
+        format!(
+            "         step timing: {} extra rows a row per rad/s rolling towards the swing foot, {}",
+            Num(g.timing_roll_kd_s),
+            Num(g.timing_pitch_kd_s)
+        ),
+        format!(
+            "         pitching forwards, beyond {} rad/s, at most {} extra rows a row; step-out: the",
+            Num(g.timing_deadband_rad_s),
+            Num(g.timing_max_speedup)
+        ),
+        format!(
+            "         swing hip roll {} rad per rad/s rolling towards it beyond that, over {} s",
+            Num(g.step_roll_kd_s),
+            Num(g.step_time_constant_s)
         ),
     ];
     lines.push(if g.enabled {
@@ -205,6 +221,41 @@ fn write_constants(h: &mut String, s: &Stabilizer) {
         ),
         ("ZMPWALK_STAB_FILTER_Q12", s.filter_q12, "T / tau, Q12"),
         ("ZMPWALK_STAB_MAX_CORRECTION", s.max_correction, "Q16 rad"),
+        (
+            "ZMPWALK_STAB_TIMING_KD_ROLL",
+            s.timing_kd_q16[0],
+            "extra rows (Q8) a row per gyro",
+        ),
+        (
+            "ZMPWALK_STAB_TIMING_KD_PITCH",
+            s.timing_kd_q16[1],
+            "  count, Q16",
+        ),
+        (
+            "ZMPWALK_STAB_TIMING_DEADBAND",
+            s.timing_deadband,
+            "gyro counts",
+        ),
+        (
+            "ZMPWALK_STAB_TIMING_MAX_Q8",
+            s.timing_max_q8,
+            "extra rows a row, Q8",
+        ),
+        (
+            "ZMPWALK_STAB_MAX_ADVANCE_Q8",
+            MAX_ADVANCE_Q8,
+            "rows skipped at most, Q8",
+        ),
+        (
+            "ZMPWALK_STAB_STEP_KD",
+            s.step_kd_q8,
+            "Q16 rad per gyro count, Q8",
+        ),
+        (
+            "ZMPWALK_STAB_STEP_FILTER_Q12",
+            s.step_filter_q12,
+            "T / tau_s, Q12",
+        ),
     ] {
         define(h, name, value, note);
     }
@@ -270,6 +321,7 @@ fn write_law(h: &mut String, firmware: &Firmware, s: &Stabilizer) {
         .expect("writing to a String cannot fail");
     }
     h.push_str("    support = (uint8_t)((ZMPWALK_STAB_SUPPORT(row) >> (2u * (row & 3u))) & 3u);\n");
+    h.push_str(LAW_TIMING);
     let names = firmware.joints.names();
     for (name, m) in names.iter().zip(&s.joints) {
         let index = format!("ZMPWALK_J_{}", name.to_ascii_uppercase());
@@ -277,8 +329,13 @@ fn write_law(h: &mut String, firmware: &Firmware, s: &Stabilizer) {
             None => writeln!(h, "    out[{index}] = (int16_t)ZMPWALK_READ(row, {index});"),
             Some(r) => writeln!(
                 h,
-                "    out[{index}] = zmpwalk_stab_joint(ZMPWALK_READ(row, {index}), support & {bit}u, c[{r}], {mul}, {shift}, {lo}, {hi});",
+                "    out[{index}] = zmpwalk_stab_joint(ZMPWALK_READ(row, {index}), zmpwalk_stab_total(support & {bit}u, c[{r}], {step}), {mul}, {shift}, {lo}, {hi});",
                 bit = 1 << m.leg,
+                step = match ROLE_STEP_OUT[r] {
+                    0 => "0".to_string(),
+                    1 => format!("s->step_out[{}]", m.leg),
+                    _ => format!("-s->step_out[{}]", m.leg),
+                },
                 mul = m.mul,
                 shift = m.shift,
                 lo = m.lo,
@@ -289,6 +346,36 @@ fn write_law(h: &mut String, firmware: &Firmware, s: &Stabilizer) {
     }
     h.push_str("}\n\n#endif /* ZMPWALK_STABILIZER_H */\n");
 }
+
+/// The step timing and the step-out, after the corrections and the support of [`write_law`].
+const LAW_TIMING: &str = r#"    if (support == 1u || support == 2u) {
+        /* Rolling left (omega x < 0) is towards the swing foot when the left leg swings (bit 0:
+           the right one stands). */
+        const uint8_t swing = support == 1u;
+        const int32_t towards = swing ? -rate[0] : rate[0];
+        const int32_t beyond = zmpwalk_stab_beyond(towards);
+        int32_t extra = zmpwalk_stab_shr(beyond * ZMPWALK_STAB_TIMING_KD_ROLL, 16)
+            + zmpwalk_stab_shr(zmpwalk_stab_beyond(rate[1]) * ZMPWALK_STAB_TIMING_KD_PITCH, 16);
+        int32_t target;
+        if (extra > ZMPWALK_STAB_TIMING_MAX_Q8) {
+            extra = ZMPWALK_STAB_TIMING_MAX_Q8;
+        }
+        s->advance_q8 += extra;
+        if (s->advance_q8 > ZMPWALK_STAB_MAX_ADVANCE_Q8) {
+            s->advance_q8 = ZMPWALK_STAB_MAX_ADVANCE_Q8;
+        }
+        /* The swing leg's step-out follows its target: the left leg's hip roll up, the right's
+           down. */
+        target = zmpwalk_stab_shr(ZMPWALK_STAB_STEP_KD * beyond, 8);
+        if (target > ZMPWALK_STAB_MAX_CORRECTION) {
+            target = ZMPWALK_STAB_MAX_CORRECTION;
+        }
+        if (!swing) {
+            target = -target;
+        }
+        s->step_out[swing] += zmpwalk_stab_shr((target - s->step_out[swing]) * ZMPWALK_STAB_STEP_FILTER_Q12, 12);
+    }
+"#;
 
 /// The law up to the corrections of [`write_law`].
 const LAW_HEAD: &str = r#"
@@ -304,6 +391,8 @@ struct zmpwalk_stabilizer {
     int32_t gyro_bias[3];   /* pelvis axes, counts */
     int32_t accel_level[2];
     int32_t angle[2];       /* roll and pitch, Q20 rad */
+    int32_t advance_q8;     /* the rows the step timing has skipped, Q8 */
+    int32_t step_out[2];    /* per leg (right, left): its hip roll's step-out, Q16 rad */
 };
 
 /* floor(x / 2^s), as an arithmetic shift (C99 leaves >> of a negative value to the
@@ -335,16 +424,26 @@ static inline int32_t zmpwalk_stab_correction(int32_t kp_q12, int32_t kd_q8, int
     return zmpwalk_stab_clamp(c, -ZMPWALK_STAB_MAX_CORRECTION, ZMPWALK_STAB_MAX_CORRECTION);
 }
 
-/* A joint's code with the correction added when its leg is on the ground, kept within the
-   joint's limits [lo, hi] (never further out than the table's own code). */
-static inline int16_t zmpwalk_stab_joint(int32_t code, unsigned on, int32_t correction,
-                                         int32_t mul, uint8_t shift, int32_t lo, int32_t hi)
+/* A rate beyond the step timing's deadband, or 0. */
+static inline int32_t zmpwalk_stab_beyond(int32_t rate)
 {
-    int32_t wanted;
-    if (!on) {
-        return (int16_t)code;
-    }
-    wanted = code + zmpwalk_stab_shr(correction * mul + ((int32_t)1 << (shift - 1u)), shift);
+    return rate > ZMPWALK_STAB_TIMING_DEADBAND ? rate - ZMPWALK_STAB_TIMING_DEADBAND : 0;
+}
+
+/* A joint's correction: its role's when its leg is on the ground, and its step-out. */
+static inline int32_t zmpwalk_stab_total(unsigned on, int32_t correction, int32_t step)
+{
+    return zmpwalk_stab_clamp((on ? correction : 0) + step, -ZMPWALK_STAB_MAX_CORRECTION,
+                              ZMPWALK_STAB_MAX_CORRECTION);
+}
+
+/* A joint's code with the correction added, kept within the joint's limits [lo, hi] (never
+   further out than the table's own code). */
+static inline int16_t zmpwalk_stab_joint(int32_t code, int32_t correction, int32_t mul,
+                                         uint8_t shift, int32_t lo, int32_t hi)
+{
+    const int32_t wanted =
+        code + zmpwalk_stab_shr(correction * mul + ((int32_t)1 << (shift - 1u)), shift);
     return (int16_t)zmpwalk_stab_clamp(wanted, lo < code ? lo : code, hi > code ? hi : code);
 }
 
@@ -360,22 +459,28 @@ static inline void zmpwalk_stabilizer_init(struct zmpwalk_stabilizer *s)
     for (i = 0; i < 2; i++) {
         s->accel_level[i] = 0;
         s->angle[i] = 0;
+        s->step_out[i] = 0;
     }
+    s->advance_q8 = 0;
 }
 
 /* Once per row (every ZMPWALK_PERIOD_US), with the IMU read just before: writes row `row` of
    the table, in gait.h's format and joint order, with the corrections added and kept within
-   the joint limits, into out. Rows are stepped in order from 0. */
+   the joint limits, into out. Rows are stepped in order from 0; the step timing plays the table
+   ahead of `row` by the rows it skipped. */
 static inline void zmpwalk_stabilizer_step(struct zmpwalk_stabilizer *s, uint16_t row,
                                            const struct zmpwalk_imu *imu,
                                            int16_t out[ZMPWALK_JOINT_COUNT])
 {
     int32_t omega[3], accel[3], rate[2], tilt[2] = {0, 0}, c[4];
     int32_t ax, ay, az, angle;
+    /* The row the table plays: `row` and the rows the step timing has skipped. */
+    int32_t played = (int32_t)row + zmpwalk_stab_shr(s->advance_q8, 8);
     uint8_t i, support, level;
-    if (row > ZMPWALK_SAMPLES - 1) {
-        row = ZMPWALK_SAMPLES - 1;
+    if (played > ZMPWALK_SAMPLES - 1) {
+        played = ZMPWALK_SAMPLES - 1;
     }
+    row = (uint16_t)played;
     zmpwalk_stab_rotate(imu->gyro, omega);
     zmpwalk_stab_rotate(imu->accel, accel);
 #if ZMPWALK_STAB_CALIBRATION_ROWS > 0
