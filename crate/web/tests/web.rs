@@ -36,6 +36,15 @@ fn number(obj: &JsValue, key: &str) -> f64 {
         .unwrap_or_else(|| panic!("{key} is not a number"))
 }
 
+/// The value of a summary row ([`zmpwalk::summary::rows`]) by its key (`verdict`).
+fn row_value(walk: &PlannedWalk, key: &str) -> String {
+    js_sys::Array::from(&get(&walk.summary().unwrap(), "rows"))
+        .iter()
+        .find(|r| get(r, "key").as_string().as_deref() == Some(key))
+        .and_then(|r| get(&r, "value").as_string())
+        .unwrap_or_else(|| panic!("no summary row {key}"))
+}
+
 /// The strings of a JS array of strings.
 fn strings(array: js_sys::Array) -> Vec<String> {
     array.iter().filter_map(|v| v.as_string()).collect()
@@ -90,10 +99,8 @@ fn summary_carries_the_core_metrics() {
     assert_eq!(number(&s, "duration_s"), m.duration_s);
     assert_eq!(number(&s, "samples"), m.samples as f64);
     assert_eq!(number(&s, "export_samples"), m.export_samples as f64);
-    assert_eq!(number(&s, "footprints"), 11.0);
     assert_eq!(number(&s, "steps"), footsteps::steps_of(11) as f64);
     assert_eq!(number(&s, "min_support_margin_m"), m.min_support_margin_m);
-    assert_eq!(get(&s, "controller").as_string().unwrap(), "preview");
     let err = js_sys::Array::from(&get(&s, "max_zmp_error_m"));
     assert_eq!(err.get(0).as_f64().unwrap(), m.max_zmp_error_m[0]);
     assert_eq!(err.get(1).as_f64().unwrap(), m.max_zmp_error_m[1]);
@@ -104,6 +111,27 @@ fn summary_carries_the_core_metrics() {
     }
     let ground = js_sys::Array::from(&get(&get(&s, "bounds"), "ground_m"));
     assert_eq!(ground.length(), 4);
+}
+
+/// The summary's rows are the core's ([`zmpwalk::summary::rows`]): key, value and mark, in order.
+#[wasm_bindgen_test]
+fn summary_rows_are_the_cores_rows() {
+    let walk = default_walk();
+    let planned = zmpwalk::plan(&Plan::default()).unwrap();
+    let rows = js_sys::Array::from(&get(&walk.summary().unwrap(), "rows"));
+    let core = zmpwalk::summary::rows(&planned);
+    assert_eq!(rows.length() as usize, core.len());
+    for (row, want) in rows.iter().zip(&core) {
+        let want = serde_json::to_value(want).unwrap();
+        assert_eq!(get(&row, "key").as_string().unwrap(), want["key"]);
+        assert_eq!(get(&row, "value").as_string().unwrap(), want["value"]);
+        assert_eq!(
+            get(&row, "mark").as_string(),
+            want["mark"].as_str().map(String::from)
+        );
+    }
+    assert_eq!(row_value(&walk, "footprints"), "11 (9 steps)");
+    assert_eq!(row_value(&walk, "controller"), "look-ahead, preview");
 }
 
 #[wasm_bindgen_test]
@@ -347,10 +375,14 @@ fn the_verdict_and_the_flash_fit_are_the_cores_words() {
     let walk = wasm::plan_walk(&Plan::default().to_json()).unwrap();
     let planned = zmpwalk::plan(&Plan::default()).unwrap();
     assert_eq!(
-        get(&walk.verification().unwrap(), "verdict_text")
+        row_value(&walk, "verdict"),
+        planned.verification.verdict.to_string()
+    );
+    assert_eq!(
+        get(&walk.summary().unwrap(), "verdict_headline")
             .as_string()
             .unwrap(),
-        planned.verification.verdict.to_string()
+        "STABLE"
     );
     assert_eq!(
         get(&walk.summary().unwrap(), "flash_text")
@@ -390,6 +422,15 @@ fn comparison_has_one_row_per_controller() {
         let v = native.verification;
         assert_eq!(number(&row, "multibody_margin_m"), v.multibody.min_margin_m);
         assert_eq!(get(&row, "stable").as_bool(), Some(v.verdict.is_stable()));
+        let word = if v.verdict.is_stable() {
+            "stable"
+        } else {
+            "UNSTABLE"
+        };
+        assert_eq!(
+            get(&row, "verdict_text").as_string().unwrap(),
+            format!("{word} ({:.1})", v.multibody.min_margin_m * 1e3)
+        );
         assert_eq!(number(&row, "min_support_margin_m"), m.min_support_margin_m);
         let peak = m
             .peak_joint_speed_rad_s
@@ -510,10 +551,8 @@ fn verification_is_the_core_verification() {
     for plan in [Plan::default(), heavy_legs(), corrected] {
         let walk = zmpwalk::plan(&plan).unwrap();
         let core = &walk.verification;
-        let v = wasm::plan_walk(&plan.to_json())
-            .unwrap()
-            .verification()
-            .unwrap();
+        let planned = wasm::plan_walk(&plan.to_json()).unwrap();
+        let v = planned.verification().unwrap();
         assert_eq!(number(&v, "min_margin_m"), core.min_margin_m);
         assert_zmp_summary(&get(&v, "multibody"), &core.multibody);
         match &core.verdict {
@@ -534,7 +573,7 @@ fn verification_is_the_core_verification() {
                 assert_eq!(number(&ff, "margin_m"), f.margin_m);
                 assert_eq!(pair(&ff, "zmp_m"), f.zmp_m);
                 assert_eq!(
-                    get(&v, "verdict_text").as_string().unwrap(),
+                    row_value(&planned, "verdict"),
                     walk.verification.verdict.to_string()
                 );
                 assert_eq!(number(&v, "failure_phase"), walk.phase[f.sample] as f64);
@@ -872,17 +911,15 @@ fn a_servo_failure_names_its_joint_and_the_joints_come_worst_first() {
         panic!("the AX-12A cannot carry 2.8 kg")
     };
     let o = f.servo.expect("a servo failure");
-    let v = wasm::plan_walk(&plan.to_json())
-        .unwrap()
-        .verification()
-        .unwrap();
+    let planned = wasm::plan_walk(&plan.to_json()).unwrap();
+    let v = planned.verification().unwrap();
     let ff = get(&v, "first_failure");
     assert_eq!(get(&ff, "cause").as_string().unwrap(), f.cause.name());
     assert_eq!(get(&ff, "joint").as_string().unwrap(), o.joint);
     assert_eq!(number(&ff, "torque_nm"), o.torque_nm);
     assert_eq!(number(&ff, "speed_rad_s"), o.speed_rad_s);
     assert_eq!(
-        get(&v, "verdict_text").as_string().unwrap(),
+        row_value(&planned, "verdict"),
         walk.verification.verdict.to_string()
     );
     let s = &walk.verification.servo;
