@@ -39,6 +39,14 @@
  * With ZMPWALK_DUMP defined, gait_player_dump(put) sends "zmpwalk N rows every P us", then
  * "row k v0 ... v9" (the values as ZMPWALK_READ reads them) for each row the row clock has
  * passed, then "end" after the last one.
+ *
+ * A firmware that corrects the rows (IMU feedback, stabilizer.h) defines, before including this
+ * file, GAIT_PLAYER_ROW(k, codes): called by the row clock for row k, in order, it writes the
+ * row's codes as they are to be played into codes[ZMPWALK_JOINT_COUNT]. It runs in the row
+ * clock's interrupt with interrupts on, so it may take a good part of a row without moving a
+ * servo edge. The row is played as it returns and, towards row k + 1, the table's own step is
+ * added to it: the correction is held over the row, the table's motion still interpolated. The
+ * dump then sends the rows as played.
  */
 #ifndef GAIT_PLAYER_H
 #define GAIT_PLAYER_H
@@ -143,23 +151,50 @@ static uint16_t gp_pulse_ticks(uint8_t j, int32_t value)
     return (uint16_t)ticks;
 }
 
-/* Fills `r` with rows k and k + 1 (row k again for the last one). */
-static void gp_read_rows(struct gp_rows *r, uint16_t k)
+/* Fills `r` with rows k and k + 1 (row k again for the last one); with `played` (row k's codes
+ * from GAIT_PLAYER_ROW), row k as played and row k + 1 moved by as much. */
+static void gp_read_rows(struct gp_rows *r, uint16_t k, const int16_t *played)
 {
     uint16_t k1 = k + 1 < ZMPWALK_SAMPLES ? k + 1 : k;
     uint8_t j;
     r->t = (uint32_t)k * GP_ROW_TICKS;
     for (j = 0; j < GP_SERVOS; j++) {
-        r->lo[j] = gp_pulse_ticks(j, ZMPWALK_READ(k, j));
-        r->hi[j] = gp_pulse_ticks(j, ZMPWALK_READ(k1, j));
+        int32_t lo = ZMPWALK_READ(k, j);
+        int32_t hi = ZMPWALK_READ(k1, j);
+        if (played) {
+            hi += played[j] - lo;
+            lo = played[j];
+        }
+        r->lo[j] = gp_pulse_ticks(j, lo);
+        r->hi[j] = gp_pulse_ticks(j, hi);
     }
 }
+
+#if defined(GAIT_PLAYER_ROW) && defined(ZMPWALK_DUMP)
+/* The last rows as played, for the dump, which runs behind the row clock in the main loop. */
+#define GP_PLAYED_ROWS 8
+static int16_t gp_played[GP_PLAYED_ROWS][GP_SERVOS];
+#endif
 
 /* The row clock. */
 ISR(TIMER1_COMPB_vect, ISR_NOBLOCK)
 {
     uint16_t k = gp_rows_done;
-    gp_read_rows(&gp_rows[!gp_active], k);
+#if defined(GAIT_PLAYER_ROW)
+    int16_t played[GP_SERVOS];
+    GAIT_PLAYER_ROW(k, played);
+    gp_read_rows(&gp_rows[!gp_active], k, played);
+#if defined(ZMPWALK_DUMP)
+    {
+        uint8_t j;
+        for (j = 0; j < GP_SERVOS; j++) {
+            gp_played[k % GP_PLAYED_ROWS][j] = played[j];
+        }
+    }
+#endif
+#else
+    gp_read_rows(&gp_rows[!gp_active], k, 0);
+#endif
     gp_active = !gp_active;
     ATOMIC_BLOCK(ATOMIC_FORCEON)
     {
@@ -225,7 +260,7 @@ static void gait_player_start(const struct gait_servo servo[GP_SERVOS])
         gp_trim_ticks[j] = (int16_t)(servo[j].trim_us * GP_TICKS_PER_US);
         gp_reversed[j] = servo[j].sign < 0;
     }
-    gp_read_rows(&gp_rows[0], 0);
+    gp_read_rows(&gp_rows[0], 0, 0); /* frame 0's: the row clock replaces it at row 0 */
     GP_STROBE_DDR |= GP_STROBE_BIT;
     ATOMIC_BLOCK(ATOMIC_RESTORESTATE)
     {
@@ -293,7 +328,11 @@ static void gait_player_dump(void (*put)(char))
         gp_put_int(put, k);
         for (j = 0; j < GP_SERVOS; j++) {
             put(' ');
+#if defined(GAIT_PLAYER_ROW)
+            gp_put_int(put, gp_played[k % GP_PLAYED_ROWS][j]);
+#else
             gp_put_int(put, ZMPWALK_READ(k, j));
+#endif
         }
         put('\n');
         if (k + 1 == ZMPWALK_SAMPLES) {
