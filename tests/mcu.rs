@@ -14,6 +14,12 @@
 //! Checked: every row the firmware reads with `ZMPWALK_READ` equals `joints_fixed.csv`, value for
 //! value; the row period from the simulated timer within 1 %; the last row held; each servo
 //! pulse within 1 µs of its value. A missing tool fails the test and names the setup part.
+//!
+//! The stabilizer build (`make STABILIZER=1`, issue 29) runs with an MPU-6050 on simavr's TWI
+//! (`tests/mcu/trace.c` answers its register reads from an IMU trace, some reads refused): every
+//! row it plays equals [`zmpwalk::stabilizer::Stabilizer::step`]'s on the same readings (the
+//! table's row where the read failed), the servo pulses follow them, and the IMU read and the
+//! step take at most a fifth of a row.
 
 use std::path::{Path, PathBuf};
 use std::process::{Command, Output};
@@ -24,6 +30,8 @@ use zmpwalk::export::bundle;
 use zmpwalk::export::firmware::Firmware;
 use zmpwalk::kinematics::Joints;
 use zmpwalk::plan::{ExportFormat, ServoOverride, ServoPreset};
+use zmpwalk::random::SplitMix64;
+use zmpwalk::stabilizer::{ACCEL_LSB_PER_G, ImuCounts, Stabilizer};
 use zmpwalk::table::{FIRST_JOINT, JointTable};
 
 /// The boards' clock \[Hz\].
@@ -52,6 +60,8 @@ struct Mcu {
     servos: [Pin; 10],
     hip_yaws: [Pin; 2],
     strobe: Pin,
+    /// High while the stabilizer build reads the IMU and corrects a row.
+    probe: Pin,
     /// arduino-mk's board variables.
     arduino_board: &'static [&'static str],
 }
@@ -72,6 +82,7 @@ const UNO: Mcu = Mcu {
     ],
     hip_yaws: [('C', 0), ('C', 1)],
     strobe: ('B', 2),
+    probe: ('C', 2),
     arduino_board: &["BOARD_TAG=uno"],
 };
 
@@ -91,6 +102,7 @@ const MEGA: Mcu = Mcu {
     ],
     hip_yaws: [('C', 5), ('C', 4)],
     strobe: ('B', 6),
+    probe: ('C', 3),
     arduino_board: &["BOARD_TAG=mega", "BOARD_SUB=atmega2560"],
 };
 
@@ -179,8 +191,9 @@ fn make(cmd: &mut Command) -> Result<(), String> {
     }
 }
 
-/// Builds the plain example for `mcu` from `dir/gait.h`, the row dump on or off; the ELF's path.
-fn build_play(mcu: &Mcu, dir: &Path, dump: bool) -> Result<PathBuf, String> {
+/// Builds the plain example for `mcu` from `dir/gait.h`, the row dump on or off, with the
+/// stabilizer (`dir/stabilizer.h`, the MPU-6050 read) or without; the ELF's path.
+fn build_play(mcu: &Mcu, dir: &Path, dump: bool, stabilizer: bool) -> Result<PathBuf, String> {
     let build = build_dir(dir, dump);
     make(
         Command::new("make")
@@ -189,7 +202,8 @@ fn build_play(mcu: &Mcu, dir: &Path, dump: bool) -> Result<PathBuf, String> {
             .arg(format!("MCU={}", mcu.name))
             .arg(format!("GAIT={}", dir.display()))
             .arg(format!("BUILD={}", build.display()))
-            .arg(format!("DUMP={}", u8::from(dump))),
+            .arg(format!("DUMP={}", u8::from(dump)))
+            .arg(format!("STABILIZER={}", u8::from(stabilizer))),
     )?;
     Ok(build.join("zmpwalk_play.elf"))
 }
@@ -288,20 +302,25 @@ struct Trace {
     edges: Vec<(u64, Pin, bool)>,
     /// Every UART line: cycle of its newline, text.
     uart: Vec<(u64, String)>,
+    /// What the MPU-6050 on the bus saw: "write REG VALUE", "sample N", "nack N".
+    mpu: Vec<String>,
 }
 
 impl Trace {
-    /// Runs `elf` on `mcu` for `seconds` of simulated time.
-    fn simulate(mcu: &Mcu, elf: &Path, seconds: f64) -> Trace {
+    /// Runs `elf` on `mcu` for `seconds` of simulated time, with an MPU-6050 on the I²C bus
+    /// answering from the IMU trace file `imu` when there is one (tests/mcu/trace.c).
+    fn simulate(mcu: &Mcu, elf: &Path, seconds: f64, imu: Option<&Path>) -> Trace {
         let out = run(Command::new(tracer())
             .arg(mcu.name)
             .arg(F_CPU.to_string())
             .arg(elf)
-            .arg(seconds.to_string()));
+            .arg(seconds.to_string())
+            .args(imu));
         let text = ok(&out, "simavr");
         let mut trace = Trace {
             edges: Vec::new(),
             uart: Vec::new(),
+            mpu: Vec::new(),
         };
         for line in text.lines() {
             let mut words = line.splitn(3, ' ');
@@ -314,6 +333,7 @@ impl Trace {
                     trace.edges.push((cycle, pin, f[2] == "1"));
                 }
                 Some("uart") => trace.uart.push((cycle, rest.to_string())),
+                Some("mpu") => trace.mpu.push(rest.to_string()),
                 Some("end") => assert!(
                     cycle as f64 >= seconds * F_CPU as f64 - 1.0,
                     "the simulation stopped early: {line}"
@@ -419,14 +439,14 @@ fn value_at(fw: &Firmware, value_us: &dyn Fn(usize, i64) -> f64, j: usize, t_s: 
     a + (b - a) * (x - k as f64).min(1.0)
 }
 
-/// Every servo pulse of every frame against the table at the frame's start (the walk time from
-/// frame 0), within 1 µs; frames every 20 ms; at least `HOLD_S` of frames after the last row.
-/// The largest error \[µs\].
+/// Every servo pulse of every frame against `want_us(j, t)`, joint `j`'s pulse at the frame's
+/// start (`t` the walk time from frame 0), within 1 µs; frames every 20 ms; at least `HOLD_S`
+/// of frames after the last row. The largest error \[µs\].
 fn check_frames(
     trace: &Trace,
     mcu: &Mcu,
     fw: &Firmware,
-    value_us: &dyn Fn(usize, i64) -> f64,
+    want_us: &dyn Fn(usize, f64) -> f64,
 ) -> f64 {
     let pins = mcu.pins(fw.joints);
     let frames: Vec<u64> = trace.pulses(pins[0]).iter().map(|p| p.0).collect();
@@ -451,7 +471,7 @@ fn check_frames(
         );
         for (n, (&(start, width), &frame)) in pulses.iter().zip(&frames).enumerate() {
             assert!(start >= frame, "servo {j} frame {n}");
-            let want = value_at(fw, value_us, j, t(frame));
+            let want = want_us(j, t(frame));
             let got = width as f64 / F_CPU as f64 * 1e6;
             assert!(
                 (got - want).abs() <= PULSE_TOL_US,
@@ -531,7 +551,7 @@ fn play(name: &str, mcu: &Mcu, plan: &Plan, program: Program) -> (u64, u64) {
     };
     let build = |dump| {
         match program {
-            Program::Plain => build_play(mcu, &dir, dump),
+            Program::Plain => build_play(mcu, &dir, dump, false),
             Program::Sketch(_) | Program::Bundled => build_sketch(mcu, &dir, dump),
         }
         .unwrap_or_else(|e| panic!("{name}: make failed:\n{e}"))
@@ -539,7 +559,7 @@ fn play(name: &str, mcu: &Mcu, plan: &Plan, program: Program) -> (u64, u64) {
     let (flash, ram, _) = avr_size(mcu, &build(false));
     let elf = build(true);
     let seconds = 0.001 + (fw.len() - 1) as f64 * fw.period_us as f64 * 1e-6 + HOLD_S;
-    let trace = Trace::simulate(mcu, &elf, seconds);
+    let trace = Trace::simulate(mcu, &elf, seconds, None);
     check_rows(
         &trace
             .uart
@@ -549,7 +569,8 @@ fn play(name: &str, mcu: &Mcu, plan: &Plan, program: Program) -> (u64, u64) {
         &fw,
     );
     let (_, period_s) = check_row_clock(&trace, mcu, &fw);
-    let worst_us = check_frames(&trace, mcu, &fw, &pulse_us(&fw, &trims));
+    let value_us = pulse_us(&fw, &trims);
+    let worst_us = check_frames(&trace, mcu, &fw, &|j, t_s| value_at(&fw, &value_us, j, t_s));
     println!(
         "{name}: {} {}: {} rows, table {} bytes; avr-size (no dump) flash {flash} bytes, RAM {ram} \
          bytes; row period {:.3} us (table {} us); pulses within {worst_us:.3} us",
@@ -683,7 +704,7 @@ fn uno_refuses_a_table_over_32_kb_at_compile_time() {
     let dir = scratch("uno-75kb");
     let fw = export(&plan_75_kb(), &dir);
     assert_eq!(fw.avr_parts(), 3);
-    let err = build_play(&UNO, &dir, false).expect_err("a 75 KB table builds for the Uno");
+    let err = build_play(&UNO, &dir, false, false).expect_err("a 75 KB table builds for the Uno");
     assert!(
         err.contains("#error \"gait.h: the table takes 75020 bytes of flash")
             && err.contains("ATmega328P (Arduino Uno) has 32 KB"),
@@ -713,4 +734,218 @@ fn cortex_m3_reads_every_row_under_qemu() {
         check_rows(&lines, &fw);
         println!("{name}: {} rows read back under qemu", fw.len());
     }
+}
+
+/// Joint `j`'s pulse at walk time `t_s` \[µs\] as the stabilizer build plays the rows `played`
+/// (gait_player.h with GAIT_PLAYER_ROW): a frame takes the last row the row clock had corrected
+/// before it (a row's correction waits for its IMU read, so a frame at a row's instant takes the
+/// row before), held, with the table's step to the next row interpolated; before row 0, the
+/// table's row 0. No trims (zmpwalk_play.c's table).
+fn stabilized_at(fw: &Firmware, played: &[Vec<i64>], j: usize, t_s: f64) -> f64 {
+    let pulse = pulse_us(fw, &[(0, 1); 12]);
+    let x = t_s / (fw.period_us as f64 * 1e-6);
+    // Rows at the frame's instant, within rounding, are not done yet.
+    let Some(k) = ((x - 1e-6).ceil() as usize).checked_sub(1) else {
+        return pulse(j, codes(fw, 0)[j]);
+    };
+    let k = k.min(fw.len() - 1);
+    let k1 = (k + 1).min(fw.len() - 1);
+    let lo = played[k][j];
+    let hi = lo + codes(fw, k1)[j] - codes(fw, k)[j];
+    let f = (x - k as f64).min(1.0);
+    pulse(j, lo) + (pulse(j, hi) - pulse(j, lo)) * f
+}
+
+/// The largest share of a row the IMU read and the stabilizer's step may take.
+const STABILIZER_ROW_SHARE: f64 = 0.2;
+/// The I²C clock of the stabilizer build \[Hz\].
+const TWI_HZ: u64 = 400_000;
+/// SCL periods of one sample's read: three bytes written (the address, the register, the
+/// address again), fourteen read, nine periods each; START, repeated START and STOP.
+const TWI_SAMPLE_BITS: u64 = 17 * 9 + 3;
+/// Rows of the IMU trace the simulated MPU-6050 does not acknowledge (failed reads).
+const NACK_ROWS: [usize; 3] = [250, 251, 600];
+/// Rows of a large, fast tilt: corrections at their bound.
+const TILT_ROWS: std::ops::Range<usize> = 400..430;
+
+/// A count in `[lo, hi]`.
+fn count(random: &mut SplitMix64, lo: i32, hi: i32) -> i32 {
+    lo + (random.next_u64() % (hi - lo + 1) as u64) as i32
+}
+
+/// An IMU trace for `rows` rows (seeded): the robot standing still over the calibration (a
+/// gyro bias, the accelerometer near 1 g), then swaying (tilts of a few degrees, rates of tens
+/// of °/s), a block of large fast tilt; within the sensor's ranges. `None` at the rows whose
+/// read fails.
+fn imu_trace(rows: usize, calibration_rows: usize) -> Vec<Option<ImuCounts>> {
+    let mut random = SplitMix64::new(2029);
+    let bias = [150, -90, 60];
+    let g = f64::from(ACCEL_LSB_PER_G);
+    let clip = |v: i32| v.clamp(i16::MIN.into(), i16::MAX.into()) as i16;
+    (0..rows)
+        .map(|k| {
+            if NACK_ROWS.contains(&k) {
+                return None;
+            }
+            let (tilt_rad, rate) = if k < calibration_rows {
+                (0.0, 40)
+            } else if TILT_ROWS.contains(&k) {
+                (0.9, 25_000)
+            } else {
+                (0.08, 4_000)
+            };
+            let pitch = tilt_rad * (2.0 * random.uniform() - 1.0);
+            let roll = tilt_rad * (2.0 * random.uniform() - 1.0);
+            let mut noise = |n: i32| count(&mut random, -n, n);
+            let gyro = bias.map(|b| clip(b + noise(rate)));
+            let accel = [
+                clip((-g * libm::sin(pitch)) as i32 + noise(150)),
+                clip((g * libm::sin(roll) * libm::cos(pitch)) as i32 + noise(150)),
+                clip((g * libm::cos(roll) * libm::cos(pitch)) as i32 + noise(150)),
+            ];
+            Some(ImuCounts { gyro, accel })
+        })
+        .collect()
+}
+
+#[test]
+fn uno_stabilizes_the_default_walk_from_an_mpu_6050_on_i2c() {
+    // Issue 29: the player reads the IMU over TWI at each row, corrects the row with
+    // stabilizer.h and sends that to the servos; the simulated MPU-6050 answers from a trace.
+    let mut plan = Plan::default();
+    plan.stabilizer.enabled = true;
+    let dir = scratch("uno-stabilizer");
+    let walk = zmpwalk::plan(&plan).expect("the plan runs");
+    let fw = Firmware::encode(&plan, &JointTable::new(&walk)).expect("the table encodes");
+    std::fs::write(dir.join("gait.h"), fw.gait_h()).unwrap();
+    std::fs::write(
+        dir.join("stabilizer.h"),
+        zmpwalk::export::stabilizer_h::stabilizer_h(&walk, &fw),
+    )
+    .unwrap();
+    let mut law = Stabilizer::new(&walk, &fw);
+    let calibration_rows = (plan.timing.start_s / plan.timing.export_period_s).round() as usize;
+    let trace_rows = imu_trace(fw.len(), calibration_rows);
+    let lines: Vec<String> = trace_rows
+        .iter()
+        .map(|r| match r {
+            None => "nack".to_string(),
+            Some(imu) => format!(
+                "{} {} {} {} {} {}",
+                imu.gyro[0], imu.gyro[1], imu.gyro[2], imu.accel[0], imu.accel[1], imu.accel[2]
+            ),
+        })
+        .collect();
+    let imu_path = dir.join("imu.txt");
+    std::fs::write(&imu_path, lines.join("\n") + "\n").unwrap();
+
+    // The rows the law commands: a failed read plays the table's row and leaves the state.
+    let n = fw.joints.count();
+    let mut moved = 0;
+    let mut largest_delta = 0;
+    let want: Vec<Vec<i64>> = trace_rows
+        .iter()
+        .enumerate()
+        .map(|(k, imu)| {
+            let table = codes(&fw, k);
+            let Some(imu) = imu else {
+                return table.to_vec();
+            };
+            let mut out = vec![0; n];
+            law.step(k, imu, &mut out);
+            let out: Vec<i64> = out.into_iter().map(i64::from).collect();
+            moved += usize::from(out != table);
+            for (o, t) in out.iter().zip(table) {
+                largest_delta = largest_delta.max((o - t).abs());
+            }
+            out
+        })
+        .collect();
+    // The large tilt drives a correction to its bound: in q15, max_correction_rad in codes
+    // (within one code of rounding).
+    let bound = plan.stabilizer.max_correction_rad * fw.quantizers[0].units_per_rad.abs();
+    assert!(
+        (largest_delta as f64 - bound).abs() <= 1.0,
+        "largest correction {largest_delta} codes, bound {bound}"
+    );
+    assert!(
+        moved > (fw.len() - calibration_rows) / 2,
+        "{moved} rows moved"
+    );
+
+    let build = |dump| {
+        build_play(&UNO, &dir, dump, true)
+            .unwrap_or_else(|e| panic!("uno-stabilizer: make failed:\n{e}"))
+    };
+    let (flash, ram, _) = avr_size(&UNO, &build(false));
+    let uno = BOARDS
+        .iter()
+        .find(|b| b.name.contains("ATmega328P"))
+        .unwrap();
+    // The Uno's bootloader (optiboot) takes 512 bytes (export::board).
+    assert!(
+        flash <= uno.flash_bytes - 512,
+        "{flash} bytes of flash with the stabilizer"
+    );
+    let seconds = 0.001 + (fw.len() - 1) as f64 * fw.period_us as f64 * 1e-6 + HOLD_S;
+    let trace = Trace::simulate(&UNO, &build(true), seconds, Some(&imu_path));
+
+    // The MPU-6050 woken, at ±250 °/s and ±2 g, then one sample read per row.
+    assert_eq!(
+        trace.mpu[..3],
+        ["write 6b 00", "write 1b 00", "write 1c 00"]
+    );
+    let reads: Vec<String> = trace_rows
+        .iter()
+        .enumerate()
+        .map(|(k, r)| format!("{} {k}", if r.is_some() { "sample" } else { "nack" }))
+        .collect();
+    assert_eq!(trace.mpu[3..], reads[..]);
+
+    let uart: Vec<&str> = trace.uart.iter().map(|(_, l)| l.as_str()).collect();
+    assert_eq!(
+        uart.first().copied(),
+        Some(format!("zmpwalk {} rows every {} us", fw.len(), fw.period_us).as_str())
+    );
+    assert_eq!(uart.len(), fw.len() + 3, "UART lines: {:?}", uart.last());
+    for (k, (line, want)) in uart[1..=fw.len()].iter().zip(&want).enumerate() {
+        let got: Vec<i64> = line
+            .strip_prefix(&format!("row {k} "))
+            .unwrap_or_else(|| panic!("row {k}: {line}"))
+            .split(' ')
+            .map(|v| v.parse().unwrap())
+            .collect();
+        assert_eq!(&got, want, "row {k} ({:?})", trace_rows[k]);
+    }
+    assert_eq!(uart[fw.len() + 1], "end");
+    assert_eq!(
+        uart[fw.len() + 2],
+        format!("imu errors {}", NACK_ROWS.len())
+    );
+    let (_, period_s) = check_row_clock(&trace, &UNO, &fw);
+    let worst_us = check_frames(&trace, &UNO, &fw, &|j, t_s| {
+        stabilized_at(&fw, &want, j, t_s)
+    });
+
+    // The read and the step per row, from the probe pin. simavr's TWI does not take a byte's
+    // nine SCL periods at 400 kHz, so the bus's whole time for a sample is added on top.
+    let probe = trace.pulses(UNO.probe);
+    assert_eq!(probe.len(), fw.len(), "one probe pulse per row");
+    let busiest = probe.iter().map(|p| p.1).max().unwrap();
+    let bus_cycles = TWI_SAMPLE_BITS * F_CPU / TWI_HZ;
+    let row_cycles = fw.period_us * F_CPU / 1_000_000;
+    println!(
+        "uno-stabilizer: {} rows ({moved} corrected, {} failed reads); avr-size (no dump) flash \
+         {flash} bytes, RAM {ram} bytes; row period {:.3} us; pulses within {worst_us:.3} us; IMU read + step at most {busiest} \
+         cycles simulated, {} with the bus at {TWI_HZ} Hz, of {row_cycles} a row ({:.1} %)",
+        fw.len(),
+        NACK_ROWS.len(),
+        period_s * 1e6,
+        busiest + bus_cycles,
+        (busiest + bus_cycles) as f64 / row_cycles as f64 * 100.0,
+    );
+    assert!(
+        (busiest + bus_cycles) as f64 <= STABILIZER_ROW_SHARE * row_cycles as f64,
+        "{busiest} + {bus_cycles} cycles of {row_cycles}"
+    );
 }
