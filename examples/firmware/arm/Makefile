@@ -3,15 +3,24 @@
 #
 #   make                  build/zmpwalk_arm.elf from ./gait.h
 #   make GAIT=DIR run     gait.h from DIR; run it in qemu
+#   make STABILIZER=1 IMU=FILE run
+#                         the rows through stabilizer.h (beside gait.h), the IMU read from FILE
 GAIT ?= .
 BUILD ?= build
+STABILIZER ?= 0
+IMU ?= imu.txt
 CC = arm-none-eabi-gcc
 CFLAGS = -std=c99 -Os -Wall -Wextra -Werror -mcpu=cortex-m3 -mthumb -I$(GAIT)
+DEPS = zmpwalk_arm.c lm3s6965.ld $(GAIT)/gait.h
+ifneq ($(STABILIZER),0)
+CFLAGS += -DZMPWALK_STABILIZER -DZMPWALK_IMU_TRACE='"$(IMU)"'
+DEPS += $(GAIT)/stabilizer.h
+endif
 LDFLAGS = -nostartfiles -T lm3s6965.ld --specs=nano.specs --specs=rdimon.specs -Wl,--gc-sections
 
 all: $(BUILD)/zmpwalk_arm.elf
 
-$(BUILD)/zmpwalk_arm.elf: zmpwalk_arm.c lm3s6965.ld $(GAIT)/gait.h
+$(BUILD)/zmpwalk_arm.elf: $(DEPS)
 	@mkdir -p $(BUILD)
 	$(CC) $(CFLAGS) $(LDFLAGS) -o $@ zmpwalk_arm.c
 
