@@ -15,11 +15,12 @@
 //! value; the row period from the simulated timer within 1 %; the last row held; each servo
 //! pulse within 1 µs of its value. A missing tool fails the test and names the setup part.
 //!
-//! The stabilizer build (`make STABILIZER=1`, issue 29) runs with an MPU-6050 on simavr's TWI
-//! (`tests/mcu/trace.c` answers its register reads from an IMU trace, some reads refused): every
-//! row it plays equals [`zmpwalk::stabilizer::Stabilizer::step`]'s on the same readings (the
-//! table's row where the read failed), the servo pulses follow them, and the IMU read and the
-//! step take at most a fifth of a row.
+//! The stabilizer builds (`make STABILIZER=1`, issue 29): the Uno's with an MPU-6050 on simavr's
+//! TWI (`tests/mcu/trace.c` answers its register reads from an IMU trace, some reads refused),
+//! the Cortex-M3's reading the same trace over semihosting. Every row they play equals
+//! [`zmpwalk::stabilizer::Stabilizer::step`]'s on the same readings (the table's row where the
+//! read failed); on the Uno the servo pulses follow them and the IMU read and the step take at
+//! most a fifth of a row.
 
 use std::path::{Path, PathBuf};
 use std::process::{Command, Output};
@@ -808,73 +809,127 @@ fn imu_trace(rows: usize, calibration_rows: usize) -> Vec<Option<ImuCounts>> {
         .collect()
 }
 
+/// The default walk with the stabilizer on, its `gait.h`, `stabilizer.h` and an IMU trace
+/// (`imu.txt`, "nack" at a failed read) in a folder, and the rows the law commands for it.
+struct Stabilized {
+    dir: PathBuf,
+    fw: Firmware,
+    imu: Vec<Option<ImuCounts>>,
+    /// Per row, [`Stabilizer::step`]'s codes; the table's where the read failed (the state
+    /// left as it was).
+    want: Vec<Vec<i64>>,
+    /// Rows whose codes differ from the table's.
+    moved: usize,
+}
+
+impl Stabilized {
+    fn new(name: &str) -> Stabilized {
+        let mut plan = Plan::default();
+        plan.stabilizer.enabled = true;
+        let dir = scratch(name);
+        let walk = zmpwalk::plan(&plan).expect("the plan runs");
+        let fw = Firmware::encode(&plan, &JointTable::new(&walk)).expect("the table encodes");
+        std::fs::write(dir.join("gait.h"), fw.gait_h()).unwrap();
+        std::fs::write(
+            dir.join("stabilizer.h"),
+            zmpwalk::export::stabilizer_h::stabilizer_h(&walk, &fw),
+        )
+        .unwrap();
+        let calibration_rows = (plan.timing.start_s / plan.timing.export_period_s).round() as usize;
+        let imu = imu_trace(fw.len(), calibration_rows);
+        let lines: Vec<String> = imu
+            .iter()
+            .map(|r| match r {
+                None => "nack".to_string(),
+                Some(imu) => format!(
+                    "{} {} {} {} {} {}",
+                    imu.gyro[0], imu.gyro[1], imu.gyro[2], imu.accel[0], imu.accel[1], imu.accel[2]
+                ),
+            })
+            .collect();
+        std::fs::write(dir.join("imu.txt"), lines.join("\n") + "\n").unwrap();
+
+        let mut law = Stabilizer::new(&walk, &fw);
+        let n = fw.joints.count();
+        let mut moved = 0;
+        let mut largest_delta = 0;
+        let want: Vec<Vec<i64>> = imu
+            .iter()
+            .enumerate()
+            .map(|(k, imu)| {
+                let table = codes(&fw, k);
+                let Some(imu) = imu else {
+                    return table.to_vec();
+                };
+                let mut out = vec![0; n];
+                law.step(k, imu, &mut out);
+                let out: Vec<i64> = out.into_iter().map(i64::from).collect();
+                moved += usize::from(out != table);
+                for (o, t) in out.iter().zip(table) {
+                    largest_delta = largest_delta.max((o - t).abs());
+                }
+                out
+            })
+            .collect();
+        // The large tilt drives a correction to its bound: in q15, max_correction_rad in codes
+        // (within one code of rounding).
+        let bound = plan.stabilizer.max_correction_rad * fw.quantizers[0].units_per_rad.abs();
+        assert!(
+            (largest_delta as f64 - bound).abs() <= 1.0,
+            "largest correction {largest_delta} codes, bound {bound}"
+        );
+        assert!(
+            moved > (fw.len() - calibration_rows) / 2,
+            "{moved} rows moved"
+        );
+        Stabilized {
+            dir,
+            fw,
+            imu,
+            want,
+            moved,
+        }
+    }
+
+    /// The firmware's dump: the header, "row k v0 ... v9" equal to the law's codes for every
+    /// row, "end", then the failed reads counted.
+    fn check_rows(&self, lines: &[&str]) {
+        let fw = &self.fw;
+        assert_eq!(
+            lines.first().copied(),
+            Some(format!("zmpwalk {} rows every {} us", fw.len(), fw.period_us).as_str())
+        );
+        assert_eq!(lines.len(), fw.len() + 3, "lines: {:?}", lines.last());
+        for (k, (line, want)) in lines[1..=fw.len()].iter().zip(&self.want).enumerate() {
+            let got: Vec<i64> = line
+                .strip_prefix(&format!("row {k} "))
+                .unwrap_or_else(|| panic!("row {k}: {line}"))
+                .split(' ')
+                .map(|v| v.parse().unwrap())
+                .collect();
+            assert_eq!(&got, want, "row {k} ({:?})", self.imu[k]);
+        }
+        assert_eq!(lines[fw.len() + 1], "end");
+        assert_eq!(
+            lines[fw.len() + 2],
+            format!("imu errors {}", NACK_ROWS.len())
+        );
+    }
+}
+
 #[test]
 fn uno_stabilizes_the_default_walk_from_an_mpu_6050_on_i2c() {
     // Issue 29: the player reads the IMU over TWI at each row, corrects the row with
     // stabilizer.h and sends that to the servos; the simulated MPU-6050 answers from a trace.
-    let mut plan = Plan::default();
-    plan.stabilizer.enabled = true;
-    let dir = scratch("uno-stabilizer");
-    let walk = zmpwalk::plan(&plan).expect("the plan runs");
-    let fw = Firmware::encode(&plan, &JointTable::new(&walk)).expect("the table encodes");
-    std::fs::write(dir.join("gait.h"), fw.gait_h()).unwrap();
-    std::fs::write(
-        dir.join("stabilizer.h"),
-        zmpwalk::export::stabilizer_h::stabilizer_h(&walk, &fw),
-    )
-    .unwrap();
-    let mut law = Stabilizer::new(&walk, &fw);
-    let calibration_rows = (plan.timing.start_s / plan.timing.export_period_s).round() as usize;
-    let trace_rows = imu_trace(fw.len(), calibration_rows);
-    let lines: Vec<String> = trace_rows
-        .iter()
-        .map(|r| match r {
-            None => "nack".to_string(),
-            Some(imu) => format!(
-                "{} {} {} {} {} {}",
-                imu.gyro[0], imu.gyro[1], imu.gyro[2], imu.accel[0], imu.accel[1], imu.accel[2]
-            ),
-        })
-        .collect();
-    let imu_path = dir.join("imu.txt");
-    std::fs::write(&imu_path, lines.join("\n") + "\n").unwrap();
-
-    // The rows the law commands: a failed read plays the table's row and leaves the state.
-    let n = fw.joints.count();
-    let mut moved = 0;
-    let mut largest_delta = 0;
-    let want: Vec<Vec<i64>> = trace_rows
-        .iter()
-        .enumerate()
-        .map(|(k, imu)| {
-            let table = codes(&fw, k);
-            let Some(imu) = imu else {
-                return table.to_vec();
-            };
-            let mut out = vec![0; n];
-            law.step(k, imu, &mut out);
-            let out: Vec<i64> = out.into_iter().map(i64::from).collect();
-            moved += usize::from(out != table);
-            for (o, t) in out.iter().zip(table) {
-                largest_delta = largest_delta.max((o - t).abs());
-            }
-            out
-        })
-        .collect();
-    // The large tilt drives a correction to its bound: in q15, max_correction_rad in codes
-    // (within one code of rounding).
-    let bound = plan.stabilizer.max_correction_rad * fw.quantizers[0].units_per_rad.abs();
-    assert!(
-        (largest_delta as f64 - bound).abs() <= 1.0,
-        "largest correction {largest_delta} codes, bound {bound}"
+    let stabilized = Stabilized::new("uno-stabilizer");
+    let (dir, fw, want, moved) = (
+        &stabilized.dir,
+        &stabilized.fw,
+        &stabilized.want,
+        stabilized.moved,
     );
-    assert!(
-        moved > (fw.len() - calibration_rows) / 2,
-        "{moved} rows moved"
-    );
-
     let build = |dump| {
-        build_play(&UNO, &dir, dump, true)
+        build_play(&UNO, dir, dump, true)
             .unwrap_or_else(|e| panic!("uno-stabilizer: make failed:\n{e}"))
     };
     let (flash, ram, _) = avr_size(&UNO, &build(false));
@@ -888,47 +943,33 @@ fn uno_stabilizes_the_default_walk_from_an_mpu_6050_on_i2c() {
         "{flash} bytes of flash with the stabilizer"
     );
     let seconds = 0.001 + (fw.len() - 1) as f64 * fw.period_us as f64 * 1e-6 + HOLD_S;
-    let trace = Trace::simulate(&UNO, &build(true), seconds, Some(&imu_path));
+    let trace = Trace::simulate(&UNO, &build(true), seconds, Some(&dir.join("imu.txt")));
 
     // The MPU-6050 woken, at ±250 °/s and ±2 g, then one sample read per row.
     assert_eq!(
         trace.mpu[..3],
         ["write 6b 00", "write 1b 00", "write 1c 00"]
     );
-    let reads: Vec<String> = trace_rows
+    let reads: Vec<String> = stabilized
+        .imu
         .iter()
         .enumerate()
         .map(|(k, r)| format!("{} {k}", if r.is_some() { "sample" } else { "nack" }))
         .collect();
     assert_eq!(trace.mpu[3..], reads[..]);
-
-    let uart: Vec<&str> = trace.uart.iter().map(|(_, l)| l.as_str()).collect();
-    assert_eq!(
-        uart.first().copied(),
-        Some(format!("zmpwalk {} rows every {} us", fw.len(), fw.period_us).as_str())
+    stabilized.check_rows(
+        &trace
+            .uart
+            .iter()
+            .map(|(_, l)| l.as_str())
+            .collect::<Vec<_>>(),
     );
-    assert_eq!(uart.len(), fw.len() + 3, "UART lines: {:?}", uart.last());
-    for (k, (line, want)) in uart[1..=fw.len()].iter().zip(&want).enumerate() {
-        let got: Vec<i64> = line
-            .strip_prefix(&format!("row {k} "))
-            .unwrap_or_else(|| panic!("row {k}: {line}"))
-            .split(' ')
-            .map(|v| v.parse().unwrap())
-            .collect();
-        assert_eq!(&got, want, "row {k} ({:?})", trace_rows[k]);
-    }
-    assert_eq!(uart[fw.len() + 1], "end");
-    assert_eq!(
-        uart[fw.len() + 2],
-        format!("imu errors {}", NACK_ROWS.len())
-    );
-    let (_, period_s) = check_row_clock(&trace, &UNO, &fw);
-    let worst_us = check_frames(&trace, &UNO, &fw, &|j, t_s| {
-        stabilized_at(&fw, &want, j, t_s)
-    });
+    let (_, period_s) = check_row_clock(&trace, &UNO, fw);
+    let worst_us = check_frames(&trace, &UNO, fw, &|j, t_s| stabilized_at(fw, want, j, t_s));
 
     // The read and the step per row, from the probe pin. simavr's TWI does not take a byte's
-    // nine SCL periods at 400 kHz, so the bus's whole time for a sample is added on top.
+    // nine SCL periods at 400 kHz (it times a byte read its own way, a byte written not at
+    // all), so the bus's whole time for a sample is added on top: an upper bound.
     let probe = trace.pulses(UNO.probe);
     assert_eq!(probe.len(), fw.len(), "one probe pulse per row");
     let busiest = probe.iter().map(|p| p.1).max().unwrap();
@@ -936,8 +977,9 @@ fn uno_stabilizes_the_default_walk_from_an_mpu_6050_on_i2c() {
     let row_cycles = fw.period_us * F_CPU / 1_000_000;
     println!(
         "uno-stabilizer: {} rows ({moved} corrected, {} failed reads); avr-size (no dump) flash \
-         {flash} bytes, RAM {ram} bytes; row period {:.3} us; pulses within {worst_us:.3} us; IMU read + step at most {busiest} \
-         cycles simulated, {} with the bus at {TWI_HZ} Hz, of {row_cycles} a row ({:.1} %)",
+         {flash} bytes, RAM {ram} bytes; row period {:.3} us; pulses within {worst_us:.3} us; \
+         IMU read + step at most {busiest} cycles simulated, {} with the bus at {TWI_HZ} Hz, of \
+         {row_cycles} a row ({:.1} %)",
         fw.len(),
         NACK_ROWS.len(),
         period_s * 1e6,
@@ -947,5 +989,35 @@ fn uno_stabilizes_the_default_walk_from_an_mpu_6050_on_i2c() {
     assert!(
         (busiest + bus_cycles) as f64 <= STABILIZER_ROW_SHARE * row_cycles as f64,
         "{busiest} + {bus_cycles} cycles of {row_cycles}"
+    );
+}
+
+#[test]
+fn cortex_m3_stabilizes_the_default_walk_under_qemu() {
+    // The IMU trace comes in over semihosting (qemu's LM3S6965 has no MPU-6050).
+    let stabilized = Stabilized::new("arm-stabilizer");
+    let dir = &stabilized.dir;
+    let out = run(Command::new("make")
+        .arg("-C")
+        .arg(root().join("examples/firmware/arm"))
+        .arg(format!("GAIT={}", dir.display()))
+        .arg(format!("BUILD={}", dir.join("build").display()))
+        .arg("STABILIZER=1")
+        .arg(format!("IMU={}", dir.join("imu.txt").display()))
+        .args(["--no-print-directory", "run"]));
+    let text = ok(
+        &out,
+        "arm-stabilizer: make run (arm-none-eabi-gcc, qemu-system-arm)",
+    );
+    let lines: Vec<&str> = text
+        .lines()
+        .skip_while(|l| !l.starts_with("zmpwalk "))
+        .collect();
+    stabilized.check_rows(&lines);
+    println!(
+        "arm-stabilizer: {} rows ({} corrected, {} failed reads) equal to the Rust law's under qemu",
+        stabilized.fw.len(),
+        stabilized.moved,
+        NACK_ROWS.len()
     );
 }
