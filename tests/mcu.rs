@@ -853,14 +853,18 @@ impl Stabilized {
         let n = fw.joints.count();
         let mut moved = 0;
         let mut largest_delta = 0;
+        // A failed read repeats the last good sample (before any, the table's row plays).
+        let mut last = None;
         let want: Vec<Vec<i64>> = imu
             .iter()
             .enumerate()
             .map(|(k, imu)| {
-                let table = codes(&fw, k);
-                let Some(imu) = imu else {
-                    return table.to_vec();
+                last = imu.or(last);
+                let Some(imu) = &last else {
+                    return codes(&fw, k).to_vec();
                 };
+                // The row the step plays: the step timing may play the table ahead of k.
+                let table = codes(&fw, law.table_row(k));
                 let mut out = vec![0; n];
                 law.step(k, imu, &mut out);
                 let out: Vec<i64> = out.into_iter().map(i64::from).collect();

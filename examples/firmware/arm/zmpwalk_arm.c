@@ -8,8 +8,8 @@
  * prints each row as zmpwalk_stabilizer_step corrects it, then "imu errors N" after "end". qemu
  * has no IMU, so the readings come from the file ZMPWALK_IMU_TRACE over semihosting, one line a
  * row: "gyro_x gyro_y gyro_z accel_x accel_y accel_z" (an MPU-6050's raw counts); any other line
- * is a read that failed, its row played as the table has it, the stabilizer's state left as it
- * was (as the AVR example does on a bus error).
+ * is a read that failed, which repeats the last good reading (as the AVR example does on a bus
+ * error; before any, the table's row).
  */
 #include <stdio.h>
 #include <stdlib.h>
@@ -45,7 +45,8 @@ int main(void)
     int16_t row[ZMPWALK_JOINT_COUNT];
 #if defined(ZMPWALK_STABILIZER)
     static struct zmpwalk_stabilizer stabilizer;
-    struct zmpwalk_imu imu;
+    struct zmpwalk_imu imu = {{0, 0, 0}, {0, 0, 0}}, sample;
+    int have_imu = 0;
     long errors = 0;
     FILE *trace;
 #endif
@@ -64,10 +65,15 @@ int main(void)
             row[j] = (int16_t)ZMPWALK_READ(k, j);
         }
 #if defined(ZMPWALK_STABILIZER)
-        if (imu_read(trace, &imu)) {
-            zmpwalk_stabilizer_step(&stabilizer, (uint16_t)k, &imu, row);
+        /* A failed read repeats the last good sample (the AVR example does the same). */
+        if (imu_read(trace, &sample)) {
+            imu = sample;
+            have_imu = 1;
         } else {
             errors++;
+        }
+        if (have_imu) {
+            zmpwalk_stabilizer_step(&stabilizer, (uint16_t)k, &imu, row);
         }
 #endif
         printf("row %ld", k);

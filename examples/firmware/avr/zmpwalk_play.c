@@ -166,14 +166,22 @@ static void mpu_init(void)
     DDRC |= PROBE_BIT;
 }
 
-/* GAIT_PLAYER_ROW: row k corrected from a fresh sample, or the table's row if the read failed. */
+/* GAIT_PLAYER_ROW: row k corrected from a fresh sample. A read that failed repeats the last good
+ * sample, so that the stabilizer keeps its place in the table (its step timing may have played
+ * ahead of k) rather than jumping back to row k; before any good sample, the table's row. */
 static void stabilized_row(uint16_t k, int16_t codes[ZMPWALK_JOINT_COUNT])
 {
+    static struct zmpwalk_imu last;
+    static uint8_t have_last;
     struct zmpwalk_imu imu;
     uint8_t j;
     PORTC |= PROBE_BIT;
     if (mpu_read(&imu)) {
-        zmpwalk_stabilizer_step(&stabilizer, k, &imu, codes);
+        last = imu;
+        have_last = 1;
+    }
+    if (have_last) {
+        zmpwalk_stabilizer_step(&stabilizer, k, &last, codes);
     } else {
         for (j = 0; j < ZMPWALK_JOINT_COUNT; j++) {
             codes[j] = ZMPWALK_READ(k, j);
