@@ -377,6 +377,15 @@ fn codes(fw: &Firmware, k: usize) -> &[i64] {
     &fw.data[k * fw.width() + FIRST_JOINT..][..fw.joints.count()]
 }
 
+/// The values of a dumped row, "row k v0 v1 ...".
+fn dumped_row(line: &str, k: usize) -> Vec<i64> {
+    line.strip_prefix(&format!("row {k} "))
+        .unwrap_or_else(|| panic!("row {k}: {line}"))
+        .split(' ')
+        .map(|v| v.parse().unwrap())
+        .collect()
+}
+
 /// The dump: a header, then "row k v0 ... v9" (or to v11) for every row equal to
 /// `joints_fixed.csv`, then "end".
 fn check_rows(lines: &[&str], fw: &Firmware) {
@@ -392,12 +401,7 @@ fn check_rows(lines: &[&str], fw: &Firmware) {
         .enumerate()
     {
         let want: Vec<i64> = csv_line.split(',').map(|v| v.parse().unwrap()).collect();
-        let got: Vec<i64> = line
-            .strip_prefix(&format!("row {k} "))
-            .unwrap_or_else(|| panic!("row {k}: {line}"))
-            .split(' ')
-            .map(|v| v.parse().unwrap())
-            .collect();
+        let got = dumped_row(line, k);
         assert_eq!(
             got,
             want[FIRST_JOINT..FIRST_JOINT + fw.joints.count()],
@@ -905,12 +909,7 @@ impl Stabilized {
         );
         assert_eq!(lines.len(), fw.len() + 3, "lines: {:?}", lines.last());
         for (k, (line, want)) in lines[1..=fw.len()].iter().zip(&self.want).enumerate() {
-            let got: Vec<i64> = line
-                .strip_prefix(&format!("row {k} "))
-                .unwrap_or_else(|| panic!("row {k}: {line}"))
-                .split(' ')
-                .map(|v| v.parse().unwrap())
-                .collect();
+            let got = dumped_row(line, k);
             assert_eq!(&got, want, "row {k} ({:?})", self.imu[k]);
         }
         assert_eq!(lines[fw.len() + 1], "end");

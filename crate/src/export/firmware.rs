@@ -142,6 +142,19 @@ impl ServoRange {
     }
 }
 
+/// `lines` as one C block comment, the first after `/* `, the others after ` * `, no trailing
+/// blanks (`gait.h`'s and `stabilizer.h`'s heads).
+pub(crate) fn c_comment(h: &mut String, lines: &[String]) {
+    h.push_str("/*");
+    for (i, line) in lines.iter().enumerate() {
+        h.push_str(if i == 0 { " " } else { " * " });
+        h.push_str(line);
+        h.truncate(h.trim_end().len());
+        h.push('\n');
+    }
+    h.push_str(" */\n");
+}
+
 /// Per joint of the table's robot, in [`Joints::names`] order, the codes of `servo`'s maps for
 /// the table's commands (`*_cmd_rad`) (rounding keeps the order of commands, so the extremes decide whether all fit).
 pub fn servo_ranges(servo: &Servo, table: &JointTable) -> Vec<ServoRange> {
@@ -505,14 +518,7 @@ impl Firmware {
                 .to_string(),
             "entry from program memory on every compiler.".to_string(),
         ]);
-        h.push_str("/*");
-        for (i, line) in lines.iter().enumerate() {
-            h.push_str(if i == 0 { " " } else { " * " });
-            h.push_str(line);
-            h.truncate(h.trim_end().len());
-            h.push('\n');
-        }
-        h.push_str(" */\n");
+        c_comment(h, &lines);
     }
 
     fn write_defines(&self, h: &mut String) {

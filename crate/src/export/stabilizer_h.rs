@@ -120,14 +120,7 @@ fn write_comment(h: &mut String, firmware: &Firmware, s: &Stabilizer) {
         ),
         "accelerometer's level; they are played unchanged.".to_string(),
     ]);
-    h.push_str("/*");
-    for (i, line) in lines.iter().enumerate() {
-        h.push_str(if i == 0 { " " } else { " * " });
-        h.push_str(line);
-        h.truncate(h.trim_end().len());
-        h.push('\n');
-    }
-    h.push_str(" */\n");
+    super::firmware::c_comment(h, &lines);
 }
 
 /// The include guard, and the build refused where the header cannot serve the table.
