@@ -3,13 +3,14 @@ in MuJoCo, this field's reference simulator, against `zmpwalk simulate` (rapier3
 
     .venv-mujoco/bin/python tests/mujoco/crosscheck.py ZMPWALK_BINARY OUT_DIR
     .venv-mujoco/bin/python tests/mujoco/crosscheck.py --push-tolerance ZMPWALK_BINARY OUT_DIR [T]
+    .venv-mujoco/bin/python tests/mujoco/crosscheck.py --push-agreement ZMPWALK_BINARY OUT_DIR [T]
 
-For each plan (built here: the default walk; the paper's `lq_servo` on it; a slow `lq_servo` gait;
-a robot too heavy for AX-12A servos; the default walk on the `ideal` servos, on MuJoCo Menagerie's
-identified XM430-W350s (dry friction) and on Feetech STS3215s at 12 V (dry friction and a command
-delay of several steps); examples/plans/quarter_turn.json, the 12-DOF robot's 90° turn in place on
-its hip yaws; and issue 26's MG996R build at four timings) it runs
-`zmpwalk plan --out` and
+For each plan (built here: the default walk, open loop and with the stabilizer on; the paper's
+`lq_servo` on it; a slow `lq_servo` gait; a robot too heavy for AX-12A servos; the default walk on
+the `ideal` servos, on MuJoCo Menagerie's identified XM430-W350s (dry friction) and on Feetech
+STS3215s at 12 V (dry friction and a command delay of several steps);
+examples/plans/quarter_turn.json, the 12-DOF robot's 90° turn in place on its hip yaws, open loop
+and stabilized; and issue 26's MG996R build at four timings) it runs `zmpwalk plan --out` and
 `zmpwalk simulate --out`, loads the plan's `robot.xml` with MuJoCo, checks the model against the
 plan (total mass, joint ranges, armatures and dry frictions, actuator gains and torque limits),
 replays `joints.csv` on the position actuators under the servo law of `zmpwalk simulate`
@@ -20,15 +21,27 @@ dry friction is the joints' `frictionloss`), judges the result with the threshol
 - both simulators agree on walks against not walks, in every case;
 - where both walk, their final pelvis positions lie within 2 cm.
 
+With the stabilizer on (issue 29), the rows MuJoCo plays are those of the plan's own C: `gait.h`
+and `stabilizer.h` built with the system's `cc` into a shared library and called through ctypes
+at each row, fed the counts of crate/physics/src/imu.rs's IMU model read from MuJoCo's pelvis
+(its noise from the same SplitMix64 and Box–Muller, its bias, quantisation, latency and
+mounting).
+
 It prints a table of both verdicts, both final pelvis positions and their distance. With
 `--push-tolerance` it prints instead the default walk's open-loop push tolerance in MuJoCo (issue 29:
 per axis the largest push of the pelvis at T s, default 3.0, that it survives, by bisection to
-0.02 N s), to hold against `cargo run --release -p zmpwalk-cli --example push_tolerance`. Test tooling
-only: the product is the Rust crate; this needs `scripts/setup.sh mujoco`.
+0.02 N s), to hold against `cargo run --release -p zmpwalk-cli --example push_tolerance`. With
+`--push-agreement` it finds that tolerance in both simulators for the default walk and the quarter
+turn, open loop and stabilized, and asserts issue 29's agreement: at 0.8 times either simulator's
+tolerance both survive, at 1.2 times both fall (a measurement of a few hundred replays, not part of
+the test command). Test tooling only: the product is the Rust crate; this needs
+`scripts/setup.sh mujoco`.
 """
 
 import csv
+import ctypes
 import json
+import re
 import math
 import subprocess
 import sys
@@ -166,15 +179,23 @@ def plans(binary):
             plan["timing"]["double_support_s"] = round(single_support_s / 5, 3)
         return changed(edit)
 
+    def stabilized(plan):
+        out = json.loads(json.dumps(plan))
+        out.setdefault("stabilizer", {})["enabled"] = True
+        return out
+
+    turn = json.loads(TURN_PLAN.read_text())
     return {
         "default": default,
+        "stab_default": stabilized(default),
         "lq_servo": changed(lq_servo),
         "slow_lq_servo": changed(slow_lq_servo),
         "heavy_ax12a": changed(heavy),
         "ideal": changed(ideal),
         "op3_xm430": changed(op3),
         "sts3215_12v": changed(sts3215),
-        "quarter_turn": json.loads(TURN_PLAN.read_text()),
+        "quarter_turn": turn,
+        "stab_turn": stabilized(turn),
         **{f"mg996r_{t}s": mg996r_build(t) for t in MG996R_SINGLE_SUPPORT_S},
         "mg996r_fixed": fixed(binary, MG996R_PLAN),
     }
@@ -244,6 +265,163 @@ def check_model(model, plan, defaults):
             assert np.allclose(act.forcerange, [-stall, stall], rtol=0, atol=WRITTEN_TOL), name
         checked += 8
     return checked
+
+
+# The shim that gives ctypes the stabilizer of `stabilizer.h` on the rows of `gait.h`: one state,
+# the reading as six counts (gyro x, y, z, accelerometer x, y, z), and the format's angle per LSB.
+STABILIZER_SHIM = """#include "gait.h"
+#include "stabilizer.h"
+#if !defined(ZMPWALK_FORMAT_Q15) && !defined(ZMPWALK_FORMAT_QN)
+#error "the cross-check decodes q15 and qN tables (angle = value * ZMPWALK_RAD_PER_LSB)"
+#endif
+static struct zmpwalk_stabilizer state;
+int shim_joint_count(void) { return ZMPWALK_JOINT_COUNT; }
+double shim_rad_per_lsb(void) { return ZMPWALK_RAD_PER_LSB; }
+void shim_init(void) { zmpwalk_stabilizer_init(&state); }
+void shim_step(uint16_t row, const int16_t counts[6], int16_t out[ZMPWALK_JOINT_COUNT])
+{
+    struct zmpwalk_imu imu;
+    int i;
+    for (i = 0; i < 3; i++) {
+        imu.gyro[i] = counts[i];
+        imu.accel[i] = counts[3 + i];
+    }
+    zmpwalk_stabilizer_step(&state, row, &imu, out);
+}
+"""
+
+
+class CStabilizer:
+    """The plan's `stabilizer.h` (after its `gait.h`) built with the system's cc into a shared
+    library in `folder` and called through ctypes: the firmware's law, as the robot runs it."""
+
+    def __init__(self, folder, plan):
+        shim = folder / "stabilizer_shim.c"
+        shim.write_text(STABILIZER_SHIM)
+        library = folder / "libzmpwalk_stabilizer.so"
+        run(["cc", "-shared", "-fPIC", "-std=c99", "-O2", "-Wall", "-Werror", "-I", folder,
+             shim, "-o", library])
+        self.lib = ctypes.CDLL(str(library.resolve()))
+        self.lib.shim_rad_per_lsb.restype = ctypes.c_double
+        self.lib.shim_step.argtypes = [ctypes.c_uint16, ctypes.POINTER(ctypes.c_int16),
+                                       ctypes.POINTER(ctypes.c_int16)]
+        self.n = self.lib.shim_joint_count()
+        # gait.h's columns are joints.csv's, in the same order.
+        header = (folder / "gait.h").read_text()
+        columns = {int(i): name.lower()
+                   for name, i in re.findall(r"#define ZMPWALK_J_(\w+)\s+(\d+)", header)}
+        assert [columns[i] for i in range(self.n)] == joints(plan), columns
+        self.rad_per_lsb = self.lib.shim_rad_per_lsb()
+        self.out = (ctypes.c_int16 * self.n)()
+        self.counts = (ctypes.c_int16 * 6)()
+
+    def start(self):
+        self.lib.shim_init()
+
+    def step(self, row, reading):
+        """Row `row`'s commands [rad] from `reading` (six counts)."""
+        self.counts[:] = reading
+        self.lib.shim_step(row, self.counts, self.out)
+        return np.array(self.out[:], dtype=float) * self.rad_per_lsb
+
+
+class SplitMix64:
+    """zmpwalk::random's SplitMix64 and its Box–Muller normal (crate/src/random.rs)."""
+
+    MASK = (1 << 64) - 1
+
+    def __init__(self, seed):
+        self.state = seed
+
+    def next_u64(self):
+        self.state = (self.state + 0x9E3779B97F4A7C15) & self.MASK
+        z = self.state
+        z = ((z ^ (z >> 30)) * 0xBF58476D1CE4E5B9) & self.MASK
+        z = ((z ^ (z >> 27)) * 0x94D049BB133111EB) & self.MASK
+        return z ^ (z >> 31)
+
+    def uniform(self):
+        return ((self.next_u64() >> 11) + 1) / float(1 << 53)
+
+    def normal(self):
+        u1, u2 = self.uniform(), self.uniform()
+        return math.sqrt(-2.0 * math.log(u1)) * math.cos(math.tau * u2)
+
+
+def round_half_away(x):
+    """Rust's `f64::round`: halves away from zero (Python's `round` takes them to even)."""
+    return math.copysign(math.floor(abs(x) + 0.5), x)
+
+
+def rotation(rpy):
+    """R = Rz(yaw)·Ry(pitch)·Rx(roll) (crate/src/stabilizer.rs's `rotation`)."""
+    (sr, cr), (sp, cp), (sy, cy) = ((math.sin(a), math.cos(a)) for a in rpy)
+    return np.array([[cy * cp, cy * sp * sr - sy * cr, cy * sp * cr + sy * sr],
+                     [sy * cp, sy * sp * sr + cy * cr, sy * sp * cr - cy * sr],
+                     [-sp, cp * sr, cp * cr]])
+
+
+# The replay's gravity [m/s²] and the MPU-6050's scales (crate/physics/src/imu.rs).
+IMU_G_M_S2 = 9.81
+GYRO_PER_RAD_S = 131.0 * 180.0 / math.pi
+ACCEL_PER_M_S2 = 16384 / IMU_G_M_S2
+
+
+def feedback(folder, plan, rapier):
+    """With the plan's stabilizer on, `mujoco_run`'s feedback: its C from `folder` and the IMU
+    settings rapier's replay used (its sim.json, every default filled in)."""
+    if "stabilizer" not in rapier:
+        return None
+    assert plan["stabilizer"]["enabled"]
+    return CStabilizer(folder, plan), rapier["stabilizer"]["imu"]
+
+
+class Imu:
+    """crate/physics/src/imu.rs's MPU-6050 on the pelvis: every row period T a reading of the
+    period's mean angular velocity and of the specific force ((v_p(end) − v_p(start)) / T − g)
+    at the sensor's point p, both in the sensor's axes (Mᵀ·Rᵀ·w), plus bias and white noise of
+    standard deviation density·√(1/(2T)), in counts rounded and saturated to 16 bits; the
+    stabilizer gets the reading taken round(latency / T) rows before the last."""
+
+    def __init__(self, settings, period_s, v_start):
+        self.s = settings
+        self.period_s = period_s
+        self.mount = rotation(settings["rpy_rad"])
+        self.rng = SplitMix64(int(settings["seed"]))
+        bandwidth_hz = 1.0 / (2.0 * period_s)
+        self.gyro_sigma = settings["gyro_noise_rad_s_rthz"] * math.sqrt(bandwidth_hz)
+        self.accel_sigma = settings["accel_noise_m_s2_rthz"] * math.sqrt(bandwidth_hz)
+        self.latency_rows = int(round_half_away(settings["latency_s"] / period_s))
+        self.omega_sum, self.steps, self.v_start = np.zeros(3), 0, v_start
+        self.readings = []
+
+    def accumulate(self, omega_world):
+        self.omega_sum += omega_world
+        self.steps += 1
+
+    def read(self, pelvis_rotation, v_end):
+        omega = self.omega_sum / max(self.steps, 1)
+        specific = (v_end - self.v_start) / self.period_s
+        specific[2] += IMU_G_M_S2
+        to_sensor = self.mount.T @ pelvis_rotation.T
+
+        def counts(value, per_unit):
+            return int(min(max(round_half_away(value * per_unit), -32768), 32767))
+
+        gyro, accel = to_sensor @ omega, to_sensor @ specific
+        reading = [counts(gyro[i] + self.s["gyro_bias_rad_s"][i]
+                          + self.gyro_sigma * self.rng.normal(), GYRO_PER_RAD_S)
+                   for i in range(3)]
+        reading += [counts(accel[i] + self.s["accel_bias_m_s2"][i]
+                           + self.accel_sigma * self.rng.normal(), ACCEL_PER_M_S2)
+                    for i in range(3)]
+        self.readings.append(reading)
+        self.omega_sum, self.steps, self.v_start = np.zeros(3), 0, v_end
+
+    def delivered(self):
+        if not self.readings:
+            return [0] * 6
+        return self.readings[max(len(self.readings) - 1 - self.latency_rows, 0)]
 
 
 class Replay:
@@ -328,6 +506,18 @@ class Replay:
                 loaded |= force[0] > 0.0
         return center, tilt, loaded
 
+    def pelvis_motion(self, point_m):
+        """The pelvis's orientation (pelvis to world), its angular velocity and the velocity of
+        its point `point_m` (pelvis frame), world axes, at the state the last step reached (the
+        free joint's qpos and qvel: MuJoCo's xmat is that of the step's start)."""
+        d = self.data
+        rotation = np.zeros(9)
+        mujoco.mju_quat2Mat(rotation, d.qpos[3:7])
+        rotation = rotation.reshape(3, 3)
+        # A free joint's angular velocity is in its body's axes, its linear one the world's.
+        omega = rotation @ d.qvel[3:6]
+        return rotation, omega, d.qvel[:3] + np.cross(omega, rotation @ np.asarray(point_m))
+
     def pelvis_state(self):
         rotation = self.data.xmat[self.pelvis].reshape(3, 3)
         return self.data.xpos[self.pelvis].copy(), math.acos(max(-1.0, min(1.0, rotation[2, 2])))
@@ -349,18 +539,42 @@ def standing(table, n_rows, ankle_height_m):
     return out
 
 
-def mujoco_run(model, plan, table, n_rows, push=None):
+def mujoco_run(model, plan, table, n_rows, push=None, feedback=None):
     """Replays the table in MuJoCo and judges it as zmpwalk simulate does: the verdict, the first
     failure of its kind, the final pelvis and its heading, the planned final pelvis, and the
     pelvis at every row replayed. `push` is `(t_s, axis, impulse_ns)` as `zmpwalk simulate
     --push` takes it: a constant horizontal force on the pelvis body (at its centre of mass,
-    MuJoCo's `xfrc_applied`) over the PUSH_DURATION_S of the steps that start from t_s."""
+    MuJoCo's `xfrc_applied`) over the PUSH_DURATION_S of the steps that start from t_s.
+    `feedback` is `(CStabilizer, imu settings)`: the stabilizer in the loop as zmpwalk simulate
+    plays it (crate/physics/src/lib.rs): readings every row period through the settle, the last
+    at its end, then one at each row's end; after each row is judged, the stabilizer's row from
+    the reading delivered, held (or moved by the table's own change) until the next row."""
     sim = plan["sim"]
     replay = Replay(model, plan, table)
     replay.start()
-    for _ in range(round(sim["settle_s"] / replay.dt)):
+    period_s = plan["timing"]["export_period_s"]
+    per_row = round(period_s / sim["dt_s"])
+    imu = None
+    if feedback is not None:
+        stabilizer, settings = feedback
+        assert np.allclose(model.opt.gravity, [0.0, 0.0, -IMU_G_M_S2], rtol=0, atol=WRITTEN_TOL)
+        stabilizer.start()
+        _, _, v = replay.pelvis_motion(settings["position_m"])
+        imu = Imu(settings, period_s, v)
+
+    def sense(read):
+        if imu is not None:
+            rotation, omega, v = replay.pelvis_motion(imu.s["position_m"])
+            imu.accumulate(omega)
+            if read:
+                imu.read(rotation, v)
+
+    settle_steps = round(sim["settle_s"] / replay.dt)
+    for j in range(settle_steps):
         replay.step(replay.commands(0))
-    per_row = round(plan["timing"]["export_period_s"] / sim["dt_s"])
+        sense((settle_steps - j - 1) % per_row == 0)
+    # Each row's command: the table's, or the stabilizer's row, written as each row's time comes.
+    played = [replay.commands(k) for k in range(n_rows)]
     on_ground = standing(table, n_rows, plan["robot"]["ankle_height_m"])
     failures = {}
     anchor = [None, None]
@@ -375,7 +589,9 @@ def mujoco_run(model, plan, table, n_rows, push=None):
     max_tilt = 0.0
     for k in range(n_rows):
         if k > 0:
-            start, end = replay.commands(k - 1), replay.commands(k)
+            # From the row played, by the table's change (the stabilizer's correction kept).
+            start = played[k - 1]
+            end = replay.commands(k) + (start - replay.commands(k - 1))
             for s in range(per_row):
                 if sim["command"] == "hold":
                     target = start
@@ -385,6 +601,7 @@ def mujoco_run(model, plan, table, n_rows, push=None):
                     replay.data.xfrc_applied[replay.pelvis, :3] = push_force(
                         push, ((k - 1) * per_row + s) * replay.dt)
                 replay.step(target)
+                sense(s == per_row - 1)
         last = k
         t = table["t_s"][k]
         pelvis, tilt = replay.pelvis_state()
@@ -407,6 +624,8 @@ def mujoco_run(model, plan, table, n_rows, push=None):
             check(t, "sole_slip", "slips", slid, sim["max_sole_slip_m"])
         if fell:
             break
+        if imu is not None:
+            played[k] = stabilizer.step(k, imu.delivered())
     final, _ = replay.pelvis_state()
     rotation = replay.data.xmat[replay.pelvis].reshape(3, 3)
     final_yaw = math.atan2(rotation[1, 0], rotation[0, 0])
@@ -427,6 +646,8 @@ def mujoco_run(model, plan, table, n_rows, push=None):
 # crate/physics/src/push.rs).
 PUSH_DURATION_S = 0.1
 PUSH_RESOLUTION_NS = 0.02
+# The largest push the bisection tries [N s] (push.rs's MAX_PUSH_IMPULSE_NS).
+MAX_PUSH_IMPULSE_NS = 10.0
 PUSH_AXES = {"+x": (1.0, 0.0), "-x": (-1.0, 0.0), "+y": (0.0, 1.0), "-y": (0.0, -1.0)}
 
 
@@ -441,57 +662,135 @@ def push_force(push, t):
     return (0.0, 0.0, 0.0)
 
 
+def bisect(survives):
+    """push.rs's `tolerance`: the bracket [0, 1] N s doubled while the robot survives its top
+    (up to MAX_PUSH_IMPULSE_NS), then halved to PUSH_RESOLUTION_NS; the largest push survived
+    and the smallest that fell (None: it survived the maximum)."""
+    lo, hi = 0.0, 1.0
+    while survives(hi):
+        lo = hi
+        if hi >= MAX_PUSH_IMPULSE_NS:
+            return lo, None
+        hi = min(2 * hi, MAX_PUSH_IMPULSE_NS)
+    while hi - lo > PUSH_RESOLUTION_NS:
+        mid = (lo + hi) / 2
+        lo, hi = (mid, hi) if survives(mid) else (lo, mid)
+    return lo, hi
+
+
+class Case:
+    """A plan in both simulators: `zmpwalk plan --out` and `zmpwalk simulate --out` into
+    OUT/name, the plan as used with the thresholds and settings rapier used (the ones MuJoCo is
+    judged by), rapier's sim.json, the table, the MuJoCo model and the stabilizer's feedback."""
+
+    def __init__(self, binary, out, name, plan):
+        self.binary = binary
+        self.folder = out / name
+        self.plan_path = out / f"{name}.json"
+        self.plan_path.write_text(json.dumps(plan, indent=2))
+        run([binary, "plan", self.plan_path, "--out", self.folder])
+        run([binary, "simulate", self.plan_path, "--out", self.folder])
+        self.used = json.loads((self.folder / "result.json").read_text())["plan"]
+        self.rapier = json.loads((self.folder / "sim.json").read_text())
+        self.used["sim"].update(self.rapier["thresholds"])
+        self.used["sim"].update(self.rapier["settings"])
+        self.table, self.n_rows = read_table(self.folder / "joints.csv")
+        self.model = mujoco.MjModel.from_xml_path(str(self.folder / "robot.xml"))
+        self.feedback = feedback(self.folder, self.used, self.rapier)
+
+    def mujoco(self, push=None):
+        """`mujoco_run` of the case."""
+        return mujoco_run(self.model, self.used, self.table, self.n_rows, push, self.feedback)
+
+    def survives(self, simulator, push):
+        """Whether the robot does not fall under `push` (`(t_s, axis, impulse_ns)`) in
+        `simulator` ("rapier", "MuJoCo")."""
+        if simulator == "MuJoCo":
+            verdict, *_ = self.mujoco(push)
+            return verdict != "falls"
+        t_s, axis, impulse_ns = push
+        if impulse_ns == 0.0:
+            # zmpwalk simulate takes no push of zero: the replay without one.
+            return self.rapier["verdict"] != "falls"
+        pushed = self.folder / "pushed"
+        run([self.binary, "simulate", self.plan_path, "--out", pushed, "--push",
+             f"{t_s},{axis},{impulse_ns!r}"])
+        return json.loads((pushed / "sim.json").read_text())["verdict"] != "falls"
+
+
 def push_tolerance(binary, out, t_s):
     """Issue 29's open-loop push tolerance of the default walk in MuJoCo: per axis the largest
-    push at t_s that it survives (does not fall), by the bisection of push.rs's `tolerance`
-    (0 and 1 N s, doubled until it falls, then halved to PUSH_RESOLUTION_NS)."""
-    folder = out / "default"
-    plan_path = out / "default.json"
-    plan_path.write_text(run([binary, "plan", "--example"]))
-    run([binary, "plan", plan_path, "--out", folder])
-    used = json.loads((folder / "result.json").read_text())["plan"]
-    table, n_rows = read_table(folder / "joints.csv")
-    model = mujoco.MjModel.from_xml_path(str(folder / "robot.xml"))
-
-    def survives(axis, impulse_ns):
-        verdict, *_ = mujoco_run(model, used, table, n_rows, (t_s, axis, impulse_ns))
-        return verdict != "falls"
-
+    push at t_s that it survives (does not fall), by the bisection of push.rs's `tolerance`."""
+    out.mkdir(parents=True, exist_ok=True)
+    default = json.loads(run([binary, "plan", "--example"]))
+    case = Case(binary, out, "default", default)
     for axis in PUSH_AXES:
-        lo, hi = 0.0, 1.0
-        while survives(axis, hi):
-            lo, hi = hi, 2 * hi
-        while hi - lo > PUSH_RESOLUTION_NS:
-            mid = (lo + hi) / 2
-            lo, hi = (mid, hi) if survives(axis, mid) else (lo, mid)
+        lo, hi = bisect(lambda impulse: case.survives("MuJoCo", (t_s, axis, impulse)))
         print(f"{axis} at t = {t_s} s: MuJoCo survives {lo:.3f} N s, falls at {hi:.3f} N s")
 
 
+# The pushes that judge two simulators' agreement, as fractions of a tolerance (issue 29): both
+# survive the lower, both fall at the higher.
+AGREEMENT_FRACTIONS = (0.8, 1.2)
+SIMULATORS = ("rapier", "MuJoCo")
+
+
+def push_agreement(binary, out, t_s):
+    """Issue 29's agreement of the simulators under pushes: for the default walk and the quarter
+    turn, open loop and with the stabilizer's C in the loop, per axis each simulator's push
+    tolerance at t_s, then both simulators at 0.8 and 1.2 times each tolerance: both survive the
+    first and both fall at the second. Prints the tolerances and every verdict; exits non-zero
+    on a disagreement."""
+    out.mkdir(parents=True, exist_ok=True)
+    default = json.loads(run([binary, "plan", "--example"]))
+    turn = json.loads(TURN_PLAN.read_text())
+    problems = []
+    for name, plan in (("default", default), ("quarter_turn", turn)):
+        for loop in ("open", "stabilized"):
+            if loop == "stabilized":
+                plan = json.loads(json.dumps(plan))
+                plan.setdefault("stabilizer", {})["enabled"] = True
+            case = Case(binary, out, f"{name}_{loop}", plan)
+            for axis in PUSH_AXES:
+                found = {sim: bisect(lambda i: case.survives(sim, (t_s, axis, i)))
+                         for sim in SIMULATORS}
+                print(f"{name:<12} {loop:<10} {axis} at t = {t_s} s: tolerance rapier "
+                      f"{found['rapier'][0]:.3f} N s, MuJoCo {found['MuJoCo'][0]:.3f} N s")
+                for of in SIMULATORS:
+                    for fraction in AGREEMENT_FRACTIONS:
+                        impulse = fraction * found[of][0]
+                        verdicts = {sim: case.survives(sim, (t_s, axis, impulse))
+                                    for sim in SIMULATORS}
+                        words = ", ".join(f"{sim} {'survives' if v else 'falls'}"
+                                          for sim, v in verdicts.items())
+                        wanted = fraction < 1.0
+                        ok = all(v == wanted for v in verdicts.values())
+                        print(f"    {fraction} x {of}'s = {impulse:.3f} N s: {words}"
+                              f"{'' if ok else '  <- disagree'}")
+                        if not ok:
+                            problems.append(f"{name} {loop} {axis} {fraction} x {of}'s "
+                                            f"{impulse:.3f} N s: {words}")
+            sys.stdout.flush()
+    if problems:
+        sys.exit("the simulators disagree under pushes:\n  " + "\n  ".join(problems))
+    print("ok: both simulators survive 0.8 and fall at 1.2 times each tolerance")
+
+
 def main():
-    if sys.argv[1] == "--push-tolerance":
-        push_tolerance(sys.argv[2], Path(sys.argv[3]), float(sys.argv[4]) if len(sys.argv) > 4
-                       else 3.0)
+    modes = {"--push-tolerance": push_tolerance, "--push-agreement": push_agreement}
+    if sys.argv[1] in modes:
+        modes[sys.argv[1]](sys.argv[2], Path(sys.argv[3]),
+                           float(sys.argv[4]) if len(sys.argv) > 4 else 3.0)
         return
     binary, out = sys.argv[1], Path(sys.argv[2])
     out.mkdir(parents=True, exist_ok=True)
     rows, problems, targets = [], [], []
     defaults = schema_defaults(binary)
     for name, plan in plans(binary).items():
-        folder = out / name
-        plan_path = out / f"{name}.json"
-        plan_path.write_text(json.dumps(plan, indent=2))
-        run([binary, "plan", plan_path, "--out", folder])
-        run([binary, "simulate", plan_path, "--out", folder])
-        used = json.loads((folder / "result.json").read_text())["plan"]
-        rapier = json.loads((folder / "sim.json").read_text())
-        # The thresholds and settings rapier used are the ones MuJoCo is judged by.
-        used["sim"].update(rapier["thresholds"])
-        used["sim"].update(rapier["settings"])
-        table, n_rows = read_table(folder / "joints.csv")
-        model = mujoco.MjModel.from_xml_path(str(folder / "robot.xml"))
-        checked = check_model(model, used, defaults)
-        verdict, failure, final, final_yaw, planned, path, tilt = mujoco_run(model, used, table,
-                                                                             n_rows)
+        case = Case(binary, out, name, plan)
+        folder, rapier, table, n_rows = case.folder, case.rapier, case.table, case.n_rows
+        checked = check_model(case.model, case.used, defaults)
+        verdict, failure, final, final_yaw, planned, path, tilt = case.mujoco()
         rapier_final = np.array(rapier["final_pelvis_m"])
         difference = float(np.linalg.norm(final - rapier_final))
         # The pelvis paths, row by row, up to the first simulator's fall.
