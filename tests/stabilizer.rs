@@ -228,6 +228,36 @@ fn a_fall_towards_the_swing_foot_steps_it_out() {
 }
 
 #[test]
+fn a_step_out_time_constant_of_a_row_or_less_follows_within_the_row() {
+    // The default rows are 10 ms apart: 5 ms and 10 ms give the same law, step for step, on a
+    // trace that rolls and pitches the pelvis both ways.
+    let time_constant = |tau_s: f64| {
+        move |p: &mut Plan| {
+            p.stabilizer.step_time_constant_s = tau_s;
+            p.stabilizer.step_roll_kd_s = 1.0;
+        }
+    };
+    let (firmware, mut a) = stabilizer(time_constant(0.005));
+    let (_, mut b) = stabilizer(time_constant(0.01));
+    let mut random = SplitMix64::new(31);
+    let n = firmware.joints.count();
+    let (mut out_a, mut out_b) = (vec![0; n], vec![0; n]);
+    let mut moved = 0;
+    for row in 0..firmware.len() {
+        let rate = |r: &mut SplitMix64| (4000.0 * (2.0 * r.uniform() - 1.0)) as i16;
+        let imu = ImuCounts {
+            gyro: [rate(&mut random), rate(&mut random), 0],
+            accel: LEVEL.accel,
+        };
+        a.step(row, &imu, &mut out_a);
+        b.step(row, &imu, &mut out_b);
+        assert_eq!(out_a, out_b, "row {row}");
+        moved += usize::from(out_a != codes(&firmware, a.table_row(row)));
+    }
+    assert!(moved > firmware.len() / 4, "{moved} rows corrected");
+}
+
+#[test]
 fn whatever_the_imu_reads_every_joint_stays_within_its_limits() {
     // The largest gains the schema allows, and inputs from the whole i16 range (with its ends
     // often): no overflow (debug builds check every operation), every code within the joint's
@@ -334,16 +364,8 @@ fn a_gain_outside_its_range_and_a_filter_faster_than_a_row_are_refused() {
             max: 100.0,
         })
     );
-    let e = Plan::from_json(r#"{"stabilizer": {"step_time_constant_s": 0.005}}"#).unwrap_err();
-    assert_eq!(
-        e,
-        PlanError::Input(InputError::OutOfRange {
-            field: FieldPath::new("stabilizer.step_time_constant_s"),
-            value: 0.005,
-            min: 0.01,
-            max: 10.0,
-        })
-    );
+    let e = Plan::from_json(r#"{"stabilizer": {"step_time_constant_s": 0}}"#).unwrap_err();
+    assert_eq!(e.field().unwrap(), "stabilizer.step_time_constant_s");
     let e = Plan::from_json(r#"{"sim": {"imu": {"latency_s": -0.01}}}"#).unwrap_err();
     assert_eq!(e.field().unwrap(), "sim.imu.latency_s");
 }

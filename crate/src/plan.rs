@@ -342,8 +342,8 @@ pub struct StabilizerSettings {
     /// The offset follows over step_time_constant_s and is held while that leg stands.
     #[schema(label = "step out per roll rate", unit = "s", range = STEP_GAIN, step = 0.01)]
     pub step_roll_kd_s: f64,
-    /// the step-out follows its target with this time constant; at least
-    /// timing.export_period_s.
+    /// the step-out follows its target with this time constant; one of a row or less follows
+    /// it within the row.
     #[schema(label = "step out time constant", unit = "s", range = at_most(POSITIVE, 10.0))]
     #[schema(step = 0.01)]
     pub step_time_constant_s: f64,
@@ -1176,26 +1176,20 @@ impl Plan {
     }
 
     fn validate_stabilizer(&self) -> Result<(), InputError> {
-        // The filters' fixed point takes one row's share of their time constants, at most 1.
-        let g = &self.stabilizer;
-        for (name, tau_s) in [
-            (
-                "stabilizer.filter_time_constant_s",
-                g.filter_time_constant_s,
-            ),
-            ("stabilizer.step_time_constant_s", g.step_time_constant_s),
-        ] {
-            let max = schema::field(name)
-                .and_then(|f| f.range.max)
-                .unwrap_or(f64::INFINITY);
-            if tau_s < self.timing.export_period_s {
-                return Err(InputError::OutOfRange {
-                    field: FieldPath::new(name),
-                    value: tau_s,
-                    min: self.timing.export_period_s,
-                    max,
-                });
-            }
+        // The tilt filter's fixed point takes one row's share of its time constant, at most 1
+        // (a shorter one would trust the accelerometer's every jolt). The step-out's share is
+        // at most 1 by construction (Stabilizer::new): it may follow within a row.
+        let name = "stabilizer.filter_time_constant_s";
+        let tau_s = self.stabilizer.filter_time_constant_s;
+        if tau_s < self.timing.export_period_s {
+            return Err(InputError::OutOfRange {
+                field: FieldPath::new(name),
+                value: tau_s,
+                min: self.timing.export_period_s,
+                max: schema::field(name)
+                    .and_then(|f| f.range.max)
+                    .unwrap_or(f64::INFINITY),
+            });
         }
         Ok(())
     }

@@ -225,7 +225,10 @@ impl Stabilizer {
         let timing_deadband = (g.timing_deadband_rad_s / rad_s_per_count).round() as i32;
         let timing_max_q8 = (g.timing_max_speedup * 256.0).round() as i32;
         let step_kd_q8 = (g.step_roll_kd_s * rad_s_per_count * 65_536.0 * 256.0).round() as i32;
-        let step_filter_q12 = (period_s / g.step_time_constant_s * 4096.0).round() as i32;
+        // A time constant of a row or less reaches the target within the row: the share of
+        // one row is at most all of it (the plan allows any positive one, see the field).
+        let step_filter_q12 =
+            ((period_s / g.step_time_constant_s).min(1.0) * 4096.0).round() as i32;
 
         let names = firmware.joints.names();
         let limits = plan.robot.joint_limits_rad.as_array();
