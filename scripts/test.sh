@@ -42,15 +42,22 @@ if (stray.length) {
 }
 '
 
-step "the modules of the core and the physics replay import each other without a cycle"
-bash scripts/modules.sh
-
-# Two lanes from here to the end-to-end tests, side by side: the native one (target/) and the
-# WebAssembly one (the planner's module in target/wasm32, the physics module in its workspace's
-# crate/physics-web/target). They share no artifact but a few host build scripts, and each has
-# stretches that keep one core busy (a link with LTO, the test binaries, wasm-opt, MuJoCo) that
-# the other fills. Each lane's output is printed when both are done, in order.
+# Two lanes from here to the end, side by side: the native one (target/) and the WebAssembly one
+# (the planner's module in target/wasm32, the physics module in its workspace's
+# crate/physics-web/target), which ends with the end-to-end tests. They share no artifact but a
+# few host build scripts and the CLI, and each has stretches that keep one core busy (a link with
+# LTO, the test binaries, wasm-opt, MuJoCo) that the other fills. Each lane's output is printed
+# when both are done, in order.
 export WASM_TARGET_DIR="$PWD/target/wasm32"
+
+# The CLI that the native lane's `cargo test` builds is the one the end-to-end tests compare the
+# page with (the dev profile keeps IEEE arithmetic: the release binary's numbers, and rapier3d and
+# its maths are optimised in it, Cargo.toml), not a second build. The native lane says when it is
+# built (this file), so that the WebAssembly lane can start the end-to-end tests while the native
+# tests and MuJoCo still run: they leave a core idle.
+export ZMPWALK_CLI=target/debug/zmpwalk
+CLI_BUILT=test-output/cli-built
+rm -f "$CLI_BUILT"
 
 native() {
     step "cargo clippy (native, all targets)"
@@ -62,6 +69,10 @@ native() {
     step "the user guide (docs/book): mdbook with its links and paths checked"
     bash scripts/book.sh check
 
+    step "cargo test (native): the build"
+    cargo test --locked --no-run
+    touch "$CLI_BUILT"
+
     step "cargo test (native)"
     cargo test --locked
 
@@ -70,6 +81,9 @@ native() {
 }
 
 web() {
+    step "the modules of the core and the physics replay import each other without a cycle"
+    bash scripts/modules.sh
+
     step "cargo clippy (wasm32: the core, the binding layer, the planner's module and its browser test)"
     # The core and the binding layer are linted as the planner's module builds them: clippy lints
     # every member of the workspace it compiles.
@@ -89,6 +103,18 @@ web() {
     # which refuses it.)
     CARGO_TARGET_DIR=$WASM_TARGET_DIR wasm-pack test --headless --chrome \
         --chromedriver "$(command -v chromedriver)" crate/web
+
+    step "end-to-end: the playground in headless Chromium (playwright-core)"
+    while [ ! -e "$CLI_BUILT" ]; do
+        if ! kill -0 "$native_pid" 2>/dev/null; then
+            echo "test.sh: the native lane ended before it built the CLI" >&2
+            return 1
+        fi
+        sleep 1
+    done
+    # Its two files side by side, each with its own Chromium (node's default runs one file at a
+    # time on two cores).
+    node --test --test-concurrency=2 tests/e2e/
 }
 
 mkdir -p test-output
@@ -108,13 +134,4 @@ if [ "$native_status" -ne 0 ] || [ "$web_status" -ne 0 ]; then
     exit 1
 fi
 
-# The CLI that cargo test built, for the end-to-end tests to compare the page with (the dev
-# profile keeps IEEE arithmetic: the release binary's numbers, and rapier3d and its maths are
-# optimised in it, Cargo.toml), not a second build.
-export ZMPWALK_CLI=target/debug/zmpwalk
-
-step "end-to-end: the playground in headless Chromium (playwright-core)"
-# Its two files side by side, each with its own Chromium (node's default runs one file at a time
-# on two cores): their tests wait on workers and frames as much as they compute.
-node --test --test-concurrency=2 tests/e2e/
 step "done"
