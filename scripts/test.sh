@@ -42,6 +42,10 @@ if (stray.length) {
 }
 '
 
+# Alone: beside a cargo build it takes several times as long.
+step "the modules of the core and the physics replay import each other without a cycle"
+bash scripts/modules.sh
+
 # Two lanes from here to the end, side by side: the native one (target/) and the WebAssembly one
 # (the planner's module in target/wasm32, the physics module in its workspace's
 # crate/physics-web/target), which ends with the end-to-end tests. They share no artifact but a
@@ -81,9 +85,6 @@ native() {
 }
 
 web() {
-    step "the modules of the core and the physics replay import each other without a cycle"
-    bash scripts/modules.sh
-
     step "cargo clippy (wasm32: the core, the binding layer, the planner's module and its browser test)"
     # The core and the binding layer are linted as the planner's module builds them: clippy lints
     # every member of the workspace it compiles.
