@@ -5,7 +5,7 @@
 use zmpwalk::error::{FieldPath, InputError};
 use zmpwalk::export::firmware::Firmware;
 use zmpwalk::random::SplitMix64;
-use zmpwalk::stabilizer::{ACCEL_LSB_PER_G, ImuCounts, Stabilizer};
+use zmpwalk::stabilizer::{ACCEL_LSB_PER_G, GYRO_LSB_PER_DEG_S, ImuCounts, Stabilizer};
 use zmpwalk::table::JointTable;
 use zmpwalk::{Plan, PlanError};
 
@@ -25,6 +25,18 @@ const LEVEL: ImuCounts = ImuCounts {
     gyro: [0; 3],
     accel: [0, 0, ACCEL_LSB_PER_G as i16],
 };
+
+/// Level, rolling about the pelvis's x at `rad_s` (positive rolls right).
+fn rolling(rad_s: f64) -> ImuCounts {
+    ImuCounts {
+        gyro: [
+            (rad_s.to_degrees() * GYRO_LSB_PER_DEG_S).round() as i16,
+            0,
+            0,
+        ],
+        accel: LEVEL.accel,
+    }
+}
 
 fn codes(firmware: &Firmware, row: usize) -> Vec<i32> {
     let row = firmware.rows().nth(row).unwrap();
@@ -153,14 +165,6 @@ fn a_fall_towards_the_swing_foot_plays_the_table_ahead() {
     let first = (100..firmware.len())
         .find(|&k| (0..8).all(|i| walk.standing((k + i * 3) * stride) == [true, false]))
         .unwrap();
-    let rolling = |rad_s: f64| ImuCounts {
-        gyro: [
-            (rad_s * 180.0 / std::f64::consts::PI * 131.0).round() as i16,
-            0,
-            0,
-        ],
-        accel: LEVEL.accel,
-    };
     for (rad_s, ahead) in [(-2.0, 8), (2.0, 0)] {
         let (_, mut s) = stabilizer(timing_only);
         let mut out = vec![0; firmware.joints.count()];
@@ -196,14 +200,6 @@ fn a_fall_towards_the_swing_foot_steps_it_out() {
     let first = (100..firmware.len())
         .find(|&k| (0..5).all(|i| walk.standing((k + i) * stride) == [true, false]))
         .unwrap();
-    let rolling = |rad_s: f64| ImuCounts {
-        gyro: [
-            (rad_s * 180.0 / std::f64::consts::PI * 131.0).round() as i16,
-            0,
-            0,
-        ],
-        accel: LEVEL.accel,
-    };
     for rad_s in [-2.0, 2.0] {
         let (_, mut s) = stabilizer(step_out_only);
         let mut out = vec![0; firmware.joints.count()];
